@@ -1,0 +1,3 @@
+//! File formats at the edge: wind envelope CSV.
+
+pub mod envelope_csv;

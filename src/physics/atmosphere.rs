@@ -1,0 +1,176 @@
+//! The standard atmosphere: air density, temperature and pressure against geometric altitude.
+//!
+//! Density below 32 km follows the paper's piecewise form of the US Standard Atmosphere 1976
+//! (§3.1, the formula after Eq. 14; MODEL.md §2). That form is what the paper's designs were
+//! computed with, so it is kept as printed, including its ≈0.9 % step at 11 km. Temperature and
+//! pressure follow the full US-1976 model (geopotential layers up to 84.852 km); they are needed
+//! for helium density when the gas is not at ambient temperature, and above 32 km density is
+//! taken from them as p/(R·T). A wind profile that carries its own temperature and pressure may
+//! replace this model (see [`crate::physics::environment`]).
+
+/// Standard gravity, m/s² (MODEL.md §1).
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+/// Specific gas constant of dry air, J/(kg·K) (MODEL.md §2).
+pub const DRY_AIR_GAS_CONSTANT_J_KG_K: f64 = 287.05;
+/// Ratio of the molar masses of helium and air, dimensionless (4.002602 / 28.9644).
+pub const HELIUM_TO_AIR_MOLAR_MASS_RATIO: f64 = 4.002602 / 28.9644;
+
+/// Top of the paper's density form, m.
+pub const PAPER_DENSITY_TOP_M: f64 = 32_000.0;
+/// Altitudes where the paper's density form changes formula, m (the integrator stops there).
+pub const DENSITY_BREAKPOINTS_M: [f64; 3] = [11_000.0, 20_000.0, PAPER_DENSITY_TOP_M];
+
+/// Earth radius used by US-1976 for geopotential altitude, m.
+const US1976_EARTH_RADIUS_M: f64 = 6_356_766.0;
+/// g0·M/R* of US-1976, K/m.
+const US1976_HYDROSTATIC_K_PER_M: f64 = 9.80665 * 0.028_964_4 / 8.314_459_8;
+
+/// US-1976 layers: base geopotential altitude (m), base temperature (K), lapse rate (K/m),
+/// base pressure (Pa).
+const US1976_LAYERS: [(f64, f64, f64, f64); 7] = [
+    (0.0, 288.15, -0.0065, 101_325.0),
+    (11_000.0, 216.65, 0.0, 22_632.06),
+    (20_000.0, 216.65, 0.001, 5_474.889),
+    (32_000.0, 228.65, 0.0028, 868.0187),
+    (47_000.0, 270.65, 0.0, 110.9063),
+    (51_000.0, 270.65, -0.0028, 66.93887),
+    (71_000.0, 214.65, -0.002, 3.956_420),
+];
+
+/// The state of the air at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirState {
+    /// Air density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Air temperature, K.
+    pub temperature_k: f64,
+    /// Air pressure, Pa.
+    pub pressure_pa: f64,
+}
+
+/// Air density of the paper's form (MODEL.md §2), kg/m³, at geometric altitude `altitude_m`.
+///
+/// Above 32 km, where the paper's form ends, the US-1976 value p/(R·T) is returned.
+pub fn paper_density_kg_m3(altitude_m: f64) -> f64 {
+    let h = altitude_m;
+    if h <= 11_000.0 {
+        1.225 * (1.0 - 0.0065 * h / 288.15).powf(4.256)
+    } else if h <= 20_000.0 {
+        0.3672 * (-(h - 11_000.0) / 6341.62).exp()
+    } else if h <= PAPER_DENSITY_TOP_M {
+        0.0889 * (1.0 + 0.0010 * (h - 20_000.0) / 216.65).powf(-35.163)
+    } else {
+        us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h))
+    }
+}
+
+/// Geopotential altitude of US-1976, m, for geometric altitude `altitude_m`.
+fn geopotential_altitude_m(altitude_m: f64) -> f64 {
+    US1976_EARTH_RADIUS_M * altitude_m / (US1976_EARTH_RADIUS_M + altitude_m)
+}
+
+/// The US-1976 layer containing geopotential altitude `h_geo_m` (the lowest layer below 0).
+fn us1976_layer(h_geo_m: f64) -> (f64, f64, f64, f64) {
+    let mut layer = US1976_LAYERS[0];
+    for candidate in US1976_LAYERS {
+        if h_geo_m >= candidate.0 {
+            layer = candidate;
+        }
+    }
+    layer
+}
+
+/// US-1976 air temperature, K, at geometric altitude `altitude_m` (valid to 86 km).
+pub fn us1976_temperature_k(altitude_m: f64) -> f64 {
+    let h = geopotential_altitude_m(altitude_m);
+    let (base_m, base_k, lapse_k_per_m, _) = us1976_layer(h);
+    base_k + lapse_k_per_m * (h - base_m)
+}
+
+/// US-1976 air pressure, Pa, at geometric altitude `altitude_m` (valid to 86 km).
+pub fn us1976_pressure_pa(altitude_m: f64) -> f64 {
+    let h = geopotential_altitude_m(altitude_m);
+    let (base_m, base_k, lapse_k_per_m, base_pa) = us1976_layer(h);
+    if lapse_k_per_m == 0.0 {
+        base_pa * (-US1976_HYDROSTATIC_K_PER_M * (h - base_m) / base_k).exp()
+    } else {
+        let temperature_k = base_k + lapse_k_per_m * (h - base_m);
+        base_pa * (base_k / temperature_k).powf(US1976_HYDROSTATIC_K_PER_M / lapse_k_per_m)
+    }
+}
+
+/// The standard air state (paper density, US-1976 temperature and pressure) at `altitude_m`.
+pub fn standard_air(altitude_m: f64) -> AirState {
+    AirState {
+        density_kg_m3: paper_density_kg_m3(altitude_m),
+        temperature_k: us1976_temperature_k(altitude_m),
+        pressure_pa: us1976_pressure_pa(altitude_m),
+    }
+}
+
+/// Helium density, kg/m³, in air of state `air` with gas superpressure `superpressure_pa` and gas
+/// temperature `gas_temperature_k` (MODEL.md §2): ρ_he = (M_he/M_air)·ρ_air·(1 + Δp/p)·(T_air/T_gas).
+pub fn helium_density_kg_m3(air: &AirState, superpressure_pa: f64, gas_temperature_k: f64) -> f64 {
+    HELIUM_TO_AIR_MOLAR_MASS_RATIO
+        * air.density_kg_m3
+        * (1.0 + superpressure_pa / air.pressure_pa)
+        * (air.temperature_k / gas_temperature_k)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// (altitude m, paper density kg/m³ evaluated by hand from MODEL.md §2).
+    const PAPER_DENSITY: [(f64, f64); 5] = [
+        (0.0, 1.225),
+        (11_000.0, 0.363_905),
+        (11_000.000_001, 0.3672),
+        (20_000.0, 0.088_829),
+        (30_000.0, 0.018_189),
+    ];
+
+    /// (geometric altitude m, temperature K, pressure Pa) from the published US-1976 tables.
+    const US1976: [(f64, f64, f64); 4] = [
+        (0.0, 288.150, 101_325.0),
+        (11_000.0, 216.774, 22_699.9),
+        (20_000.0, 216.650, 5_529.3),
+        (30_000.0, 226.509, 1_197.0),
+    ];
+
+    #[test]
+    fn paper_density_matches_hand_values() {
+        for (h, rho) in PAPER_DENSITY {
+            assert_relative_eq!(paper_density_kg_m3(h), rho, max_relative = 2e-5);
+        }
+    }
+
+    #[test]
+    fn us1976_temperature_and_pressure_match_tables() {
+        for (h, t, p) in US1976 {
+            assert_relative_eq!(us1976_temperature_k(h), t, max_relative = 1e-5);
+            assert_relative_eq!(us1976_pressure_pa(h), p, max_relative = 1e-4);
+        }
+    }
+
+    #[test]
+    fn paper_density_is_close_to_ideal_gas_us1976() {
+        // The paper's fit differs from p/(R·T) by less than 2 % up to 32 km.
+        for h in [0.0, 5_000.0, 11_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0] {
+            let ideal = us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h));
+            assert_relative_eq!(paper_density_kg_m3(h), ideal, max_relative = 0.02);
+        }
+    }
+
+    #[test]
+    fn helium_ratio_and_density() {
+        assert_relative_eq!(HELIUM_TO_AIR_MOLAR_MASS_RATIO, 0.138_190, max_relative = 1e-5);
+        let air = standard_air(30_000.0);
+        let plain = helium_density_kg_m3(&air, 0.0, air.temperature_k);
+        assert_relative_eq!(plain, 0.138_190 * air.density_kg_m3, max_relative = 1e-5);
+        // 10 % superpressure and a gas 10 % warmer than the air cancel.
+        let both = helium_density_kg_m3(&air, 0.1 * air.pressure_pa, 1.1 * air.temperature_k);
+        assert_relative_eq!(both, plain, max_relative = 1e-12);
+    }
+}

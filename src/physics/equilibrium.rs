@@ -1,0 +1,615 @@
+//! The static equilibrium of a tethered balloon system under one wind profile.
+//!
+//! The top balloon is held at the target altitude by the winch (MODEL.md §5). Since the wind
+//! depends on altitude only, the top position fixes everything: the tether is integrated from the
+//! top balloon (arc length s = 0, T(0) = F(top), Eq. 13) downward with dT/ds from Eqs. 6–7 and
+//! dr/ds = −t (Eq. 14); at arc length L₁₂ the tension jumps by the middle balloon's pull evaluated
+//! where the tether actually is (Eq. 12); the integration ends on the ground, and the arc length
+//! there is the tether length paid out. θ(h_gnd) = atan(T_z/√(T_x²+T_y²)) at the ground (Eq. 17),
+//! K_SF = F_break / max|T| (Eq. 16). If T_z falls to zero above the ground the system cannot hold
+//! the altitude (§3.2): a [`Failure`], never a panic or a loop.
+//!
+//! Numerics: adaptive Dormand–Prince 5(4) in s, with exact event location on the dense output.
+//! Steps land on every altitude where the wind or density changes slope (profile samples and the
+//! density law's seams), on the middle balloon's arc length, on the ground, and on T_z = 0.
+//! Between the balloons |T| falls by exactly λ·g·Δz (the drag is normal to the tether), so the
+//! tension maximum is at the top balloon or just below the middle one.
+
+use super::balloon::{Balloon, BalloonLoad};
+use super::environment::Environment;
+use super::tether::Tether;
+use crate::numerics::ode::{Dopri5, OdeError, OdeSystem, Step, Tolerances};
+use crate::numerics::roots::brent;
+use nalgebra::{Vector2, Vector3};
+use thiserror::Error;
+
+/// Settings of the static solve. Defaults give results that change by less than 1e-7 relative
+/// when the tolerances are tightened tenfold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// Relative tolerance of the adaptive integrator, dimensionless (default 1e-9).
+    pub relative_tolerance: f64,
+    /// Absolute tolerance, m for positions and N for tensions (default 1e-6).
+    pub absolute_tolerance: f64,
+    /// First step tried, m of arc length (default 100 m).
+    pub initial_step_m: f64,
+    /// Longest tether considered, m (default 500 km): a longer one is a failure, not a hang.
+    pub max_tether_length_m: f64,
+    /// Most accepted integrator steps (default 100,000).
+    pub max_steps: usize,
+    /// Keep the tether profile nodes (default true; root searches of the design switch it off).
+    pub record_profile: bool,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            relative_tolerance: 1e-9,
+            absolute_tolerance: 1e-6,
+            initial_step_m: 100.0,
+            max_tether_length_m: 500_000.0,
+            max_steps: 100_000,
+            record_profile: true,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// The same settings with both tolerances multiplied by `factor`.
+    pub fn with_tolerance_scaled(self, factor: f64) -> Self {
+        Self {
+            relative_tolerance: self.relative_tolerance * factor,
+            absolute_tolerance: self.absolute_tolerance * factor,
+            ..self
+        }
+    }
+}
+
+/// The middle balloon and where it sits on the tether.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MiddleBalloon {
+    /// The balloon.
+    pub balloon: Balloon,
+    /// Tether length from the top balloon down to the middle balloon, L₁₂, m.
+    pub tether_length_below_top_m: f64,
+}
+
+/// A fixed tethered balloon system: top balloon, optional middle balloon, tether.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TetherSystem {
+    /// The top balloon (with the payload).
+    pub top: Balloon,
+    /// The middle balloon, `None` for a single-balloon system.
+    pub middle: Option<MiddleBalloon>,
+    /// The tether.
+    pub tether: Tether,
+}
+
+/// Why the system cannot hold the top balloon at the asked altitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FailureReason {
+    /// T_z fell to zero above the ground: the buoyancy cannot carry the tether (§3.2).
+    TetherHorizontal,
+    /// The top balloon pulls down or sideways only: no net lift at the top.
+    NoNetLift {
+        /// Vertical pull of the top balloon, N (≤ 0).
+        vertical_force_n: f64,
+    },
+    /// The wind profile ends below the top balloon.
+    ProfileTooLow {
+        /// Highest altitude of the profile, m.
+        profile_top_m: f64,
+    },
+    /// The tether grew longer than the solver's limit without reaching the ground.
+    TetherTooLong {
+        /// The limit, m.
+        limit_m: f64,
+    },
+    /// The integrator could not continue (singular or non-finite state).
+    IntegratorStalled,
+    /// The integrator took more steps than allowed.
+    TooManySteps {
+        /// The limit.
+        limit: usize,
+    },
+}
+
+impl FailureReason {
+    /// A short machine-readable name.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Self::TetherHorizontal => "tether_horizontal",
+            Self::NoNetLift { .. } => "no_net_lift",
+            Self::ProfileTooLow { .. } => "profile_too_low",
+            Self::TetherTooLong { .. } => "tether_too_long",
+            Self::IntegratorStalled => "integrator_stalled",
+            Self::TooManySteps { .. } => "too_many_steps",
+        }
+    }
+}
+
+impl std::fmt::Display for FailureReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::TetherHorizontal => write!(f, "T_z fell to zero: buoyancy cannot carry the tether"),
+            Self::NoNetLift { vertical_force_n } => {
+                write!(f, "the top balloon has no net lift (vertical pull {vertical_force_n:.1} N)")
+            }
+            Self::ProfileTooLow { profile_top_m } => {
+                write!(f, "the wind profile ends at {profile_top_m:.0} m, below the top balloon")
+            }
+            Self::TetherTooLong { limit_m } => write!(f, "the tether exceeds {limit_m:.0} m without reaching the ground"),
+            Self::IntegratorStalled => write!(f, "the integrator stalled (singular or non-finite state)"),
+            Self::TooManySteps { limit } => write!(f, "more than {limit} integrator steps"),
+        }
+    }
+}
+
+/// A clean "cannot hold altitude" outcome.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Failure {
+    /// Why.
+    pub reason: FailureReason,
+    /// Altitude where it happened, m.
+    pub altitude_m: f64,
+    /// Arc length below the top balloon where it happened, m.
+    pub arc_length_m: f64,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} at {:.0} m altitude ({:.0} m below the top)", self.reason, self.altitude_m, self.arc_length_m)
+    }
+}
+
+/// Inputs that make no sense (as opposed to a system that cannot hold).
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum SolveError {
+    /// The top altitude is not above the ground.
+    #[error("top altitude {top_m} m must be above the ground at {ground_m} m")]
+    TopBelowGround {
+        /// Top altitude, m.
+        top_m: f64,
+        /// Ground altitude, m.
+        ground_m: f64,
+    },
+    /// A parameter is NaN, infinite or out of range.
+    #[error("`{name}` = {value} is not valid ({expected})")]
+    InvalidParameter {
+        /// Parameter name, with its unit.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is expected.
+        expected: &'static str,
+    },
+}
+
+/// One point of the tether profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TetherNode {
+    /// Arc length below the top balloon, m.
+    pub arc_length_m: f64,
+    /// Position: east and north of the winch, m, and geometric altitude, m.
+    pub position_enu_m: Vector3<f64>,
+    /// Tension T: the force of the tether above on the tether below, N, ENU.
+    pub tension_n: Vector3<f64>,
+}
+
+/// Where the middle balloon ended up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MiddleBalloonState {
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Position east and north of the winch, m.
+    pub offset_m: Vector2<f64>,
+    /// Its gas volume and pull on the tether there.
+    pub load: BalloonLoad,
+}
+
+/// A solved equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// The tether profile from the top balloon to the ground (the middle balloon's node appears
+    /// twice: above and below its pull). Empty unless [`SolverSettings::record_profile`].
+    pub nodes: Vec<TetherNode>,
+    /// Tether length paid out, m.
+    pub tether_length_m: f64,
+    /// Altitude of the top balloon, m.
+    pub top_altitude_m: f64,
+    /// Top balloon position east and north of the winch, m.
+    pub top_offset_m: Vector2<f64>,
+    /// The top balloon's gas volume and pull.
+    pub top_load: BalloonLoad,
+    /// The middle balloon, if the system has one and it is above the ground.
+    pub middle: Option<MiddleBalloonState>,
+    /// Tension at the winch, N, ENU (the tether's pull on the winch is this vector).
+    pub ground_tension_n: Vector3<f64>,
+    /// Largest |T| along the tether, N.
+    pub max_tension_n: f64,
+    /// Arc length where |T| is largest, m.
+    pub max_tension_arc_length_m: f64,
+    /// Altitude where |T| is largest, m.
+    pub max_tension_altitude_m: f64,
+    /// Breaking force of the tether, N.
+    pub breaking_force_n: f64,
+}
+
+impl Solution {
+    /// Tether safety factor K_SF = F_break / max|T| (Eq. 16), dimensionless.
+    pub fn safety_factor(&self) -> f64 {
+        self.breaking_force_n / self.max_tension_n
+    }
+
+    /// Ground angle θ(h_gnd) = atan(T_z / |T_h|) at the winch (Eq. 17), degrees.
+    pub fn ground_angle_deg(&self) -> f64 {
+        let t = &self.ground_tension_n;
+        t.z.atan2(t.x.hypot(t.y)).to_degrees()
+    }
+}
+
+/// Result of one solve: held, or a clean failure.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolveOutcome {
+    /// The system holds the top balloon.
+    Held(Solution),
+    /// The system cannot hold it.
+    CannotHold(Failure),
+}
+
+impl SolveOutcome {
+    /// The solution, if held.
+    pub fn solution(&self) -> Option<&Solution> {
+        match self {
+            Self::Held(s) => Some(s),
+            Self::CannotHold(_) => None,
+        }
+    }
+}
+
+/// Solves the static equilibrium of `system` in `environment` with the top balloon at
+/// `top_altitude_m` above a winch at `ground_altitude_m`.
+///
+/// # Example
+/// ```
+/// use stratotether::physics::{atmosphere::standard_air, balloon::Balloon, environment::Environment,
+///     equilibrium::{solve_equilibrium, SolveOutcome, SolverSettings, TetherSystem}, tether::Tether,
+///     wind::WindProfile};
+/// let calm = WindProfile::new(vec![0.0, 31_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
+/// let top = Balloon { volume_m3: 452_062.0, envelope_mass_kg: 1695.0, payload_mass_kg: 500.0,
+///     helium_mass_kg: Balloon::fill_mass_kg(452_062.0, &standard_air(30_000.0), 0.0, 0.0),
+///     drag_coefficient: 0.53, lift_coefficient: 0.1, gas_temperature_excess_k: 0.0 };
+/// let system = TetherSystem { top, middle: None, tether: Tether::from_catalogue(12.0, 1.17).unwrap() };
+/// let outcome = solve_equilibrium(&system, &Environment::standard(&calm), 20_000.0, 1440.0,
+///     &SolverSettings::default()).unwrap();
+/// let SolveOutcome::Held(s) = outcome else { panic!() };
+/// assert!((s.tether_length_m - 18_560.0).abs() < 1e-6);
+/// ```
+pub fn solve_equilibrium(
+    system: &TetherSystem,
+    environment: &Environment<'_>,
+    top_altitude_m: f64,
+    ground_altitude_m: f64,
+    settings: &SolverSettings,
+) -> Result<SolveOutcome, SolveError> {
+    validate_inputs(system, top_altitude_m, ground_altitude_m)?;
+    let top_load = match start_load(&system.top, environment, top_altitude_m) {
+        Ok(load) => load,
+        Err(failure) => return Ok(SolveOutcome::CannotHold(failure)),
+    };
+    let mut march = TetherMarch::new(&system.tether, environment, top_altitude_m, top_load.force_n, *settings);
+    let run = (|| {
+        let Some(m) = &system.middle else {
+            march.run(ground_altitude_m, f64::INFINITY)?;
+            return Ok(None);
+        };
+        // The middle balloon is on the tether only if the tether reaches L₁₂ above the ground.
+        if march.run(ground_altitude_m, m.tether_length_below_top_m)? == SegmentEnd::Altitude {
+            return Ok(None);
+        }
+        let middle = march.attach(&m.balloon);
+        march.run(ground_altitude_m, f64::INFINITY)?;
+        Ok(Some(middle))
+    })();
+    Ok(match run {
+        Ok(middle) => SolveOutcome::Held(march.finish(top_load, middle)),
+        Err(failure) => SolveOutcome::CannotHold(failure),
+    })
+}
+
+fn check_parameter(name: &'static str, value: f64, expected: &'static str, ok: bool) -> Result<(), SolveError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(SolveError::InvalidParameter { name, value, expected })
+    }
+}
+
+fn validate_balloon(b: &Balloon) -> Result<(), SolveError> {
+    check_parameter("volume_m3", b.volume_m3, "> 0", b.volume_m3 > 0.0)?;
+    check_parameter("envelope_mass_kg", b.envelope_mass_kg, ">= 0", b.envelope_mass_kg >= 0.0)?;
+    check_parameter("payload_mass_kg", b.payload_mass_kg, ">= 0", b.payload_mass_kg >= 0.0)?;
+    check_parameter("helium_mass_kg", b.helium_mass_kg, ">= 0", b.helium_mass_kg >= 0.0)?;
+    check_parameter("drag_coefficient", b.drag_coefficient, ">= 0", b.drag_coefficient >= 0.0)?;
+    check_parameter("lift_coefficient", b.lift_coefficient, "finite", true)?;
+    check_parameter("gas_temperature_excess_k", b.gas_temperature_excess_k, "finite", true)
+}
+
+pub(crate) fn validate_tether(t: &Tether) -> Result<(), SolveError> {
+    check_parameter("tether diameter_m", t.diameter_m, "> 0", t.diameter_m > 0.0)?;
+    check_parameter("linear_density_kg_m", t.linear_density_kg_m, "> 0", t.linear_density_kg_m > 0.0)?;
+    check_parameter("breaking_force_n", t.breaking_force_n, "> 0", t.breaking_force_n > 0.0)?;
+    check_parameter("normal_drag_coefficient", t.normal_drag_coefficient, ">= 0", t.normal_drag_coefficient >= 0.0)
+}
+
+pub(crate) fn validate_altitudes(top_altitude_m: f64, ground_altitude_m: f64) -> Result<(), SolveError> {
+    check_parameter("top_altitude_m", top_altitude_m, "finite", true)?;
+    check_parameter("ground_altitude_m", ground_altitude_m, "finite", true)?;
+    if top_altitude_m <= ground_altitude_m {
+        return Err(SolveError::TopBelowGround { top_m: top_altitude_m, ground_m: ground_altitude_m });
+    }
+    Ok(())
+}
+
+fn validate_inputs(system: &TetherSystem, top_altitude_m: f64, ground_altitude_m: f64) -> Result<(), SolveError> {
+    validate_altitudes(top_altitude_m, ground_altitude_m)?;
+    validate_balloon(&system.top)?;
+    validate_tether(&system.tether)?;
+    if let Some(m) = &system.middle {
+        validate_balloon(&m.balloon)?;
+        let l12 = m.tether_length_below_top_m;
+        check_parameter("tether_length_below_top_m", l12, "> 0", l12 > 0.0)?;
+    }
+    Ok(())
+}
+
+/// The top balloon's load at the start of the tether, or why there is no tether to integrate.
+pub(crate) fn start_load(top: &Balloon, environment: &Environment<'_>, top_altitude_m: f64) -> Result<BalloonLoad, Failure> {
+    let profile_top_m = environment.wind().top_altitude_m();
+    let at_top = |reason| Failure { reason, altitude_m: top_altitude_m, arc_length_m: 0.0 };
+    if top_altitude_m > profile_top_m * (1.0 + 1e-12) {
+        return Err(at_top(FailureReason::ProfileTooLow { profile_top_m }));
+    }
+    let load = top.load(&environment.air(top_altitude_m), &environment.wind_m_s(top_altitude_m));
+    if !(load.force_n.z > 0.0) {
+        return Err(at_top(FailureReason::NoNetLift { vertical_force_n: load.force_n.z }));
+    }
+    Ok(load)
+}
+
+/// The tether ODE of Eqs. 6, 7 and 14; state (x, y, z, T_x, T_y, T_z).
+struct TetherOde<'a> {
+    tether: &'a Tether,
+    environment: &'a Environment<'a>,
+}
+
+impl OdeSystem<6> for TetherOde<'_> {
+    #[inline]
+    fn derivative(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
+        let tension = Vector3::new(y[3], y[4], y[5]);
+        let magnitude = tension.norm();
+        let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
+        let altitude = y[2];
+        let load = self.tether.load_per_length_n_m(
+            &tangent,
+            &self.environment.wind_m_s(altitude),
+            self.environment.air_density_kg_m3(altitude),
+        );
+        [-tangent.x, -tangent.y, -tangent.z, load.x, load.y, load.z]
+    }
+}
+
+/// How a segment of the march ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum SegmentEnd {
+    /// On the stop altitude.
+    Altitude,
+    /// On the stop arc length.
+    ArcLength,
+}
+
+/// Steps land this far below a kink altitude, m, so the next step starts on the lower side.
+const KINK_LANDING_OFFSET_M: f64 = 1e-6;
+
+/// The integration of the tether from the top down, one segment at a time, so the design method
+/// can stop at the middle balloon's altitude and choose its volume before going on.
+pub(crate) struct TetherMarch<'a> {
+    ode: TetherOde<'a>,
+    stepper: Dopri5,
+    settings: SolverSettings,
+    /// Kink altitudes, descending.
+    kinks_m: Vec<f64>,
+    s: f64,
+    y: [f64; 6],
+    dy: [f64; 6],
+    steps: usize,
+    nodes: Vec<TetherNode>,
+    max_tension_n: f64,
+    max_tension_at: (f64, f64),
+}
+
+impl<'a> TetherMarch<'a> {
+    /// Starts at the top balloon at `top_altitude_m` with T(0) = `top_force_n`.
+    pub(crate) fn new(
+        tether: &'a Tether,
+        environment: &'a Environment<'a>,
+        top_altitude_m: f64,
+        top_force_n: Vector3<f64>,
+        settings: SolverSettings,
+    ) -> Self {
+        let ode = TetherOde { tether, environment };
+        let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
+        let dy = ode.derivative(0.0, &y);
+        let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
+        let mut march = Self {
+            ode,
+            stepper: Dopri5::new(tolerances, settings.initial_step_m),
+            settings,
+            kinks_m: environment.breakpoints_m(),
+            s: 0.0,
+            y,
+            dy,
+            steps: 0,
+            nodes: Vec::new(),
+            max_tension_n: top_force_n.norm(),
+            max_tension_at: (0.0, top_altitude_m),
+        };
+        march.record();
+        march
+    }
+
+    pub(crate) fn arc_length_m(&self) -> f64 {
+        self.s
+    }
+
+    pub(crate) fn altitude_m(&self) -> f64 {
+        self.y[2]
+    }
+
+    pub(crate) fn tension_n(&self) -> Vector3<f64> {
+        Vector3::new(self.y[3], self.y[4], self.y[5])
+    }
+
+    fn record(&mut self) {
+        if self.settings.record_profile {
+            self.nodes.push(TetherNode {
+                arc_length_m: self.s,
+                position_enu_m: Vector3::new(self.y[0], self.y[1], self.y[2]),
+                tension_n: self.tension_n(),
+            });
+        }
+    }
+
+    fn failure(&self, reason: FailureReason, altitude_m: f64, arc_length_m: f64) -> Failure {
+        Failure { reason, altitude_m, arc_length_m }
+    }
+
+    /// The highest landing altitude strictly below the current altitude and not below `stop_m`.
+    fn next_target_m(&self, stop_m: f64) -> (f64, bool) {
+        let z = self.y[2];
+        let below = self.kinks_m.partition_point(|&k| k - KINK_LANDING_OFFSET_M >= z - KINK_LANDING_OFFSET_M);
+        match self.kinks_m.get(below) {
+            Some(&k) if k - KINK_LANDING_OFFSET_M > stop_m => (k - KINK_LANDING_OFFSET_M, false),
+            _ => (stop_m, true),
+        }
+    }
+
+    /// Integrates down to altitude `stop_altitude_m` or arc length `stop_arc_length_m`,
+    /// whichever comes first, or to a failure.
+    pub(crate) fn run(&mut self, stop_altitude_m: f64, stop_arc_length_m: f64) -> Result<SegmentEnd, Failure> {
+        loop {
+            let remaining = stop_arc_length_m - self.s;
+            if stop_arc_length_m.is_finite() && remaining <= 1e-9 * stop_arc_length_m.max(1.0) {
+                return Ok(SegmentEnd::ArcLength);
+            }
+            if self.s >= self.settings.max_tether_length_m {
+                let limit_m = self.settings.max_tether_length_m;
+                return Err(self.failure(FailureReason::TetherTooLong { limit_m }, self.y[2], self.s));
+            }
+            if self.steps >= self.settings.max_steps {
+                let limit = self.settings.max_steps;
+                return Err(self.failure(FailureReason::TooManySteps { limit }, self.y[2], self.s));
+            }
+            let max_step = remaining.min(self.settings.max_tether_length_m - self.s).max(1e-9);
+            let step = self
+                .stepper
+                .advance(&self.ode, self.s, &self.y, &self.dy, max_step)
+                .map_err(|OdeError::StepUnderflow { s, .. }| self.failure(FailureReason::IntegratorStalled, self.y[2], s))?;
+            self.steps += 1;
+
+            let (target_m, is_stop) = self.next_target_m(stop_altitude_m);
+            let crosses_target = step.y1[2] <= target_m;
+            let slack = step.y1[5] <= 0.0;
+            let theta_target = if crosses_target { crossing(&step, 2, target_m) } else { f64::INFINITY };
+            let theta_slack = if slack { crossing(&step, 5, 0.0) } else { f64::INFINITY };
+
+            if slack && theta_slack <= theta_target {
+                let at = step.dense(theta_slack);
+                return Err(self.failure(FailureReason::TetherHorizontal, at[2], step.s0 + theta_slack * step.h));
+            }
+            if crosses_target {
+                let landing = Dopri5::exact_step(&self.ode, step.s0, &step.y0, &self.dy, theta_target * step.h);
+                self.accept(&landing);
+                if is_stop {
+                    self.snap_to_altitude(stop_altitude_m);
+                    self.record();
+                    return Ok(SegmentEnd::Altitude);
+                }
+            } else {
+                self.accept(&step);
+            }
+            self.record();
+        }
+    }
+
+    fn accept(&mut self, step: &Step<6>) {
+        self.s = step.s0 + step.h;
+        self.y = step.y1;
+        self.dy = step.dy1;
+    }
+
+    /// Moves the end point along the local tangent onto `altitude_m` (a correction of the order
+    /// of the dense output's error, far below the tolerance).
+    fn snap_to_altitude(&mut self, altitude_m: f64) {
+        let tangent_z = -self.dy[2];
+        if tangent_z > 0.0 {
+            let ds = (self.y[2] - altitude_m) / tangent_z;
+            self.s += ds;
+            for i in 0..6 {
+                self.y[i] += self.dy[i] * ds;
+            }
+        }
+        self.y[2] = altitude_m;
+    }
+
+    /// Adds the pull of `balloon`, evaluated where the tether is now (Eq. 12).
+    pub(crate) fn attach(&mut self, balloon: &Balloon) -> MiddleBalloonState {
+        let environment = self.ode.environment;
+        let altitude_m = self.y[2];
+        let load = balloon.load(&environment.air(altitude_m), &environment.wind_m_s(altitude_m));
+        self.apply_force(load.force_n);
+        MiddleBalloonState { altitude_m, offset_m: Vector2::new(self.y[0], self.y[1]), load }
+    }
+
+    /// Adds a point force to the tension here.
+    pub(crate) fn apply_force(&mut self, force_n: Vector3<f64>) {
+        for i in 0..3 {
+            self.y[3 + i] += force_n[i];
+        }
+        self.dy = self.ode.derivative(self.s, &self.y);
+        let magnitude = self.tension_n().norm();
+        if magnitude > self.max_tension_n {
+            self.max_tension_n = magnitude;
+            self.max_tension_at = (self.s, self.y[2]);
+        }
+        self.record();
+    }
+
+    /// The solution, with positions shifted so that the winch is the horizontal origin.
+    pub(crate) fn finish(mut self, top_load: BalloonLoad, middle: Option<MiddleBalloonState>) -> Solution {
+        let ground = Vector2::new(self.y[0], self.y[1]);
+        for node in &mut self.nodes {
+            node.position_enu_m.x -= ground.x;
+            node.position_enu_m.y -= ground.y;
+        }
+        let top_altitude_m = self.nodes.first().map_or(self.max_tension_at.1, |n| n.position_enu_m.z);
+        Solution {
+            nodes: self.nodes,
+            tether_length_m: self.s,
+            top_altitude_m,
+            top_offset_m: -ground,
+            top_load,
+            middle: middle.map(|m| MiddleBalloonState { offset_m: m.offset_m - ground, ..m }),
+            ground_tension_n: Vector3::new(self.y[3], self.y[4], self.y[5]),
+            max_tension_n: self.max_tension_n,
+            max_tension_arc_length_m: self.max_tension_at.0,
+            max_tension_altitude_m: self.max_tension_at.1,
+            breaking_force_n: self.ode.tether.breaking_force_n,
+        }
+    }
+}
+
+/// Fraction of `step` where component `i` of the dense output crosses `target` (from above).
+fn crossing(step: &Step<6>, i: usize, target: f64) -> f64 {
+    brent(|theta| step.dense_component(i, theta) - target, 0.0, 1.0, 1e-14).unwrap_or(1.0)
+}

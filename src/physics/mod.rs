@@ -1,0 +1,9 @@
+//! The pure physics core: no file or terminal I/O, SI units, ENU frame (MODEL.md §1–5).
+
+pub mod atmosphere;
+pub mod balloon;
+pub mod envelope;
+pub mod environment;
+pub mod equilibrium;
+pub mod tether;
+pub mod wind;
