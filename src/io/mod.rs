@@ -1,3 +1,4 @@
-//! File formats at the edge: wind envelope CSV.
+//! File formats at the edge: the wind-envelope CSV reader and the tether-profile CSV writer.
 
 pub mod envelope_csv;
+pub mod profile_csv;

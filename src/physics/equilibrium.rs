@@ -462,10 +462,6 @@ impl<'a> TetherMarch<'a> {
         self.s
     }
 
-    pub(crate) fn altitude_m(&self) -> f64 {
-        self.y[2]
-    }
-
     pub(crate) fn tension_n(&self) -> Vector3<f64> {
         Vector3::new(self.y[3], self.y[4], self.y[5])
     }

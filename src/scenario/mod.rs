@@ -1,1 +1,4 @@
-//! Scenario files.
+//! Scenario files: TOML with unit-suffixed keys, validated into domain values.
+
+pub mod load;
+pub mod schema;

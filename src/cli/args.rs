@@ -1,0 +1,123 @@
+//! Argument definitions (clap derive). The help texts are the user's first manual.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Static-equilibrium simulator for tandem ultra-high-altitude tethered balloons.
+///
+/// A top balloon held near 30 km by a ground winch through a 30-40 km tether, with a small middle
+/// balloon in the weak-wind layer near 20 km. stratotether solves the 3-D static equilibrium of
+/// the tether under a wind profile (Zhang et al., MODEL.md), designs balloons by the constant
+/// tether safety factor (K_SF) method, and compares with the paper's tables.
+///
+/// Exit status: 0 done; 1 the system cannot hold its altitude or no design exists; 2 bad input.
+#[derive(Debug, Parser)]
+#[command(name = "stratotether", version, about, long_about, after_help = EXAMPLES)]
+pub struct Cli {
+    /// Options every subcommand takes.
+    #[command(flatten)]
+    pub global: GlobalArgs,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+const EXAMPLES: &str = "Examples:
+  stratotether solve scenarios/t1.toml                  T1 at the maximum envelope wind
+  stratotether solve scenarios/t1.toml --envelope p90   ... at the 90 % wind curve
+  stratotether design scenarios/t1-design.toml          size the balloons for K_SF 3.1
+  stratotether design scenarios/t1-design.toml --max-ksf   the K_SF where θ(h_gnd) = 10°
+  stratotether compare                                  the paper's Tables 2-3 beside this model
+  stratotether solve scenarios/t1.toml --format json    one JSON object for scripts";
+
+/// Options shared by all subcommands.
+#[derive(Debug, Clone, Args)]
+pub struct GlobalArgs {
+    /// Output: a readable table, or one JSON object on stdout for scripts.
+    #[arg(long, value_enum, default_value_t = Format::Table, global = true)]
+    pub format: Format,
+    /// No progress output on stderr.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+}
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Aligned human-readable tables.
+    Table,
+    /// One JSON object.
+    Json,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Solve one static equilibrium of a scenario's system under an envelope wind.
+    ///
+    /// The winch holds the top balloon at the mission's target altitude; the tether is integrated
+    /// from the top balloon to the ground. Prints the tether length paid out, the maximum tension
+    /// and K_SF, the ground angle θ(h_gnd), the middle balloon's altitude and the offsets. A
+    /// scenario with only a [design] section is designed first, then solved.
+    Solve(SolveArgs),
+    /// Size the balloons of a scenario's [design] section by the constant-K_SF method.
+    ///
+    /// T_max = F_break / K_SF; the top balloon pulls with T_max at the target altitude (Eq. 18);
+    /// the middle balloon restores T_max at its altitude (Eq. 19); θ(h_gnd) measures the wind
+    /// resistance. --max-ksf finds the K_SF at which θ(h_gnd) falls to 10°.
+    Design(DesignArgs),
+    /// The paper's Tables 2 and 3 side by side with this model for S1, S2, T1 and T2.
+    Compare(CompareArgs),
+}
+
+/// A scenario file and its wind.
+#[derive(Debug, Clone, Args)]
+pub struct ScenarioArgs {
+    /// Scenario TOML file (see scenarios/README.md for every key).
+    pub scenario: PathBuf,
+    /// Envelope CSV to use instead of the scenario's [wind] envelope.
+    #[arg(long, value_name = "FILE")]
+    pub wind_envelope: Option<PathBuf>,
+}
+
+/// `solve`.
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Envelope level: max, a quantile of the envelope file (p90, p80, p70), or a scale factor
+    /// on the maximum curve (0.85).
+    #[arg(long, default_value = "max", value_name = "LEVEL")]
+    pub envelope: String,
+    /// Also write the tether profile (arc length, position, tension at each node) as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub profile_csv: Option<PathBuf>,
+}
+
+/// `design`.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Design for this K_SF instead of the scenario's design.safety_factor.
+    #[arg(long, value_name = "K")]
+    pub ksf: Option<f64>,
+    /// Find max K_SF: the K_SF whose design has θ(h_gnd) = design.max_ksf_ground_angle_deg (10°).
+    #[arg(long, conflicts_with = "ksf")]
+    pub max_ksf: bool,
+    /// Design wind: envelope level (default max, as in the paper).
+    #[arg(long, default_value = "max", value_name = "LEVEL")]
+    pub envelope: String,
+}
+
+/// `compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Folder with s1.toml, s2.toml, t1.toml, t2.toml and s1-design.toml, t1-design.toml,
+    /// t2-design.toml.
+    #[arg(long, default_value = "scenarios", value_name = "DIR")]
+    pub scenario_dir: PathBuf,
+    /// Envelope CSV to use instead of each scenario's.
+    #[arg(long, value_name = "FILE")]
+    pub wind_envelope: Option<PathBuf>,
+}

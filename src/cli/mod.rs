@@ -1,0 +1,31 @@
+//! The command line: clap definitions, one file per subcommand, and the output helpers.
+
+mod args;
+mod common;
+mod compare;
+mod design;
+mod output;
+mod solve;
+
+pub use args::Cli;
+
+use args::Command;
+
+/// How a command ended, as the process exit code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Done: every case held or was designed.
+    Done = 0,
+    /// A clean no-go: the system cannot hold the altitude, or no design meets the inputs.
+    NoGo = 1,
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    let global = cli.global;
+    match cli.command {
+        Command::Solve(args) => solve::run(&args, &global),
+        Command::Design(args) => design::run(&args, &global),
+        Command::Compare(args) => compare::run(&args, &global),
+    }
+}

@@ -1,0 +1,159 @@
+//! `stratotether solve`: one equilibrium of a scenario's system under an envelope wind.
+
+use super::args::{Format, GlobalArgs, SolveArgs};
+use super::common::Loaded;
+use super::output::{key_values, num, print_json};
+use super::Outcome;
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use std::path::Path;
+use stratotether::design::method::{design_system, DesignOutcome};
+use stratotether::io::profile_csv::write_profile;
+use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
+use stratotether::physics::environment::Environment;
+use stratotether::physics::equilibrium::{solve_equilibrium, Failure, FailureReason, SolveOutcome, Solution, TetherSystem};
+
+/// The JSON form of a failure.
+#[derive(Serialize)]
+pub struct FailureJson {
+    pub reason: &'static str,
+    pub message: String,
+    pub altitude_m: f64,
+    pub arc_length_m: f64,
+}
+
+impl From<&Failure> for FailureJson {
+    fn from(f: &Failure) -> Self {
+        Self { reason: f.reason.code(), message: f.reason.to_string(), altitude_m: f.altitude_m, arc_length_m: f.arc_length_m }
+    }
+}
+
+/// The JSON form of one equilibrium (`null` fields when it failed).
+#[derive(Serialize)]
+pub struct SolveJson {
+    pub scenario: String,
+    pub envelope_level: String,
+    pub envelope_scale: f64,
+    pub top_altitude_m: f64,
+    pub status: &'static str,
+    pub failure: Option<FailureJson>,
+    pub tether_length_m: Option<f64>,
+    pub max_tension_kgf: Option<f64>,
+    pub max_tension_n: Option<f64>,
+    pub max_tension_altitude_m: Option<f64>,
+    pub ksf: Option<f64>,
+    pub theta_ground_deg: Option<f64>,
+    pub middle_altitude_m: Option<f64>,
+    pub ground_tension_n: Option<[f64; 3]>,
+    pub top_offset_m: Option<[f64; 2]>,
+    pub middle_offset_m: Option<[f64; 2]>,
+    pub notices: Vec<String>,
+}
+
+/// The system a scenario flies: its flight section, or else its design at the envelope maximum.
+pub fn flight_system(loaded: &Loaded) -> Result<(TetherSystem, f64)> {
+    let scenario = &loaded.scenario;
+    if let Some(flight) = &scenario.flight {
+        return Ok((flight.system, flight.target_altitude_m));
+    }
+    let spec = scenario.require_design()?;
+    let max = loaded.envelope.envelope.max_profile();
+    let environment = Environment::new(max, scenario.density)?;
+    match design_system(spec, &environment, &scenario.solver)? {
+        DesignOutcome::Feasible(d) => Ok((d.system, spec.target_altitude_m)),
+        DesignOutcome::Infeasible(why) => bail!("{}: the [design] section has no feasible design: {why}", scenario.path.display()),
+    }
+}
+
+pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let loaded = Loaded::from_args(&args.scenario)?;
+    let wind = loaded.level(&args.envelope)?;
+    let scenario = &loaded.scenario;
+    let (system, top_m) = flight_system(&loaded)?;
+    let environment = Environment::new(&wind.profile, scenario.density)?;
+    let outcome = solve_equilibrium(&system, &environment, top_m, scenario.site.ground_altitude_m, &scenario.solver)
+        .with_context(|| format!("{}", scenario.path.display()))?;
+    if let SolveOutcome::CannotHold(Failure { reason: FailureReason::ProfileTooLow { profile_top_m }, .. }) = &outcome {
+        bail!(
+            "{}: the envelope ends at {profile_top_m} m, below the top balloon's {top_m} m",
+            loaded.envelope_path.display()
+        );
+    }
+    if let (Some(path), SolveOutcome::Held(solution)) = (&args.profile_csv, &outcome) {
+        write_profile_file(path, solution)?;
+    }
+
+    let solution = outcome.solution();
+    let failure = match &outcome {
+        SolveOutcome::CannotHold(f) => Some(f),
+        SolveOutcome::Held(_) => None,
+    };
+    let report = SolveJson {
+        scenario: scenario.name.clone(),
+        envelope_level: wind.level.to_string(),
+        envelope_scale: wind.scale,
+        top_altitude_m: top_m,
+        status: if solution.is_some() { "ok" } else { "failed" },
+        failure: failure.map(FailureJson::from),
+        tether_length_m: solution.map(|s| s.tether_length_m),
+        max_tension_kgf: solution.map(|s| s.max_tension_n / G),
+        max_tension_n: solution.map(|s| s.max_tension_n),
+        max_tension_altitude_m: solution.map(|s| s.max_tension_altitude_m),
+        ksf: solution.map(Solution::safety_factor),
+        theta_ground_deg: solution.map(Solution::ground_angle_deg),
+        middle_altitude_m: solution.and_then(|s| s.middle.map(|m| m.altitude_m)),
+        ground_tension_n: solution.map(|s| s.ground_tension_n.into()),
+        top_offset_m: solution.map(|s| s.top_offset_m.into()),
+        middle_offset_m: solution.and_then(|s| s.middle.map(|m| m.offset_m.into())),
+        notices: loaded.envelope.notices.clone(),
+    };
+    match global.format {
+        Format::Json => print_json(&report)?,
+        Format::Table => {
+            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
+            println!(
+                "wind: envelope {} (×{:.3} of the maximum) from {}",
+                wind.level,
+                wind.scale,
+                loaded.envelope_path.display()
+            );
+            for notice in &loaded.envelope.notices {
+                println!("note: {notice}");
+            }
+            println!();
+            match (solution, failure) {
+                (Some(s), _) => println!("{}", solution_table(s)),
+                (None, Some(f)) => println!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())])),
+                (None, None) => {}
+            }
+        }
+    }
+    Ok(if solution.is_some() { Outcome::Done } else { Outcome::NoGo })
+}
+
+/// The readable summary of a solution.
+pub fn solution_table(s: &Solution) -> String {
+    let t = &s.ground_tension_n;
+    let mut pairs = vec![
+        ("status", "held".to_string()),
+        ("tether length", format!("{} m", num(s.tether_length_m, 1))),
+        (
+            "max tension",
+            format!("{} kgf ({} N) at {} m", num(s.max_tension_n / G, 1), num(s.max_tension_n, 0), num(s.max_tension_altitude_m, 0)),
+        ),
+        ("K_SF", format!("{:.3}", s.safety_factor())),
+        ("θ(h_gnd)", format!("{:.2}°", s.ground_angle_deg())),
+        ("ground tension E, N, U", format!("{}, {}, {} kgf", num(t.x / G, 1), num(t.y / G, 1), num(t.z / G, 1))),
+        ("top balloon offset E, N", format!("{}, {} m", num(s.top_offset_m.x, 0), num(s.top_offset_m.y, 0))),
+    ];
+    if let Some(m) = &s.middle {
+        pairs.push(("middle balloon altitude", format!("{} m", num(m.altitude_m, 1))));
+        pairs.push(("middle balloon offset E, N", format!("{}, {} m", num(m.offset_m.x, 0), num(m.offset_m.y, 0))));
+    }
+    key_values(&pairs)
+}
+
+fn write_profile_file(path: &Path, solution: &Solution) -> Result<()> {
+    let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+    write_profile(std::io::BufWriter::new(file), solution).with_context(|| format!("{}: cannot write", path.display()))
+}

@@ -1,0 +1,397 @@
+//! Turning a scenario file into validated domain values.
+//!
+//! A scenario describes a site, its wind, a tether and either a fixed system in flight
+//! (`[mission]`, `[top_balloon]`, optionally `[middle_balloon]`) or the inputs of the design
+//! method (`[design]`), or both. Every number is checked here, and an error names the file, the
+//! key and the value; paths inside the file are relative to the file.
+
+use super::schema::{ScenarioFile, TetherSection, TopBalloonSection};
+use crate::design::method::DesignSpec;
+use crate::physics::atmosphere::{standard_air, STANDARD_GRAVITY_M_S2};
+use crate::physics::balloon::{envelope_mass_kg, Balloon};
+use crate::physics::environment::DensitySource;
+use crate::physics::equilibrium::{MiddleBalloon, SolverSettings, TetherSystem};
+use crate::physics::tether::Tether;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// A scenario file that cannot be used.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    /// The file cannot be read.
+    #[error("{path}: cannot read: {error}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system error.
+        error: std::io::Error,
+    },
+    /// The TOML does not parse or has unknown or missing keys.
+    #[error("{path}: {message}")]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with line, column and key.
+        message: String,
+    },
+    /// A key with a value out of range.
+    #[error("{path}: `{key}` = {value} is not valid: {expected}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The key, `section.name`.
+        key: String,
+        /// The value given.
+        value: f64,
+        /// What is expected.
+        expected: String,
+    },
+    /// A section needed by the command is missing.
+    #[error("{path}: {message}")]
+    Missing {
+        /// The file.
+        path: PathBuf,
+        /// What is missing.
+        message: String,
+    },
+}
+
+/// The launch site.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Site {
+    /// Site name.
+    pub name: Option<String>,
+    /// Winch altitude above mean sea level, m.
+    pub ground_altitude_m: f64,
+    /// Latitude, degrees north.
+    pub latitude_deg: Option<f64>,
+    /// Longitude, degrees east.
+    pub longitude_deg: Option<f64>,
+}
+
+/// A fixed system in flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flight {
+    /// Altitude the winch holds the top balloon at, m.
+    pub target_altitude_m: f64,
+    /// K_SF the system was designed for.
+    pub design_safety_factor: Option<f64>,
+    /// The system with its balloons filled as stated.
+    pub system: TetherSystem,
+    /// Helium leak of the top balloon, kg/day.
+    pub top_leak_kg_per_day: f64,
+    /// Helium leak of the middle balloon, kg/day.
+    pub middle_leak_kg_per_day: f64,
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Short name.
+    pub name: String,
+    /// Description.
+    pub description: Option<String>,
+    /// The site.
+    pub site: Site,
+    /// Envelope CSV, resolved against the scenario's folder.
+    pub envelope_path: Option<PathBuf>,
+    /// Density source.
+    pub density: DensitySource,
+    /// The tether.
+    pub tether: Tether,
+    /// Balloon drag coefficient C_bd.
+    pub drag_coefficient: f64,
+    /// Balloon lift coefficient C_bl.
+    pub lift_coefficient: f64,
+    /// Solver settings.
+    pub solver: SolverSettings,
+    /// The fixed system, if the file has one.
+    pub flight: Option<Flight>,
+    /// The design inputs, if the file has them.
+    pub design: Option<DesignSpec>,
+    /// θ(h_gnd) defining max K_SF, degrees.
+    pub max_ksf_ground_angle_deg: f64,
+}
+
+struct Checker<'a> {
+    path: &'a Path,
+}
+
+impl Checker<'_> {
+    fn check(&self, key: &str, value: f64, expected: &str, ok: impl Fn(f64) -> bool) -> Result<f64, ScenarioError> {
+        if value.is_finite() && ok(value) {
+            Ok(value)
+        } else {
+            Err(ScenarioError::Invalid { path: self.path.to_path_buf(), key: key.to_string(), value, expected: expected.to_string() })
+        }
+    }
+
+    fn positive(&self, key: &str, value: f64) -> Result<f64, ScenarioError> {
+        self.check(key, value, "must be a finite number > 0", |v| v > 0.0)
+    }
+
+    fn non_negative(&self, key: &str, value: f64) -> Result<f64, ScenarioError> {
+        self.check(key, value, "must be a finite number >= 0", |v| v >= 0.0)
+    }
+
+    fn altitude(&self, key: &str, value: f64) -> Result<f64, ScenarioError> {
+        self.check(key, value, "must be a finite altitude between -500 m and 80,000 m", |v| (-500.0..=80_000.0).contains(&v))
+    }
+
+    fn above_ground(&self, key: &str, value: f64, ground_m: f64) -> Result<f64, ScenarioError> {
+        let expected = format!("must be above the ground altitude {ground_m} m and below 80,000 m");
+        self.check(key, value, &expected, |v| v > ground_m && v <= 80_000.0)
+    }
+}
+
+impl Scenario {
+    /// Reads and validates the scenario file at `path`.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|error| ScenarioError::Io { path: path.to_path_buf(), error })?;
+        Self::from_toml(&text, path)
+    }
+
+    /// Validates scenario `text`, read from `path` (used for messages and relative paths).
+    pub fn from_toml(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+        let file: ScenarioFile =
+            toml::from_str(text).map_err(|e| ScenarioError::Syntax { path: path.to_path_buf(), message: e.to_string().trim_end().to_string() })?;
+        let c = Checker { path };
+        let ground_m = c.altitude("site.ground_altitude_m", file.site.ground_altitude_m)?;
+        if let Some(lat) = file.site.latitude_deg {
+            c.check("site.latitude_deg", lat, "must be within [-90, 90]", |v| (-90.0..=90.0).contains(&v))?;
+        }
+        if let Some(lon) = file.site.longitude_deg {
+            c.check("site.longitude_deg", lon, "must be within [-180, 360]", |v| (-180.0..=360.0).contains(&v))?;
+        }
+        let tether = tether(&c, &file.tether)?;
+        let cbd = c.non_negative("aerodynamics.balloon_drag_coefficient", file.aerodynamics.balloon_drag_coefficient)?;
+        let cbl = c.check("aerodynamics.balloon_lift_coefficient", file.aerodynamics.balloon_lift_coefficient, "must be finite", |_| true)?;
+        let mut solver = SolverSettings::default();
+        if let Some(r) = file.solver.relative_tolerance {
+            solver.relative_tolerance = c.check("solver.relative_tolerance", r, "must be in [1e-14, 1e-3]", |v| (1e-14..=1e-3).contains(&v))?;
+        }
+        if let Some(a) = file.solver.absolute_tolerance {
+            solver.absolute_tolerance = c.check("solver.absolute_tolerance", a, "must be in [1e-12, 1]", |v| (1e-12..=1.0).contains(&v))?;
+        }
+
+        let flight = match (&file.mission, &file.top_balloon) {
+            (Some(mission), Some(top)) => {
+                let target_m = c.above_ground("mission.target_altitude_m", mission.target_altitude_m, ground_m)?;
+                let design_safety_factor =
+                    mission.design_safety_factor.map(|k| c.positive("mission.design_safety_factor", k)).transpose()?;
+                let top_balloon = top_balloon(&c, top, target_m, ground_m, cbd, cbl)?;
+                let (middle, middle_leak) = match &file.middle_balloon {
+                    Some(m) => {
+                        let volume = c.positive("middle_balloon.volume_m3", m.volume_m3)?;
+                        let mass = match m.envelope_mass_kg {
+                            Some(v) => c.non_negative("middle_balloon.envelope_mass_kg", v)?,
+                            None => envelope_mass_kg(volume),
+                        };
+                        let fill_m = c.above_ground("middle_balloon.fill_altitude_m", m.fill_altitude_m, ground_m)?;
+                        let l12 = c.positive("middle_balloon.tether_length_below_top_m", m.tether_length_below_top_m)?;
+                        let leak = c.non_negative("middle_balloon.helium_leak_kg_per_day", m.helium_leak_kg_per_day)?;
+                        let balloon = filled_balloon(volume, mass, 0.0, fill_m, cbd, cbl);
+                        (Some(MiddleBalloon { balloon, tether_length_below_top_m: l12 }), leak)
+                    }
+                    None => (None, 0.0),
+                };
+                let top_leak = c.non_negative("top_balloon.helium_leak_kg_per_day", top.helium_leak_kg_per_day)?;
+                Some(Flight {
+                    target_altitude_m: target_m,
+                    design_safety_factor,
+                    system: TetherSystem { top: top_balloon, middle, tether },
+                    top_leak_kg_per_day: top_leak,
+                    middle_leak_kg_per_day: middle_leak,
+                })
+            }
+            (None, None) if file.middle_balloon.is_none() => None,
+            _ => {
+                return Err(ScenarioError::Missing {
+                    path: path.to_path_buf(),
+                    message: "a flight system needs both [mission] and [top_balloon] ([middle_balloon] is optional)".into(),
+                })
+            }
+        };
+
+        let mut max_ksf_ground_angle_deg = 10.0;
+        let design = match &file.design {
+            Some(d) => {
+                let target_m = c.above_ground("design.target_altitude_m", d.target_altitude_m, ground_m)?;
+                let middle = match d.middle_altitude_m {
+                    Some(h) => {
+                        let expected = format!("must lie between the ground ({ground_m} m) and the target altitude ({target_m} m)");
+                        Some(c.check("design.middle_altitude_m", h, &expected, |v| v > ground_m && v < target_m)?)
+                    }
+                    None => None,
+                };
+                max_ksf_ground_angle_deg =
+                    c.check("design.max_ksf_ground_angle_deg", d.max_ksf_ground_angle_deg, "must be in (0, 90)", |v| v > 0.0 && v < 90.0)?;
+                Some(DesignSpec {
+                    target_altitude_m: target_m,
+                    middle_altitude_m: middle,
+                    ground_altitude_m: ground_m,
+                    payload_mass_kg: c.non_negative("design.payload_mass_kg", d.payload_mass_kg)?,
+                    safety_factor: c.positive("design.safety_factor", d.safety_factor)?,
+                    tether,
+                    drag_coefficient: cbd,
+                    lift_coefficient: cbl,
+                })
+            }
+            None => None,
+        };
+        if flight.is_none() && design.is_none() {
+            return Err(ScenarioError::Missing {
+                path: path.to_path_buf(),
+                message: "the scenario has neither a flight system ([mission] + [top_balloon]) nor a [design] section".into(),
+            });
+        }
+
+        let base = path.parent().unwrap_or(Path::new(""));
+        Ok(Self {
+            path: path.to_path_buf(),
+            name: file.name,
+            description: file.description,
+            site: Site {
+                name: file.site.name,
+                ground_altitude_m: ground_m,
+                latitude_deg: file.site.latitude_deg,
+                longitude_deg: file.site.longitude_deg,
+            },
+            envelope_path: file.wind.envelope.map(|p| base.join(p)),
+            density: file.wind.density,
+            tether,
+            drag_coefficient: cbd,
+            lift_coefficient: cbl,
+            solver,
+            flight,
+            design,
+            max_ksf_ground_angle_deg,
+        })
+    }
+
+    /// The flight system, or an error naming what the file lacks.
+    pub fn require_flight(&self) -> Result<&Flight, ScenarioError> {
+        self.flight.as_ref().ok_or_else(|| ScenarioError::Missing {
+            path: self.path.clone(),
+            message: "this command needs a flight system: add [mission] and [top_balloon]".into(),
+        })
+    }
+
+    /// The design inputs, or an error naming what the file lacks.
+    pub fn require_design(&self) -> Result<&DesignSpec, ScenarioError> {
+        self.design.as_ref().ok_or_else(|| ScenarioError::Missing {
+            path: self.path.clone(),
+            message: "this command needs a [design] section".into(),
+        })
+    }
+}
+
+fn tether(c: &Checker<'_>, t: &TetherSection) -> Result<Tether, ScenarioError> {
+    let diameter_mm = c.positive("tether.diameter_mm", t.diameter_mm)?;
+    let cn = c.non_negative("tether.normal_drag_coefficient", t.normal_drag_coefficient)?;
+    match (t.linear_density_g_per_m, t.breaking_force_kgf) {
+        (Some(g), Some(kgf)) => Ok(Tether {
+            diameter_m: diameter_mm * 1e-3,
+            linear_density_kg_m: c.positive("tether.linear_density_g_per_m", g)? * 1e-3,
+            breaking_force_n: c.positive("tether.breaking_force_kgf", kgf)? * STANDARD_GRAVITY_M_S2,
+            normal_drag_coefficient: cn,
+        }),
+        (None, None) => Tether::from_catalogue(diameter_mm, cn).map_err(|e| ScenarioError::Invalid {
+            path: c.path.to_path_buf(),
+            key: "tether.diameter_mm".into(),
+            value: diameter_mm,
+            expected: format!("{e}, or give both linear_density_g_per_m and breaking_force_kgf"),
+        }),
+        _ => Err(ScenarioError::Missing {
+            path: c.path.to_path_buf(),
+            message: "[tether] needs both linear_density_g_per_m and breaking_force_kgf, or neither (catalogue)".into(),
+        }),
+    }
+}
+
+fn top_balloon(c: &Checker<'_>, top: &TopBalloonSection, target_m: f64, ground_m: f64, cbd: f64, cbl: f64) -> Result<Balloon, ScenarioError> {
+    let volume = c.positive("top_balloon.volume_m3", top.volume_m3)?;
+    let mass = match top.envelope_mass_kg {
+        Some(v) => c.non_negative("top_balloon.envelope_mass_kg", v)?,
+        None => envelope_mass_kg(volume),
+    };
+    let payload = c.non_negative("top_balloon.payload_mass_kg", top.payload_mass_kg)?;
+    let fill_m = match top.fill_altitude_m {
+        Some(h) => c.above_ground("top_balloon.fill_altitude_m", h, ground_m)?,
+        None => target_m,
+    };
+    Ok(filled_balloon(volume, mass, payload, fill_m, cbd, cbl))
+}
+
+/// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (MODEL.md §10).
+fn filled_balloon(volume_m3: f64, envelope_mass_kg: f64, payload_mass_kg: f64, fill_altitude_m: f64, cbd: f64, cbl: f64) -> Balloon {
+    Balloon {
+        volume_m3,
+        envelope_mass_kg,
+        payload_mass_kg,
+        helium_mass_kg: Balloon::fill_mass_kg(volume_m3, &standard_air(fill_altitude_m), 0.0, 0.0),
+        drag_coefficient: cbd,
+        lift_coefficient: cbl,
+        gas_temperature_excess_k: 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const T1: &str = r#"
+name = "T1"
+[site]
+ground_altitude_m = 1440.0
+[wind]
+envelope = "wind/e.csv"
+[tether]
+diameter_mm = 12
+[mission]
+target_altitude_m = 30000.0
+[top_balloon]
+volume_m3 = 452062.0
+envelope_mass_kg = 1695.0
+payload_mass_kg = 500.0
+[middle_balloon]
+volume_m3 = 14147.0
+tether_length_below_top_m = 10174.0
+fill_altitude_m = 20000.0
+"#;
+
+    fn load(text: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml(text, Path::new("scenarios/x.toml"))
+    }
+
+    #[test]
+    fn reads_a_flight_scenario_with_defaults() {
+        let s = load(T1).unwrap();
+        assert_eq!(s.envelope_path, Some(PathBuf::from("scenarios/wind/e.csv")));
+        assert_eq!(s.drag_coefficient, 0.53);
+        let f = s.flight.unwrap();
+        assert_eq!(f.system.tether.normal_drag_coefficient, 1.17);
+        let middle = f.system.middle.unwrap();
+        assert!((middle.balloon.envelope_mass_kg - 172.8).abs() < 0.1, "shape-law mass by default");
+        assert!(s.design.is_none());
+    }
+
+    #[test]
+    fn errors_name_the_file_and_key() {
+        let e = load(&T1.replace("volume_m3 = 14147.0", "volume_m3 = -1.0")).unwrap_err();
+        assert_eq!(e.to_string(), "scenarios/x.toml: `middle_balloon.volume_m3` = -1 is not valid: must be a finite number > 0");
+        let e = load(&T1.replace("diameter_mm = 12", "diameter_mm = 11")).unwrap_err();
+        assert!(e.to_string().starts_with("scenarios/x.toml: `tether.diameter_mm` = 11 is not valid: no DM20 cable"), "{e}");
+        let e = load(&T1.replace("payload_mass_kg", "payload_kg")).unwrap_err();
+        assert!(e.to_string().contains("unknown field `payload_kg`"), "{e}");
+        assert!(e.to_string().contains("line 14"), "{e}");
+        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = 1000.0")).unwrap_err();
+        assert!(e.to_string().contains("`mission.target_altitude_m` = 1000 is not valid: must be above the ground altitude 1440 m"), "{e}");
+        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = nan")).unwrap_err();
+        assert!(e.to_string().contains("`mission.target_altitude_m` = NaN"), "{e}");
+        let e = load(&T1.replace("[mission]\ntarget_altitude_m = 30000.0", "")).unwrap_err();
+        assert!(e.to_string().contains("needs both [mission] and [top_balloon]"), "{e}");
+    }
+}

@@ -1,0 +1,199 @@
+//! The TOML layout of a scenario file, as written by users: every key carries its unit, unknown
+//! keys are rejected, defaults are documented here and in `scenarios/README.md`.
+
+use crate::physics::environment::DensitySource;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// A whole scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Short name shown in outputs.
+    pub name: String,
+    /// One line describing the scenario.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The launch site.
+    pub site: SiteSection,
+    /// Where the wind comes from.
+    pub wind: WindSection,
+    /// The tether.
+    pub tether: TetherSection,
+    /// Aerodynamic coefficients of the balloons.
+    #[serde(default)]
+    pub aerodynamics: AerodynamicsSection,
+    /// Integrator settings.
+    #[serde(default)]
+    pub solver: SolverSection,
+    /// A fixed system in flight: the mission.
+    #[serde(default)]
+    pub mission: Option<MissionSection>,
+    /// A fixed system in flight: the top balloon.
+    #[serde(default)]
+    pub top_balloon: Option<TopBalloonSection>,
+    /// A fixed system in flight: the middle balloon (absent for a single balloon).
+    #[serde(default)]
+    pub middle_balloon: Option<MiddleBalloonSection>,
+    /// Inputs of the design method.
+    #[serde(default)]
+    pub design: Option<DesignSection>,
+}
+
+/// `[site]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiteSection {
+    /// Site name.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Altitude of the winch above mean sea level, m.
+    pub ground_altitude_m: f64,
+    /// Latitude, degrees north.
+    #[serde(default)]
+    pub latitude_deg: Option<f64>,
+    /// Longitude, degrees east.
+    #[serde(default)]
+    pub longitude_deg: Option<f64>,
+}
+
+/// `[wind]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindSection {
+    /// Envelope CSV, relative to the scenario file.
+    #[serde(default)]
+    pub envelope: Option<PathBuf>,
+    /// Density source: `standard` (default) or `profile`.
+    #[serde(default)]
+    pub density: DensitySource,
+}
+
+/// `[tether]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TetherSection {
+    /// Diameter, mm; a Table 1 size unless both overrides below are given.
+    pub diameter_mm: f64,
+    /// Normal drag coefficient C_n (default 1.17).
+    #[serde(default = "default_cn")]
+    pub normal_drag_coefficient: f64,
+    /// Linear density override, g/m.
+    #[serde(default)]
+    pub linear_density_g_per_m: Option<f64>,
+    /// Breaking force override, kgf.
+    #[serde(default)]
+    pub breaking_force_kgf: Option<f64>,
+}
+
+fn default_cn() -> f64 {
+    crate::physics::tether::DEFAULT_NORMAL_DRAG_COEFFICIENT
+}
+
+/// `[aerodynamics]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AerodynamicsSection {
+    /// Balloon drag coefficient C_bd, both balloons (default 0.53).
+    #[serde(default = "default_cbd")]
+    pub balloon_drag_coefficient: f64,
+    /// Balloon lift coefficient C_bl, both balloons (default 0.10).
+    #[serde(default = "default_cbl")]
+    pub balloon_lift_coefficient: f64,
+}
+
+impl Default for AerodynamicsSection {
+    fn default() -> Self {
+        Self { balloon_drag_coefficient: default_cbd(), balloon_lift_coefficient: default_cbl() }
+    }
+}
+
+fn default_cbd() -> f64 {
+    0.53
+}
+
+fn default_cbl() -> f64 {
+    0.10
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSection {
+    /// Relative tolerance (default 1e-9).
+    #[serde(default)]
+    pub relative_tolerance: Option<f64>,
+    /// Absolute tolerance, m and N (default 1e-6).
+    #[serde(default)]
+    pub absolute_tolerance: Option<f64>,
+}
+
+/// `[mission]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionSection {
+    /// Altitude the winch holds the top balloon at, m.
+    pub target_altitude_m: f64,
+    /// K_SF the system was designed for (default: none).
+    #[serde(default)]
+    pub design_safety_factor: Option<f64>,
+}
+
+/// `[top_balloon]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TopBalloonSection {
+    /// Design volume, m³.
+    pub volume_m3: f64,
+    /// Envelope mass with fittings, kg (default: the shape law 0.14356·D² + 5).
+    #[serde(default)]
+    pub envelope_mass_kg: Option<f64>,
+    /// Payload, kg.
+    pub payload_mass_kg: f64,
+    /// Altitude where the helium fills the balloon just full, m (default: the target altitude).
+    #[serde(default)]
+    pub fill_altitude_m: Option<f64>,
+    /// Helium leak, kg/day (default 0).
+    #[serde(default)]
+    pub helium_leak_kg_per_day: f64,
+}
+
+/// `[middle_balloon]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MiddleBalloonSection {
+    /// Design volume, m³.
+    pub volume_m3: f64,
+    /// Envelope mass with fittings, kg (default: the shape law).
+    #[serde(default)]
+    pub envelope_mass_kg: Option<f64>,
+    /// Tether length from the top balloon down to the middle balloon, L₁₂, m.
+    pub tether_length_below_top_m: f64,
+    /// Altitude where the helium fills the balloon just full, m.
+    pub fill_altitude_m: f64,
+    /// Helium leak, kg/day (default 0).
+    #[serde(default)]
+    pub helium_leak_kg_per_day: f64,
+}
+
+/// `[design]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSection {
+    /// Operating altitude of the top balloon, m.
+    pub target_altitude_m: f64,
+    /// Operating altitude of the middle balloon, m (absent: single balloon).
+    #[serde(default)]
+    pub middle_altitude_m: Option<f64>,
+    /// Payload on the top balloon, kg.
+    pub payload_mass_kg: f64,
+    /// K_SF to design for.
+    pub safety_factor: f64,
+    /// θ(h_gnd) that defines max K_SF, degrees (default 10).
+    #[serde(default = "default_max_ksf_angle")]
+    pub max_ksf_ground_angle_deg: f64,
+}
+
+fn default_max_ksf_angle() -> f64 {
+    10.0
+}
