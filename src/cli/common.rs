@@ -32,7 +32,11 @@ pub fn load_scenario(path: &Path, override_envelope: Option<&Path>) -> Result<Lo
         })?,
     };
     let envelope = read_envelope_path(&envelope_path)?;
-    Ok(Loaded { scenario, envelope_path, envelope })
+    Ok(Loaded {
+        scenario,
+        envelope_path,
+        envelope,
+    })
 }
 
 impl Loaded {
@@ -43,7 +47,13 @@ impl Loaded {
     /// The envelope's profile at `level` (`max`, `p90`, `0.85`).
     pub fn level(&self, level: &str) -> Result<LevelWind> {
         let parsed: EnvelopeLevel = level.parse().context("--envelope")?;
-        let names: Vec<_> = self.envelope.envelope.quantile_scales().iter().map(|q| q.name.clone()).collect();
+        let names: Vec<_> = self
+            .envelope
+            .envelope
+            .quantile_scales()
+            .iter()
+            .map(|q| q.name.clone())
+            .collect();
         let scale = self.envelope.envelope.scale_of(&parsed).ok_or_else(|| {
             anyhow!(
                 "--envelope {level}: {} defines no quantile `{level}` (it has: max{}{})",
@@ -52,6 +62,10 @@ impl Loaded {
                 names.join(", ")
             )
         })?;
-        Ok(LevelWind { level: parsed, scale, profile: self.envelope.envelope.profile(scale) })
+        Ok(LevelWind {
+            level: parsed,
+            scale,
+            profile: self.envelope.envelope.profile(scale),
+        })
     }
 }

@@ -24,7 +24,17 @@ pub fn write_profile(writer: impl Write, solution: &Solution) -> Result<(), csv:
     for node in &solution.nodes {
         let (p, t) = (&node.position_enu_m, &node.tension_n);
         let norm = t.norm();
-        let values = [node.arc_length_m, p.x, p.y, p.z, norm, t.x, t.y, t.z, norm / crate::physics::atmosphere::STANDARD_GRAVITY_M_S2];
+        let values = [
+            node.arc_length_m,
+            p.x,
+            p.y,
+            p.z,
+            norm,
+            t.x,
+            t.y,
+            t.z,
+            norm / crate::physics::atmosphere::STANDARD_GRAVITY_M_S2,
+        ];
         csv.write_record(values.iter().map(|v| format!("{v}")))?;
     }
     csv.flush()?;

@@ -52,15 +52,25 @@ pub struct AirState {
 ///
 /// Above 32 km, where the paper's form ends, the US-1976 value p/(R·T) is returned.
 pub fn paper_density_kg_m3(altitude_m: f64) -> f64 {
+    paper_density_in_layer_kg_m3(paper_density_layer(altitude_m), altitude_m)
+}
+
+/// The layer of the paper's density form holding `altitude_m`: 0 up to 11 km, 1 up to 20 km,
+/// 2 up to 32 km, 3 above.
+pub fn paper_density_layer(altitude_m: f64) -> usize {
+    DENSITY_BREAKPOINTS_M.partition_point(|&b| b < altitude_m)
+}
+
+/// The formula of density layer `layer` evaluated at `altitude_m`, even outside the layer: the
+/// smooth extension an integrator step that overshoots a seam must see.
+#[inline]
+pub fn paper_density_in_layer_kg_m3(layer: usize, altitude_m: f64) -> f64 {
     let h = altitude_m;
-    if h <= 11_000.0 {
-        1.225 * (1.0 - 0.0065 * h / 288.15).powf(4.256)
-    } else if h <= 20_000.0 {
-        0.3672 * (-(h - 11_000.0) / 6341.62).exp()
-    } else if h <= PAPER_DENSITY_TOP_M {
-        0.0889 * (1.0 + 0.0010 * (h - 20_000.0) / 216.65).powf(-35.163)
-    } else {
-        us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h))
+    match layer {
+        0 => 1.225 * (1.0 - 0.0065 * h / 288.15).powf(4.256),
+        1 => 0.3672 * (-(h - 11_000.0) / 6341.62).exp(),
+        2 => 0.0889 * (1.0 + 0.0010 * (h - 20_000.0) / 216.65).powf(-35.163),
+        _ => us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h)),
     }
 }
 
@@ -147,6 +157,16 @@ mod tests {
     }
 
     #[test]
+    fn layers_split_at_the_seams() {
+        assert_eq!(paper_density_layer(11_000.0), 0);
+        assert_eq!(paper_density_layer(11_000.001), 1);
+        assert_eq!(paper_density_layer(20_000.0), 1);
+        assert_eq!(paper_density_layer(32_000.0), 2);
+        assert_eq!(paper_density_layer(32_000.1), 3);
+        assert_eq!(paper_density_layer(-100.0), 0);
+    }
+
+    #[test]
     fn us1976_temperature_and_pressure_match_tables() {
         for (h, t, p) in US1976 {
             assert_relative_eq!(us1976_temperature_k(h), t, max_relative = 1e-5);
@@ -157,15 +177,22 @@ mod tests {
     #[test]
     fn paper_density_is_close_to_ideal_gas_us1976() {
         // The paper's fit differs from p/(R·T) by less than 2 % up to 32 km.
-        for h in [0.0, 5_000.0, 11_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0] {
-            let ideal = us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h));
+        for h in [
+            0.0, 5_000.0, 11_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0,
+        ] {
+            let ideal =
+                us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h));
             assert_relative_eq!(paper_density_kg_m3(h), ideal, max_relative = 0.02);
         }
     }
 
     #[test]
     fn helium_ratio_and_density() {
-        assert_relative_eq!(HELIUM_TO_AIR_MOLAR_MASS_RATIO, 0.138_190, max_relative = 1e-5);
+        assert_relative_eq!(
+            HELIUM_TO_AIR_MOLAR_MASS_RATIO,
+            0.138_190,
+            max_relative = 1e-5
+        );
         let air = standard_air(30_000.0);
         let plain = helium_density_kg_m3(&air, 0.0, air.temperature_k);
         assert_relative_eq!(plain, 0.138_190 * air.density_kg_m3, max_relative = 1e-5);

@@ -120,11 +120,22 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn check(&self, key: &str, value: f64, expected: &str, ok: impl Fn(f64) -> bool) -> Result<f64, ScenarioError> {
+    fn check(
+        &self,
+        key: &str,
+        value: f64,
+        expected: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<f64, ScenarioError> {
         if value.is_finite() && ok(value) {
             Ok(value)
         } else {
-            Err(ScenarioError::Invalid { path: self.path.to_path_buf(), key: key.to_string(), value, expected: expected.to_string() })
+            Err(ScenarioError::Invalid {
+                path: self.path.to_path_buf(),
+                key: key.to_string(),
+                value,
+                expected: expected.to_string(),
+            })
         }
     }
 
@@ -137,7 +148,12 @@ impl Checker<'_> {
     }
 
     fn altitude(&self, key: &str, value: f64) -> Result<f64, ScenarioError> {
-        self.check(key, value, "must be a finite altitude between -500 m and 80,000 m", |v| (-500.0..=80_000.0).contains(&v))
+        self.check(
+            key,
+            value,
+            "must be a finite altitude between -500 m and 80,000 m",
+            |v| (-500.0..=80_000.0).contains(&v),
+        )
     }
 
     fn above_ground(&self, key: &str, value: f64, ground_m: f64) -> Result<f64, ScenarioError> {
@@ -149,31 +165,61 @@ impl Checker<'_> {
 impl Scenario {
     /// Reads and validates the scenario file at `path`.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|error| ScenarioError::Io { path: path.to_path_buf(), error })?;
+        let text = std::fs::read_to_string(path).map_err(|error| ScenarioError::Io {
+            path: path.to_path_buf(),
+            error,
+        })?;
         Self::from_toml(&text, path)
     }
 
     /// Validates scenario `text`, read from `path` (used for messages and relative paths).
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, ScenarioError> {
-        let file: ScenarioFile =
-            toml::from_str(text).map_err(|e| ScenarioError::Syntax { path: path.to_path_buf(), message: e.to_string().trim_end().to_string() })?;
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
         let c = Checker { path };
         let ground_m = c.altitude("site.ground_altitude_m", file.site.ground_altitude_m)?;
         if let Some(lat) = file.site.latitude_deg {
-            c.check("site.latitude_deg", lat, "must be within [-90, 90]", |v| (-90.0..=90.0).contains(&v))?;
+            c.check("site.latitude_deg", lat, "must be within [-90, 90]", |v| {
+                (-90.0..=90.0).contains(&v)
+            })?;
         }
         if let Some(lon) = file.site.longitude_deg {
-            c.check("site.longitude_deg", lon, "must be within [-180, 360]", |v| (-180.0..=360.0).contains(&v))?;
+            c.check(
+                "site.longitude_deg",
+                lon,
+                "must be within [-180, 360]",
+                |v| (-180.0..=360.0).contains(&v),
+            )?;
         }
         let tether = tether(&c, &file.tether)?;
-        let cbd = c.non_negative("aerodynamics.balloon_drag_coefficient", file.aerodynamics.balloon_drag_coefficient)?;
-        let cbl = c.check("aerodynamics.balloon_lift_coefficient", file.aerodynamics.balloon_lift_coefficient, "must be finite", |_| true)?;
+        let cbd = c.non_negative(
+            "aerodynamics.balloon_drag_coefficient",
+            file.aerodynamics.balloon_drag_coefficient,
+        )?;
+        let cbl = c.check(
+            "aerodynamics.balloon_lift_coefficient",
+            file.aerodynamics.balloon_lift_coefficient,
+            "must be finite",
+            |_| true,
+        )?;
         let mut solver = SolverSettings::default();
         if let Some(r) = file.solver.relative_tolerance {
-            solver.relative_tolerance = c.check("solver.relative_tolerance", r, "must be in [1e-14, 1e-3]", |v| (1e-14..=1e-3).contains(&v))?;
+            solver.relative_tolerance = c.check(
+                "solver.relative_tolerance",
+                r,
+                "must be in [1e-14, 1e-3]",
+                |v| (1e-14..=1e-3).contains(&v),
+            )?;
         }
         if let Some(a) = file.solver.absolute_tolerance {
-            solver.absolute_tolerance = c.check("solver.absolute_tolerance", a, "must be in [1e-12, 1]", |v| (1e-12..=1.0).contains(&v))?;
+            solver.absolute_tolerance = c.check(
+                "solver.absolute_tolerance",
+                a,
+                "must be in [1e-12, 1]",
+                |v| (1e-12..=1.0).contains(&v),
+            )?;
         }
 
         let flight = match (&file.mission, &file.top_balloon) {
@@ -218,16 +264,23 @@ impl Scenario {
         let mut max_ksf_ground_angle_deg = 10.0;
         let design = match &file.design {
             Some(d) => {
-                let target_m = c.above_ground("design.target_altitude_m", d.target_altitude_m, ground_m)?;
+                let target_m =
+                    c.above_ground("design.target_altitude_m", d.target_altitude_m, ground_m)?;
                 let middle = match d.middle_altitude_m {
                     Some(h) => {
                         let expected = format!("must lie between the ground ({ground_m} m) and the target altitude ({target_m} m)");
-                        Some(c.check("design.middle_altitude_m", h, &expected, |v| v > ground_m && v < target_m)?)
+                        Some(c.check("design.middle_altitude_m", h, &expected, |v| {
+                            v > ground_m && v < target_m
+                        })?)
                     }
                     None => None,
                 };
-                max_ksf_ground_angle_deg =
-                    c.check("design.max_ksf_ground_angle_deg", d.max_ksf_ground_angle_deg, "must be in (0, 90)", |v| v > 0.0 && v < 90.0)?;
+                max_ksf_ground_angle_deg = c.check(
+                    "design.max_ksf_ground_angle_deg",
+                    d.max_ksf_ground_angle_deg,
+                    "must be in (0, 90)",
+                    |v| v > 0.0 && v < 90.0,
+                )?;
                 Some(DesignSpec {
                     target_altitude_m: target_m,
                     middle_altitude_m: middle,
@@ -311,7 +364,14 @@ fn tether(c: &Checker<'_>, t: &TetherSection) -> Result<Tether, ScenarioError> {
     }
 }
 
-fn top_balloon(c: &Checker<'_>, top: &TopBalloonSection, target_m: f64, ground_m: f64, cbd: f64, cbl: f64) -> Result<Balloon, ScenarioError> {
+fn top_balloon(
+    c: &Checker<'_>,
+    top: &TopBalloonSection,
+    target_m: f64,
+    ground_m: f64,
+    cbd: f64,
+    cbl: f64,
+) -> Result<Balloon, ScenarioError> {
     let volume = c.positive("top_balloon.volume_m3", top.volume_m3)?;
     let mass = match top.envelope_mass_kg {
         Some(v) => c.non_negative("top_balloon.envelope_mass_kg", v)?,
@@ -326,7 +386,14 @@ fn top_balloon(c: &Checker<'_>, top: &TopBalloonSection, target_m: f64, ground_m
 }
 
 /// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (MODEL.md §10).
-fn filled_balloon(volume_m3: f64, envelope_mass_kg: f64, payload_mass_kg: f64, fill_altitude_m: f64, cbd: f64, cbl: f64) -> Balloon {
+fn filled_balloon(
+    volume_m3: f64,
+    envelope_mass_kg: f64,
+    payload_mass_kg: f64,
+    fill_altitude_m: f64,
+    cbd: f64,
+    cbl: f64,
+) -> Balloon {
     Balloon {
         volume_m3,
         envelope_mass_kg,
@@ -374,7 +441,10 @@ fill_altitude_m = 20000.0
         let f = s.flight.unwrap();
         assert_eq!(f.system.tether.normal_drag_coefficient, 1.17);
         let middle = f.system.middle.unwrap();
-        assert!((middle.balloon.envelope_mass_kg - 172.8).abs() < 0.1, "shape-law mass by default");
+        assert!(
+            (middle.balloon.envelope_mass_kg - 172.8).abs() < 0.1,
+            "shape-law mass by default"
+        );
         assert!(s.design.is_none());
     }
 
@@ -383,15 +453,29 @@ fill_altitude_m = 20000.0
         let e = load(&T1.replace("volume_m3 = 14147.0", "volume_m3 = -1.0")).unwrap_err();
         assert_eq!(e.to_string(), "scenarios/x.toml: `middle_balloon.volume_m3` = -1 is not valid: must be a finite number > 0");
         let e = load(&T1.replace("diameter_mm = 12", "diameter_mm = 11")).unwrap_err();
-        assert!(e.to_string().starts_with("scenarios/x.toml: `tether.diameter_mm` = 11 is not valid: no DM20 cable"), "{e}");
+        assert!(
+            e.to_string().starts_with(
+                "scenarios/x.toml: `tether.diameter_mm` = 11 is not valid: no DM20 cable"
+            ),
+            "{e}"
+        );
         let e = load(&T1.replace("payload_mass_kg", "payload_kg")).unwrap_err();
         assert!(e.to_string().contains("unknown field `payload_kg`"), "{e}");
         assert!(e.to_string().contains("line 14"), "{e}");
-        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = 1000.0")).unwrap_err();
+        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = 1000.0"))
+            .unwrap_err();
         assert!(e.to_string().contains("`mission.target_altitude_m` = 1000 is not valid: must be above the ground altitude 1440 m"), "{e}");
-        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = nan")).unwrap_err();
-        assert!(e.to_string().contains("`mission.target_altitude_m` = NaN"), "{e}");
+        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = nan"))
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("`mission.target_altitude_m` = NaN"),
+            "{e}"
+        );
         let e = load(&T1.replace("[mission]\ntarget_altitude_m = 30000.0", "")).unwrap_err();
-        assert!(e.to_string().contains("needs both [mission] and [top_balloon]"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("needs both [mission] and [top_balloon]"),
+            "{e}"
+        );
     }
 }

@@ -1,0 +1,7 @@
+//! The integration tests: one binary, one module per theme.
+
+mod cli;
+mod common;
+mod invariants;
+mod limits;
+mod reference;
