@@ -25,13 +25,16 @@ pub struct LevelWind {
 /// Loads `path` and the envelope it names (or `override_envelope`).
 pub fn load_scenario(path: &Path, override_envelope: Option<&Path>) -> Result<Loaded> {
     let scenario = Scenario::load(path)?;
-    let envelope_path = match override_envelope {
-        Some(p) => p.to_path_buf(),
-        None => scenario.envelope_path.clone().ok_or_else(|| {
-            anyhow!("{}: [wind] names no envelope; add `envelope = \"FILE\"` or pass --wind-envelope FILE", path.display())
-        })?,
+    let (envelope_path, envelope) = match override_envelope {
+        Some(p) => (p.to_path_buf(), read_envelope_path(p).context("--wind-envelope")?),
+        None => {
+            let p = scenario.envelope_path.clone().ok_or_else(|| {
+                anyhow!("{}: [wind] names no envelope; add `envelope = \"FILE\"` or pass --wind-envelope FILE", path.display())
+            })?;
+            let envelope = read_envelope_path(&p).with_context(|| format!("{}: `wind.envelope`", path.display()))?;
+            (p, envelope)
+        }
     };
-    let envelope = read_envelope_path(&envelope_path)?;
     Ok(Loaded {
         scenario,
         envelope_path,
