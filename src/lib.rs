@@ -13,3 +13,4 @@ pub mod io;
 pub mod numerics;
 pub mod physics;
 pub mod scenario;
+pub mod weather;

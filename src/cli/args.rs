@@ -68,6 +68,84 @@ pub enum Command {
     Design(DesignArgs),
     /// The paper's Tables 2 and 3 side by side with this model for S1, S2, T1 and T2.
     Compare(CompareArgs),
+    /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
+    #[command(subcommand)]
+    Wind(WindCommand),
+}
+
+/// `wind` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum WindCommand {
+    /// Generate a synthetic wind series from an envelope (a Gaussian copula: the month's maximum
+    /// and quantiles at every altitude are the envelope's, speeds correlated in time and altitude,
+    /// the reversal layer moving up and down). The same seed gives the same file.
+    Synth(SynthArgs),
+    /// Summarise a wind series (CSV or ERA5 NetCDF): times, altitude coverage, per-altitude speed
+    /// quantiles and mean direction; warns when a profile does not reach a scenario's top.
+    Info(InfoArgs),
+    /// Convert an ERA5 pressure-level NetCDF file to the long CSV format at a site
+    /// (u_m_s, v_m_s, temperature_k, pressure_pa at geometric altitudes above the ground).
+    Convert(ConvertArgs),
+}
+
+/// The site a NetCDF file is read at: from a scenario, or given directly.
+#[derive(Debug, Clone, Args)]
+pub struct SiteArgs {
+    /// Take the site (latitude, longitude, ground altitude) and top altitude from this scenario.
+    #[arg(long, value_name = "SCENARIO", conflicts_with_all = ["lat", "lon", "ground_altitude_m"])]
+    pub scenario: Option<PathBuf>,
+    /// Site latitude, degrees north.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub lat: Option<f64>,
+    /// Site longitude, degrees east.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub lon: Option<f64>,
+    /// Ground (winch) altitude, m: levels at or below it are dropped.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub ground_altitude_m: Option<f64>,
+}
+
+/// `wind synth`.
+#[derive(Debug, Args)]
+pub struct SynthArgs {
+    /// Envelope CSV (for example scenarios/wind/siziwangqi-2019-07-envelope.csv).
+    pub envelope: PathBuf,
+    /// First valid time, UTC (2019-07-01T00:00Z).
+    #[arg(long, value_name = "TIME")]
+    pub start: String,
+    /// Number of profiles.
+    #[arg(long, default_value_t = 124)]
+    pub count: usize,
+    /// Time between profiles: 6h, 30m, 1d, 3600s.
+    #[arg(long, default_value = "6h", value_name = "SPAN")]
+    pub every: String,
+    /// Seed of the random stream.
+    #[arg(long, default_value_t = 2019)]
+    pub seed: u64,
+    /// Output CSV file (written whole or not at all).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+}
+
+/// `wind info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// Wind series: CSV, or ERA5 NetCDF (.nc, needs a site).
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub site: SiteArgs,
+}
+
+/// `wind convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// ERA5 pressure-level NetCDF file (new or legacy CDS layout).
+    pub input: PathBuf,
+    /// Output CSV file (written whole or not at all).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub site: SiteArgs,
 }
 
 /// A scenario file and its wind.

@@ -6,6 +6,7 @@ mod compare;
 mod design;
 mod output;
 mod solve;
+mod wind;
 
 pub use args::Cli;
 
@@ -27,5 +28,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Solve(args) => solve::run(&args, &global),
         Command::Design(args) => design::run(&args, &global),
         Command::Compare(args) => compare::run(&args, &global),
+        Command::Wind(command) => wind::run(&command, &global),
     }
 }

@@ -1,4 +1,7 @@
-//! File formats at the edge: the wind-envelope CSV reader and the tether-profile CSV writer.
+//! File formats at the edge: envelope CSV, wind-series CSV and ERA5 NetCDF readers, profile CSV.
 
 pub mod envelope_csv;
+pub mod era5;
 pub mod profile_csv;
+pub mod wind_csv;
+pub mod wind_file;

@@ -109,6 +109,17 @@ pub fn us1976_pressure_pa(altitude_m: f64) -> f64 {
     }
 }
 
+/// Geometric altitude, m, at which the US-1976 pressure is `pressure_pa` (between −1 and 86 km).
+pub fn us1976_altitude_of_pressure_m(pressure_pa: f64) -> f64 {
+    crate::numerics::roots::brent(
+        |h| us1976_pressure_pa(h) - pressure_pa,
+        -1_000.0,
+        86_000.0,
+        1e-6,
+    )
+    .unwrap_or(f64::NAN)
+}
+
 /// The standard air state (paper density, US-1976 temperature and pressure) at `altitude_m`.
 pub fn standard_air(altitude_m: f64) -> AirState {
     AirState {
@@ -171,6 +182,17 @@ mod tests {
         for (h, t, p) in US1976 {
             assert_relative_eq!(us1976_temperature_k(h), t, max_relative = 1e-5);
             assert_relative_eq!(us1976_pressure_pa(h), p, max_relative = 1e-4);
+        }
+    }
+
+    #[test]
+    fn pressure_altitude_inverts_pressure() {
+        for h in [0.0, 1440.0, 20_000.0, 31_000.0] {
+            assert_relative_eq!(
+                us1976_altitude_of_pressure_m(us1976_pressure_pa(h)),
+                h,
+                epsilon = 1e-4
+            );
         }
     }
 

@@ -97,6 +97,8 @@ pub struct Scenario {
     pub site: Site,
     /// Envelope CSV, resolved against the scenario's folder.
     pub envelope_path: Option<PathBuf>,
+    /// Wind series file, resolved against the scenario's folder.
+    pub series_path: Option<PathBuf>,
     /// Density source.
     pub density: DensitySource,
     /// The tether.
@@ -313,6 +315,7 @@ impl Scenario {
                 longitude_deg: file.site.longitude_deg,
             },
             envelope_path: file.wind.envelope.map(|p| base.join(p)),
+            series_path: file.wind.series.map(|p| base.join(p)),
             density: file.wind.density,
             tether,
             drag_coefficient: cbd,
@@ -329,6 +332,15 @@ impl Scenario {
         self.flight.as_ref().ok_or_else(|| ScenarioError::Missing {
             path: self.path.clone(),
             message: "this command needs a flight system: add [mission] and [top_balloon]".into(),
+        })
+    }
+
+    /// The site as the ERA5 reader needs it, if the scenario gives latitude and longitude.
+    pub fn era5_site(&self) -> Option<crate::io::era5::Era5Site> {
+        Some(crate::io::era5::Era5Site {
+            latitude_deg: self.site.latitude_deg?,
+            longitude_deg: self.site.longitude_deg?,
+            ground_altitude_m: self.site.ground_altitude_m,
         })
     }
 

@@ -64,6 +64,9 @@ pub struct WindSection {
     /// Envelope CSV, relative to the scenario file.
     #[serde(default)]
     pub envelope: Option<PathBuf>,
+    /// Wind time series (CSV, or ERA5 NetCDF read at the site), relative to the scenario file.
+    #[serde(default)]
+    pub series: Option<PathBuf>,
     /// Density source: `standard` (default) or `profile`.
     #[serde(default)]
     pub density: DensitySource,

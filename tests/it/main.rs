@@ -5,3 +5,4 @@ mod common;
 mod invariants;
 mod limits;
 mod reference;
+mod weather;
