@@ -68,9 +68,45 @@ pub enum Command {
     Design(DesignArgs),
     /// The paper's Tables 2 and 3 side by side with this model for S1, S2, T1 and T2.
     Compare(CompareArgs),
+    /// Replay a wind time series against a scenario's fixed system (the main job).
+    ///
+    /// At each instant the helium has leaked for the time elapsed, the winch pays out tether to
+    /// hold the top balloon at the target altitude, and the equilibrium is solved. Prints the
+    /// ranges of max tension, K_SF, θ(h_gnd), tether length and middle-balloon altitude, the
+    /// failed instants, and the helium lost; writes an MCAP file for Foxglove (and a CSV with
+    /// --csv). Ctrl-C stops after the current batch and still finishes both files.
+    Replay(ReplayArgs),
     /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
     #[command(subcommand)]
     Wind(WindCommand),
+}
+
+/// `replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// Scenario TOML file with a flight system and `[wind] series`.
+    pub scenario: PathBuf,
+    /// Wind series to use instead of the scenario's (CSV, or ERA5 NetCDF read at the site).
+    #[arg(long, value_name = "FILE")]
+    pub wind: Option<PathBuf>,
+    /// First valid time to replay, UTC (2019-07-10T00:00Z).
+    #[arg(long, value_name = "TIME")]
+    pub from: Option<String>,
+    /// Last valid time to replay, UTC.
+    #[arg(long, value_name = "TIME")]
+    pub to: Option<String>,
+    /// MCAP output (default: the scenario's name with .mcap, in the current folder).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Also write one CSV row per instant.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// No helium leakage.
+    #[arg(long)]
+    pub no_leak: bool,
+    /// Log θ(h_gnd) below this as an event, degrees.
+    #[arg(long, default_value_t = 10.0, value_name = "DEG")]
+    pub theta_warning_deg: f64,
 }
 
 /// `wind` subcommands.

@@ -5,6 +5,8 @@ mod common;
 mod compare;
 mod design;
 mod output;
+mod progress;
+mod replay;
 mod solve;
 mod wind;
 
@@ -19,6 +21,8 @@ pub enum Outcome {
     Done = 0,
     /// A clean no-go: the system cannot hold the altitude, or no design meets the inputs.
     NoGo = 1,
+    /// Stopped by Ctrl-C; what was finished is written.
+    Interrupted = 130,
 }
 
 /// Runs the parsed command line.
@@ -29,5 +33,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Design(args) => design::run(&args, &global),
         Command::Compare(args) => compare::run(&args, &global),
         Command::Wind(command) => wind::run(&command, &global),
+        Command::Replay(args) => replay::run(&args, &global),
     }
 }

@@ -2,6 +2,9 @@
 
 pub mod envelope_csv;
 pub mod era5;
+pub mod mcap_log;
+pub mod mission_state;
 pub mod profile_csv;
+pub mod replay_csv;
 pub mod wind_csv;
 pub mod wind_file;

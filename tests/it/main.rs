@@ -5,4 +5,5 @@ mod common;
 mod invariants;
 mod limits;
 mod reference;
+mod replay;
 mod weather;

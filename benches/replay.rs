@@ -1,0 +1,79 @@
+//! Speed of the main job: the T1 replay of the bundled month with MCAP output (in memory), and
+//! of a synthetic year of hourly profiles.
+
+use chrono::{TimeDelta, TimeZone, Utc};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::io::Cursor;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use stratotether::io::envelope_csv::read_envelope_path;
+use stratotether::io::mcap_log::{McapInfo, McapLog};
+use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::mission::replay::{replay, Mission, ReplayObserver, ReplaySettings};
+use stratotether::scenario::load::Scenario;
+use stratotether::weather::series::WindSeries;
+use stratotether::weather::synth::{synthesize, SynthSettings};
+
+fn run(mission: &Mission, series: &WindSeries, info: &McapInfo) -> usize {
+    let mut log = McapLog::new(Cursor::new(Vec::new()), info.clone()).unwrap();
+    let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log];
+    let summary = replay(
+        mission,
+        series,
+        &ReplaySettings::default(),
+        &mut observers,
+        &AtomicBool::new(false),
+    )
+    .unwrap();
+    log.finish().unwrap().into_inner().len() + summary.delivered
+}
+
+fn bench_replay(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
+    let flight = scenario.flight.clone().unwrap();
+    let mission = Mission {
+        system: flight.system,
+        target_altitude_m: flight.target_altitude_m,
+        ground_altitude_m: scenario.site.ground_altitude_m,
+        top_leak_kg_per_day: flight.top_leak_kg_per_day,
+        middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
+    };
+    let info = McapInfo {
+        scenario_name: scenario.name.clone(),
+        scenario_path: "scenarios/t1.toml".into(),
+        scenario_toml: String::new(),
+        wind_path: String::new(),
+        wind_sha256: String::new(),
+        notices: vec![],
+        system: flight.system,
+        ground_altitude_m: scenario.site.ground_altitude_m,
+        design_safety_factor: flight.design_safety_factor,
+        theta_warning_deg: 10.0,
+    };
+    let month = read_wind_csv_path(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"))
+        .unwrap()
+        .0;
+    let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv"))
+        .unwrap()
+        .envelope;
+    let start = Utc.with_ymd_and_hms(2019, 1, 1, 0, 0, 0).unwrap();
+    let year = synthesize(
+        &envelope,
+        &SynthSettings::new(start, 8_760, TimeDelta::hours(1), 1),
+    )
+    .unwrap();
+
+    let mut group = c.benchmark_group("replay");
+    group.sample_size(10);
+    group.bench_function("t1_month_124_with_mcap", |b| {
+        b.iter(|| run(&mission, &month, &info))
+    });
+    group.bench_function("t1_year_8760_hourly_with_mcap", |b| {
+        b.iter(|| run(&mission, &year, &info))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_replay);
+criterion_main!(benches);

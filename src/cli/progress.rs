@@ -1,0 +1,33 @@
+//! Progress bars on stderr, hidden when stderr is not a terminal or with --quiet.
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use stratotether::physics::wind::WindProfile;
+
+/// A bar over `total` items labelled `what`.
+pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    if quiet || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    let style = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style.progress_chars("=> "));
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// A replay observer that advances a bar.
+pub struct ProgressObserver(pub ProgressBar);
+
+impl ReplayObserver for ProgressObserver {
+    fn record(
+        &mut self,
+        _record: &InstantRecord,
+        _wind: &WindProfile,
+    ) -> Result<(), ObserverError> {
+        self.0.inc(1);
+        Ok(())
+    }
+}

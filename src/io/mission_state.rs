@@ -1,0 +1,190 @@
+//! The flat, unit-suffixed view of one replay instant and of its profiles, shared by the MCAP
+//! JSON channels, the CSV log and `--format json`: absent values are `null` (an empty CSV
+//! cell), never NaN. Their JSON Schemas are derived from these types.
+
+use crate::mission::replay::InstantRecord;
+use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
+use crate::physics::wind::{wind_direction_deg, WindProfile};
+use chrono::SecondsFormat;
+use schemars::JsonSchema;
+use serde::Serialize;
+
+/// Every scalar of one instant (`/mission/state`, one CSV row).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct MissionState {
+    /// Valid time of the wind profile, RFC 3339 UTC.
+    pub time: String,
+    /// Position in the series, from 0.
+    pub index: u64,
+    /// `ok` or `failed`.
+    pub status: String,
+    /// Machine-readable failure reason, if failed.
+    pub failure_reason: Option<String>,
+    /// Failure explained, if failed.
+    pub failure_message: Option<String>,
+    /// Altitude of the failure, m.
+    pub failure_altitude_m: Option<f64>,
+    /// Days since the first instant.
+    pub elapsed_days: f64,
+    /// Tether paid out, m.
+    pub tether_length_m: Option<f64>,
+    /// Tether paid out since the previous instant, m (negative: reeled in).
+    pub payout_m: Option<f64>,
+    /// Winch speed since the previous instant, m/h.
+    pub payout_rate_m_per_h: Option<f64>,
+    /// Largest tension, N.
+    pub max_tension_n: Option<f64>,
+    /// Largest tension, kgf.
+    pub max_tension_kgf: Option<f64>,
+    /// Altitude of the largest tension, m.
+    pub max_tension_altitude_m: Option<f64>,
+    /// Arc length below the top of the largest tension, m.
+    pub max_tension_arc_length_m: Option<f64>,
+    /// Tether safety factor.
+    pub ksf: Option<f64>,
+    /// Ground angle θ(h_gnd), degrees.
+    pub theta_ground_deg: Option<f64>,
+    /// Tension at the winch, east component, N.
+    pub ground_tension_east_n: Option<f64>,
+    /// Tension at the winch, north component, N.
+    pub ground_tension_north_n: Option<f64>,
+    /// Tension at the winch, up component, N.
+    pub ground_tension_up_n: Option<f64>,
+    /// Middle balloon altitude, m.
+    pub middle_altitude_m: Option<f64>,
+    /// Top balloon east of the winch, m.
+    pub top_offset_east_m: Option<f64>,
+    /// Top balloon north of the winch, m.
+    pub top_offset_north_m: Option<f64>,
+    /// Middle balloon east of the winch, m.
+    pub middle_offset_east_m: Option<f64>,
+    /// Middle balloon north of the winch, m.
+    pub middle_offset_north_m: Option<f64>,
+    /// Top balloon helium, kg.
+    pub top_helium_kg: f64,
+    /// Middle balloon helium, kg.
+    pub middle_helium_kg: Option<f64>,
+    /// Top balloon net static lift at the target altitude, N.
+    pub top_net_lift_n: f64,
+    /// Middle balloon net static lift where it flies, N.
+    pub middle_net_lift_n: Option<f64>,
+}
+
+impl MissionState {
+    /// The state of `record`.
+    pub fn new(record: &InstantRecord) -> Self {
+        let s = record.solution();
+        let f = record.failure();
+        let middle = s.and_then(|s| s.middle);
+        Self {
+            time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            index: record.index as u64,
+            status: if s.is_some() { "ok" } else { "failed" }.into(),
+            failure_reason: f.map(|f| f.reason.code().to_string()),
+            failure_message: f.map(|f| f.to_string()),
+            failure_altitude_m: f.map(|f| f.altitude_m),
+            elapsed_days: record.elapsed_days,
+            tether_length_m: s.map(|s| s.tether_length_m),
+            payout_m: record.payout_m,
+            payout_rate_m_per_h: record.payout_rate_m_per_h,
+            max_tension_n: s.map(|s| s.max_tension_n),
+            max_tension_kgf: s.map(|s| s.max_tension_n / G),
+            max_tension_altitude_m: s.map(|s| s.max_tension_altitude_m),
+            max_tension_arc_length_m: s.map(|s| s.max_tension_arc_length_m),
+            ksf: s.map(|s| s.safety_factor()),
+            theta_ground_deg: s.map(|s| s.ground_angle_deg()),
+            ground_tension_east_n: s.map(|s| s.ground_tension_n.x),
+            ground_tension_north_n: s.map(|s| s.ground_tension_n.y),
+            ground_tension_up_n: s.map(|s| s.ground_tension_n.z),
+            middle_altitude_m: middle.map(|m| m.altitude_m),
+            top_offset_east_m: s.map(|s| s.top_offset_m.x),
+            top_offset_north_m: s.map(|s| s.top_offset_m.y),
+            middle_offset_east_m: middle.map(|m| m.offset_m.x),
+            middle_offset_north_m: middle.map(|m| m.offset_m.y),
+            top_helium_kg: record.top_helium_kg,
+            middle_helium_kg: record.middle_helium_kg,
+            top_net_lift_n: record.top_net_lift_n,
+            middle_net_lift_n: middle.map(|m| m.load.net_lift_n),
+        }
+    }
+}
+
+/// The tether profile of one instant as arrays (`/tether/profile`), for X-Y plots.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct TetherProfileMessage {
+    /// Valid time, RFC 3339 UTC.
+    pub time: String,
+    /// Arc length below the top balloon, m.
+    pub arc_length_m: Vec<f64>,
+    /// Altitude, m.
+    pub altitude_m: Vec<f64>,
+    /// East of the winch, m.
+    pub east_m: Vec<f64>,
+    /// North of the winch, m.
+    pub north_m: Vec<f64>,
+    /// Tension magnitude, N.
+    pub tension_n: Vec<f64>,
+    /// Tension magnitude, kgf.
+    pub tension_kgf: Vec<f64>,
+}
+
+impl TetherProfileMessage {
+    /// The profile of `record` (empty arrays if it failed).
+    pub fn new(record: &InstantRecord) -> Self {
+        let nodes = record.solution().map_or(&[][..], |s| &s.nodes[..]);
+        let column = |f: &dyn Fn(&crate::physics::equilibrium::TetherNode) -> f64| {
+            nodes.iter().map(f).collect::<Vec<f64>>()
+        };
+        Self {
+            time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            arc_length_m: column(&|n| n.arc_length_m),
+            altitude_m: column(&|n| n.position_enu_m.z),
+            east_m: column(&|n| n.position_enu_m.x),
+            north_m: column(&|n| n.position_enu_m.y),
+            tension_n: column(&|n| n.tension_n.norm()),
+            tension_kgf: column(&|n| n.tension_n.norm() / G),
+        }
+    }
+}
+
+/// The wind profile of one instant (`/wind/profile`).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct WindProfileMessage {
+    /// Valid time, RFC 3339 UTC.
+    pub time: String,
+    /// Altitude, m.
+    pub altitude_m: Vec<f64>,
+    /// Toward east, m/s.
+    pub u_m_s: Vec<f64>,
+    /// Toward north, m/s.
+    pub v_m_s: Vec<f64>,
+    /// Speed, m/s.
+    pub speed_m_s: Vec<f64>,
+    /// Meteorological direction (FROM), degrees.
+    pub direction_deg: Vec<f64>,
+    /// Air temperature, K, if the profile has it.
+    pub temperature_k: Option<Vec<f64>>,
+    /// Air pressure, Pa, if the profile has it.
+    pub pressure_pa: Option<Vec<f64>>,
+}
+
+impl WindProfileMessage {
+    /// The message for `profile` at `record`'s time.
+    pub fn new(record: &InstantRecord, profile: &WindProfile) -> Self {
+        let (u, v) = (profile.u_m_s(), profile.v_m_s());
+        Self {
+            time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            altitude_m: profile.altitudes_m().to_vec(),
+            u_m_s: u.to_vec(),
+            v_m_s: v.to_vec(),
+            speed_m_s: profile.speeds_m_s(),
+            direction_deg: u
+                .iter()
+                .zip(v)
+                .map(|(u, v)| wind_direction_deg(*u, *v))
+                .collect(),
+            temperature_k: profile.thermo().map(|t| t.temperature_k.clone()),
+            pressure_pa: profile.thermo().map(|t| t.pressure_pa.clone()),
+        }
+    }
+}

@@ -1,0 +1,33 @@
+//! The replay as CSV: one row per instant with every scalar of `/mission/state` (empty cells
+//! where a value does not exist), for spreadsheets.
+
+use super::mission_state::MissionState;
+use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use crate::physics::wind::WindProfile;
+use std::io::Write;
+
+/// The CSV observer of a replay.
+pub struct ReplayCsv<W: Write> {
+    writer: csv::Writer<W>,
+}
+
+impl<W: Write> ReplayCsv<W> {
+    /// A log writing to `writer`; the header comes with the first row.
+    pub fn new(writer: W) -> Self {
+        Self {
+            writer: csv::Writer::from_writer(writer),
+        }
+    }
+
+    /// Flushes what was written.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.writer.flush()
+    }
+}
+
+impl<W: Write> ReplayObserver for ReplayCsv<W> {
+    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+        self.writer.serialize(MissionState::new(record))?;
+        Ok(())
+    }
+}

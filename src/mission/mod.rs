@@ -1,0 +1,3 @@
+//! Missions over time: the long-duration replay of a fixed system over a wind series.
+
+pub mod replay;

@@ -1,0 +1,321 @@
+//! Long-duration replay of a fixed system over a wind time series (§5.3; MODEL.md §7).
+//!
+//! At each instant: the helium masses after the time elapsed since the first instant (constant
+//! leak rates, §5.3), the static solve with the winch holding the top balloon at the target
+//! altitude (MODEL.md §5), and a record of what a mission log needs — tether length and the
+//! winch's pay-out since the previous instant, the tension maximum and where it is, K_SF,
+//! θ(h_gnd), ground tension, balloon altitudes and offsets, helium and net lifts, the profile.
+//! Instants are solved in parallel (rayon) a batch at a time; records reach the observers in time
+//! order, identical whatever the thread count. A failed instant is a record too, and the replay
+//! goes on. The driver knows no observer: the MCAP and CSV writers and the progress bar sit
+//! outside, and a stop flag ends the run between batches with every finished record delivered.
+
+use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
+use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
+use crate::physics::equilibrium::{
+    solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings, TetherSystem,
+};
+use crate::physics::wind::WindProfile;
+use crate::weather::series::WindSeries;
+use chrono::{DateTime, Utc};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use thiserror::Error;
+
+/// The fixed system flown and how it is held.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mission {
+    /// The system, with the helium it starts with.
+    pub system: TetherSystem,
+    /// Altitude the winch holds the top balloon at, m.
+    pub target_altitude_m: f64,
+    /// Winch altitude, m.
+    pub ground_altitude_m: f64,
+    /// Top balloon helium leak, kg/day.
+    pub top_leak_kg_per_day: f64,
+    /// Middle balloon helium leak, kg/day.
+    pub middle_leak_kg_per_day: f64,
+}
+
+/// Settings of a replay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplaySettings {
+    /// Apply the helium leak (default true; `--no-leak` switches it off).
+    pub leakage: bool,
+    /// Density source (default: the standard atmosphere).
+    pub density: DensitySource,
+    /// Solver settings.
+    pub solver: SolverSettings,
+    /// Instants solved in parallel before their records are delivered (default 64): the most
+    /// work an interruption can lose.
+    pub batch_size: usize,
+}
+
+impl Default for ReplaySettings {
+    fn default() -> Self {
+        Self {
+            leakage: true,
+            density: DensitySource::Standard,
+            solver: SolverSettings::default(),
+            batch_size: 64,
+        }
+    }
+}
+
+/// Everything known about one instant of the replay.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InstantRecord {
+    /// Position in the series, from 0.
+    pub index: usize,
+    /// Valid time of the profile.
+    pub time: DateTime<Utc>,
+    /// Days since the first instant (the leakage clock).
+    pub elapsed_days: f64,
+    /// Top balloon helium, kg.
+    pub top_helium_kg: f64,
+    /// Middle balloon helium, kg.
+    pub middle_helium_kg: Option<f64>,
+    /// Top balloon net static lift at the target altitude, N.
+    pub top_net_lift_n: f64,
+    /// The equilibrium, or why the system cannot hold.
+    pub outcome: SolveOutcome,
+    /// Tether paid out since the previous instant, m (negative: reeled in); `None` after a
+    /// failed instant or at the first.
+    pub payout_m: Option<f64>,
+    /// The same per hour, m/h.
+    pub payout_rate_m_per_h: Option<f64>,
+}
+
+impl InstantRecord {
+    /// The solution, if the system held.
+    pub fn solution(&self) -> Option<&Solution> {
+        self.outcome.solution()
+    }
+
+    /// The failure, if it did not.
+    pub fn failure(&self) -> Option<&Failure> {
+        match &self.outcome {
+            SolveOutcome::CannotHold(f) => Some(f),
+            SolveOutcome::Held(_) => None,
+        }
+    }
+}
+
+/// An observer's error, boxed: the driver only passes it on.
+pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Receives every record, in time order, with the wind profile it was solved in.
+pub trait ReplayObserver {
+    /// One more record.
+    fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError>;
+}
+
+/// Why a replay could not run or stopped.
+#[derive(Debug, Error)]
+pub enum ReplayError {
+    /// The system or its altitudes are invalid.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// Profile density was asked for and the series has no temperature and pressure.
+    #[error(transparent)]
+    Environment(#[from] EnvironmentError),
+    /// An observer failed (disk full, closed pipe…); the records before it were delivered.
+    #[error("after {delivered} instants: {error}")]
+    Observer {
+        /// Records delivered before the failure.
+        delivered: usize,
+        /// The observer's error.
+        error: ObserverError,
+    },
+}
+
+/// Smallest and largest value of a quantity over the held instants.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Range {
+    /// Smallest.
+    pub min: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Range {
+    fn empty() -> Self {
+        Self {
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+        }
+    }
+
+    fn add(&mut self, value: f64) {
+        self.min = self.min.min(value);
+        self.max = self.max.max(value);
+    }
+
+    /// `None` if no value was added.
+    pub fn get(self) -> Option<Self> {
+        (self.min <= self.max).then_some(self)
+    }
+}
+
+/// What a replay found (the paper's Fig. 30 in numbers).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplaySummary {
+    /// Instants in the series.
+    pub instants: usize,
+    /// Instants delivered (fewer if stopped).
+    pub delivered: usize,
+    /// Failed instants: time and failure.
+    pub failed: Vec<(DateTime<Utc>, Failure)>,
+    /// Max tension, kgf.
+    pub max_tension_kgf: Range,
+    /// K_SF.
+    pub ksf: Range,
+    /// θ(h_gnd), degrees.
+    pub theta_ground_deg: Range,
+    /// Tether length, m.
+    pub tether_length_m: Range,
+    /// Middle balloon altitude, m.
+    pub middle_altitude_m: Range,
+    /// Largest winch speed, m/h (absolute).
+    pub max_payout_rate_m_per_h: Option<f64>,
+    /// Helium lost by the last delivered instant: top, middle, kg.
+    pub helium_lost_kg: (f64, f64),
+    /// Net static lift of the top balloon at the target altitude: first and last instant, N.
+    pub top_net_lift_n: (f64, f64),
+    /// The stop flag ended the run early.
+    pub interrupted: bool,
+}
+
+/// Replays `mission` over `series`, delivering each record to every observer in time order.
+/// Setting `stop` ends the run after the current batch.
+pub fn replay(
+    mission: &Mission,
+    series: &WindSeries,
+    settings: &ReplaySettings,
+    observers: &mut [&mut dyn ReplayObserver],
+    stop: &AtomicBool,
+) -> Result<ReplaySummary, ReplayError> {
+    let start = series.start();
+    let instants = series.instants();
+    if let Some(first) = instants.first() {
+        Environment::new(&first.profile, settings.density)?;
+    }
+    let mut summary = ReplaySummary {
+        instants: instants.len(),
+        delivered: 0,
+        failed: Vec::new(),
+        max_tension_kgf: Range::empty(),
+        ksf: Range::empty(),
+        theta_ground_deg: Range::empty(),
+        tether_length_m: Range::empty(),
+        middle_altitude_m: Range::empty(),
+        max_payout_rate_m_per_h: None,
+        helium_lost_kg: (0.0, 0.0),
+        top_net_lift_n: (f64::NAN, f64::NAN),
+        interrupted: false,
+    };
+    let mut previous: Option<(DateTime<Utc>, f64)> = None;
+    let batch = settings.batch_size.max(1);
+    for (batch_index, chunk) in instants.chunks(batch).enumerate() {
+        if stop.load(Ordering::SeqCst) {
+            summary.interrupted = true;
+            break;
+        }
+        let solved: Vec<Result<InstantRecord, ReplayError>> = chunk
+            .par_iter()
+            .enumerate()
+            .map(|(k, instant)| {
+                let index = batch_index * batch + k;
+                let elapsed_days = (instant.time - start).num_milliseconds() as f64 / 86_400_000.0;
+                let leak_days = if settings.leakage { elapsed_days } else { 0.0 };
+                let mut system = mission.system;
+                system.top = system.top.leaked(mission.top_leak_kg_per_day, leak_days);
+                if let Some(m) = system.middle.as_mut() {
+                    m.balloon = m.balloon.leaked(mission.middle_leak_kg_per_day, leak_days);
+                }
+                let environment = Environment::new(&instant.profile, settings.density)?;
+                let air = environment.air(mission.target_altitude_m);
+                let top_net_lift_n = system
+                    .top
+                    .load(&air, &environment.wind_m_s(mission.target_altitude_m))
+                    .net_lift_n;
+                let outcome = solve_equilibrium(
+                    &system,
+                    &environment,
+                    mission.target_altitude_m,
+                    mission.ground_altitude_m,
+                    &settings.solver,
+                )?;
+                Ok(InstantRecord {
+                    index,
+                    time: instant.time,
+                    elapsed_days,
+                    top_helium_kg: system.top.helium_mass_kg,
+                    middle_helium_kg: system.middle.map(|m| m.balloon.helium_mass_kg),
+                    top_net_lift_n,
+                    outcome,
+                    payout_m: None,
+                    payout_rate_m_per_h: None,
+                })
+            })
+            .collect();
+        for (record, instant) in solved.into_iter().zip(chunk) {
+            let mut record = record?;
+            let length = record.solution().map(|s| s.tether_length_m);
+            if let (Some(length), Some((time, before))) = (length, previous) {
+                let hours = (record.time - time).num_milliseconds() as f64 / 3.6e6;
+                record.payout_m = Some(length - before);
+                record.payout_rate_m_per_h = (hours > 0.0).then(|| (length - before) / hours);
+            }
+            previous = length.map(|l| (record.time, l));
+            for observer in observers.iter_mut() {
+                observer
+                    .record(&record, &instant.profile)
+                    .map_err(|error| ReplayError::Observer {
+                        delivered: summary.delivered,
+                        error,
+                    })?;
+            }
+            summarise(&mut summary, mission, &record);
+        }
+    }
+    Ok(summary)
+}
+
+fn summarise(summary: &mut ReplaySummary, mission: &Mission, record: &InstantRecord) {
+    summary.delivered += 1;
+    if summary.delivered == 1 {
+        summary.top_net_lift_n.0 = record.top_net_lift_n;
+    }
+    summary.top_net_lift_n.1 = record.top_net_lift_n;
+    summary.helium_lost_kg = (
+        mission.system.top.helium_mass_kg - record.top_helium_kg,
+        mission
+            .system
+            .middle
+            .map_or(0.0, |m| m.balloon.helium_mass_kg)
+            - record.middle_helium_kg.unwrap_or(0.0),
+    );
+    match &record.outcome {
+        SolveOutcome::Held(s) => {
+            summary
+                .max_tension_kgf
+                .add(s.max_tension_n / STANDARD_GRAVITY_M_S2);
+            summary.ksf.add(s.safety_factor());
+            summary.theta_ground_deg.add(s.ground_angle_deg());
+            summary.tether_length_m.add(s.tether_length_m);
+            if let Some(m) = &s.middle {
+                summary.middle_altitude_m.add(m.altitude_m);
+            }
+        }
+        SolveOutcome::CannotHold(f) => summary.failed.push((record.time, *f)),
+    }
+    if let Some(rate) = record.payout_rate_m_per_h {
+        summary.max_payout_rate_m_per_h = Some(
+            summary
+                .max_payout_rate_m_per_h
+                .unwrap_or(0.0)
+                .max(rate.abs()),
+        );
+    }
+}
