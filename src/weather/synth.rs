@@ -32,7 +32,7 @@ pub struct SynthSettings {
     pub every: TimeDelta,
     /// Seed of the ChaCha8 random stream; the same seed gives the same series.
     pub seed: u64,
-    /// Lag-one correlation of the latent speed field between instants (default 0.8).
+    /// Lag-one correlation of the latent speed field between instants (default 0.85).
     pub time_correlation: f64,
     /// Vertical correlation length of the latent speed field, m (default 6,000 m: the jet moves as one).
     pub altitude_correlation_m: f64,
@@ -54,7 +54,7 @@ impl SynthSettings {
             count,
             every,
             seed,
-            time_correlation: 0.8,
+            time_correlation: 0.85,
             altitude_correlation_m: 6_000.0,
             direction_scatter_deg: 8.0,
             min_direction_shift_m: -400.0,
