@@ -17,14 +17,7 @@ use stratotether::weather::synth::{synthesize, SynthSettings};
 fn run(mission: &Mission, series: &WindSeries, info: &McapInfo) -> usize {
     let mut log = McapLog::new(Cursor::new(Vec::new()), info.clone()).unwrap();
     let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log];
-    let summary = replay(
-        mission,
-        series,
-        &ReplaySettings::default(),
-        &mut observers,
-        &AtomicBool::new(false),
-    )
-    .unwrap();
+    let summary = replay(mission, series, &ReplaySettings::default(), &mut observers, &AtomicBool::new(false)).unwrap();
     log.finish().unwrap().into_inner().len() + summary.delivered
 }
 
@@ -51,27 +44,15 @@ fn bench_replay(c: &mut Criterion) {
         design_safety_factor: flight.design_safety_factor,
         theta_warning_deg: 10.0,
     };
-    let month = read_wind_csv_path(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"))
-        .unwrap()
-        .0;
-    let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv"))
-        .unwrap()
-        .envelope;
+    let month = read_wind_csv_path(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv")).unwrap().0;
+    let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap().envelope;
     let start = Utc.with_ymd_and_hms(2019, 1, 1, 0, 0, 0).unwrap();
-    let year = synthesize(
-        &envelope,
-        &SynthSettings::new(start, 8_760, TimeDelta::hours(1), 1),
-    )
-    .unwrap();
+    let year = synthesize(&envelope, &SynthSettings::new(start, 8_760, TimeDelta::hours(1), 1)).unwrap();
 
     let mut group = c.benchmark_group("replay");
     group.sample_size(10);
-    group.bench_function("t1_month_124_with_mcap", |b| {
-        b.iter(|| run(&mission, &month, &info))
-    });
-    group.bench_function("t1_year_8760_hourly_with_mcap", |b| {
-        b.iter(|| run(&mission, &year, &info))
-    });
+    group.bench_function("t1_month_124_with_mcap", |b| b.iter(|| run(&mission, &month, &info)));
+    group.bench_function("t1_year_8760_hourly_with_mcap", |b| b.iter(|| run(&mission, &year, &info)));
     group.finish();
 }
 

@@ -11,9 +11,7 @@ use stratotether::scenario::load::Scenario;
 
 fn bench_solver(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv"))
-        .unwrap()
-        .envelope;
+    let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap().envelope;
     let flight = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
     let design = Scenario::load(&root.join("scenarios/t1-design.toml")).unwrap();
     let system = flight.flight.as_ref().unwrap().system;
@@ -22,29 +20,13 @@ fn bench_solver(c: &mut Criterion) {
     let settings = SolverSettings::default();
 
     c.bench_function("t1_flight_solve_max_wind", |b| {
-        b.iter(|| {
-            solve_equilibrium(
-                black_box(&system),
-                &environment,
-                30_000.0,
-                1440.0,
-                &settings,
-            )
-            .unwrap()
-        })
+        b.iter(|| solve_equilibrium(black_box(&system), &environment, 30_000.0, 1440.0, &settings).unwrap())
     });
-    let quiet = SolverSettings {
-        record_profile: false,
-        ..settings
-    };
+    let quiet = SolverSettings { record_profile: false, ..settings };
     c.bench_function("t1_flight_solve_max_wind_no_profile", |b| {
-        b.iter(|| {
-            solve_equilibrium(black_box(&system), &environment, 30_000.0, 1440.0, &quiet).unwrap()
-        })
+        b.iter(|| solve_equilibrium(black_box(&system), &environment, 30_000.0, 1440.0, &quiet).unwrap())
     });
-    c.bench_function("t1_design", |b| {
-        b.iter(|| design_system(black_box(&spec), &environment, &settings).unwrap())
-    });
+    c.bench_function("t1_design", |b| b.iter(|| design_system(black_box(&spec), &environment, &settings).unwrap()));
 }
 
 criterion_group!(benches, bench_solver);

@@ -10,35 +10,21 @@ use std::hint::black_box;
 use stratotether::io::era5::{read_era5_path, Era5Site};
 
 fn bench_era5(c: &mut Criterion) {
-    let site = Era5Site {
-        latitude_deg: 41.78,
-        longitude_deg: 111.9,
-        ground_altitude_m: 1440.0,
-    };
+    let site = Era5Site { latitude_deg: 41.78, longitude_deg: 111.9, ground_altitude_m: 1440.0 };
     let dir = std::env::temp_dir().join(format!("stratotether-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let month = Era5Fixture::new(124, 21_600, true);
     let year = Era5Fixture::new(8_760, 3_600, true);
     let files = [
         ("era5_month_new_cds", dir.join("month.nc"), month.new_cds()),
-        (
-            "era5_month_legacy",
-            dir.join("month-legacy.nc"),
-            Era5Fixture::new(124, 21_600, false).legacy(false),
-        ),
-        (
-            "era5_year_hourly_new_cds",
-            dir.join("year.nc"),
-            year.new_cds(),
-        ),
+        ("era5_month_legacy", dir.join("month-legacy.nc"), Era5Fixture::new(124, 21_600, false).legacy(false)),
+        ("era5_year_hourly_new_cds", dir.join("year.nc"), year.new_cds()),
     ];
     let mut group = c.benchmark_group("era5");
     group.sample_size(10);
     for (name, path, bytes) in &files {
         std::fs::write(path, bytes).unwrap();
-        group.bench_function(*name, |b| {
-            b.iter(|| read_era5_path(black_box(path), &site).unwrap())
-        });
+        group.bench_function(*name, |b| b.iter(|| read_era5_path(black_box(path), &site).unwrap()));
     }
     group.finish();
     let _ = std::fs::remove_dir_all(&dir);

@@ -29,24 +29,19 @@ pub struct LevelWind {
 pub fn load_scenario(path: &Path, override_envelope: Option<&Path>) -> Result<Loaded> {
     let scenario = Scenario::load(path)?;
     let (envelope_path, envelope) = match override_envelope {
-        Some(p) => (
-            p.to_path_buf(),
-            read_envelope_path(p).context("--wind-envelope")?,
-        ),
+        Some(p) => (p.to_path_buf(), read_envelope_path(p).context("--wind-envelope")?),
         None => {
             let p = scenario.envelope_path.clone().ok_or_else(|| {
-                anyhow!("{}: [wind] names no envelope; add `envelope = \"FILE\"` or pass --wind-envelope FILE", path.display())
+                anyhow!(
+                    "{}: [wind] names no envelope; add `envelope = \"FILE\"` or pass --wind-envelope FILE",
+                    path.display()
+                )
             })?;
-            let envelope = read_envelope_path(&p)
-                .with_context(|| format!("{}: `wind.envelope`", path.display()))?;
+            let envelope = read_envelope_path(&p).with_context(|| format!("{}: `wind.envelope`", path.display()))?;
             (p, envelope)
         }
     };
-    Ok(Loaded {
-        scenario,
-        envelope_path,
-        envelope,
-    })
+    Ok(Loaded { scenario, envelope_path, envelope })
 }
 
 impl Loaded {
@@ -57,13 +52,7 @@ impl Loaded {
     /// The envelope's profile at `level` (`max`, `p90`, `0.85`).
     pub fn level(&self, level: &str) -> Result<LevelWind> {
         let parsed: EnvelopeLevel = level.parse().context("--envelope")?;
-        let names: Vec<_> = self
-            .envelope
-            .envelope
-            .quantile_scales()
-            .iter()
-            .map(|q| q.name.clone())
-            .collect();
+        let names: Vec<_> = self.envelope.envelope.quantile_scales().iter().map(|q| q.name.clone()).collect();
         let scale = self.envelope.envelope.scale_of(&parsed).ok_or_else(|| {
             anyhow!(
                 "--envelope {level}: {} defines no quantile `{level}` (it has: max{}{})",
@@ -72,11 +61,7 @@ impl Loaded {
                 names.join(", ")
             )
         })?;
-        Ok(LevelWind {
-            level: parsed,
-            scale,
-            profile: self.envelope.envelope.profile(scale),
-        })
+        Ok(LevelWind { level: parsed, scale, profile: self.envelope.envelope.profile(scale) })
     }
 }
 
@@ -104,9 +89,7 @@ pub fn parse_span(text: &str) -> Result<TimeDelta> {
     let t = text.trim();
     let split = t.find(|c: char| !c.is_ascii_digit()).unwrap_or(t.len());
     let (number, unit) = t.split_at(split);
-    let n: i64 = number
-        .parse()
-        .map_err(|_| anyhow!("`{text}` is not a span such as 6h, 30m, 1d or 3600s"))?;
+    let n: i64 = number.parse().map_err(|_| anyhow!("`{text}` is not a span such as 6h, 30m, 1d or 3600s"))?;
     let span = match unit {
         "s" => TimeDelta::seconds(n),
         "m" | "min" => TimeDelta::minutes(n),
@@ -121,21 +104,14 @@ pub fn parse_span(text: &str) -> Result<TimeDelta> {
 }
 
 /// Writes `path` whole or not at all: into a temporary file beside it, renamed at the end.
-pub fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
-) -> Result<()> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| anyhow!("{}: not a file name", path.display()))?;
+pub fn write_atomically(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
+    let name = path.file_name().ok_or_else(|| anyhow!("{}: not a file name", path.display()))?;
     let temporary = path.with_file_name(format!(".{}.partial", name.to_string_lossy()));
-    let file =
-        File::create(&temporary).with_context(|| format!("{}: cannot create", path.display()))?;
+    let file = File::create(&temporary).with_context(|| format!("{}: cannot create", path.display()))?;
     let mut writer = BufWriter::new(file);
     let result = write(&mut writer).and_then(|()| writer.flush().map_err(anyhow::Error::from));
     match result {
-        Ok(()) => std::fs::rename(&temporary, path)
-            .with_context(|| format!("{}: cannot write", path.display())),
+        Ok(()) => std::fs::rename(&temporary, path).with_context(|| format!("{}: cannot write", path.display())),
         Err(e) => {
             let _ = std::fs::remove_file(&temporary);
             Err(e.context(format!("{}: not written", path.display())))

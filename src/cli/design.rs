@@ -94,38 +94,19 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     let notices = loaded.envelope.notices.clone();
 
     let (report, design) = if args.max_ksf {
-        let max = max_safety_factor(
-            &spec,
-            &environment,
-            scenario.max_ksf_ground_angle_deg,
-            &scenario.solver,
-        )?;
+        let max = max_safety_factor(&spec, &environment, scenario.max_ksf_ground_angle_deg, &scenario.solver)?;
         let allowed = max.design.allowed_tension_n / G;
-        let mut report = DesignJson::new(
-            &scenario.name,
-            max.safety_factor,
-            allowed,
-            Some(&max.design),
-            notices,
-        );
+        let mut report = DesignJson::new(&scenario.name, max.safety_factor, allowed, Some(&max.design), notices);
         report.max_ksf = Some(max.safety_factor);
         (report, Some(max.design))
     } else {
         let allowed = spec.tether.breaking_force_n / spec.safety_factor / G;
         match design_system(&spec, &environment, &scenario.solver)? {
-            DesignOutcome::Feasible(d) => (
-                DesignJson::new(
-                    &scenario.name,
-                    spec.safety_factor,
-                    allowed,
-                    Some(&d),
-                    notices,
-                ),
-                Some(d),
-            ),
+            DesignOutcome::Feasible(d) => {
+                (DesignJson::new(&scenario.name, spec.safety_factor, allowed, Some(&d), notices), Some(d))
+            }
             DesignOutcome::Infeasible(why) => {
-                let mut report =
-                    DesignJson::new(&scenario.name, spec.safety_factor, allowed, None, notices);
+                let mut report = DesignJson::new(&scenario.name, spec.safety_factor, allowed, None, notices);
                 report.reason = Some(why.to_string());
                 (report, None)
             }
@@ -135,11 +116,7 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!(
-                "{} — {}",
-                scenario.name,
-                scenario.description.as_deref().unwrap_or("")
-            );
+            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
             println!(
                 "design wind: envelope {} (×{:.3}) from {}",
                 wind.level,
@@ -153,19 +130,11 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
             println!("{}", design_table(&report));
         }
     }
-    Ok(if design.is_some() {
-        Outcome::Done
-    } else {
-        Outcome::NoGo
-    })
+    Ok(if design.is_some() { Outcome::Done } else { Outcome::NoGo })
 }
 
 fn opt(value: Option<f64>, decimals: usize, unit: &str) -> String {
-    value.map_or("—".into(), |v| {
-        format!("{} {unit}", num(v, decimals))
-            .trim_end()
-            .to_string()
-    })
+    value.map_or("—".into(), |v| format!("{} {unit}", num(v, decimals)).trim_end().to_string())
 }
 
 fn design_table(r: &DesignJson) -> String {
@@ -178,39 +147,19 @@ fn design_table(r: &DesignJson) -> String {
         },
     )];
     if let Some(k) = r.max_ksf {
-        pairs.push((
-            "max K_SF",
-            format!(
-                "{k:.3} (θ(h_gnd) = {:.1}°)",
-                r.theta_ground_deg.unwrap_or(f64::NAN)
-            ),
-        ));
+        pairs.push(("max K_SF", format!("{k:.3} (θ(h_gnd) = {:.1}°)", r.theta_ground_deg.unwrap_or(f64::NAN))));
     }
     pairs.extend([
-        (
-            "K_SF designed for",
-            format!("{:.3}", r.safety_factor_design),
-        ),
-        (
-            "allowed tension T_max",
-            format!("{} kgf", num(r.allowed_tension_kgf, 1)),
-        ),
+        ("K_SF designed for", format!("{:.3}", r.safety_factor_design)),
+        ("allowed tension T_max", format!("{} kgf", num(r.allowed_tension_kgf, 1))),
         ("top balloon volume", opt(r.top_volume_m3, 0, "m³")),
         (
             "top balloon diameter / height",
-            format!(
-                "{} / {}",
-                opt(r.top_diameter_m, 2, "m"),
-                opt(r.top_height_m, 2, "m")
-            ),
+            format!("{} / {}", opt(r.top_diameter_m, 2, "m"), opt(r.top_height_m, 2, "m")),
         ),
         (
             "top balloon mass / with payload",
-            format!(
-                "{} / {}",
-                opt(r.top_envelope_mass_kg, 1, "kg"),
-                opt(r.top_mass_kg, 1, "kg")
-            ),
+            format!("{} / {}", opt(r.top_envelope_mass_kg, 1, "kg"), opt(r.top_mass_kg, 1, "kg")),
         ),
         ("top helium", opt(r.top_helium_mass_kg, 1, "kg")),
     ]);
@@ -219,27 +168,16 @@ fn design_table(r: &DesignJson) -> String {
             ("middle balloon volume", opt(r.middle_volume_m3, 0, "m³")),
             (
                 "middle balloon diameter / height",
-                format!(
-                    "{} / {}",
-                    opt(r.middle_diameter_m, 2, "m"),
-                    opt(r.middle_height_m, 2, "m")
-                ),
+                format!("{} / {}", opt(r.middle_diameter_m, 2, "m"), opt(r.middle_height_m, 2, "m")),
             ),
             ("middle balloon mass", opt(r.middle_mass_kg, 1, "kg")),
             ("middle helium", opt(r.middle_helium_mass_kg, 1, "kg")),
-            (
-                "tether top → middle L₁₂",
-                opt(r.middle_tether_length_m, 1, "m"),
-            ),
+            ("tether top → middle L₁₂", opt(r.middle_tether_length_m, 1, "m")),
         ]);
     }
     pairs.extend([
         ("tether length", opt(r.tether_length_m, 1, "m")),
-        (
-            "θ(h_gnd) in the design wind",
-            r.theta_ground_deg
-                .map_or("—".into(), |t| format!("{t:.2}°")),
-        ),
+        ("θ(h_gnd) in the design wind", r.theta_ground_deg.map_or("—".into(), |t| format!("{t:.2}°"))),
         ("max tension", opt(r.max_tension_kgf, 1, "kgf")),
         ("K_SF", r.ksf.map_or("—".into(), |k| format!("{k:.3}"))),
     ]);

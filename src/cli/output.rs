@@ -14,9 +14,7 @@ pub fn num(value: f64, decimals: usize) -> String {
         return "—".into();
     }
     let text = format!("{:.*}", decimals, value.abs());
-    let (int, frac) = text
-        .split_once('.')
-        .map_or((text.as_str(), None), |(i, f)| (i, Some(f)));
+    let (int, frac) = text.split_once('.').map_or((text.as_str(), None), |(i, f)| (i, Some(f)));
     let mut grouped = String::new();
     for (i, c) in int.chars().enumerate() {
         if i > 0 && (int.len() - i) % 3 == 0 {
@@ -24,11 +22,7 @@ pub fn num(value: f64, decimals: usize) -> String {
         }
         grouped.push(c);
     }
-    let sign = if value < 0.0 && text.chars().any(|c| c.is_ascii_digit() && c != '0') {
-        "-"
-    } else {
-        ""
-    };
+    let sign = if value < 0.0 && text.chars().any(|c| c.is_ascii_digit() && c != '0') { "-" } else { "" };
     match frac {
         Some(f) => format!("{sign}{grouped}.{f}"),
         None => format!("{sign}{grouped}"),
@@ -43,10 +37,7 @@ pub struct Table {
 
 impl Table {
     pub fn new(header: &[&str]) -> Self {
-        Self {
-            header: header.iter().map(|s| s.to_string()).collect(),
-            rows: Vec::new(),
-        }
+        Self { header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new() }
     }
 
     pub fn row(&mut self, cells: Vec<String>) {
@@ -85,13 +76,7 @@ impl Table {
             &widths
                 .iter()
                 .enumerate()
-                .map(|(i, w)| {
-                    if i == 0 {
-                        "-".repeat(*w)
-                    } else {
-                        format!("  {}", "-".repeat(*w))
-                    }
-                })
+                .map(|(i, w)| if i == 0 { "-".repeat(*w) } else { format!("  {}", "-".repeat(*w)) })
                 .collect::<String>(),
         );
         for row in &self.rows {
@@ -104,11 +89,7 @@ impl Table {
 
 /// Key/value lines with aligned values.
 pub fn key_values(pairs: &[(&str, String)]) -> String {
-    let width = pairs
-        .iter()
-        .map(|(k, _)| k.chars().count())
-        .max()
-        .unwrap_or(0);
+    let width = pairs.iter().map(|(k, _)| k.chars().count()).max().unwrap_or(0);
     pairs
         .iter()
         .map(|(k, v)| format!("{k}{}  {v}", " ".repeat(width - k.chars().count())))

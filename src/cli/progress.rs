@@ -22,11 +22,7 @@ pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
 pub struct ProgressObserver(pub ProgressBar);
 
 impl ReplayObserver for ProgressObserver {
-    fn record(
-        &mut self,
-        _record: &InstantRecord,
-        _wind: &WindProfile,
-    ) -> Result<(), ObserverError> {
+    fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
         self.0.inc(1);
         Ok(())
     }

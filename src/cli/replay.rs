@@ -19,8 +19,7 @@ use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::io::wind_file::read_wind_series;
 use stratotether::mission::replay::{
-    replay, InstantRecord, Mission, ObserverError, Range, ReplayObserver, ReplaySettings,
-    ReplaySummary,
+    replay, InstantRecord, Mission, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
@@ -77,16 +76,11 @@ struct ReplayJson {
 
 fn sha256_hex(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    Ok(Sha256::digest(&bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect())
+    Ok(Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect())
 }
 
 fn default_output(scenario: &Path) -> PathBuf {
-    let stem = scenario
-        .file_stem()
-        .map_or("replay".into(), |s| s.to_string_lossy().into_owned());
+    let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
     PathBuf::from(format!("{stem}.mcap"))
 }
 
@@ -94,40 +88,21 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     // First of all, so that Ctrl-C at any later point finishes the files instead of killing.
     let stop = Arc::new(AtomicBool::new(false));
     let handler_flag = Arc::clone(&stop);
-    let _ =
-        ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
+    let _ = ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
     let scenario = Scenario::load(&args.scenario)?;
     let flight = scenario.require_flight()?;
-    let wind_path = args
-        .wind
-        .clone()
-        .or(scenario.series_path.clone())
-        .ok_or_else(|| {
-            anyhow!(
-                "{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE",
-                args.scenario.display()
-            )
-        })?;
-    let (series, comments) = read_wind_series(&wind_path, scenario.era5_site().as_ref())
-        .with_context(|| {
-            if args.wind.is_some() {
-                "--wind".to_string()
-            } else {
-                format!("{}: `wind.series`", args.scenario.display())
-            }
-        })?;
-    let from = args
-        .from
-        .as_deref()
-        .map(parse_utc)
-        .transpose()
-        .context("--from")?;
-    let to = args
-        .to
-        .as_deref()
-        .map(parse_utc)
-        .transpose()
-        .context("--to")?;
+    let wind_path = args.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
+        anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", args.scenario.display())
+    })?;
+    let (series, comments) = read_wind_series(&wind_path, scenario.era5_site().as_ref()).with_context(|| {
+        if args.wind.is_some() {
+            "--wind".to_string()
+        } else {
+            format!("{}: `wind.series`", args.scenario.display())
+        }
+    })?;
+    let from = args.from.as_deref().map(parse_utc).transpose().context("--from")?;
+    let to = args.to.as_deref().map(parse_utc).transpose().context("--to")?;
     let series = series.between(from, to)?;
     let wind_sha256 = sha256_hex(&wind_path)?;
     let notices = notices(&comments);
@@ -145,10 +120,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         solver: scenario.solver,
         ..ReplaySettings::default()
     };
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| default_output(&args.scenario));
+    let output = args.output.clone().unwrap_or_else(|| default_output(&args.scenario));
     let info = McapInfo {
         scenario_name: scenario.name.clone(),
         scenario_path: args.scenario.display().to_string(),
@@ -161,10 +133,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         design_safety_factor: flight.design_safety_factor,
         theta_warning_deg: args.theta_warning_deg,
     };
-    let file =
-        File::create(&output).with_context(|| format!("{}: cannot create", output.display()))?;
-    let mut mcap = McapLog::new(BufWriter::new(file), info)
-        .with_context(|| format!("{}", output.display()))?;
+    let file = File::create(&output).with_context(|| format!("{}: cannot create", output.display()))?;
+    let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;
     let mut csv = match &args.csv {
         Some(path) => Some(ReplayCsv::new(BufWriter::new(
             File::create(path).with_context(|| format!("{}: cannot create", path.display()))?,
@@ -187,8 +157,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     progress.0.finish_and_clear();
     // Whatever happened, finish the files: every delivered instant stays readable.
     let messages = mcap.messages();
-    mcap.finish()
-        .with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
+    mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
     if let Some(csv) = csv.as_mut() {
         csv.flush().context("cannot flush the CSV file")?;
     }
@@ -228,23 +197,13 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         csv: args.csv.as_ref().map(|p| p.display().to_string()),
     };
     match global.format {
-        Format::Json => print_json(&ReplayJson {
-            summary: report,
-            instants: collect.0,
-        })?,
+        Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
         Format::Table => print_summary(&report, &series_span(&summary, &series)),
     }
-    Ok(if summary.interrupted {
-        Outcome::Interrupted
-    } else {
-        Outcome::Done
-    })
+    Ok(if summary.interrupted { Outcome::Interrupted } else { Outcome::Done })
 }
 
-fn series_span(
-    summary: &ReplaySummary,
-    series: &stratotether::weather::series::WindSeries,
-) -> String {
+fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::WindSeries) -> String {
     format!(
         "{} profiles, {} … {}",
         summary.instants,
@@ -259,17 +218,12 @@ fn print_summary(r: &SummaryJson, span: &str) {
         println!("note: {n}");
     }
     if r.interrupted {
-        println!(
-            "INTERRUPTED after {} of {} instants; the files hold every finished instant",
-            r.delivered, r.instants
-        );
+        println!("INTERRUPTED after {} of {} instants; the files hold every finished instant", r.delivered, r.instants);
     }
     println!();
     let mut t = Table::new(&["quantity", "min", "max"]);
     let mut row = |name: &str, range: Option<Range>, decimals: usize| {
-        let (lo, hi) = range.map_or(("—".into(), "—".into()), |r| {
-            (num(r.min, decimals), num(r.max, decimals))
-        });
+        let (lo, hi) = range.map_or(("—".into(), "—".into()), |r| (num(r.min, decimals), num(r.max, decimals)));
         t.row(vec![name.to_string(), lo, hi]);
     };
     row("max tension, kgf", r.max_tension_kgf, 1);
@@ -282,39 +236,19 @@ fn print_summary(r: &SummaryJson, span: &str) {
     let failed = if r.failed == 0 {
         "none".to_string()
     } else {
-        let first: Vec<String> = r
-            .failed_instants
-            .iter()
-            .take(5)
-            .map(|f| format!("{} ({})", f.time, f.message))
-            .collect();
-        format!(
-            "{}: {}{}",
-            r.failed,
-            first.join("; "),
-            if r.failed > 5 { "; …" } else { "" }
-        )
+        let first: Vec<String> =
+            r.failed_instants.iter().take(5).map(|f| format!("{} ({})", f.time, f.message)).collect();
+        format!("{}: {}{}", r.failed, first.join("; "), if r.failed > 5 { "; …" } else { "" })
     };
     println!(
         "{}",
         key_values(&[
-            (
-                "instants solved",
-                format!("{} of {}", r.delivered, r.instants)
-            ),
+            ("instants solved", format!("{} of {}", r.delivered, r.instants)),
             ("failed instants", failed),
-            (
-                "fastest winch",
-                r.max_payout_rate_m_per_h
-                    .map_or("—".into(), |v| format!("{} m/h", num(v, 0)))
-            ),
+            ("fastest winch", r.max_payout_rate_m_per_h.map_or("—".into(), |v| format!("{} m/h", num(v, 0)))),
             (
                 "helium lost",
-                format!(
-                    "top {} kg, middle {} kg",
-                    num(r.top_helium_lost_kg, 2),
-                    num(r.middle_helium_lost_kg, 2)
-                )
+                format!("top {} kg, middle {} kg", num(r.top_helium_lost_kg, 2), num(r.middle_helium_lost_kg, 2))
             ),
             (
                 "top net lift at target",
@@ -325,14 +259,8 @@ fn print_summary(r: &SummaryJson, span: &str) {
                     num(r.top_net_lift_last_kgf - r.top_net_lift_first_kgf, 1)
                 )
             ),
-            (
-                "MCAP for Foxglove",
-                format!("{} ({} messages)", r.mcap, r.mcap_messages)
-            ),
-            (
-                "CSV",
-                r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())
-            ),
+            ("MCAP for Foxglove", format!("{} ({} messages)", r.mcap, r.mcap_messages)),
+            ("CSV", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
         ])
     );
 }

@@ -68,10 +68,9 @@ pub fn flight_system(loaded: &Loaded) -> Result<(TetherSystem, f64)> {
     let environment = Environment::new(max, scenario.density)?;
     match design_system(spec, &environment, &scenario.solver)? {
         DesignOutcome::Feasible(d) => Ok((d.system, spec.target_altitude_m)),
-        DesignOutcome::Infeasible(why) => bail!(
-            "{}: the [design] section has no feasible design: {why}",
-            scenario.path.display()
-        ),
+        DesignOutcome::Infeasible(why) => {
+            bail!("{}: the [design] section has no feasible design: {why}", scenario.path.display())
+        }
     }
 }
 
@@ -81,19 +80,9 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = &loaded.scenario;
     let (system, top_m) = flight_system(&loaded)?;
     let environment = Environment::new(&wind.profile, scenario.density)?;
-    let outcome = solve_equilibrium(
-        &system,
-        &environment,
-        top_m,
-        scenario.site.ground_altitude_m,
-        &scenario.solver,
-    )
-    .with_context(|| format!("{}", scenario.path.display()))?;
-    if let SolveOutcome::CannotHold(Failure {
-        reason: FailureReason::ProfileTooLow { profile_top_m },
-        ..
-    }) = &outcome
-    {
+    let outcome = solve_equilibrium(&system, &environment, top_m, scenario.site.ground_altitude_m, &scenario.solver)
+        .with_context(|| format!("{}", scenario.path.display()))?;
+    if let SolveOutcome::CannotHold(Failure { reason: FailureReason::ProfileTooLow { profile_top_m }, .. }) = &outcome {
         bail!(
             "{}: the envelope ends at {profile_top_m} m, below the top balloon's {top_m} m",
             loaded.envelope_path.display()
@@ -130,11 +119,7 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!(
-                "{} — {}",
-                scenario.name,
-                scenario.description.as_deref().unwrap_or("")
-            );
+            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
             println!(
                 "wind: envelope {} (×{:.3} of the maximum) from {}",
                 wind.level,
@@ -147,19 +132,14 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
             println!();
             match (solution, failure) {
                 (Some(s), _) => println!("{}", solution_table(s)),
-                (None, Some(f)) => println!(
-                    "{}",
-                    key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())])
-                ),
+                (None, Some(f)) => {
+                    println!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
+                }
                 (None, None) => {}
             }
         }
     }
-    Ok(if solution.is_some() {
-        Outcome::Done
-    } else {
-        Outcome::NoGo
-    })
+    Ok(if solution.is_some() { Outcome::Done } else { Outcome::NoGo })
 }
 
 /// The readable summary of a solution.
@@ -179,40 +159,17 @@ pub fn solution_table(s: &Solution) -> String {
         ),
         ("K_SF", format!("{:.3}", s.safety_factor())),
         ("θ(h_gnd)", format!("{:.2}°", s.ground_angle_deg())),
-        (
-            "ground tension E, N, U",
-            format!(
-                "{}, {}, {} kgf",
-                num(t.x / G, 1),
-                num(t.y / G, 1),
-                num(t.z / G, 1)
-            ),
-        ),
-        (
-            "top balloon offset E, N",
-            format!(
-                "{}, {} m",
-                num(s.top_offset_m.x, 0),
-                num(s.top_offset_m.y, 0)
-            ),
-        ),
+        ("ground tension E, N, U", format!("{}, {}, {} kgf", num(t.x / G, 1), num(t.y / G, 1), num(t.z / G, 1))),
+        ("top balloon offset E, N", format!("{}, {} m", num(s.top_offset_m.x, 0), num(s.top_offset_m.y, 0))),
     ];
     if let Some(m) = &s.middle {
-        pairs.push((
-            "middle balloon altitude",
-            format!("{} m", num(m.altitude_m, 1)),
-        ));
-        pairs.push((
-            "middle balloon offset E, N",
-            format!("{}, {} m", num(m.offset_m.x, 0), num(m.offset_m.y, 0)),
-        ));
+        pairs.push(("middle balloon altitude", format!("{} m", num(m.altitude_m, 1))));
+        pairs.push(("middle balloon offset E, N", format!("{}, {} m", num(m.offset_m.x, 0), num(m.offset_m.y, 0))));
     }
     key_values(&pairs)
 }
 
 fn write_profile_file(path: &Path, solution: &Solution) -> Result<()> {
-    let file = std::fs::File::create(path)
-        .with_context(|| format!("{}: cannot create", path.display()))?;
-    write_profile(std::io::BufWriter::new(file), solution)
-        .with_context(|| format!("{}: cannot write", path.display()))
+    let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+    write_profile(std::io::BufWriter::new(file), solution).with_context(|| format!("{}: cannot write", path.display()))
 }

@@ -25,11 +25,7 @@ pub fn run(command: &WindCommand, global: &GlobalArgs) -> Result<Outcome> {
 
 /// The `# notice:` lines among a file's comments.
 pub fn notices(comments: &[String]) -> Vec<String> {
-    comments
-        .iter()
-        .filter_map(|c| c.strip_prefix("notice:"))
-        .map(|n| n.trim().to_string())
-        .collect()
+    comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect()
 }
 
 /// A site and, from a scenario, its top altitude.
@@ -48,15 +44,9 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
             .or(scenario.design.as_ref().map(|d| d.target_altitude_m));
         let site = scenario.era5_site();
         if needed && site.is_none() {
-            bail!(
-                "{}: [site] needs latitude_deg and longitude_deg to read a NetCDF file",
-                path.display()
-            );
+            bail!("{}: [site] needs latitude_deg and longitude_deg to read a NetCDF file", path.display());
         }
-        return Ok(ResolvedSite {
-            site,
-            top_altitude_m: top,
-        });
+        return Ok(ResolvedSite { site, top_altitude_m: top });
     }
     let site = match (args.lat, args.lon, args.ground_altitude_m) {
         (Some(latitude_deg), Some(longitude_deg), Some(ground_altitude_m)) => {
@@ -68,12 +58,11 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
             Some(Era5Site { latitude_deg, longitude_deg, ground_altitude_m })
         }
         (None, None, None) if !needed => None,
-        _ => bail!("a NetCDF file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m"),
+        _ => {
+            bail!("a NetCDF file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m")
+        }
     };
-    Ok(ResolvedSite {
-        site,
-        top_altitude_m: None,
-    })
+    Ok(ResolvedSite { site, top_altitude_m: None })
 }
 
 fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
@@ -102,23 +91,12 @@ fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
         "moving) plus an 8-degree scatter. These are not measurements.".into(),
         "notice: synthetic wind series generated from the envelope; not ECMWF data".into(),
     ];
-    comments.extend(
-        envelope_file
-            .notices
-            .iter()
-            .map(|n| format!("envelope notice: {n}")),
-    );
+    comments.extend(envelope_file.notices.iter().map(|n| format!("envelope notice: {n}")));
     write_atomically(&args.output, |w| Ok(write_wind_csv(w, &series, &comments)?))?;
     if global.format == Format::Json {
-        print_json(
-            &serde_json::json!({ "output": args.output, "instants": series.len(), "command": command }),
-        )?;
+        print_json(&serde_json::json!({ "output": args.output, "instants": series.len(), "command": command }))?;
     } else if !global.quiet {
-        eprintln!(
-            "wrote {} profiles to {}",
-            series.len(),
-            args.output.display()
-        );
+        eprintln!("wrote {} profiles to {}", series.len(), args.output.display());
     }
     Ok(Outcome::Done)
 }
@@ -138,15 +116,8 @@ struct InfoJson {
 }
 
 fn spacing_s(series: &WindSeries) -> [i64; 2] {
-    let gaps: Vec<i64> = series
-        .instants()
-        .windows(2)
-        .map(|w| (w[1].time - w[0].time).num_seconds())
-        .collect();
-    [
-        gaps.iter().copied().min().unwrap_or(0),
-        gaps.iter().copied().max().unwrap_or(0),
-    ]
+    let gaps: Vec<i64> = series.instants().windows(2).map(|w| (w[1].time - w[0].time).num_seconds()).collect();
+    [gaps.iter().copied().min().unwrap_or(0), gaps.iter().copied().max().unwrap_or(0)]
 }
 
 fn span_text(seconds: i64) -> String {
@@ -161,29 +132,14 @@ fn span_text(seconds: i64) -> String {
 fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     let resolved = resolve_site(&args.site, is_netcdf(&args.file))?;
     let (series, comments) = read_wind_series(&args.file, resolved.site.as_ref())?;
-    let bottoms: Vec<f64> = series
-        .instants()
-        .iter()
-        .map(|i| i.profile.bottom_altitude_m())
-        .collect();
-    let tops: Vec<f64> = series
-        .instants()
-        .iter()
-        .map(|i| i.profile.top_altitude_m())
-        .collect();
+    let bottoms: Vec<f64> = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).collect();
+    let tops: Vec<f64> = series.instants().iter().map(|i| i.profile.top_altitude_m()).collect();
     let range = |v: &[f64]| {
-        [
-            v.iter().copied().fold(f64::INFINITY, f64::min),
-            v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        ]
+        [v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max)]
     };
     let mut warnings = Vec::new();
     if let Some(top) = resolved.top_altitude_m {
-        let short: Vec<_> = series
-            .instants()
-            .iter()
-            .filter(|i| i.profile.top_altitude_m() < top)
-            .collect();
+        let short: Vec<_> = series.instants().iter().filter(|i| i.profile.top_altitude_m() < top).collect();
         if let Some(first) = short.first() {
             warnings.push(format!(
                 "{} of {} profiles end below the scenario's top altitude {} m (first: {} ends at {} m)",
@@ -223,41 +179,14 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
             println!(
                 "{}",
                 key_values(&[
-                    (
-                        "profiles",
-                        format!(
-                            "{}, {} … {}, {spacing}",
-                            report.instants, report.first, report.last
-                        )
-                    ),
-                    (
-                        "lowest sample",
-                        format!(
-                            "{} … {} m",
-                            num(report.bottom_m[0], 0),
-                            num(report.bottom_m[1], 0)
-                        )
-                    ),
-                    (
-                        "highest sample",
-                        format!(
-                            "{} … {} m",
-                            num(report.top_m[0], 0),
-                            num(report.top_m[1], 0)
-                        )
-                    ),
+                    ("profiles", format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)),
+                    ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
+                    ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
                 ])
             );
             println!();
-            let mut t = Table::new(&[
-                "altitude m",
-                "p50 m/s",
-                "p70 m/s",
-                "p80 m/s",
-                "p90 m/s",
-                "max m/s",
-                "mean dir °",
-            ]);
+            let mut t =
+                Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
             for a in &report.altitudes {
                 t.row(vec![
                     num(a.altitude_m, 0),
@@ -294,11 +223,7 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
     if global.format == Format::Json {
         print_json(&serde_json::json!({ "output": args.output, "instants": series.len() }))?;
     } else if !global.quiet {
-        eprintln!(
-            "wrote {} profiles to {}",
-            series.len(),
-            args.output.display()
-        );
+        eprintln!("wrote {} profiles to {}", series.len(), args.output.display());
     }
     Ok(Outcome::Done)
 }

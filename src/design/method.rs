@@ -14,8 +14,8 @@ use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::balloon::{envelope_mass_kg, Balloon};
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{
-    start_load, validate_altitudes, validate_tether, Failure, MiddleBalloon, Solution, SolveError,
-    SolverSettings, TetherMarch, TetherSystem,
+    start_load, validate_altitudes, validate_tether, Failure, MiddleBalloon, Solution, SolveError, SolverSettings,
+    TetherMarch, TetherSystem,
 };
 use crate::physics::tether::Tether;
 use thiserror::Error;
@@ -127,20 +127,11 @@ pub enum DesignError {
 /// Largest balloon volume the root searches consider, m³.
 const MAX_VOLUME_M3: f64 = 1e9;
 
-fn check(
-    name: &'static str,
-    value: f64,
-    expected: &'static str,
-    ok: bool,
-) -> Result<(), DesignError> {
+fn check(name: &'static str, value: f64, expected: &'static str, ok: bool) -> Result<(), DesignError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(DesignError::InvalidParameter {
-            name,
-            value,
-            expected,
-        })
+        Err(DesignError::InvalidParameter { name, value, expected })
     }
 }
 
@@ -148,56 +139,25 @@ impl DesignSpec {
     fn validate(&self) -> Result<(), DesignError> {
         validate_altitudes(self.target_altitude_m, self.ground_altitude_m)?;
         validate_tether(&self.tether)?;
-        check(
-            "safety_factor",
-            self.safety_factor,
-            "> 0",
-            self.safety_factor > 0.0,
-        )?;
-        check(
-            "payload_mass_kg",
-            self.payload_mass_kg,
-            ">= 0",
-            self.payload_mass_kg >= 0.0,
-        )?;
-        check(
-            "drag_coefficient",
-            self.drag_coefficient,
-            ">= 0",
-            self.drag_coefficient >= 0.0,
-        )?;
+        check("safety_factor", self.safety_factor, "> 0", self.safety_factor > 0.0)?;
+        check("payload_mass_kg", self.payload_mass_kg, ">= 0", self.payload_mass_kg >= 0.0)?;
+        check("drag_coefficient", self.drag_coefficient, ">= 0", self.drag_coefficient >= 0.0)?;
         check("lift_coefficient", self.lift_coefficient, "finite", true)?;
         if let Some(h) = self.middle_altitude_m {
             let inside = h > self.ground_altitude_m && h < self.target_altitude_m;
-            check(
-                "middle_altitude_m",
-                h,
-                "between the ground and the target altitude",
-                inside,
-            )?;
+            check("middle_altitude_m", h, "between the ground and the target altitude", inside)?;
         }
         Ok(())
     }
 
     /// A balloon of design volume `volume_m3` filled just full at `altitude_m`, with the shape
     /// law's envelope mass.
-    fn balloon(
-        &self,
-        environment: &Environment<'_>,
-        volume_m3: f64,
-        altitude_m: f64,
-        payload_mass_kg: f64,
-    ) -> Balloon {
+    fn balloon(&self, environment: &Environment<'_>, volume_m3: f64, altitude_m: f64, payload_mass_kg: f64) -> Balloon {
         Balloon {
             volume_m3,
             envelope_mass_kg: envelope_mass_kg(volume_m3),
             payload_mass_kg,
-            helium_mass_kg: Balloon::fill_mass_kg(
-                volume_m3,
-                &environment.air(altitude_m),
-                0.0,
-                0.0,
-            ),
+            helium_mass_kg: Balloon::fill_mass_kg(volume_m3, &environment.air(altitude_m), 0.0, 0.0),
             drag_coefficient: self.drag_coefficient,
             lift_coefficient: self.lift_coefficient,
             gas_temperature_excess_k: 0.0,
@@ -206,10 +166,7 @@ impl DesignSpec {
 
     /// The same specification at another K_SF.
     pub fn with_safety_factor(self, safety_factor: f64) -> Self {
-        Self {
-            safety_factor,
-            ..self
-        }
+        Self { safety_factor, ..self }
     }
 }
 
@@ -245,10 +202,7 @@ pub fn design_system(
 
     // Eq. 18. Below the volume that lifts the payload the pull points down: count it as short.
     let top_excess = |v: f64| {
-        let force = spec
-            .balloon(environment, v, top_m, spec.payload_mass_kg)
-            .load(&top_air, &top_wind)
-            .force_n;
+        let force = spec.balloon(environment, v, top_m, spec.payload_mass_kg).load(&top_air, &top_wind).force_n;
         if force.z > 0.0 {
             force.norm() - allowed_tension_n
         } else {
@@ -256,30 +210,16 @@ pub fn design_system(
         }
     };
     let Some(top_volume_m3) = volume_root(top_excess) else {
-        return Ok(DesignOutcome::Infeasible(Infeasibility::TopBalloon {
-            allowed_tension_n,
-        }));
+        return Ok(DesignOutcome::Infeasible(Infeasibility::TopBalloon { allowed_tension_n }));
     };
     let top = spec.balloon(environment, top_volume_m3, top_m, spec.payload_mass_kg);
     let top_load = match start_load(&top, environment, top_m) {
-        Ok(load) if (load.force_n.norm() - allowed_tension_n).abs() <= 1e-6 * allowed_tension_n => {
-            load
-        }
-        Ok(_) => {
-            return Ok(DesignOutcome::Infeasible(Infeasibility::TopBalloon {
-                allowed_tension_n,
-            }))
-        }
+        Ok(load) if (load.force_n.norm() - allowed_tension_n).abs() <= 1e-6 * allowed_tension_n => load,
+        Ok(_) => return Ok(DesignOutcome::Infeasible(Infeasibility::TopBalloon { allowed_tension_n })),
         Err(failure) => return Ok(DesignOutcome::Infeasible(Infeasibility::Tether(failure))),
     };
 
-    let mut march = TetherMarch::new(
-        &spec.tether,
-        environment,
-        top_m,
-        top_load.force_n,
-        *settings,
-    );
+    let mut march = TetherMarch::new(&spec.tether, environment, top_m, top_load.force_n, *settings);
     let mut middle = None;
     let mut middle_state = None;
     if let Some(middle_m) = spec.middle_altitude_m {
@@ -292,24 +232,13 @@ pub fn design_system(
         let wind = environment.wind_m_s(middle_m);
         // Eq. 19.
         let middle_excess = |v: f64| {
-            (tension
-                + spec
-                    .balloon(environment, v, middle_m, 0.0)
-                    .load(&air, &wind)
-                    .force_n)
-                .norm()
-                - allowed_tension_n
+            (tension + spec.balloon(environment, v, middle_m, 0.0).load(&air, &wind).force_n).norm() - allowed_tension_n
         };
         let Some(middle_volume_m3) = volume_root(middle_excess) else {
-            return Ok(DesignOutcome::Infeasible(Infeasibility::MiddleBalloon {
-                tension_at_middle_n: tension.norm(),
-            }));
+            return Ok(DesignOutcome::Infeasible(Infeasibility::MiddleBalloon { tension_at_middle_n: tension.norm() }));
         };
         let balloon = spec.balloon(environment, middle_volume_m3, middle_m, 0.0);
-        middle = Some(MiddleBalloon {
-            balloon,
-            tether_length_below_top_m: march.arc_length_m(),
-        });
+        middle = Some(MiddleBalloon { balloon, tether_length_below_top_m: march.arc_length_m() });
         middle_state = Some(march.attach(&balloon));
     }
     if let Err(failure) = march.run(spec.ground_altitude_m, f64::INFINITY) {
@@ -317,11 +246,7 @@ pub fn design_system(
     }
     let solution = march.finish(top_load, middle_state);
     Ok(DesignOutcome::Feasible(Design {
-        system: TetherSystem {
-            top,
-            middle,
-            tether: spec.tether,
-        },
+        system: TetherSystem { top, middle, tether: spec.tether },
         allowed_tension_n,
         solution,
     }))
@@ -344,14 +269,10 @@ pub fn max_safety_factor(
     settings: &SolverSettings,
 ) -> Result<MaxSafetyFactor, DesignError> {
     spec.validate()?;
-    let quiet = SolverSettings {
-        record_profile: false,
-        ..*settings
-    };
+    let quiet = SolverSettings { record_profile: false, ..*settings };
     let mut error = None;
     // θ − target, with an infeasible design counted as θ = 0 (the limit it approaches).
-    let mut excess = |k: f64| match design_system(&spec.with_safety_factor(k), environment, &quiet)
-    {
+    let mut excess = |k: f64| match design_system(&spec.with_safety_factor(k), environment, &quiet) {
         Ok(DesignOutcome::Feasible(d)) => d.solution.ground_angle_deg() - ground_angle_deg,
         Ok(DesignOutcome::Infeasible(_)) => -ground_angle_deg,
         Err(e) => {
@@ -362,10 +283,9 @@ pub fn max_safety_factor(
     let low = 1.0;
     let at_low = excess(low);
     if at_low.is_nan() || at_low <= 0.0 {
-        return Err(error.unwrap_or(DesignError::NoMaxSafetyFactor {
-            safety_factor: low,
-            target_deg: ground_angle_deg,
-        }));
+        return Err(
+            error.unwrap_or(DesignError::NoMaxSafetyFactor { safety_factor: low, target_deg: ground_angle_deg })
+        );
     }
     let mut high = 1.5;
     while excess(high) > 0.0 {
@@ -378,23 +298,12 @@ pub fn max_safety_factor(
             });
         }
     }
-    let safety_factor =
-        brent(&mut excess, low, high, 1e-7).map_err(|_| DesignError::NoMaxSafetyFactor {
-            safety_factor: low,
-            target_deg: ground_angle_deg,
-        })?;
-    match design_system(
-        &spec.with_safety_factor(safety_factor),
-        environment,
-        settings,
-    )? {
-        DesignOutcome::Feasible(design) => Ok(MaxSafetyFactor {
-            safety_factor,
-            design,
-        }),
-        DesignOutcome::Infeasible(_) => Err(DesignError::NoMaxSafetyFactor {
-            safety_factor,
-            target_deg: ground_angle_deg,
-        }),
+    let safety_factor = brent(&mut excess, low, high, 1e-7)
+        .map_err(|_| DesignError::NoMaxSafetyFactor { safety_factor: low, target_deg: ground_angle_deg })?;
+    match design_system(&spec.with_safety_factor(safety_factor), environment, settings)? {
+        DesignOutcome::Feasible(design) => Ok(MaxSafetyFactor { safety_factor, design }),
+        DesignOutcome::Infeasible(_) => {
+            Err(DesignError::NoMaxSafetyFactor { safety_factor, target_deg: ground_angle_deg })
+        }
     }
 }

@@ -83,26 +83,16 @@ pub struct EnvelopeFile {
 /// Reads an envelope file from `path`.
 pub fn read_envelope_path(path: &Path) -> Result<EnvelopeFile, EnvelopeFileError> {
     let source_name = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|error| EnvelopeFileError::Io {
-        source_name: source_name.clone(),
-        error,
-    })?;
+    let file =
+        std::fs::File::open(path).map_err(|error| EnvelopeFileError::Io { source_name: source_name.clone(), error })?;
     read_envelope(file, &source_name)
 }
 
 /// Reads an envelope from `reader`; `source_name` names it in errors.
-pub fn read_envelope(
-    mut reader: impl Read,
-    source_name: &str,
-) -> Result<EnvelopeFile, EnvelopeFileError> {
+pub fn read_envelope(mut reader: impl Read, source_name: &str) -> Result<EnvelopeFile, EnvelopeFileError> {
     let name = || source_name.to_string();
     let mut text = String::new();
-    reader
-        .read_to_string(&mut text)
-        .map_err(|error| EnvelopeFileError::Io {
-            source_name: name(),
-            error,
-        })?;
+    reader.read_to_string(&mut text).map_err(|error| EnvelopeFileError::Io { source_name: name(), error })?;
 
     let mut notices = Vec::new();
     let mut scales = Vec::new();
@@ -114,32 +104,20 @@ pub fn read_envelope(
         if let Some(notice) = comment.strip_prefix("notice:") {
             notices.push(notice.trim().to_string());
         } else if let Some(rest) = comment.strip_prefix("quantile-scale:") {
-            let bad = || EnvelopeFileError::Directive {
-                source_name: name(),
-                line: index as u64 + 1,
-                text: line.to_string(),
-            };
+            let bad =
+                || EnvelopeFileError::Directive { source_name: name(), line: index as u64 + 1, text: line.to_string() };
             let (key, value) = rest.split_once('=').ok_or_else(bad)?;
             let scale: f64 = value.trim().parse().map_err(|_| bad())?;
             let key = key.trim();
             if key.is_empty() {
                 return Err(bad());
             }
-            scales.push(QuantileScale {
-                name: key.to_string(),
-                scale,
-            });
+            scales.push(QuantileScale { name: key.to_string(), scale });
         }
     }
 
-    let mut csv = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let header = csv
-        .headers()
-        .map_err(|e| row_error(source_name, &e))?
-        .clone();
+    let mut csv = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
+    let header = csv.headers().map_err(|e| row_error(source_name, &e))?.clone();
     if header.iter().collect::<Vec<_>>() != ENVELOPE_COLUMNS {
         let line = header.position().map_or(1, |p| p.line());
         return Err(EnvelopeFileError::Header {
@@ -154,42 +132,29 @@ pub fn read_envelope(
         let line = record.position().map_or(0, |p| p.line());
         for (i, column) in ENVELOPE_COLUMNS.iter().enumerate() {
             let field = record.get(i).unwrap_or("");
-            let value = field
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| EnvelopeFileError::Row {
-                    source_name: name(),
-                    line,
-                    message: format!("`{column}` = `{field}` is not a finite number"),
-                })?;
+            let value = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| EnvelopeFileError::Row {
+                source_name: name(),
+                line,
+                message: format!("`{column}` = `{field}` is not a finite number"),
+            })?;
             columns[i].push(value);
         }
     }
     let [altitude_m, max_speed_m_s, direction_deg] = columns;
-    let envelope =
-        WindEnvelope::new(altitude_m, max_speed_m_s, direction_deg, scales).map_err(|error| {
-            EnvelopeFileError::Invalid {
-                source_name: name(),
-                error,
-            }
-        })?;
+    let envelope = WindEnvelope::new(altitude_m, max_speed_m_s, direction_deg, scales)
+        .map_err(|error| EnvelopeFileError::Invalid { source_name: name(), error })?;
     Ok(EnvelopeFile { envelope, notices })
 }
 
 fn row_error(source_name: &str, error: &csv::Error) -> EnvelopeFileError {
     let line = error.position().map_or(0, |p| p.line());
     let message = match error.kind() {
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => format!("expected {expected_len} fields, found {len}"),
+        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
+            format!("expected {expected_len} fields, found {len}")
+        }
         _ => error.to_string(),
     };
-    EnvelopeFileError::Row {
-        source_name: source_name.to_string(),
-        line,
-        message,
-    }
+    EnvelopeFileError::Row { source_name: source_name.to_string(), line, message }
 }
 
 #[cfg(test)]
@@ -208,9 +173,7 @@ mod tests {
     }
 
     fn message(text: &str) -> String {
-        read_envelope(text.as_bytes(), "e.csv")
-            .unwrap_err()
-            .to_string()
+        read_envelope(text.as_bytes(), "e.csv").unwrap_err().to_string()
     }
 
     #[test]
@@ -239,10 +202,7 @@ mod tests {
             message("# quantile-scale: p90 0.7\naltitude_m,max_speed_m_s,direction_deg\n0,1,2\n10,1,2\n"),
             "e.csv: line 1: `# quantile-scale: p90 0.7` is not `# quantile-scale: NAME = FACTOR`"
         );
-        assert_eq!(
-            message(""),
-            "e.csv: line 1: header must be `altitude_m,max_speed_m_s,direction_deg`, found ``"
-        );
+        assert_eq!(message(""), "e.csv: line 1: header must be `altitude_m,max_speed_m_s,direction_deg`, found ``");
         assert_eq!(
             message("altitude_m,max_speed_m_s,direction_deg\n0,1,2\n"),
             "e.csv: a wind profile needs at least two altitude samples, got 1"

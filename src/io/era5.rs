@@ -72,9 +72,7 @@ pub enum Era5Error {
         expected: String,
     },
     /// Dimensions not in the expected order or size.
-    #[error(
-        "{source_name}: variable `{variable}` has dimensions ({found}), expected ({expected})"
-    )]
+    #[error("{source_name}: variable `{variable}` has dimensions ({found}), expected ({expected})")]
     Dimensions {
         /// The file.
         source_name: String,
@@ -128,32 +126,16 @@ pub enum Era5Error {
 /// Reads the ERA5 file at `path` at `site`.
 pub fn read_era5_path(path: &Path, site: &Era5Site) -> Result<WindSeries, Era5Error> {
     let source_name = path.display().to_string();
-    let file = NcFile::open(path).map_err(|e| Era5Error::Open {
-        source_name: source_name.clone(),
-        message: e.to_string(),
-    })?;
-    Era5Reader {
-        file: &file,
-        source_name: &source_name,
-    }
-    .read(site)
+    let file =
+        NcFile::open(path).map_err(|e| Era5Error::Open { source_name: source_name.clone(), message: e.to_string() })?;
+    Era5Reader { file: &file, source_name: &source_name }.read(site)
 }
 
 /// Reads ERA5 file contents `bytes` at `site`; `source_name` names them in errors.
-pub fn read_era5_bytes(
-    bytes: &[u8],
-    source_name: &str,
-    site: &Era5Site,
-) -> Result<WindSeries, Era5Error> {
-    let file = NcFile::from_bytes(bytes).map_err(|e| Era5Error::Open {
-        source_name: source_name.to_string(),
-        message: e.to_string(),
-    })?;
-    Era5Reader {
-        file: &file,
-        source_name,
-    }
-    .read(site)
+pub fn read_era5_bytes(bytes: &[u8], source_name: &str, site: &Era5Site) -> Result<WindSeries, Era5Error> {
+    let file = NcFile::from_bytes(bytes)
+        .map_err(|e| Era5Error::Open { source_name: source_name.to_string(), message: e.to_string() })?;
+    Era5Reader { file: &file, source_name }.read(site)
 }
 
 /// Geometric altitude, m, of geopotential `z_m2_s2` (m²/s²).
@@ -177,29 +159,20 @@ type Weights = Vec<(usize, f64)>;
 
 impl Era5Reader<'_> {
     fn invalid(&self, message: String) -> Era5Error {
-        Era5Error::Invalid {
-            source_name: self.source_name.to_string(),
-            message,
-        }
+        Era5Error::Invalid { source_name: self.source_name.to_string(), message }
     }
 
     /// The first of `names` that the file has.
     fn variable(&self, names: &[&str], hint: &str) -> Result<&NcVariable, Era5Error> {
-        names
-            .iter()
-            .find_map(|n| self.file.variable(n).ok())
-            .ok_or_else(|| Era5Error::MissingVariable {
-                source_name: self.source_name.to_string(),
-                variable: names[0].to_string(),
-                hint: hint.to_string(),
-            })
+        names.iter().find_map(|n| self.file.variable(n).ok()).ok_or_else(|| Era5Error::MissingVariable {
+            source_name: self.source_name.to_string(),
+            variable: names[0].to_string(),
+            hint: hint.to_string(),
+        })
     }
 
     fn units(&self, var: &NcVariable, accepted: &[&str]) -> Result<(), Era5Error> {
-        let found = var
-            .attribute("units")
-            .and_then(|a| a.value.as_string())
-            .unwrap_or_default();
+        let found = var.attribute("units").and_then(|a| a.value.as_string()).unwrap_or_default();
         if accepted.contains(&found.trim()) {
             Ok(())
         } else {
@@ -207,11 +180,7 @@ impl Era5Reader<'_> {
                 source_name: self.source_name.to_string(),
                 variable: var.name().to_string(),
                 found,
-                expected: accepted
-                    .iter()
-                    .map(|u| format!("`{u}`"))
-                    .collect::<Vec<_>>()
-                    .join(" or "),
+                expected: accepted.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(" or "),
             })
         }
     }
@@ -225,14 +194,8 @@ impl Era5Reader<'_> {
     }
 
     fn times(&self) -> Result<(String, Vec<DateTime<Utc>>), Era5Error> {
-        let var = self.variable(
-            &["valid_time", "time"],
-            "the time coordinate `valid_time` or `time`",
-        )?;
-        let units = var
-            .attribute("units")
-            .and_then(|a| a.value.as_string())
-            .unwrap_or_default();
+        let var = self.variable(&["valid_time", "time"], "the time coordinate `valid_time` or `time`")?;
+        let units = var.attribute("units").and_then(|a| a.value.as_string()).unwrap_or_default();
         let (step, epoch) = parse_time_units(&units).ok_or_else(|| Era5Error::Units {
             source_name: self.source_name.to_string(),
             variable: var.name().to_string(),
@@ -251,17 +214,16 @@ impl Era5Reader<'_> {
             .file
             .read_variable_as_f64(var.name())
             .map_err(|e| self.invalid(format!("cannot read `{}`: {e}", var.name())))?;
-        let times =
-            raw.iter()
-                .map(|&v| {
-                    let ms = v * step;
-                    if !ms.is_finite() || ms.abs() > 1e16 {
-                        return Err(self
-                            .invalid(format!("`{}` holds an invalid time value {v}", var.name())));
-                    }
-                    Ok(epoch + TimeDelta::milliseconds(ms.round() as i64))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+        let times = raw
+            .iter()
+            .map(|&v| {
+                let ms = v * step;
+                if !ms.is_finite() || ms.abs() > 1e16 {
+                    return Err(self.invalid(format!("`{}` holds an invalid time value {v}", var.name())));
+                }
+                Ok(epoch + TimeDelta::milliseconds(ms.round() as i64))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         Ok((var.name().to_string(), times))
     }
 
@@ -282,10 +244,8 @@ impl Era5Reader<'_> {
 
     fn read(&self, site: &Era5Site) -> Result<WindSeries, Era5Error> {
         let (time_name, times) = self.times()?;
-        let level_var = self.variable(
-            &["pressure_level", "level"],
-            "the pressure coordinate `pressure_level` or `level`",
-        )?;
+        let level_var =
+            self.variable(&["pressure_level", "level"], "the pressure coordinate `pressure_level` or `level`")?;
         self.units(level_var, &LEVEL_UNITS)?;
         let level_name = level_var.name().to_string();
         let levels_hpa = self.values(level_var)?;
@@ -296,10 +256,7 @@ impl Era5Reader<'_> {
         let lons = self.values(lon_var)?;
         let site_lon = normalise_longitude(site.longitude_deg, &lons);
         let range = |v: &[f64]| {
-            (
-                v.iter().copied().fold(f64::INFINITY, f64::min),
-                v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            )
+            (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max))
         };
         let outside = || {
             let ((lat_min, lat_max), (lon_min, lon_max)) = (range(&lats), range(&lons));
@@ -346,9 +303,7 @@ impl Era5Reader<'_> {
                 if z.is_nan() {
                     // A missing geopotential leaves the level's altitude unknown: the level is
                     // needed unless its standard-atmosphere altitude is well underground.
-                    if us1976_altitude_of_pressure_m(levels_hpa[li] * 100.0)
-                        < site.ground_altitude_m - 1_000.0
-                    {
+                    if us1976_altitude_of_pressure_m(levels_hpa[li] * 100.0) < site.ground_altitude_m - 1_000.0 {
                         continue;
                     }
                     return Err(self.missing("z", time, levels_hpa[li]));
@@ -366,23 +321,11 @@ impl Era5Reader<'_> {
                     }
                 }
             }
-            let pick = |k: usize| {
-                kept.iter()
-                    .map(|&(_, li)| fields[k][ti][li])
-                    .collect::<Vec<f64>>()
-            };
+            let pick = |k: usize| kept.iter().map(|&(_, li)| fields[k][ti][li]).collect::<Vec<f64>>();
             let profile = WindProfile::new(kept.iter().map(|k| k.0).collect(), pick(0), pick(1))
-                .and_then(|p| {
-                    p.with_thermo(
-                        pick(3),
-                        kept.iter().map(|&(_, li)| levels_hpa[li] * 100.0).collect(),
-                    )
-                })
+                .and_then(|p| p.with_thermo(pick(3), kept.iter().map(|&(_, li)| levels_hpa[li] * 100.0).collect()))
                 .map_err(|e| self.invalid(format!("profile at {}: {e}", time.to_rfc3339())))?;
-            instants.push(WindInstant {
-                time: *time,
-                profile,
-            });
+            instants.push(WindInstant { time: *time, profile });
         }
         WindSeries::new(instants).map_err(|e| self.invalid(format!("`{time_name}`: {e}")))
     }
@@ -409,11 +352,8 @@ impl Era5Reader<'_> {
         let dims: Vec<&str> = var.dimensions().iter().map(|d| d.name.as_str()).collect();
         let shape: Vec<usize> = var.dimensions().iter().map(|d| d.size as usize).collect();
         let has_expver = dims.len() == 5 && dims[1] == "expver";
-        let expected: Vec<&str> = if has_expver {
-            vec![axes[0], "expver", axes[1], axes[2], axes[3]]
-        } else {
-            axes.to_vec()
-        };
+        let expected: Vec<&str> =
+            if has_expver { vec![axes[0], "expver", axes[1], axes[2], axes[3]] } else { axes.to_vec() };
         if dims != expected {
             return Err(Era5Error::Dimensions {
                 source_name: self.source_name.to_string(),
@@ -423,16 +363,11 @@ impl Era5Reader<'_> {
             });
         }
         let data = self.values(var)?;
-        let (ne, nlat, nlon) = if has_expver {
-            (shape[1], shape[3], shape[4])
-        } else {
-            (1, shape[2], shape[3])
-        };
+        let (ne, nlat, nlon) = if has_expver { (shape[1], shape[3], shape[4]) } else { (1, shape[2], shape[3]) };
         if shape[0] != nt || shape[if has_expver { 2 } else { 1 }] != nl {
-            return Err(self.invalid(format!(
-                "`{}` has shape {shape:?}, which does not match its coordinates",
-                var.name()
-            )));
+            return Err(
+                self.invalid(format!("`{}` has shape {shape:?}, which does not match its coordinates", var.name()))
+            );
         }
         // Final ERA5 (expver 1) first, then the rest (ERA5T, expver 5).
         let mut order: Vec<usize> = (0..ne).collect();
@@ -442,9 +377,7 @@ impl Era5Reader<'_> {
                 order.sort_by_key(|&e| if codes.get(e) == Some(&1.0) { 0 } else { 1 });
             }
         }
-        let index = |t: usize, e: usize, l: usize, i: usize, j: usize| {
-            (((t * ne + e) * nl + l) * nlat + i) * nlon + j
-        };
+        let index = |t: usize, e: usize, l: usize, i: usize, j: usize| (((t * ne + e) * nl + l) * nlat + i) * nlon + j;
         let mut out = vec![vec![f64::NAN; nl]; nt];
         for (t, row) in out.iter_mut().enumerate() {
             for (l, cell) in row.iter_mut().enumerate() {
@@ -493,23 +426,11 @@ fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
         "days" | "day" | "d" => 8.64e7,
         _ => return None,
     };
-    let reference = reference
-        .trim()
-        .trim_end_matches(" UTC")
-        .trim_end_matches('Z')
-        .replace('T', " ");
-    let epoch = [
-        "%Y-%m-%d %H:%M:%S%.f",
-        "%Y-%m-%d %H:%M:%S",
-        "%Y-%m-%d %H:%M",
-    ]
-    .iter()
-    .find_map(|f| NaiveDateTime::parse_from_str(&reference, f).ok())
-    .or_else(|| {
-        NaiveDate::parse_from_str(&reference, "%Y-%m-%d")
-            .ok()
-            .and_then(|d| d.and_hms_opt(0, 0, 0))
-    })?;
+    let reference = reference.trim().trim_end_matches(" UTC").trim_end_matches('Z').replace('T', " ");
+    let epoch = ["%Y-%m-%d %H:%M:%S%.f", "%Y-%m-%d %H:%M:%S", "%Y-%m-%d %H:%M"]
+        .iter()
+        .find_map(|f| NaiveDateTime::parse_from_str(&reference, f).ok())
+        .or_else(|| NaiveDate::parse_from_str(&reference, "%Y-%m-%d").ok().and_then(|d| d.and_hms_opt(0, 0, 0)))?;
     Some((ms, epoch.and_utc()))
 }
 
@@ -520,9 +441,7 @@ mod tests {
     #[test]
     fn geopotential_to_geometric_altitude() {
         // z/g alone would be 0.47 % low at 30 km.
-        let h = geometric_altitude_m(
-            30_000.0 * STANDARD_GRAVITY_M_S2 * EARTH_RADIUS_M / (EARTH_RADIUS_M + 30_000.0),
-        );
+        let h = geometric_altitude_m(30_000.0 * STANDARD_GRAVITY_M_S2 * EARTH_RADIUS_M / (EARTH_RADIUS_M + 30_000.0));
         assert!((h - 30_000.0).abs() < 1e-6);
     }
 
@@ -543,10 +462,7 @@ mod tests {
         assert_eq!(w[0].0, 0);
         assert!((w[0].1 - 0.12).abs() < 1e-9 && (w[1].1 - 0.88).abs() < 1e-9);
         assert!(Era5Reader::weights(&[42.0, 41.75], 43.0).is_none());
-        assert_eq!(
-            Era5Reader::weights(&[41.78], 41.78).unwrap(),
-            vec![(0, 1.0)]
-        );
+        assert_eq!(Era5Reader::weights(&[41.78], 41.78).unwrap(), vec![(0, 1.0)]);
         assert_eq!(normalise_longitude(-10.0, &[340.0, 350.5]), 350.0);
     }
 }

@@ -1,4 +1,4 @@
-//! The replay as an MCAP file for Foxglove.
+//! The replay as an MCAP file for Foxglove, and the MCAP pieces the launch log shares.
 //!
 //! Channels (log time = publish time = the profile's valid time in Unix ns, sequence = instant
 //! index): `/mission/state` (JSON, every scalar, for the Plot panel), `/tether/scene`
@@ -13,12 +13,13 @@ use super::mission_state::{MissionState, TetherProfileMessage, WindProfileMessag
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
-use crate::physics::equilibrium::TetherSystem;
+use crate::physics::equilibrium::{Solution, TetherSystem};
 use crate::physics::wind::WindProfile;
+use chrono::{DateTime, Utc};
 use foxglove::messages::{
-    log, scene_entity_deletion, Color, CubePrimitive, FrameTransform, FrameTransforms,
-    LinePrimitive, Log, Point3, Pose, Quaternion, SceneEntity, SceneEntityDeletion, SceneUpdate,
-    SpherePrimitive, TextPrimitive, Timestamp, Vector3,
+    log, scene_entity_deletion, Color, CubePrimitive, FrameTransform, FrameTransforms, KeyValuePair, LinePrimitive,
+    Log, Point3, Pose, Quaternion, SceneEntity, SceneEntityDeletion, SceneUpdate, SpherePrimitive, TextPrimitive,
+    Timestamp, Vector3,
 };
 use foxglove::Encode;
 use mcap::records::{MessageHeader, Metadata};
@@ -43,6 +44,176 @@ pub enum McapLogError {
     /// Encoding a message.
     #[error("encoding a message: {0}")]
     Encode(String),
+}
+
+/// A new MCAP writer with zstd chunks, summary and indexes, and one metadata record.
+pub fn open_writer<W: Write + Seek>(
+    writer: W,
+    mut metadata: BTreeMap<String, String>,
+) -> Result<Writer<W>, McapLogError> {
+    let options = WriteOptions::new()
+        .compression(Some(Compression::Zstd))
+        .profile("")
+        .library(format!("stratotether {}", env!("CARGO_PKG_VERSION")));
+    let mut writer = options.create(writer)?;
+    metadata.insert("program".into(), format!("stratotether {}", env!("CARGO_PKG_VERSION")));
+    writer.write_metadata(&Metadata { name: "stratotether".into(), metadata })?;
+    Ok(writer)
+}
+
+/// A JSON channel on `topic` whose schema is derived from `T`.
+pub fn json_channel<T: JsonSchema, W: Write + Seek>(
+    writer: &mut Writer<W>,
+    topic: &str,
+    schema_name: &str,
+) -> Result<u16, McapLogError> {
+    let schema = serde_json::to_vec(&schemars::schema_for!(T)).map_err(|e| McapLogError::Encode(e.to_string()))?;
+    let id = writer.add_schema(schema_name, "jsonschema", &schema)?;
+    Ok(writer.add_channel(id, topic, "json", &BTreeMap::new())?)
+}
+
+/// A protobuf channel on `topic` for the Foxglove message `T`.
+pub fn protobuf_channel<T: Encode, W: Write + Seek>(writer: &mut Writer<W>, topic: &str) -> Result<u16, McapLogError> {
+    let schema = T::get_schema().ok_or_else(|| McapLogError::Encode(format!("no schema for {topic}")))?;
+    let id = writer.add_schema(&schema.name, &schema.encoding, &schema.data)?;
+    Ok(writer.add_channel(id, topic, "protobuf", &BTreeMap::new())?)
+}
+
+/// Writes one message with log time = publish time = `ns`.
+pub fn write_message<W: Write + Seek>(
+    writer: &mut Writer<W>,
+    channel: u16,
+    sequence: u32,
+    ns: u64,
+    data: &[u8],
+) -> Result<(), McapLogError> {
+    let header = MessageHeader { channel_id: channel, sequence, log_time: ns, publish_time: ns };
+    Ok(writer.write_to_known_channel(&header, data)?)
+}
+
+/// Serialises `value` as JSON for a JSON channel.
+pub fn to_json(value: &impl Serialize) -> Result<Vec<u8>, McapLogError> {
+    serde_json::to_vec(value).map_err(|e| McapLogError::Encode(e.to_string()))
+}
+
+/// Encodes a Foxglove message as protobuf.
+pub fn encode(message: &impl Encode) -> Result<Vec<u8>, McapLogError> {
+    let mut buffer = Vec::new();
+    message.encode(&mut buffer).map_err(|e| McapLogError::Encode(e.to_string()))?;
+    Ok(buffer)
+}
+
+/// A Foxglove timestamp of `ns` since the Unix epoch.
+pub fn timestamp(ns: u64) -> Timestamp {
+    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
+}
+
+/// Unix nanoseconds of `time` (0 before 1970).
+pub fn unix_ns(time: DateTime<Utc>) -> u64 {
+    time.timestamp_nanos_opt().map_or(0, |n| n.max(0) as u64)
+}
+
+fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
+    Color { r, g, b, a }
+}
+
+/// Blue (slack) through green to red (at or over the allowed tension), by `fraction` of it.
+fn tension_color(fraction: f64) -> Color {
+    let f = ((fraction - 0.5) / 0.6).clamp(0.0, 1.0);
+    if f < 0.5 {
+        color(0.1, 0.3 + 1.2 * f, 1.0 - 1.6 * f, 1.0)
+    } else {
+        color(0.1 + 1.8 * (f - 0.5), 0.9 - 1.6 * (f - 0.5), 0.2, 1.0)
+    }
+}
+
+fn pose(x: f64, y: f64, z: f64) -> Pose {
+    Pose { position: Some(Vector3 { x, y, z }), orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }) }
+}
+
+fn entity(id: &str, ns: u64) -> SceneEntity {
+    SceneEntity { timestamp: Some(timestamp(ns)), frame_id: SITE_FRAME.into(), id: id.into(), ..Default::default() }
+}
+
+/// The scene of one equilibrium in the site frame: the tether as a line strip coloured by tension
+/// (as a fraction of F_break/K_SF_design, or of its own maximum), the balloons as spheres of their
+/// gas volume's diameter and height (slack balloons are smaller), the winch. Without a solution:
+/// `failure_text`, and deletions of the tether and balloons.
+pub fn tether_scene(
+    solution: Option<&Solution>,
+    system: &TetherSystem,
+    ground_altitude_m: f64,
+    design_safety_factor: Option<f64>,
+    ns: u64,
+    failure_text: &str,
+) -> SceneUpdate {
+    let mut winch = entity("winch", ns);
+    winch.cubes.push(CubePrimitive {
+        pose: Some(pose(0.0, 0.0, 50.0)),
+        size: Some(Vector3 { x: 100.0, y: 100.0, z: 100.0 }),
+        color: Some(color(0.35, 0.35, 0.35, 1.0)),
+    });
+    let delete = |id: &str| SceneEntityDeletion {
+        timestamp: Some(timestamp(ns)),
+        r#type: scene_entity_deletion::Type::MatchingId as i32,
+        id: id.into(),
+    };
+    let Some(solution) = solution else {
+        let mut status = entity("status", ns);
+        status.texts.push(TextPrimitive {
+            pose: Some(pose(0.0, 0.0, 2_000.0)),
+            billboard: true,
+            font_size: 18.0,
+            scale_invariant: true,
+            color: Some(color(1.0, 0.2, 0.2, 1.0)),
+            text: failure_text.to_string(),
+        });
+        let deletions = ["tether", "top_balloon", "middle_balloon"].iter().map(|id| delete(id)).collect();
+        return SceneUpdate { deletions, entities: vec![winch, status] };
+    };
+    let allowed_n = design_safety_factor.map_or(solution.max_tension_n, |k| solution.breaking_force_n / k);
+    let mut tether = entity("tether", ns);
+    tether.lines.push(LinePrimitive {
+        r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
+        pose: Some(pose(0.0, 0.0, 0.0)),
+        thickness: 3.0,
+        scale_invariant: true,
+        points: solution
+            .nodes
+            .iter()
+            .map(|n| Point3 { x: n.position_enu_m.x, y: n.position_enu_m.y, z: n.position_enu_m.z - ground_altitude_m })
+            .collect(),
+        color: None,
+        colors: solution.nodes.iter().map(|n| tension_color(n.tension_n.norm() / allowed_n)).collect(),
+        indices: vec![],
+    });
+    tether
+        .metadata
+        .push(KeyValuePair { key: "max_tension_kgf".into(), value: format!("{:.1}", solution.max_tension_n / G) });
+    let balloon = |id: &str, gas_volume_m3: f64, x: f64, y: f64, z: f64| {
+        let d = diameter_m(gas_volume_m3);
+        let mut e = entity(id, ns);
+        e.spheres.push(SpherePrimitive {
+            pose: Some(pose(x, y, z + 0.3 * d)),
+            size: Some(Vector3 { x: d, y: d, z: 0.6 * d }),
+            color: Some(color(0.95, 0.95, 0.9, 0.9)),
+        });
+        e
+    };
+    let top = &solution.top_offset_m;
+    let top_z = solution.top_altitude_m - ground_altitude_m;
+    let mut entities = vec![winch, balloon("top_balloon", solution.top_load.gas_volume_m3, top.x, top.y, top_z)];
+    let mut deletions = vec![delete("status")];
+    match (&solution.middle, system.middle.is_some()) {
+        (Some(m), _) => {
+            let z = m.altitude_m - ground_altitude_m;
+            entities.push(balloon("middle_balloon", m.load.gas_volume_m3, m.offset_m.x, m.offset_m.y, z));
+        }
+        (None, true) => deletions.push(delete("middle_balloon")),
+        (None, false) => {}
+    }
+    entities.push(tether);
+    SceneUpdate { deletions, entities }
 }
 
 /// What the log records about where it came from, and what it flags.
@@ -70,6 +241,20 @@ pub struct McapInfo {
     pub theta_warning_deg: f64,
 }
 
+impl McapInfo {
+    /// The provenance as MCAP metadata.
+    pub fn metadata(&self) -> BTreeMap<String, String> {
+        BTreeMap::from([
+            ("scenario".into(), self.scenario_name.clone()),
+            ("scenario_path".into(), self.scenario_path.clone()),
+            ("scenario_toml".into(), self.scenario_toml.clone()),
+            ("wind_path".into(), self.wind_path.clone()),
+            ("wind_sha256".into(), self.wind_sha256.clone()),
+            ("notices".into(), self.notices.join("; ")),
+        ])
+    }
+}
+
 struct Channels {
     state: u16,
     scene: u16,
@@ -88,210 +273,53 @@ pub struct McapLog<W: Write + Seek> {
     messages: u64,
 }
 
-fn json_schema<T: JsonSchema>() -> Vec<u8> {
-    serde_json::to_vec(&schemars::schema_for!(T)).unwrap_or_default()
-}
-
-fn encode(message: &impl Encode) -> Result<Vec<u8>, McapLogError> {
-    let mut buffer = Vec::new();
-    message
-        .encode(&mut buffer)
-        .map_err(|e| McapLogError::Encode(e.to_string()))?;
-    Ok(buffer)
-}
-
-fn timestamp(ns: u64) -> Timestamp {
-    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
-}
-
-fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
-    Color { r, g, b, a }
-}
-
-/// Blue (slack) through green to red (at or over the allowed tension), by `fraction` of it.
-fn tension_color(fraction: f64) -> Color {
-    let f = ((fraction - 0.5) / 0.6).clamp(0.0, 1.0);
-    if f < 0.5 {
-        color(0.1, 0.3 + 1.2 * f, 1.0 - 1.6 * f, 1.0)
-    } else {
-        color(0.1 + 1.8 * (f - 0.5), 0.9 - 1.6 * (f - 0.5), 0.2, 1.0)
-    }
-}
-
-fn point(x: f64, y: f64, z: f64) -> Point3 {
-    Point3 { x, y, z }
-}
-
-fn pose(x: f64, y: f64, z: f64) -> Pose {
-    Pose {
-        position: Some(Vector3 { x, y, z }),
-        orientation: Some(Quaternion {
-            x: 0.0,
-            y: 0.0,
-            z: 0.0,
-            w: 1.0,
-        }),
-    }
-}
-
 impl<W: Write + Seek> McapLog<W> {
     /// Starts the file: header, metadata, schemas and channels.
     pub fn new(writer: W, info: McapInfo) -> Result<Self, McapLogError> {
-        let options = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
-            .profile("")
-            .library(format!("stratotether {}", env!("CARGO_PKG_VERSION")));
-        let mut writer = options.create(writer)?;
-        let mut metadata = BTreeMap::new();
-        metadata.insert(
-            "program".into(),
-            format!("stratotether {}", env!("CARGO_PKG_VERSION")),
-        );
-        metadata.insert("scenario".into(), info.scenario_name.clone());
-        metadata.insert("scenario_path".into(), info.scenario_path.clone());
-        metadata.insert("scenario_toml".into(), info.scenario_toml.clone());
-        metadata.insert("wind_path".into(), info.wind_path.clone());
-        metadata.insert("wind_sha256".into(), info.wind_sha256.clone());
-        metadata.insert("notices".into(), info.notices.join("; "));
-        writer.write_metadata(&Metadata {
-            name: "stratotether".into(),
-            metadata,
-        })?;
-
-        let json_channel = |writer: &mut Writer<W>,
-                            topic: &str,
-                            schema_name: &str,
-                            schema: Vec<u8>|
-         -> Result<u16, McapLogError> {
-            let id = writer.add_schema(schema_name, "jsonschema", &schema)?;
-            Ok(writer.add_channel(id, topic, "json", &BTreeMap::new())?)
+        let mut writer = open_writer(writer, info.metadata())?;
+        let channels = Channels {
+            state: json_channel::<MissionState, W>(&mut writer, "/mission/state", "stratotether.MissionState")?,
+            profile: json_channel::<TetherProfileMessage, W>(
+                &mut writer,
+                "/tether/profile",
+                "stratotether.TetherProfile",
+            )?,
+            wind: json_channel::<WindProfileMessage, W>(&mut writer, "/wind/profile", "stratotether.WindProfile")?,
+            scene: protobuf_channel::<SceneUpdate, W>(&mut writer, "/tether/scene")?,
+            tf: protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?,
+            events: protobuf_channel::<Log, W>(&mut writer, "/events")?,
         };
-        let state = json_channel(
-            &mut writer,
-            "/mission/state",
-            "stratotether.MissionState",
-            json_schema::<MissionState>(),
-        )?;
-        let profile = json_channel(
-            &mut writer,
-            "/tether/profile",
-            "stratotether.TetherProfile",
-            json_schema::<TetherProfileMessage>(),
-        )?;
-        let wind = json_channel(
-            &mut writer,
-            "/wind/profile",
-            "stratotether.WindProfile",
-            json_schema::<WindProfileMessage>(),
-        )?;
-        let protobuf_channel = |writer: &mut Writer<W>,
-                                topic: &str,
-                                schema: Option<foxglove::Schema>|
-         -> Result<u16, McapLogError> {
-            let schema =
-                schema.ok_or_else(|| McapLogError::Encode(format!("no schema for {topic}")))?;
-            let id = writer.add_schema(&schema.name, &schema.encoding, &schema.data)?;
-            Ok(writer.add_channel(id, topic, "protobuf", &BTreeMap::new())?)
-        };
-        let scene = protobuf_channel(&mut writer, "/tether/scene", SceneUpdate::get_schema())?;
-        let tf = protobuf_channel(&mut writer, "/tf", FrameTransforms::get_schema())?;
-        let events = protobuf_channel(&mut writer, "/events", Log::get_schema())?;
-        Ok(Self {
-            writer,
-            channels: Channels {
-                state,
-                scene,
-                tf,
-                profile,
-                wind,
-                events,
-            },
-            info,
-            event_sequence: 0,
-            messages: 0,
-        })
+        Ok(Self { writer, channels, info, event_sequence: 0, messages: 0 })
     }
 
-    fn write(
-        &mut self,
-        channel: u16,
-        sequence: u32,
-        ns: u64,
-        data: &[u8],
-    ) -> Result<(), McapLogError> {
-        let header = MessageHeader {
-            channel_id: channel,
-            sequence,
-            log_time: ns,
-            publish_time: ns,
-        };
-        self.writer.write_to_known_channel(&header, data)?;
+    fn write(&mut self, channel: u16, sequence: u32, ns: u64, data: &[u8]) -> Result<(), McapLogError> {
+        write_message(&mut self.writer, channel, sequence, ns, data)?;
         self.messages += 1;
         Ok(())
     }
 
-    fn write_json(
-        &mut self,
-        channel: u16,
-        sequence: u32,
-        ns: u64,
-        value: &impl Serialize,
-    ) -> Result<(), McapLogError> {
-        let data = serde_json::to_vec(value).map_err(|e| McapLogError::Encode(e.to_string()))?;
-        self.write(channel, sequence, ns, &data)
-    }
-
     /// Writes every channel's message for one instant.
-    pub fn write_instant(
-        &mut self,
-        record: &InstantRecord,
-        wind: &WindProfile,
-    ) -> Result<(), McapLogError> {
-        let ns = record
-            .time
-            .timestamp_nanos_opt()
-            .map_or(0, |n| n.max(0) as u64);
+    pub fn write_instant(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), McapLogError> {
+        let ns = unix_ns(record.time);
         let sequence = record.index as u32;
-        self.write_json(
-            self.channels.state,
-            sequence,
-            ns,
-            &MissionState::new(record),
-        )?;
-        let scene = encode(&self.scene(record, ns))?;
-        self.write(self.channels.scene, sequence, ns, &scene)?;
+        self.write(self.channels.state, sequence, ns, &to_json(&MissionState::new(record))?)?;
+        let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
+        let info = &self.info;
+        let scene =
+            tether_scene(record.solution(), &info.system, info.ground_altitude_m, info.design_safety_factor, ns, &text);
+        self.write(self.channels.scene, sequence, ns, &encode(&scene)?)?;
         let tf = FrameTransforms {
             transforms: vec![FrameTransform {
                 timestamp: Some(timestamp(ns)),
                 parent_frame_id: WORLD_FRAME.into(),
                 child_frame_id: SITE_FRAME.into(),
-                translation: Some(Vector3 {
-                    x: 0.0,
-                    y: 0.0,
-                    z: self.info.ground_altitude_m,
-                }),
-                rotation: Some(Quaternion {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                    w: 1.0,
-                }),
+                translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.info.ground_altitude_m }),
+                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
             }],
         };
-        let tf = encode(&tf)?;
-        self.write(self.channels.tf, sequence, ns, &tf)?;
-        self.write_json(
-            self.channels.profile,
-            sequence,
-            ns,
-            &TetherProfileMessage::new(record),
-        )?;
-        self.write_json(
-            self.channels.wind,
-            sequence,
-            ns,
-            &WindProfileMessage::new(record, wind),
-        )?;
+        self.write(self.channels.tf, sequence, ns, &encode(&tf)?)?;
+        self.write(self.channels.profile, sequence, ns, &to_json(&TetherProfileMessage::new(record))?)?;
+        self.write(self.channels.wind, sequence, ns, &to_json(&WindProfileMessage::new(record, wind))?)?;
         for (level, message) in self.events(record) {
             let log = Log {
                 timestamp: Some(timestamp(ns)),
@@ -301,10 +329,9 @@ impl<W: Write + Seek> McapLog<W> {
                 file: String::new(),
                 line: 0,
             };
-            let data = encode(&log)?;
             let sequence = self.event_sequence;
             self.event_sequence += 1;
-            self.write(self.channels.events, sequence, ns, &data)?;
+            self.write(self.channels.events, sequence, ns, &encode(&log)?)?;
         }
         Ok(())
     }
@@ -318,152 +345,17 @@ impl<W: Write + Seek> McapLog<W> {
         if let Some(s) = record.solution() {
             if let Some(design) = self.info.design_safety_factor {
                 if s.safety_factor() < design {
-                    events.push((
-                        log::Level::Warning,
-                        format!(
-                            "{time}: K_SF {:.3} below the design {design}",
-                            s.safety_factor()
-                        ),
-                    ));
+                    let message = format!("{time}: K_SF {:.3} below the design {design}", s.safety_factor());
+                    events.push((log::Level::Warning, message));
                 }
             }
             if s.ground_angle_deg() < self.info.theta_warning_deg {
-                events.push((
-                    log::Level::Warning,
-                    format!(
-                        "{time}: θ(h_gnd) {:.1}° below {}°",
-                        s.ground_angle_deg(),
-                        self.info.theta_warning_deg
-                    ),
-                ));
+                let message =
+                    format!("{time}: θ(h_gnd) {:.1}° below {}°", s.ground_angle_deg(), self.info.theta_warning_deg);
+                events.push((log::Level::Warning, message));
             }
         }
         events
-    }
-
-    fn entity(&self, id: &str, ns: u64) -> SceneEntity {
-        SceneEntity {
-            timestamp: Some(timestamp(ns)),
-            frame_id: SITE_FRAME.into(),
-            id: id.into(),
-            ..Default::default()
-        }
-    }
-
-    fn scene(&self, record: &InstantRecord, ns: u64) -> SceneUpdate {
-        let ground = self.info.ground_altitude_m;
-        let mut winch = self.entity("winch", ns);
-        winch.cubes.push(CubePrimitive {
-            pose: Some(pose(0.0, 0.0, 50.0)),
-            size: Some(Vector3 {
-                x: 100.0,
-                y: 100.0,
-                z: 100.0,
-            }),
-            color: Some(color(0.35, 0.35, 0.35, 1.0)),
-        });
-        let Some(solution) = record.solution() else {
-            let mut status = self.entity("status", ns);
-            status.texts.push(TextPrimitive {
-                pose: Some(pose(0.0, 0.0, 2_000.0)),
-                billboard: true,
-                font_size: 18.0,
-                scale_invariant: true,
-                color: Some(color(1.0, 0.2, 0.2, 1.0)),
-                text: record
-                    .failure()
-                    .map_or(String::new(), |f| format!("cannot hold: {f}")),
-            });
-            let deletions = ["tether", "top_balloon", "middle_balloon"]
-                .iter()
-                .map(|id| SceneEntityDeletion {
-                    timestamp: Some(timestamp(ns)),
-                    r#type: scene_entity_deletion::Type::MatchingId as i32,
-                    id: id.to_string(),
-                })
-                .collect();
-            return SceneUpdate {
-                deletions,
-                entities: vec![winch, status],
-            };
-        };
-        let allowed_n = self
-            .info
-            .design_safety_factor
-            .map_or(solution.max_tension_n, |k| solution.breaking_force_n / k);
-        let mut tether = self.entity("tether", ns);
-        tether.lines.push(LinePrimitive {
-            r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
-            pose: Some(pose(0.0, 0.0, 0.0)),
-            thickness: 3.0,
-            scale_invariant: true,
-            points: solution
-                .nodes
-                .iter()
-                .map(|n| {
-                    point(
-                        n.position_enu_m.x,
-                        n.position_enu_m.y,
-                        n.position_enu_m.z - ground,
-                    )
-                })
-                .collect(),
-            color: None,
-            colors: solution
-                .nodes
-                .iter()
-                .map(|n| tension_color(n.tension_n.norm() / allowed_n))
-                .collect(),
-            indices: vec![],
-        });
-        tether.metadata.push(foxglove::messages::KeyValuePair {
-            key: "max_tension_kgf".into(),
-            value: format!("{:.1}", solution.max_tension_n / G),
-        });
-        let balloon = |id: &str, volume_m3: f64, x: f64, y: f64, z: f64| {
-            let d = diameter_m(volume_m3);
-            let mut e = self.entity(id, ns);
-            e.spheres.push(SpherePrimitive {
-                pose: Some(pose(x, y, z + 0.3 * d)),
-                size: Some(Vector3 {
-                    x: d,
-                    y: d,
-                    z: 0.6 * d,
-                }),
-                color: Some(color(0.95, 0.95, 0.9, 0.9)),
-            });
-            e
-        };
-        let top = &self.info.system.top;
-        let mut entities = vec![
-            winch,
-            balloon(
-                "top_balloon",
-                top.volume_m3,
-                solution.top_offset_m.x,
-                solution.top_offset_m.y,
-                solution.top_altitude_m - ground,
-            ),
-        ];
-        if let (Some(state), Some(middle)) = (&solution.middle, &self.info.system.middle) {
-            entities.push(balloon(
-                "middle_balloon",
-                middle.balloon.volume_m3,
-                state.offset_m.x,
-                state.offset_m.y,
-                state.altitude_m - ground,
-            ));
-        }
-        entities.push(tether);
-        let deletions = vec![SceneEntityDeletion {
-            timestamp: Some(timestamp(ns)),
-            r#type: scene_entity_deletion::Type::MatchingId as i32,
-            id: "status".into(),
-        }];
-        SceneUpdate {
-            deletions,
-            entities,
-        }
     }
 
     /// Messages written so far.

@@ -132,9 +132,8 @@ impl TetherProfileMessage {
     /// The profile of `record` (empty arrays if it failed).
     pub fn new(record: &InstantRecord) -> Self {
         let nodes = record.solution().map_or(&[][..], |s| &s.nodes[..]);
-        let column = |f: &dyn Fn(&crate::physics::equilibrium::TetherNode) -> f64| {
-            nodes.iter().map(f).collect::<Vec<f64>>()
-        };
+        let column =
+            |f: &dyn Fn(&crate::physics::equilibrium::TetherNode) -> f64| nodes.iter().map(f).collect::<Vec<f64>>();
         Self {
             time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
             arc_length_m: column(&|n| n.arc_length_m),
@@ -178,11 +177,7 @@ impl WindProfileMessage {
             u_m_s: u.to_vec(),
             v_m_s: v.to_vec(),
             speed_m_s: profile.speeds_m_s(),
-            direction_deg: u
-                .iter()
-                .zip(v)
-                .map(|(u, v)| wind_direction_deg(*u, *v))
-                .collect(),
+            direction_deg: u.iter().zip(v).map(|(u, v)| wind_direction_deg(*u, *v)).collect(),
             temperature_k: profile.thermo().map(|t| t.temperature_k.clone()),
             pressure_pa: profile.thermo().map(|t| t.pressure_pa.clone()),
         }

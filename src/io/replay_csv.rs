@@ -14,9 +14,7 @@ pub struct ReplayCsv<W: Write> {
 impl<W: Write> ReplayCsv<W> {
     /// A log writing to `writer`; the header comes with the first row.
     pub fn new(writer: W) -> Self {
-        Self {
-            writer: csv::Writer::from_writer(writer),
-        }
+        Self { writer: csv::Writer::from_writer(writer) }
     }
 
     /// Flushes what was written.

@@ -71,30 +71,15 @@ struct Layout {
     thermo: Option<(usize, usize)>,
 }
 
-const KNOWN: [&str; 8] = [
-    "time",
-    "altitude_m",
-    "u_m_s",
-    "v_m_s",
-    "speed_m_s",
-    "direction_deg",
-    "temperature_k",
-    "pressure_pa",
-];
+const KNOWN: [&str; 8] =
+    ["time", "altitude_m", "u_m_s", "v_m_s", "speed_m_s", "direction_deg", "temperature_k", "pressure_pa"];
 
 fn layout(header: &csv::StringRecord, source_name: &str) -> Result<Layout, WindCsvError> {
     let line = header.position().map_or(1, |p| p.line());
-    let bad = |message: String| WindCsvError::Header {
-        source_name: source_name.to_string(),
-        line,
-        message,
-    };
+    let bad = |message: String| WindCsvError::Header { source_name: source_name.to_string(), line, message };
     for (i, name) in header.iter().enumerate() {
         if !KNOWN.contains(&name) {
-            return Err(bad(format!(
-                "unknown column `{name}` (known: {})",
-                KNOWN.join(", ")
-            )));
+            return Err(bad(format!("unknown column `{name}` (known: {})", KNOWN.join(", "))));
         }
         if header.iter().take(i).any(|n| n == name) {
             return Err(bad(format!("column `{name}` appears twice")));
@@ -103,35 +88,17 @@ fn layout(header: &csv::StringRecord, source_name: &str) -> Result<Layout, WindC
     let find = |name: &str| header.iter().position(|n| n == name);
     let require = |name: &str| find(name).ok_or_else(|| bad(format!("missing column `{name}`")));
     let (time, altitude) = (require("time")?, require("altitude_m")?);
-    let wind = match (
-        find("u_m_s"),
-        find("v_m_s"),
-        find("speed_m_s"),
-        find("direction_deg"),
-    ) {
+    let wind = match (find("u_m_s"), find("v_m_s"), find("speed_m_s"), find("direction_deg")) {
         (Some(u), Some(v), None, None) => WindColumns::Components { u, v },
         (None, None, Some(speed), Some(direction)) => WindColumns::Polar { speed, direction },
-        _ => {
-            return Err(bad(
-                "give the wind as either `u_m_s,v_m_s` or `speed_m_s,direction_deg`".into(),
-            ))
-        }
+        _ => return Err(bad("give the wind as either `u_m_s,v_m_s` or `speed_m_s,direction_deg`".into())),
     };
     let thermo = match (find("temperature_k"), find("pressure_pa")) {
         (Some(t), Some(p)) => Some((t, p)),
         (None, None) => None,
-        _ => {
-            return Err(bad(
-                "give both `temperature_k` and `pressure_pa`, or neither".into(),
-            ))
-        }
+        _ => return Err(bad("give both `temperature_k` and `pressure_pa`, or neither".into())),
     };
-    Ok(Layout {
-        time,
-        altitude,
-        wind,
-        thermo,
-    })
+    Ok(Layout { time, altitude, wind, thermo })
 }
 
 #[derive(Default)]
@@ -150,70 +117,38 @@ impl Group {
         let err = |e: crate::physics::wind::WindProfileError| WindCsvError::Row {
             source_name: source_name.to_string(),
             line: self.first_line,
-            message: format!(
-                "profile at {}: {e}",
-                self.time.map_or(String::new(), |t| t.to_rfc3339())
-            ),
+            message: format!("profile at {}: {e}", self.time.map_or(String::new(), |t| t.to_rfc3339())),
         };
         let mut profile = match layout.wind {
             WindColumns::Components { .. } => WindProfile::new(self.altitude, self.a, self.b),
-            WindColumns::Polar { .. } => {
-                WindProfile::from_speed_direction(self.altitude, &self.a, &self.b)
-            }
+            WindColumns::Polar { .. } => WindProfile::from_speed_direction(self.altitude, &self.a, &self.b),
         }
         .map_err(err)?;
         if layout.thermo.is_some() {
-            profile = profile
-                .with_thermo(self.temperature, self.pressure)
-                .map_err(err)?;
+            profile = profile.with_thermo(self.temperature, self.pressure).map_err(err)?;
         }
-        Ok(WindInstant {
-            time: self.time.unwrap_or_default(),
-            profile,
-        })
+        Ok(WindInstant { time: self.time.unwrap_or_default(), profile })
     }
 }
 
 /// Reads a wind series CSV file from `path`.
 pub fn read_wind_csv_path(path: &Path) -> Result<(WindSeries, Vec<String>), WindCsvError> {
     let source_name = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|error| WindCsvError::Io {
-        source_name: source_name.clone(),
-        error,
-    })?;
+    let file =
+        std::fs::File::open(path).map_err(|error| WindCsvError::Io { source_name: source_name.clone(), error })?;
     read_wind_csv(std::io::BufReader::new(file), &source_name)
 }
 
 /// Reads a wind series from `reader`; returns it with the file's `#` comment lines.
-pub fn read_wind_csv(
-    mut reader: impl Read,
-    source_name: &str,
-) -> Result<(WindSeries, Vec<String>), WindCsvError> {
+pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSeries, Vec<String>), WindCsvError> {
     let name = || source_name.to_string();
     let mut text = String::new();
-    reader
-        .read_to_string(&mut text)
-        .map_err(|error| WindCsvError::Io {
-            source_name: name(),
-            error,
-        })?;
-    let comments: Vec<String> = text
-        .lines()
-        .filter_map(|l| l.trim_start().strip_prefix('#'))
-        .map(|c| c.trim().to_string())
-        .collect();
-    let mut csv = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let header = csv
-        .headers()
-        .map_err(|e| WindCsvError::Row {
-            source_name: name(),
-            line: 1,
-            message: e.to_string(),
-        })?
-        .clone();
+    reader.read_to_string(&mut text).map_err(|error| WindCsvError::Io { source_name: name(), error })?;
+    let comments: Vec<String> =
+        text.lines().filter_map(|l| l.trim_start().strip_prefix('#')).map(|c| c.trim().to_string()).collect();
+    let mut csv = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
+    let header =
+        csv.headers().map_err(|e| WindCsvError::Row { source_name: name(), line: 1, message: e.to_string() })?.clone();
     let layout = layout(&header, source_name)?;
 
     let mut instants: Vec<WindInstant> = Vec::new();
@@ -222,51 +157,32 @@ pub fn read_wind_csv(
         let record = record.map_err(|e| {
             let line = e.position().map_or(0, |p| p.line());
             let message = match e.kind() {
-                csv::ErrorKind::UnequalLengths {
-                    expected_len, len, ..
-                } => format!("expected {expected_len} fields, found {len}"),
+                csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
+                    format!("expected {expected_len} fields, found {len}")
+                }
                 _ => e.to_string(),
             };
-            WindCsvError::Row {
-                source_name: name(),
-                line,
-                message,
-            }
+            WindCsvError::Row { source_name: name(), line, message }
         })?;
         let line = record.position().map_or(0, |p| p.line());
-        let row_error = |message: String| WindCsvError::Row {
-            source_name: name(),
-            line,
-            message,
-        };
+        let row_error = |message: String| WindCsvError::Row { source_name: name(), line, message };
         let field = |i: usize| record.get(i).unwrap_or("");
         let number = |i: usize, column: &str| {
             field(i)
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    row_error(format!(
-                        "`{column}` = `{}` is not a finite number",
-                        field(i)
-                    ))
-                })
+                .ok_or_else(|| row_error(format!("`{column}` = `{}` is not a finite number", field(i))))
         };
         let time = DateTime::parse_from_rfc3339(field(layout.time))
             .map(|t| t.with_timezone(&Utc))
-            .map_err(|e| {
-                row_error(format!(
-                    "`time` = `{}` is not an RFC 3339 time ({e})",
-                    field(layout.time)
-                ))
-            })?;
+            .map_err(|e| row_error(format!("`time` = `{}` is not an RFC 3339 time ({e})", field(layout.time))))?;
         let altitude = number(layout.altitude, "altitude_m")?;
         let (a, b) = match layout.wind {
             WindColumns::Components { u, v } => (number(u, "u_m_s")?, number(v, "v_m_s")?),
-            WindColumns::Polar { speed, direction } => (
-                number(speed, "speed_m_s")?,
-                number(direction, "direction_deg")?,
-            ),
+            WindColumns::Polar { speed, direction } => {
+                (number(speed, "speed_m_s")?, number(direction, "direction_deg")?)
+            }
         };
         if group.time != Some(time) {
             if let Some(previous) = group.time {
@@ -276,7 +192,11 @@ pub fn read_wind_csv(
                     } else {
                         "goes back"
                     };
-                    return Err(row_error(format!("time {} {what} after {} (rows of one time must be contiguous, times increasing)", time.to_rfc3339(), previous.to_rfc3339())));
+                    return Err(row_error(format!(
+                        "time {} {what} after {} (rows of one time must be contiguous, times increasing)",
+                        time.to_rfc3339(),
+                        previous.to_rfc3339()
+                    )));
                 }
                 instants.push(std::mem::take(&mut group).finish(&layout, source_name)?);
             }
@@ -299,9 +219,7 @@ pub fn read_wind_csv(
         }
     }
     if group.time.is_none() {
-        return Err(WindCsvError::Empty {
-            source_name: name(),
-        });
+        return Err(WindCsvError::Empty { source_name: name() });
     }
     instants.push(group.finish(&layout, source_name)?);
     let series = WindSeries::new(instants).map_err(|e| WindCsvError::Row {
@@ -314,19 +232,12 @@ pub fn read_wind_csv(
 
 /// Writes `series` in the long format with `u_m_s`,`v_m_s` (and `temperature_k`,`pressure_pa`
 /// when every profile has them), after `comments` as `#` lines.
-pub fn write_wind_csv(
-    writer: impl Write,
-    series: &WindSeries,
-    comments: &[String],
-) -> Result<(), csv::Error> {
+pub fn write_wind_csv(writer: impl Write, series: &WindSeries, comments: &[String]) -> Result<(), csv::Error> {
     let mut writer = writer;
     for c in comments {
         writeln!(writer, "# {c}")?;
     }
-    let thermo = series
-        .instants()
-        .iter()
-        .all(|i| i.profile.thermo().is_some());
+    let thermo = series.instants().iter().all(|i| i.profile.thermo().is_some());
     let mut csv = csv::Writer::from_writer(writer);
     let mut header = vec!["time", "altitude_m", "u_m_s", "v_m_s"];
     if thermo {
@@ -337,12 +248,7 @@ pub fn write_wind_csv(
         let time = instant.time.to_rfc3339_opts(SecondsFormat::AutoSi, true);
         let p = &instant.profile;
         for (k, altitude) in p.altitudes_m().iter().enumerate() {
-            let mut row = vec![
-                time.clone(),
-                altitude.to_string(),
-                p.u_m_s()[k].to_string(),
-                p.v_m_s()[k].to_string(),
-            ];
+            let mut row = vec![time.clone(), altitude.to_string(), p.u_m_s()[k].to_string(), p.v_m_s()[k].to_string()];
             if let (true, Some(t)) = (thermo, p.thermo()) {
                 row.push(t.temperature_k[k].to_string());
                 row.push(t.pressure_pa[k].to_string());
@@ -382,9 +288,7 @@ mod tests {
     }
 
     fn message(text: &str) -> String {
-        read_wind_csv(text.as_bytes(), "w.csv")
-            .unwrap_err()
-            .to_string()
+        read_wind_csv(text.as_bytes(), "w.csv").unwrap_err().to_string()
     }
 
     #[test]
@@ -397,10 +301,7 @@ mod tests {
             "w.csv: line 1: give the wind as either `u_m_s,v_m_s` or `speed_m_s,direction_deg`"
         );
         assert_eq!(message("time,altitude_m,u_m_s,v_m_s,wind\n"), "w.csv: line 1: unknown column `wind` (known: time, altitude_m, u_m_s, v_m_s, speed_m_s, direction_deg, temperature_k, pressure_pa)");
-        assert_eq!(
-            message(&format!("{h}2019-07-01T00:00:00Z,0,1\n")),
-            "w.csv: line 2: expected 4 fields, found 3"
-        );
+        assert_eq!(message(&format!("{h}2019-07-01T00:00:00Z,0,1\n")), "w.csv: line 2: expected 4 fields, found 3");
         assert_eq!(
             message(&format!("{h}2019-07-01T00:00:00Z,0,x,1\n")),
             "w.csv: line 2: `u_m_s` = `x` is not a finite number"
@@ -416,7 +317,12 @@ mod tests {
             "w.csv: line 3: altitude 50 m does not increase on 100 m within time 2019-07-01T00:00:00+00:00"
         );
         let back = format!("{h}2019-07-01T06:00:00Z,0,1,1\n2019-07-01T06:00:00Z,9,1,1\n2019-07-01T00:00:00Z,0,1,1\n");
-        assert!(message(&back).starts_with("w.csv: line 4: time 2019-07-01T00:00:00+00:00 goes back after 2019-07-01T06:00:00+00:00"), "{}", message(&back));
+        assert!(
+            message(&back)
+                .starts_with("w.csv: line 4: time 2019-07-01T00:00:00+00:00 goes back after 2019-07-01T06:00:00+00:00"),
+            "{}",
+            message(&back)
+        );
         let again = format!("{h}2019-07-01T00:00:00Z,0,1,1\n2019-07-01T00:00:00Z,9,1,1\n2019-07-01T06:00:00Z,0,1,1\n2019-07-01T06:00:00Z,9,1,1\n2019-07-01T00:00:00Z,0,1,1\n");
         assert!(
             message(&again).contains("line 6: time 2019-07-01T00:00:00+00:00 appears again"),

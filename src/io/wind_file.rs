@@ -24,25 +24,16 @@ pub enum WindFileError {
 /// Whether `path` names a NetCDF file (by its extension).
 pub fn is_netcdf(path: &Path) -> bool {
     matches!(
-        path.extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref(),
+        path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref(),
         Some("nc" | "nc4" | "netcdf" | "cdf")
     )
 }
 
 /// Reads the series in `path` (CSV, or NetCDF at `site`), with the CSV's comment lines.
-pub fn read_wind_series(
-    path: &Path,
-    site: Option<&Era5Site>,
-) -> Result<(WindSeries, Vec<String>), WindFileError> {
+pub fn read_wind_series(path: &Path, site: Option<&Era5Site>) -> Result<(WindSeries, Vec<String>), WindFileError> {
     if is_netcdf(path) {
         let site = site.ok_or_else(|| WindFileError::NoSite(path.display().to_string()))?;
-        Ok((
-            read_era5_path(path, site)?,
-            vec![format!("ERA5 pressure levels from {}", path.display())],
-        ))
+        Ok((read_era5_path(path, site)?, vec![format!("ERA5 pressure levels from {}", path.display())]))
     } else {
         Ok(read_wind_csv_path(path)?)
     }

@@ -53,12 +53,7 @@ pub struct ReplaySettings {
 
 impl Default for ReplaySettings {
     fn default() -> Self {
-        Self {
-            leakage: true,
-            density: DensitySource::Standard,
-            solver: SolverSettings::default(),
-            batch_size: 64,
-        }
+        Self { leakage: true, density: DensitySource::Standard, solver: SolverSettings::default(), batch_size: 64 }
     }
 }
 
@@ -140,10 +135,7 @@ pub struct Range {
 
 impl Range {
     fn empty() -> Self {
-        Self {
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-        }
+        Self { min: f64::INFINITY, max: f64::NEG_INFINITY }
     }
 
     fn add(&mut self, value: f64) {
@@ -235,10 +227,7 @@ pub fn replay(
                 }
                 let environment = Environment::new(&instant.profile, settings.density)?;
                 let air = environment.air(mission.target_altitude_m);
-                let top_net_lift_n = system
-                    .top
-                    .load(&air, &environment.wind_m_s(mission.target_altitude_m))
-                    .net_lift_n;
+                let top_net_lift_n = system.top.load(&air, &environment.wind_m_s(mission.target_altitude_m)).net_lift_n;
                 let outcome = solve_equilibrium(
                     &system,
                     &environment,
@@ -271,10 +260,7 @@ pub fn replay(
             for observer in observers.iter_mut() {
                 observer
                     .record(&record, &instant.profile)
-                    .map_err(|error| ReplayError::Observer {
-                        delivered: summary.delivered,
-                        error,
-                    })?;
+                    .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
             }
             summarise(&mut summary, mission, &record);
         }
@@ -290,17 +276,11 @@ fn summarise(summary: &mut ReplaySummary, mission: &Mission, record: &InstantRec
     summary.top_net_lift_n.1 = record.top_net_lift_n;
     summary.helium_lost_kg = (
         mission.system.top.helium_mass_kg - record.top_helium_kg,
-        mission
-            .system
-            .middle
-            .map_or(0.0, |m| m.balloon.helium_mass_kg)
-            - record.middle_helium_kg.unwrap_or(0.0),
+        mission.system.middle.map_or(0.0, |m| m.balloon.helium_mass_kg) - record.middle_helium_kg.unwrap_or(0.0),
     );
     match &record.outcome {
         SolveOutcome::Held(s) => {
-            summary
-                .max_tension_kgf
-                .add(s.max_tension_n / STANDARD_GRAVITY_M_S2);
+            summary.max_tension_kgf.add(s.max_tension_n / STANDARD_GRAVITY_M_S2);
             summary.ksf.add(s.safety_factor());
             summary.theta_ground_deg.add(s.ground_angle_deg());
             summary.tether_length_m.add(s.tether_length_m);
@@ -311,11 +291,6 @@ fn summarise(summary: &mut ReplaySummary, mission: &Mission, record: &InstantRec
         SolveOutcome::CannotHold(f) => summary.failed.push((record.time, *f)),
     }
     if let Some(rate) = record.payout_rate_m_per_h {
-        summary.max_payout_rate_m_per_h = Some(
-            summary
-                .max_payout_rate_m_per_h
-                .unwrap_or(0.0)
-                .max(rate.abs()),
-        );
+        summary.max_payout_rate_m_per_h = Some(summary.max_payout_rate_m_per_h.unwrap_or(0.0).max(rate.abs()));
     }
 }

@@ -123,10 +123,7 @@ pub struct Dopri5 {
 impl Dopri5 {
     /// A stepper with `tolerances`, trying `initial_step` first.
     pub fn new(tolerances: Tolerances, initial_step: f64) -> Self {
-        Self {
-            tolerances,
-            next_step: initial_step,
-        }
+        Self { tolerances, next_step: initial_step }
     }
 
     /// The step size the controller will try next.
@@ -166,26 +163,15 @@ impl Dopri5 {
             let err = self.error_norm(&step, &error);
             let finite = err.is_finite() && step.y1.iter().all(|v| v.is_finite());
             if finite && err <= 1.0 {
-                let growth = if err == 0.0 {
-                    MAX_GROWTH
-                } else {
-                    (SAFETY * err.powf(-0.2)).clamp(MAX_SHRINK, MAX_GROWTH)
-                };
+                let growth =
+                    if err == 0.0 { MAX_GROWTH } else { (SAFETY * err.powf(-0.2)).clamp(MAX_SHRINK, MAX_GROWTH) };
                 let growth = if rejected { growth.min(1.0) } else { growth };
                 // A step cut short by `max_step` says nothing about the step the controller wants.
-                self.next_step = if h < self.next_step {
-                    self.next_step.max(h * growth)
-                } else {
-                    h * growth
-                };
+                self.next_step = if h < self.next_step { self.next_step.max(h * growth) } else { h * growth };
                 return Ok(step);
             }
             rejected = true;
-            let shrink = if finite {
-                (SAFETY * err.powf(-0.2)).clamp(MAX_SHRINK, 1.0)
-            } else {
-                MAX_SHRINK
-            };
+            let shrink = if finite { (SAFETY * err.powf(-0.2)).clamp(MAX_SHRINK, 1.0) } else { MAX_SHRINK };
             h *= shrink;
             self.next_step = h;
         }
@@ -205,49 +191,31 @@ impl Dopri5 {
         let k2 = system.derivative(s + C2 * h, &stage(&[(A21, k1)]));
         let k3 = system.derivative(s + C3 * h, &stage(&[(A31, k1), (A32, &k2)]));
         let k4 = system.derivative(s + C4 * h, &stage(&[(A41, k1), (A42, &k2), (A43, &k3)]));
-        let k5 = system.derivative(
-            s + C5 * h,
-            &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-        );
-        let k6 = system.derivative(
-            s + h,
-            &stage(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        );
+        let k5 = system.derivative(s + C5 * h, &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+        let k6 = system.derivative(s + h, &stage(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
         let y1 = stage(&[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
         let k7 = system.derivative(s + h, &y1);
 
         let mut error = [0.0; N];
         let mut dense = [[0.0; N]; 4];
         for i in 0..N {
-            error[i] =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            error[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             let r2 = y1[i] - y[i];
             let r3 = h * k1[i] - r2;
             dense[0][i] = r2;
             dense[1][i] = r3;
             dense[2][i] = r2 - h * k7[i] - r3;
-            dense[3][i] =
-                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            dense[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
-        (
-            Step {
-                s0: s,
-                h,
-                y0: *y,
-                y1,
-                dy1: k7,
-                dense,
-            },
-            error,
-        )
+        (Step { s0: s, h, y0: *y, y1, dy1: k7, dense }, error)
     }
 
     /// RMS of the error relative to atol + rtol·max(|y0|, |y1|).
     fn error_norm<const N: usize>(&self, step: &Step<N>, error: &[f64; N]) -> f64 {
         let sum: f64 = (0..N)
             .map(|i| {
-                let scale = self.tolerances.absolute
-                    + self.tolerances.relative * step.y0[i].abs().max(step.y1[i].abs());
+                let scale =
+                    self.tolerances.absolute + self.tolerances.relative * step.y0[i].abs().max(step.y1[i].abs());
                 (error[i] / scale).powi(2)
             })
             .sum();
@@ -269,13 +237,7 @@ mod tests {
     }
 
     fn integrate(relative: f64, end: f64) -> ([f64; 2], usize) {
-        let mut stepper = Dopri5::new(
-            Tolerances {
-                relative,
-                absolute: relative,
-            },
-            0.1,
-        );
+        let mut stepper = Dopri5::new(Tolerances { relative, absolute: relative }, 0.1);
         let (mut s, mut y) = (0.0, [0.0, 1.0]);
         let mut dy = Oscillator.derivative(s, &y);
         let mut steps = 0;
@@ -334,13 +296,7 @@ mod tests {
                 [y[0] * y[0]]
             }
         }
-        let mut stepper = Dopri5::new(
-            Tolerances {
-                relative: 1e-8,
-                absolute: 1e-8,
-            },
-            0.1,
-        );
+        let mut stepper = Dopri5::new(Tolerances { relative: 1e-8, absolute: 1e-8 }, 0.1);
         let (mut s, mut y) = (0.0, [1.0]);
         let mut dy = Blowup.derivative(s, &y);
         let result = loop {

@@ -29,12 +29,7 @@ pub enum RootError {
 }
 
 /// A root of `f` in [a, b] to within `x_tolerance` (absolute), given f(a)·f(b) ≤ 0.
-pub fn brent(
-    mut f: impl FnMut(f64) -> f64,
-    a: f64,
-    b: f64,
-    x_tolerance: f64,
-) -> Result<f64, RootError> {
+pub fn brent(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tolerance: f64) -> Result<f64, RootError> {
     let (mut a, mut b) = (a, b);
     let (mut fa, mut fb) = (f(a), f(b));
     if !fa.is_finite() {
@@ -132,13 +127,7 @@ mod tests {
 
     #[test]
     fn reports_a_missing_bracket() {
-        assert!(matches!(
-            brent(|x| x * x + 1.0, -1.0, 1.0, 1e-9),
-            Err(RootError::NotBracketed { .. })
-        ));
-        assert!(matches!(
-            brent(|_| f64::NAN, -1.0, 1.0, 1e-9),
-            Err(RootError::NotFinite { .. })
-        ));
+        assert!(matches!(brent(|x| x * x + 1.0, -1.0, 1.0, 1e-9), Err(RootError::NotBracketed { .. })));
+        assert!(matches!(brent(|_| f64::NAN, -1.0, 1.0, 1e-9), Err(RootError::NotFinite { .. })));
     }
 }

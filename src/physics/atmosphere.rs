@@ -111,13 +111,7 @@ pub fn us1976_pressure_pa(altitude_m: f64) -> f64 {
 
 /// Geometric altitude, m, at which the US-1976 pressure is `pressure_pa` (between −1 and 86 km).
 pub fn us1976_altitude_of_pressure_m(pressure_pa: f64) -> f64 {
-    crate::numerics::roots::brent(
-        |h| us1976_pressure_pa(h) - pressure_pa,
-        -1_000.0,
-        86_000.0,
-        1e-6,
-    )
-    .unwrap_or(f64::NAN)
+    crate::numerics::roots::brent(|h| us1976_pressure_pa(h) - pressure_pa, -1_000.0, 86_000.0, 1e-6).unwrap_or(f64::NAN)
 }
 
 /// The standard air state (paper density, US-1976 temperature and pressure) at `altitude_m`.
@@ -144,13 +138,8 @@ mod tests {
     use approx::assert_relative_eq;
 
     /// (altitude m, paper density kg/m³ evaluated by hand from MODEL.md §2).
-    const PAPER_DENSITY: [(f64, f64); 5] = [
-        (0.0, 1.225),
-        (11_000.0, 0.363_905),
-        (11_000.000_001, 0.3672),
-        (20_000.0, 0.088_829),
-        (30_000.0, 0.018_189),
-    ];
+    const PAPER_DENSITY: [(f64, f64); 5] =
+        [(0.0, 1.225), (11_000.0, 0.363_905), (11_000.000_001, 0.3672), (20_000.0, 0.088_829), (30_000.0, 0.018_189)];
 
     /// (geometric altitude m, temperature K, pressure Pa) from the published US-1976 tables.
     const US1976: [(f64, f64, f64); 4] = [
@@ -188,33 +177,22 @@ mod tests {
     #[test]
     fn pressure_altitude_inverts_pressure() {
         for h in [0.0, 1440.0, 20_000.0, 31_000.0] {
-            assert_relative_eq!(
-                us1976_altitude_of_pressure_m(us1976_pressure_pa(h)),
-                h,
-                epsilon = 1e-4
-            );
+            assert_relative_eq!(us1976_altitude_of_pressure_m(us1976_pressure_pa(h)), h, epsilon = 1e-4);
         }
     }
 
     #[test]
     fn paper_density_is_close_to_ideal_gas_us1976() {
         // The paper's fit differs from p/(R·T) by less than 2 % up to 32 km.
-        for h in [
-            0.0, 5_000.0, 11_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0,
-        ] {
-            let ideal =
-                us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h));
+        for h in [0.0, 5_000.0, 11_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0] {
+            let ideal = us1976_pressure_pa(h) / (DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h));
             assert_relative_eq!(paper_density_kg_m3(h), ideal, max_relative = 0.02);
         }
     }
 
     #[test]
     fn helium_ratio_and_density() {
-        assert_relative_eq!(
-            HELIUM_TO_AIR_MOLAR_MASS_RATIO,
-            0.138_190,
-            max_relative = 1e-5
-        );
+        assert_relative_eq!(HELIUM_TO_AIR_MOLAR_MASS_RATIO, 0.138_190, max_relative = 1e-5);
         let air = standard_air(30_000.0);
         let plain = helium_density_kg_m3(&air, 0.0, air.temperature_k);
         assert_relative_eq!(plain, 0.138_190 * air.density_kg_m3, max_relative = 1e-5);

@@ -47,11 +47,7 @@ pub fn envelope_area_m2(volume_m3: f64) -> f64 {
 /// Mass leak rate, kg/day, of a volumetric leak `litres_per_m2_day` (L/(m²·day)) through the
 /// envelope of a balloon of design volume `volume_m3`, for helium of density
 /// `helium_density_kg_m3` (MODEL.md §3).
-pub fn leak_rate_kg_per_day(
-    litres_per_m2_day: f64,
-    volume_m3: f64,
-    helium_density_kg_m3: f64,
-) -> f64 {
+pub fn leak_rate_kg_per_day(litres_per_m2_day: f64, volume_m3: f64, helium_density_kg_m3: f64) -> f64 {
     litres_per_m2_day * 1e-3 * envelope_area_m2(volume_m3) * helium_density_kg_m3
 }
 
@@ -96,11 +92,7 @@ impl Balloon {
         gas_temperature_excess_k: f64,
     ) -> f64 {
         volume_m3
-            * helium_density_kg_m3(
-                air_at_fill,
-                superpressure_pa,
-                air_at_fill.temperature_k + gas_temperature_excess_k,
-            )
+            * helium_density_kg_m3(air_at_fill, superpressure_pa, air_at_fill.temperature_k + gas_temperature_excess_k)
     }
 
     /// Total hanging mass (envelope and payload, not the helium), kg.
@@ -111,8 +103,7 @@ impl Balloon {
     /// Gas volume, m³, in air `air`: the zero-pressure volume of the helium, capped by the design
     /// volume (MODEL.md §3 gas state).
     pub fn gas_volume_m3(&self, air: &AirState) -> f64 {
-        let free =
-            helium_density_kg_m3(air, 0.0, air.temperature_k + self.gas_temperature_excess_k);
+        let free = helium_density_kg_m3(air, 0.0, air.temperature_k + self.gas_temperature_excess_k);
         (self.helium_mass_kg / free).min(self.volume_m3)
     }
 
@@ -124,27 +115,16 @@ impl Balloon {
         let weight_n = self.structural_mass_kg() * g;
         let speed = wind_m_s.norm();
         let q_area = 0.5 * air.density_kg_m3 * speed * speed * volume.powf(2.0 / 3.0);
-        let mut force_n = Vector3::new(
-            0.0,
-            0.0,
-            buoyancy_n - weight_n + q_area * self.lift_coefficient,
-        );
+        let mut force_n = Vector3::new(0.0, 0.0, buoyancy_n - weight_n + q_area * self.lift_coefficient);
         if speed > 0.0 {
             force_n += wind_m_s * (q_area * self.drag_coefficient / speed);
         }
-        BalloonLoad {
-            gas_volume_m3: volume,
-            force_n,
-            net_lift_n: buoyancy_n - weight_n,
-        }
+        BalloonLoad { gas_volume_m3: volume, force_n, net_lift_n: buoyancy_n - weight_n }
     }
 
     /// The same balloon after leaking at `rate_kg_per_day` for `elapsed_days` (never below zero).
     pub fn leaked(&self, rate_kg_per_day: f64, elapsed_days: f64) -> Self {
-        Self {
-            helium_mass_kg: (self.helium_mass_kg - rate_kg_per_day * elapsed_days).max(0.0),
-            ..*self
-        }
+        Self { helium_mass_kg: (self.helium_mass_kg - rate_kg_per_day * elapsed_days).max(0.0), ..*self }
     }
 }
 
@@ -178,16 +158,8 @@ mod tests {
         // The paper's 5 L/(m²·day) gives its 0.459 kg/day (top) and 0.046 kg/day (middle) with
         // one and the same helium density, 3.33 g/m³: the conversion is consistent.
         let helium_kg_m3 = 0.003_33;
-        assert_relative_eq!(
-            leak_rate_kg_per_day(5.0, 452_062.0, helium_kg_m3),
-            0.459,
-            max_relative = 0.01
-        );
-        assert_relative_eq!(
-            leak_rate_kg_per_day(5.0, 14_147.0, helium_kg_m3),
-            0.046,
-            max_relative = 0.01
-        );
+        assert_relative_eq!(leak_rate_kg_per_day(5.0, 452_062.0, helium_kg_m3), 0.459, max_relative = 0.01);
+        assert_relative_eq!(leak_rate_kg_per_day(5.0, 14_147.0, helium_kg_m3), 0.046, max_relative = 0.01);
     }
 
     fn t1_top() -> Balloon {
@@ -239,15 +211,8 @@ mod tests {
         let b = t1_top();
         let air = standard_air(30_000.0);
         let leaked = b.leaked(0.459, 31.0);
-        assert_relative_eq!(
-            b.helium_mass_kg - leaked.helium_mass_kg,
-            0.459 * 31.0,
-            max_relative = 1e-12
-        );
-        assert!(
-            leaked.load(&air, &Vector3::zeros()).net_lift_n
-                < b.load(&air, &Vector3::zeros()).net_lift_n
-        );
+        assert_relative_eq!(b.helium_mass_kg - leaked.helium_mass_kg, 0.459 * 31.0, max_relative = 1e-12);
+        assert!(leaked.load(&air, &Vector3::zeros()).net_lift_n < b.load(&air, &Vector3::zeros()).net_lift_n);
         assert_eq!(b.leaked(1e9, 1.0).helium_mass_kg, 0.0);
     }
 }

@@ -63,34 +63,14 @@ impl WindEnvelope {
         direction_deg: Vec<f64>,
         quantile_scales: Vec<QuantileScale>,
     ) -> Result<Self, EnvelopeError> {
-        let max_profile =
-            WindProfile::from_speed_direction(altitude_m.clone(), &max_speed_m_s, &direction_deg)?;
-        if let Some((s, h)) = max_speed_m_s
-            .iter()
-            .zip(&altitude_m)
-            .find(|(s, _)| **s < 0.0)
-        {
-            return Err(EnvelopeError::NegativeSpeed {
-                speed_m_s: *s,
-                altitude_m: *h,
-            });
+        let max_profile = WindProfile::from_speed_direction(altitude_m.clone(), &max_speed_m_s, &direction_deg)?;
+        if let Some((s, h)) = max_speed_m_s.iter().zip(&altitude_m).find(|(s, _)| **s < 0.0) {
+            return Err(EnvelopeError::NegativeSpeed { speed_m_s: *s, altitude_m: *h });
         }
-        if let Some(q) = quantile_scales
-            .iter()
-            .find(|q| !(q.scale > 0.0 && q.scale <= 1.0))
-        {
-            return Err(EnvelopeError::BadScale {
-                name: q.name.clone(),
-                scale: q.scale,
-            });
+        if let Some(q) = quantile_scales.iter().find(|q| !(q.scale > 0.0 && q.scale <= 1.0)) {
+            return Err(EnvelopeError::BadScale { name: q.name.clone(), scale: q.scale });
         }
-        Ok(Self {
-            altitude_m,
-            max_speed_m_s,
-            direction_deg,
-            quantile_scales,
-            max_profile,
-        })
+        Ok(Self { altitude_m, max_speed_m_s, direction_deg, quantile_scales, max_profile })
     }
 
     /// Altitude samples, m.
@@ -128,11 +108,7 @@ impl WindEnvelope {
         match level {
             EnvelopeLevel::Max => Some(1.0),
             EnvelopeLevel::Scale(s) => Some(*s),
-            EnvelopeLevel::Quantile(name) => self
-                .quantile_scales
-                .iter()
-                .find(|q| &q.name == name)
-                .map(|q| q.scale),
+            EnvelopeLevel::Quantile(name) => self.quantile_scales.iter().find(|q| &q.name == name).map(|q| q.scale),
         }
     }
 }
@@ -191,10 +167,7 @@ mod tests {
             vec![0.0, 10_000.0],
             vec![10.0, 50.0],
             vec![270.0, 270.0],
-            vec![QuantileScale {
-                name: "p90".into(),
-                scale: 0.745,
-            }],
+            vec![QuantileScale { name: "p90".into(), scale: 0.745 }],
         )
         .unwrap()
     }
@@ -220,10 +193,7 @@ mod tests {
             vec![0.0, 1.0],
             vec![1.0, 1.0],
             vec![0.0, 0.0],
-            vec![QuantileScale {
-                name: "p9".into(),
-                scale: 1.5,
-            }],
+            vec![QuantileScale { name: "p9".into(), scale: 1.5 }],
         );
         assert!(matches!(scale, Err(EnvelopeError::BadScale { .. })));
     }

@@ -52,10 +52,7 @@ pub struct Environment<'a> {
 impl<'a> Environment<'a> {
     /// The wind profile in the standard atmosphere.
     pub fn standard(wind: &'a WindProfile) -> Self {
-        Self {
-            wind,
-            density: DensitySource::Standard,
-        }
+        Self { wind, density: DensitySource::Standard }
     }
 
     /// The wind profile with density from `source`.
@@ -63,10 +60,7 @@ impl<'a> Environment<'a> {
         if source == DensitySource::Profile && wind.thermo().is_none() {
             return Err(EnvironmentError::NoProfileThermo);
         }
-        Ok(Self {
-            wind,
-            density: source,
-        })
+        Ok(Self { wind, density: source })
     }
 
     /// The wind profile.
@@ -108,10 +102,7 @@ impl<'a> Environment<'a> {
             DensitySource::Standard => atmosphere::paper_density_layer(altitude_m),
             DensitySource::Profile => 0,
         };
-        Piece {
-            wind: self.wind.piece_at(altitude_m),
-            density_layer,
-        }
+        Piece { wind: self.wind.piece_at(altitude_m), density_layer }
     }
 
     /// Wind velocity (ENU, m/s) and air density (kg/m³) of `piece` at `altitude_m`, extended
@@ -119,13 +110,10 @@ impl<'a> Environment<'a> {
     #[inline]
     pub fn wind_and_density_in(&self, piece: Piece, altitude_m: f64) -> (Vector3<f64>, f64) {
         let density = match self.density {
-            DensitySource::Standard => {
-                atmosphere::paper_density_in_layer_kg_m3(piece.density_layer, altitude_m)
-            }
+            DensitySource::Standard => atmosphere::paper_density_in_layer_kg_m3(piece.density_layer, altitude_m),
             DensitySource::Profile => {
                 let n = self.wind.altitudes_m().len();
-                self.profile_air_at(altitude_m, piece.wind.clamp(1, n - 1) - 1)
-                    .density_kg_m3
+                self.profile_air_at(altitude_m, piece.wind.clamp(1, n - 1) - 1).density_kg_m3
             }
         };
         (self.wind.wind_in_piece(piece.wind, altitude_m), density)
@@ -184,37 +172,21 @@ mod tests {
             .unwrap();
         let env = Environment::new(&p, DensitySource::Profile).unwrap();
         let mid = env.air(1500.0);
-        assert_relative_eq!(
-            mid.pressure_pa,
-            (90_000.0f64 * 80_000.0).sqrt(),
-            max_relative = 1e-12
-        );
-        assert_relative_eq!(
-            mid.density_kg_m3,
-            mid.pressure_pa / (287.05 * 280.0),
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(mid.pressure_pa, (90_000.0f64 * 80_000.0).sqrt(), max_relative = 1e-12);
+        assert_relative_eq!(mid.density_kg_m3, mid.pressure_pa / (287.05 * 280.0), max_relative = 1e-12);
         // Below the profile the lowest layer's exponential continues.
-        assert_relative_eq!(
-            env.air(0.0).pressure_pa,
-            90_000.0 * (9.0f64 / 8.0),
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(env.air(0.0).pressure_pa, 90_000.0 * (9.0f64 / 8.0), max_relative = 1e-12);
     }
 
     #[test]
     fn profile_density_requires_thermo() {
         let p = WindProfile::new(vec![0.0, 1.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
-        assert_eq!(
-            Environment::new(&p, DensitySource::Profile).unwrap_err(),
-            EnvironmentError::NoProfileThermo
-        );
+        assert_eq!(Environment::new(&p, DensitySource::Profile).unwrap_err(), EnvironmentError::NoProfileThermo);
     }
 
     #[test]
     fn breakpoints_descend_and_include_density_steps() {
-        let p =
-            WindProfile::new(vec![0.0, 20_000.0, 40_000.0], vec![0.0; 3], vec![0.0; 3]).unwrap();
+        let p = WindProfile::new(vec![0.0, 20_000.0, 40_000.0], vec![0.0; 3], vec![0.0; 3]).unwrap();
         let points = Environment::standard(&p).breakpoints_m();
         assert_eq!(points, vec![40_000.0, 32_000.0, 20_000.0, 11_000.0, 0.0]);
     }

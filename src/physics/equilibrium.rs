@@ -140,21 +140,14 @@ impl std::fmt::Display for FailureReason {
                 write!(f, "T_z fell to zero: buoyancy cannot carry the tether")
             }
             Self::NoNetLift { vertical_force_n } => {
-                write!(
-                    f,
-                    "the top balloon has no net lift (vertical pull {vertical_force_n:.1} N)"
-                )
+                write!(f, "the top balloon has no net lift (vertical pull {vertical_force_n:.1} N)")
             }
             Self::ProfileTooLow { profile_top_m } => {
-                write!(
-                    f,
-                    "the wind profile ends at {profile_top_m:.0} m, below the top balloon"
-                )
+                write!(f, "the wind profile ends at {profile_top_m:.0} m, below the top balloon")
             }
-            Self::TetherTooLong { limit_m } => write!(
-                f,
-                "the tether exceeds {limit_m:.0} m without reaching the ground"
-            ),
+            Self::TetherTooLong { limit_m } => {
+                write!(f, "the tether exceeds {limit_m:.0} m without reaching the ground")
+            }
             Self::IntegratorStalled => {
                 write!(f, "the integrator stalled (singular or non-finite state)")
             }
@@ -176,11 +169,7 @@ pub struct Failure {
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} at {:.0} m altitude ({:.0} m below the top)",
-            self.reason, self.altitude_m, self.arc_length_m
-        )
+        write!(f, "{} at {:.0} m altitude ({:.0} m below the top)", self.reason, self.altitude_m, self.arc_length_m)
     }
 }
 
@@ -319,13 +308,7 @@ pub fn solve_equilibrium(
         Ok(load) => load,
         Err(failure) => return Ok(SolveOutcome::CannotHold(failure)),
     };
-    let mut march = TetherMarch::new(
-        &system.tether,
-        environment,
-        top_altitude_m,
-        top_load.force_n,
-        *settings,
-    );
+    let mut march = TetherMarch::new(&system.tether, environment, top_altitude_m, top_load.force_n, *settings);
     let run = (|| {
         let Some(m) = &system.middle else {
             march.run(ground_altitude_m, f64::INFINITY)?;
@@ -345,100 +328,41 @@ pub fn solve_equilibrium(
     })
 }
 
-fn check_parameter(
-    name: &'static str,
-    value: f64,
-    expected: &'static str,
-    ok: bool,
-) -> Result<(), SolveError> {
+fn check_parameter(name: &'static str, value: f64, expected: &'static str, ok: bool) -> Result<(), SolveError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(SolveError::InvalidParameter {
-            name,
-            value,
-            expected,
-        })
+        Err(SolveError::InvalidParameter { name, value, expected })
     }
 }
 
 fn validate_balloon(b: &Balloon) -> Result<(), SolveError> {
     check_parameter("volume_m3", b.volume_m3, "> 0", b.volume_m3 > 0.0)?;
-    check_parameter(
-        "envelope_mass_kg",
-        b.envelope_mass_kg,
-        ">= 0",
-        b.envelope_mass_kg >= 0.0,
-    )?;
-    check_parameter(
-        "payload_mass_kg",
-        b.payload_mass_kg,
-        ">= 0",
-        b.payload_mass_kg >= 0.0,
-    )?;
-    check_parameter(
-        "helium_mass_kg",
-        b.helium_mass_kg,
-        ">= 0",
-        b.helium_mass_kg >= 0.0,
-    )?;
-    check_parameter(
-        "drag_coefficient",
-        b.drag_coefficient,
-        ">= 0",
-        b.drag_coefficient >= 0.0,
-    )?;
+    check_parameter("envelope_mass_kg", b.envelope_mass_kg, ">= 0", b.envelope_mass_kg >= 0.0)?;
+    check_parameter("payload_mass_kg", b.payload_mass_kg, ">= 0", b.payload_mass_kg >= 0.0)?;
+    check_parameter("helium_mass_kg", b.helium_mass_kg, ">= 0", b.helium_mass_kg >= 0.0)?;
+    check_parameter("drag_coefficient", b.drag_coefficient, ">= 0", b.drag_coefficient >= 0.0)?;
     check_parameter("lift_coefficient", b.lift_coefficient, "finite", true)?;
-    check_parameter(
-        "gas_temperature_excess_k",
-        b.gas_temperature_excess_k,
-        "finite",
-        true,
-    )
+    check_parameter("gas_temperature_excess_k", b.gas_temperature_excess_k, "finite", true)
 }
 
 pub(crate) fn validate_tether(t: &Tether) -> Result<(), SolveError> {
     check_parameter("tether diameter_m", t.diameter_m, "> 0", t.diameter_m > 0.0)?;
-    check_parameter(
-        "linear_density_kg_m",
-        t.linear_density_kg_m,
-        "> 0",
-        t.linear_density_kg_m > 0.0,
-    )?;
-    check_parameter(
-        "breaking_force_n",
-        t.breaking_force_n,
-        "> 0",
-        t.breaking_force_n > 0.0,
-    )?;
-    check_parameter(
-        "normal_drag_coefficient",
-        t.normal_drag_coefficient,
-        ">= 0",
-        t.normal_drag_coefficient >= 0.0,
-    )
+    check_parameter("linear_density_kg_m", t.linear_density_kg_m, "> 0", t.linear_density_kg_m > 0.0)?;
+    check_parameter("breaking_force_n", t.breaking_force_n, "> 0", t.breaking_force_n > 0.0)?;
+    check_parameter("normal_drag_coefficient", t.normal_drag_coefficient, ">= 0", t.normal_drag_coefficient >= 0.0)
 }
 
-pub(crate) fn validate_altitudes(
-    top_altitude_m: f64,
-    ground_altitude_m: f64,
-) -> Result<(), SolveError> {
+pub(crate) fn validate_altitudes(top_altitude_m: f64, ground_altitude_m: f64) -> Result<(), SolveError> {
     check_parameter("top_altitude_m", top_altitude_m, "finite", true)?;
     check_parameter("ground_altitude_m", ground_altitude_m, "finite", true)?;
     if top_altitude_m <= ground_altitude_m {
-        return Err(SolveError::TopBelowGround {
-            top_m: top_altitude_m,
-            ground_m: ground_altitude_m,
-        });
+        return Err(SolveError::TopBelowGround { top_m: top_altitude_m, ground_m: ground_altitude_m });
     }
     Ok(())
 }
 
-fn validate_inputs(
-    system: &TetherSystem,
-    top_altitude_m: f64,
-    ground_altitude_m: f64,
-) -> Result<(), SolveError> {
+fn validate_inputs(system: &TetherSystem, top_altitude_m: f64, ground_altitude_m: f64) -> Result<(), SolveError> {
     validate_altitudes(top_altitude_m, ground_altitude_m)?;
     validate_balloon(&system.top)?;
     validate_tether(&system.tether)?;
@@ -457,22 +381,13 @@ pub(crate) fn start_load(
     top_altitude_m: f64,
 ) -> Result<BalloonLoad, Failure> {
     let profile_top_m = environment.wind().top_altitude_m();
-    let at_top = |reason| Failure {
-        reason,
-        altitude_m: top_altitude_m,
-        arc_length_m: 0.0,
-    };
+    let at_top = |reason| Failure { reason, altitude_m: top_altitude_m, arc_length_m: 0.0 };
     if top_altitude_m > profile_top_m * (1.0 + 1e-12) {
         return Err(at_top(FailureReason::ProfileTooLow { profile_top_m }));
     }
-    let load = top.load(
-        &environment.air(top_altitude_m),
-        &environment.wind_m_s(top_altitude_m),
-    );
+    let load = top.load(&environment.air(top_altitude_m), &environment.wind_m_s(top_altitude_m));
     if load.force_n.z.is_nan() || load.force_n.z <= 0.0 {
-        return Err(at_top(FailureReason::NoNetLift {
-            vertical_force_n: load.force_n.z,
-        }));
+        return Err(at_top(FailureReason::NoNetLift { vertical_force_n: load.force_n.z }));
     }
     Ok(load)
 }
@@ -490,11 +405,7 @@ impl OdeSystem<6> for TetherOde<'_> {
     fn derivative(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
         let tension = Vector3::new(y[3], y[4], y[5]);
         let magnitude = tension.norm();
-        let tangent = if magnitude > 0.0 {
-            tension / magnitude
-        } else {
-            Vector3::z()
-        };
+        let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
         let (wind, density) = self.environment.wind_and_density_in(self.piece.get(), y[2]);
         let load = self.tether.load_per_length_n_m(&tangent, &wind, density);
         [-tangent.x, -tangent.y, -tangent.z, load.x, load.y, load.z]
@@ -542,24 +453,10 @@ impl<'a> TetherMarch<'a> {
         top_force_n: Vector3<f64>,
         settings: SolverSettings,
     ) -> Self {
-        let ode = TetherOde {
-            tether,
-            environment,
-            piece: Cell::new(environment.piece_at(top_altitude_m)),
-        };
-        let y = [
-            0.0,
-            0.0,
-            top_altitude_m,
-            top_force_n.x,
-            top_force_n.y,
-            top_force_n.z,
-        ];
+        let ode = TetherOde { tether, environment, piece: Cell::new(environment.piece_at(top_altitude_m)) };
+        let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
-        let tolerances = Tolerances {
-            relative: settings.relative_tolerance,
-            absolute: settings.absolute_tolerance,
-        };
+        let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
         let mut march = Self {
             ode,
             stepper: Dopri5::new(tolerances, settings.initial_step_m),
@@ -596,19 +493,13 @@ impl<'a> TetherMarch<'a> {
     }
 
     fn failure(&self, reason: FailureReason, altitude_m: f64, arc_length_m: f64) -> Failure {
-        Failure {
-            reason,
-            altitude_m,
-            arc_length_m,
-        }
+        Failure { reason, altitude_m, arc_length_m }
     }
 
     /// The highest landing altitude strictly below the current altitude and not below `stop_m`.
     fn next_target_m(&self, stop_m: f64) -> (f64, bool) {
         let z = self.y[2];
-        let below = self
-            .kinks_m
-            .partition_point(|&k| k - KINK_LANDING_OFFSET_M >= z - KINK_LANDING_OFFSET_M);
+        let below = self.kinks_m.partition_point(|&k| k - KINK_LANDING_OFFSET_M >= z - KINK_LANDING_OFFSET_M);
         match self.kinks_m.get(below) {
             Some(&k) if k - KINK_LANDING_OFFSET_M > stop_m => (k - KINK_LANDING_OFFSET_M, false),
             _ => (stop_m, true),
@@ -617,11 +508,7 @@ impl<'a> TetherMarch<'a> {
 
     /// Integrates down to altitude `stop_altitude_m` or arc length `stop_arc_length_m`,
     /// whichever comes first, or to a failure.
-    pub(crate) fn run(
-        &mut self,
-        stop_altitude_m: f64,
-        stop_arc_length_m: f64,
-    ) -> Result<SegmentEnd, Failure> {
+    pub(crate) fn run(&mut self, stop_altitude_m: f64, stop_arc_length_m: f64) -> Result<SegmentEnd, Failure> {
         loop {
             let remaining = stop_arc_length_m - self.s;
             if stop_arc_length_m.is_finite() && remaining <= 1e-9 * stop_arc_length_m.max(1.0) {
@@ -629,11 +516,7 @@ impl<'a> TetherMarch<'a> {
             }
             if self.s >= self.settings.max_tether_length_m {
                 let limit_m = self.settings.max_tether_length_m;
-                return Err(self.failure(
-                    FailureReason::TetherTooLong { limit_m },
-                    self.y[2],
-                    self.s,
-                ));
+                return Err(self.failure(FailureReason::TetherTooLong { limit_m }, self.y[2], self.s));
             }
             if self.steps >= self.settings.max_steps {
                 let limit = self.settings.max_steps;
@@ -649,53 +532,29 @@ impl<'a> TetherMarch<'a> {
             // Aim the step just past the next landing altitude, so that the controller never
             // tries (and rejects) steps straddling a kink; the landing below makes it exact.
             let tangent_z = -self.dy[2];
-            let to_target = if tangent_z > 0.0 {
-                KINK_AIM_FACTOR * (self.y[2] - target_m) / tangent_z
-            } else {
-                f64::INFINITY
-            };
+            let to_target =
+                if tangent_z > 0.0 { KINK_AIM_FACTOR * (self.y[2] - target_m) / tangent_z } else { f64::INFINITY };
             let max_step = remaining
                 .min(self.settings.max_tether_length_m - self.s)
                 .min(self.settings.max_step_m)
                 .min(to_target)
                 .max(1e-9);
-            let step = self
-                .stepper
-                .advance(&self.ode, self.s, &self.y, &self.dy, max_step)
-                .map_err(|OdeError::StepUnderflow { s, .. }| {
-                    self.failure(FailureReason::IntegratorStalled, self.y[2], s)
-                })?;
+            let step = self.stepper.advance(&self.ode, self.s, &self.y, &self.dy, max_step).map_err(
+                |OdeError::StepUnderflow { s, .. }| self.failure(FailureReason::IntegratorStalled, self.y[2], s),
+            )?;
             self.steps += 1;
 
             let crosses_target = step.y1[2] <= target_m;
             let slack = step.y1[5] <= 0.0;
-            let theta_target = if crosses_target {
-                crossing(&step, 2, target_m)
-            } else {
-                f64::INFINITY
-            };
-            let theta_slack = if slack {
-                crossing(&step, 5, 0.0)
-            } else {
-                f64::INFINITY
-            };
+            let theta_target = if crosses_target { crossing(&step, 2, target_m) } else { f64::INFINITY };
+            let theta_slack = if slack { crossing(&step, 5, 0.0) } else { f64::INFINITY };
 
             if slack && theta_slack <= theta_target {
                 let at = step.dense(theta_slack);
-                return Err(self.failure(
-                    FailureReason::TetherHorizontal,
-                    at[2],
-                    step.s0 + theta_slack * step.h,
-                ));
+                return Err(self.failure(FailureReason::TetherHorizontal, at[2], step.s0 + theta_slack * step.h));
             }
             if crosses_target {
-                let landing = Dopri5::exact_step(
-                    &self.ode,
-                    step.s0,
-                    &step.y0,
-                    &self.dy,
-                    theta_target * step.h,
-                );
+                let landing = Dopri5::exact_step(&self.ode, step.s0, &step.y0, &self.dy, theta_target * step.h);
                 self.accept(&landing);
                 if is_stop {
                     self.snap_to_altitude(stop_altitude_m);
@@ -733,16 +592,9 @@ impl<'a> TetherMarch<'a> {
     pub(crate) fn attach(&mut self, balloon: &Balloon) -> MiddleBalloonState {
         let environment = self.ode.environment;
         let altitude_m = self.y[2];
-        let load = balloon.load(
-            &environment.air(altitude_m),
-            &environment.wind_m_s(altitude_m),
-        );
+        let load = balloon.load(&environment.air(altitude_m), &environment.wind_m_s(altitude_m));
         self.apply_force(load.force_n);
-        MiddleBalloonState {
-            altitude_m,
-            offset_m: Vector2::new(self.y[0], self.y[1]),
-            load,
-        }
+        MiddleBalloonState { altitude_m, offset_m: Vector2::new(self.y[0], self.y[1]), load }
     }
 
     /// Adds a point force to the tension here.
@@ -760,30 +612,20 @@ impl<'a> TetherMarch<'a> {
     }
 
     /// The solution, with positions shifted so that the winch is the horizontal origin.
-    pub(crate) fn finish(
-        mut self,
-        top_load: BalloonLoad,
-        middle: Option<MiddleBalloonState>,
-    ) -> Solution {
+    pub(crate) fn finish(mut self, top_load: BalloonLoad, middle: Option<MiddleBalloonState>) -> Solution {
         let ground = Vector2::new(self.y[0], self.y[1]);
         for node in &mut self.nodes {
             node.position_enu_m.x -= ground.x;
             node.position_enu_m.y -= ground.y;
         }
-        let top_altitude_m = self
-            .nodes
-            .first()
-            .map_or(self.max_tension_at.1, |n| n.position_enu_m.z);
+        let top_altitude_m = self.nodes.first().map_or(self.max_tension_at.1, |n| n.position_enu_m.z);
         Solution {
             nodes: self.nodes,
             tether_length_m: self.s,
             top_altitude_m,
             top_offset_m: -ground,
             top_load,
-            middle: middle.map(|m| MiddleBalloonState {
-                offset_m: m.offset_m - ground,
-                ..m
-            }),
+            middle: middle.map(|m| MiddleBalloonState { offset_m: m.offset_m - ground, ..m }),
             ground_tension_n: Vector3::new(self.y[3], self.y[4], self.y[5]),
             max_tension_n: self.max_tension_n,
             max_tension_arc_length_m: self.max_tension_at.0,
@@ -795,11 +637,5 @@ impl<'a> TetherMarch<'a> {
 
 /// Fraction of `step` where component `i` of the dense output crosses `target` (from above).
 fn crossing(step: &Step<6>, i: usize, target: f64) -> f64 {
-    brent(
-        |theta| step.dense_component(i, theta) - target,
-        0.0,
-        1.0,
-        1e-14,
-    )
-    .unwrap_or(1.0)
+    brent(|theta| step.dense_component(i, theta) - target, 0.0, 1.0, 1e-14).unwrap_or(1.0)
 }

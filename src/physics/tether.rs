@@ -14,13 +14,8 @@ use thiserror::Error;
 pub const DEFAULT_NORMAL_DRAG_COEFFICIENT: f64 = 1.17;
 
 /// Table 1 of the paper, UHMWPE DM20 cables: (diameter mm, linear density g/m, breaking force kgf).
-pub const DM20_CATALOGUE: [(f64, f64, f64); 5] = [
-    (6.0, 22.3, 4107.0),
-    (8.0, 44.5, 8030.0),
-    (10.0, 63.0, 11_309.0),
-    (12.0, 90.0, 16_157.0),
-    (15.0, 134.0, 23_736.0),
-];
+pub const DM20_CATALOGUE: [(f64, f64, f64); 5] =
+    [(6.0, 22.3, 4107.0), (8.0, 44.5, 8030.0), (10.0, 63.0, 11_309.0), (12.0, 90.0, 16_157.0), (15.0, 134.0, 23_736.0)];
 
 /// A tether diameter that is not in the catalogue.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -45,10 +40,7 @@ pub struct Tether {
 
 impl Tether {
     /// The Table 1 cable of diameter `diameter_mm` with drag coefficient `normal_drag_coefficient`.
-    pub fn from_catalogue(
-        diameter_mm: f64,
-        normal_drag_coefficient: f64,
-    ) -> Result<Self, UnknownCable> {
+    pub fn from_catalogue(diameter_mm: f64, normal_drag_coefficient: f64) -> Result<Self, UnknownCable> {
         DM20_CATALOGUE
             .iter()
             .find(|(d, _, _)| (d - diameter_mm).abs() < 1e-9)
@@ -76,11 +68,7 @@ impl Tether {
         density_kg_m3: f64,
     ) -> Vector3<f64> {
         let normal_wind = wind_m_s - tangent * tangent.dot(wind_m_s);
-        let k = 0.5
-            * self.normal_drag_coefficient
-            * density_kg_m3
-            * self.diameter_m
-            * normal_wind.norm();
+        let k = 0.5 * self.normal_drag_coefficient * density_kg_m3 * self.diameter_m * normal_wind.norm();
         let mut load = normal_wind * k;
         load.z -= self.weight_per_length_n_m();
         load
@@ -101,10 +89,7 @@ mod tests {
             let length_km = t.breaking_force_n / t.weight_per_length_n_m() / 1000.0;
             assert_relative_eq!(length_km, km, max_relative = 2e-3);
         }
-        assert_eq!(
-            Tether::from_catalogue(11.0, 1.17),
-            Err(UnknownCable { diameter_mm: 11.0 })
-        );
+        assert_eq!(Tether::from_catalogue(11.0, 1.17), Err(UnknownCable { diameter_mm: 11.0 }));
     }
 
     #[test]
@@ -114,11 +99,7 @@ mod tests {
         let wind = Vector3::new(30.0, 10.0, 0.0);
         let load = t.load_per_length_n_m(&tangent, &wind, 0.4);
         // Only the weight has a tangential part.
-        assert_relative_eq!(
-            load.dot(&tangent),
-            -t.weight_per_length_n_m() * 0.8,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(load.dot(&tangent), -t.weight_per_length_n_m() * 0.8, max_relative = 1e-12);
         // Wind along a vertical tether: full drag ½·C_n·ρ·d·|w|·w.
         let vertical = t.load_per_length_n_m(&Vector3::z(), &Vector3::new(10.0, 0.0, 0.0), 1.0);
         assert_relative_eq!(vertical.x, 0.5 * 1.17 * 0.012 * 100.0, max_relative = 1e-12);

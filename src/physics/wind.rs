@@ -31,9 +31,7 @@ pub enum WindProfileError {
         expected: usize,
     },
     /// A NaN or infinite value.
-    #[error(
-        "wind profile column `{column}` has a non-finite value {value} at altitude {altitude_m} m"
-    )]
+    #[error("wind profile column `{column}` has a non-finite value {value} at altitude {altitude_m} m")]
     NonFinite {
         /// Column name.
         column: &'static str,
@@ -43,9 +41,7 @@ pub enum WindProfileError {
         altitude_m: f64,
     },
     /// Altitudes not strictly increasing.
-    #[error(
-        "wind profile altitudes must increase strictly: {previous_m} m is followed by {next_m} m"
-    )]
+    #[error("wind profile altitudes must increase strictly: {previous_m} m is followed by {next_m} m")]
     UnsortedAltitude {
         /// The earlier altitude, m.
         previous_m: f64,
@@ -53,9 +49,7 @@ pub enum WindProfileError {
         next_m: f64,
     },
     /// A non-positive temperature or pressure.
-    #[error(
-        "wind profile column `{column}` must be positive, got {value} at altitude {altitude_m} m"
-    )]
+    #[error("wind profile column `{column}` must be positive, got {value} at altitude {altitude_m} m")]
     NonPositive {
         /// Column name.
         column: &'static str,
@@ -84,36 +78,20 @@ pub struct WindProfile {
     thermo: Option<ProfileThermo>,
 }
 
-fn check_finite(
-    column: &'static str,
-    values: &[f64],
-    altitude_m: &[f64],
-) -> Result<(), WindProfileError> {
+fn check_finite(column: &'static str, values: &[f64], altitude_m: &[f64]) -> Result<(), WindProfileError> {
     for (value, altitude) in values.iter().zip(altitude_m) {
         if !value.is_finite() {
-            return Err(WindProfileError::NonFinite {
-                column,
-                value: *value,
-                altitude_m: *altitude,
-            });
+            return Err(WindProfileError::NonFinite { column, value: *value, altitude_m: *altitude });
         }
     }
     Ok(())
 }
 
-fn check_length(
-    column: &'static str,
-    values: &[f64],
-    expected: usize,
-) -> Result<(), WindProfileError> {
+fn check_length(column: &'static str, values: &[f64], expected: usize) -> Result<(), WindProfileError> {
     if values.len() == expected {
         Ok(())
     } else {
-        Err(WindProfileError::LengthMismatch {
-            column,
-            found: values.len(),
-            expected,
-        })
+        Err(WindProfileError::LengthMismatch { column, found: values.len(), expected })
     }
 }
 
@@ -127,11 +105,7 @@ impl WindProfile {
     /// let calm = WindProfile::new(vec![0.0, 40_000.0], vec![0.0, 0.0], vec![0.0, 0.0]).unwrap();
     /// assert_eq!(calm.wind_m_s(10_000.0).norm(), 0.0);
     /// ```
-    pub fn new(
-        altitude_m: Vec<f64>,
-        u_m_s: Vec<f64>,
-        v_m_s: Vec<f64>,
-    ) -> Result<Self, WindProfileError> {
+    pub fn new(altitude_m: Vec<f64>, u_m_s: Vec<f64>, v_m_s: Vec<f64>) -> Result<Self, WindProfileError> {
         let n = altitude_m.len();
         if n < 2 {
             return Err(WindProfileError::TooFewSamples { count: n });
@@ -140,29 +114,17 @@ impl WindProfile {
         check_length("v_m_s", &v_m_s, n)?;
         for &h in &altitude_m {
             if !h.is_finite() {
-                return Err(WindProfileError::NonFinite {
-                    column: "altitude_m",
-                    value: h,
-                    altitude_m: h,
-                });
+                return Err(WindProfileError::NonFinite { column: "altitude_m", value: h, altitude_m: h });
             }
         }
         for pair in altitude_m.windows(2) {
             if pair[1] <= pair[0] {
-                return Err(WindProfileError::UnsortedAltitude {
-                    previous_m: pair[0],
-                    next_m: pair[1],
-                });
+                return Err(WindProfileError::UnsortedAltitude { previous_m: pair[0], next_m: pair[1] });
             }
         }
         check_finite("u_m_s", &u_m_s, &altitude_m)?;
         check_finite("v_m_s", &v_m_s, &altitude_m)?;
-        Ok(Self {
-            altitude_m,
-            u_m_s,
-            v_m_s,
-            thermo: None,
-        })
+        Ok(Self { altitude_m, u_m_s, v_m_s, thermo: None })
     }
 
     /// A profile from wind speed (m/s) and meteorological direction (degrees the wind blows
@@ -177,42 +139,24 @@ impl WindProfile {
         check_length("direction_deg", direction_deg, n)?;
         check_finite("speed_m_s", speed_m_s, &altitude_m)?;
         check_finite("direction_deg", direction_deg, &altitude_m)?;
-        let (u, v) = speed_m_s
-            .iter()
-            .zip(direction_deg)
-            .map(|(s, d)| wind_components_m_s(*s, *d))
-            .unzip();
+        let (u, v) = speed_m_s.iter().zip(direction_deg).map(|(s, d)| wind_components_m_s(*s, *d)).unzip();
         Self::new(altitude_m, u, v)
     }
 
     /// Attaches air temperature (K) and pressure (Pa) at the profile's altitude samples.
-    pub fn with_thermo(
-        mut self,
-        temperature_k: Vec<f64>,
-        pressure_pa: Vec<f64>,
-    ) -> Result<Self, WindProfileError> {
+    pub fn with_thermo(mut self, temperature_k: Vec<f64>, pressure_pa: Vec<f64>) -> Result<Self, WindProfileError> {
         let n = self.altitude_m.len();
         check_length("temperature_k", &temperature_k, n)?;
         check_length("pressure_pa", &pressure_pa, n)?;
-        for (column, values) in [
-            ("temperature_k", &temperature_k),
-            ("pressure_pa", &pressure_pa),
-        ] {
+        for (column, values) in [("temperature_k", &temperature_k), ("pressure_pa", &pressure_pa)] {
             check_finite(column, values, &self.altitude_m)?;
             for (value, altitude) in values.iter().zip(&self.altitude_m) {
                 if *value <= 0.0 {
-                    return Err(WindProfileError::NonPositive {
-                        column,
-                        value: *value,
-                        altitude_m: *altitude,
-                    });
+                    return Err(WindProfileError::NonPositive { column, value: *value, altitude_m: *altitude });
                 }
             }
         }
-        self.thermo = Some(ProfileThermo {
-            temperature_k,
-            pressure_pa,
-        });
+        self.thermo = Some(ProfileThermo { temperature_k, pressure_pa });
         Ok(self)
     }
 
@@ -299,11 +243,7 @@ impl WindProfile {
 
     /// Wind speed at each sample, m/s.
     pub fn speeds_m_s(&self) -> Vec<f64> {
-        self.u_m_s
-            .iter()
-            .zip(&self.v_m_s)
-            .map(|(u, v)| u.hypot(*v))
-            .collect()
+        self.u_m_s.iter().zip(&self.v_m_s).map(|(u, v)| u.hypot(*v)).collect()
     }
 
     /// The same profile with every wind component multiplied by `factor` (thermo unchanged).
@@ -318,18 +258,8 @@ impl WindProfile {
 
     /// The same profile with its wind mapped through `map(u, v) -> (u, v)` at every sample.
     pub fn mapped(&self, map: impl Fn(f64, f64) -> (f64, f64)) -> Self {
-        let (u_m_s, v_m_s) = self
-            .u_m_s
-            .iter()
-            .zip(&self.v_m_s)
-            .map(|(u, v)| map(*u, *v))
-            .unzip();
-        Self {
-            altitude_m: self.altitude_m.clone(),
-            u_m_s,
-            v_m_s,
-            thermo: self.thermo.clone(),
-        }
+        let (u_m_s, v_m_s) = self.u_m_s.iter().zip(&self.v_m_s).map(|(u, v)| map(*u, *v)).unzip();
+        Self { altitude_m: self.altitude_m.clone(), u_m_s, v_m_s, thermo: self.thermo.clone() }
     }
 }
 
@@ -369,8 +299,7 @@ mod tests {
     #[test]
     fn interpolates_components_not_speed() {
         // 10 m/s from the west at 0 m, 10 m/s from the east at 1000 m: calm half-way.
-        let p = WindProfile::from_speed_direction(vec![0.0, 1000.0], &[10.0, 10.0], &[270.0, 90.0])
-            .unwrap();
+        let p = WindProfile::from_speed_direction(vec![0.0, 1000.0], &[10.0, 10.0], &[270.0, 90.0]).unwrap();
         assert!(p.wind_m_s(500.0).norm() < 1e-12);
         assert_relative_eq!(p.wind_m_s(250.0).x, 5.0, epsilon = 1e-12);
         // Held outside the range.
@@ -389,10 +318,7 @@ mod tests {
         );
         assert_eq!(
             WindProfile::new(vec![0.0, 10.0, 10.0], vec![0.0; 3], vec![0.0; 3]),
-            Err(WindProfileError::UnsortedAltitude {
-                previous_m: 10.0,
-                next_m: 10.0
-            })
+            Err(WindProfileError::UnsortedAltitude { previous_m: 10.0, next_m: 10.0 })
         );
         assert!(matches!(
             WindProfile::new(vec![0.0, 10.0], vec![0.0, f64::NAN], vec![0.0; 2]),
@@ -400,19 +326,12 @@ mod tests {
         ));
         assert!(matches!(
             WindProfile::new(vec![0.0, 10.0], vec![0.0; 2], vec![0.0; 3]),
-            Err(WindProfileError::LengthMismatch {
-                column: "v_m_s",
-                found: 3,
-                expected: 2
-            })
+            Err(WindProfileError::LengthMismatch { column: "v_m_s", found: 3, expected: 2 })
         ));
         let p = WindProfile::new(vec![0.0, 10.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
         assert!(matches!(
             p.with_thermo(vec![250.0, -1.0], vec![1e5, 9e4]),
-            Err(WindProfileError::NonPositive {
-                column: "temperature_k",
-                ..
-            })
+            Err(WindProfileError::NonPositive { column: "temperature_k", .. })
         ));
     }
 }

@@ -122,13 +122,7 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn check(
-        &self,
-        key: &str,
-        value: f64,
-        expected: &str,
-        ok: impl Fn(f64) -> bool,
-    ) -> Result<f64, ScenarioError> {
+    fn check(&self, key: &str, value: f64, expected: &str, ok: impl Fn(f64) -> bool) -> Result<f64, ScenarioError> {
         if value.is_finite() && ok(value) {
             Ok(value)
         } else {
@@ -150,12 +144,9 @@ impl Checker<'_> {
     }
 
     fn altitude(&self, key: &str, value: f64) -> Result<f64, ScenarioError> {
-        self.check(
-            key,
-            value,
-            "must be a finite altitude between -500 m and 80,000 m",
-            |v| (-500.0..=80_000.0).contains(&v),
-        )
+        self.check(key, value, "must be a finite altitude between -500 m and 80,000 m", |v| {
+            (-500.0..=80_000.0).contains(&v)
+        })
     }
 
     fn above_ground(&self, key: &str, value: f64, ground_m: f64) -> Result<f64, ScenarioError> {
@@ -167,10 +158,8 @@ impl Checker<'_> {
 impl Scenario {
     /// Reads and validates the scenario file at `path`.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|error| ScenarioError::Io {
-            path: path.to_path_buf(),
-            error,
-        })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|error| ScenarioError::Io { path: path.to_path_buf(), error })?;
         Self::from_toml(&text, path)
     }
 
@@ -183,23 +172,14 @@ impl Scenario {
         let c = Checker { path };
         let ground_m = c.altitude("site.ground_altitude_m", file.site.ground_altitude_m)?;
         if let Some(lat) = file.site.latitude_deg {
-            c.check("site.latitude_deg", lat, "must be within [-90, 90]", |v| {
-                (-90.0..=90.0).contains(&v)
-            })?;
+            c.check("site.latitude_deg", lat, "must be within [-90, 90]", |v| (-90.0..=90.0).contains(&v))?;
         }
         if let Some(lon) = file.site.longitude_deg {
-            c.check(
-                "site.longitude_deg",
-                lon,
-                "must be within [-180, 360]",
-                |v| (-180.0..=360.0).contains(&v),
-            )?;
+            c.check("site.longitude_deg", lon, "must be within [-180, 360]", |v| (-180.0..=360.0).contains(&v))?;
         }
         let tether = tether(&c, &file.tether)?;
-        let cbd = c.non_negative(
-            "aerodynamics.balloon_drag_coefficient",
-            file.aerodynamics.balloon_drag_coefficient,
-        )?;
+        let cbd =
+            c.non_negative("aerodynamics.balloon_drag_coefficient", file.aerodynamics.balloon_drag_coefficient)?;
         let cbl = c.check(
             "aerodynamics.balloon_lift_coefficient",
             file.aerodynamics.balloon_lift_coefficient,
@@ -208,20 +188,12 @@ impl Scenario {
         )?;
         let mut solver = SolverSettings::default();
         if let Some(r) = file.solver.relative_tolerance {
-            solver.relative_tolerance = c.check(
-                "solver.relative_tolerance",
-                r,
-                "must be in [1e-14, 1e-3]",
-                |v| (1e-14..=1e-3).contains(&v),
-            )?;
+            solver.relative_tolerance =
+                c.check("solver.relative_tolerance", r, "must be in [1e-14, 1e-3]", |v| (1e-14..=1e-3).contains(&v))?;
         }
         if let Some(a) = file.solver.absolute_tolerance {
-            solver.absolute_tolerance = c.check(
-                "solver.absolute_tolerance",
-                a,
-                "must be in [1e-12, 1]",
-                |v| (1e-12..=1.0).contains(&v),
-            )?;
+            solver.absolute_tolerance =
+                c.check("solver.absolute_tolerance", a, "must be in [1e-12, 1]", |v| (1e-12..=1.0).contains(&v))?;
         }
 
         let flight = match (&file.mission, &file.top_balloon) {
@@ -238,7 +210,8 @@ impl Scenario {
                             None => envelope_mass_kg(volume),
                         };
                         let fill_m = c.above_ground("middle_balloon.fill_altitude_m", m.fill_altitude_m, ground_m)?;
-                        let l12 = c.positive("middle_balloon.tether_length_below_top_m", m.tether_length_below_top_m)?;
+                        let l12 =
+                            c.positive("middle_balloon.tether_length_below_top_m", m.tether_length_below_top_m)?;
                         let leak = c.non_negative("middle_balloon.helium_leak_kg_per_day", m.helium_leak_kg_per_day)?;
                         let balloon = filled_balloon(volume, mass, 0.0, fill_m, cbd, cbl);
                         (Some(MiddleBalloon { balloon, tether_length_below_top_m: l12 }), leak)
@@ -258,7 +231,8 @@ impl Scenario {
             _ => {
                 return Err(ScenarioError::Missing {
                     path: path.to_path_buf(),
-                    message: "a flight system needs both [mission] and [top_balloon] ([middle_balloon] is optional)".into(),
+                    message: "a flight system needs both [mission] and [top_balloon] ([middle_balloon] is optional)"
+                        .into(),
                 })
             }
         };
@@ -266,14 +240,13 @@ impl Scenario {
         let mut max_ksf_ground_angle_deg = 10.0;
         let design = match &file.design {
             Some(d) => {
-                let target_m =
-                    c.above_ground("design.target_altitude_m", d.target_altitude_m, ground_m)?;
+                let target_m = c.above_ground("design.target_altitude_m", d.target_altitude_m, ground_m)?;
                 let middle = match d.middle_altitude_m {
                     Some(h) => {
-                        let expected = format!("must lie between the ground ({ground_m} m) and the target altitude ({target_m} m)");
-                        Some(c.check("design.middle_altitude_m", h, &expected, |v| {
-                            v > ground_m && v < target_m
-                        })?)
+                        let expected = format!(
+                            "must lie between the ground ({ground_m} m) and the target altitude ({target_m} m)"
+                        );
+                        Some(c.check("design.middle_altitude_m", h, &expected, |v| v > ground_m && v < target_m)?)
                     }
                     None => None,
                 };
@@ -299,7 +272,8 @@ impl Scenario {
         if flight.is_none() && design.is_none() {
             return Err(ScenarioError::Missing {
                 path: path.to_path_buf(),
-                message: "the scenario has neither a flight system ([mission] + [top_balloon]) nor a [design] section".into(),
+                message: "the scenario has neither a flight system ([mission] + [top_balloon]) nor a [design] section"
+                    .into(),
             });
         }
 
@@ -453,41 +427,34 @@ fill_altitude_m = 20000.0
         let f = s.flight.unwrap();
         assert_eq!(f.system.tether.normal_drag_coefficient, 1.17);
         let middle = f.system.middle.unwrap();
-        assert!(
-            (middle.balloon.envelope_mass_kg - 172.8).abs() < 0.1,
-            "shape-law mass by default"
-        );
+        assert!((middle.balloon.envelope_mass_kg - 172.8).abs() < 0.1, "shape-law mass by default");
         assert!(s.design.is_none());
     }
 
     #[test]
     fn errors_name_the_file_and_key() {
         let e = load(&T1.replace("volume_m3 = 14147.0", "volume_m3 = -1.0")).unwrap_err();
-        assert_eq!(e.to_string(), "scenarios/x.toml: `middle_balloon.volume_m3` = -1 is not valid: must be a finite number > 0");
+        assert_eq!(
+            e.to_string(),
+            "scenarios/x.toml: `middle_balloon.volume_m3` = -1 is not valid: must be a finite number > 0"
+        );
         let e = load(&T1.replace("diameter_mm = 12", "diameter_mm = 11")).unwrap_err();
         assert!(
-            e.to_string().starts_with(
-                "scenarios/x.toml: `tether.diameter_mm` = 11 is not valid: no DM20 cable"
-            ),
+            e.to_string().starts_with("scenarios/x.toml: `tether.diameter_mm` = 11 is not valid: no DM20 cable"),
             "{e}"
         );
         let e = load(&T1.replace("payload_mass_kg", "payload_kg")).unwrap_err();
         assert!(e.to_string().contains("unknown field `payload_kg`"), "{e}");
         assert!(e.to_string().contains("line 14"), "{e}");
-        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = 1000.0"))
-            .unwrap_err();
-        assert!(e.to_string().contains("`mission.target_altitude_m` = 1000 is not valid: must be above the ground altitude 1440 m"), "{e}");
-        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = nan"))
-            .unwrap_err();
-        assert!(
-            e.to_string().contains("`mission.target_altitude_m` = NaN"),
-            "{e}"
-        );
-        let e = load(&T1.replace("[mission]\ntarget_altitude_m = 30000.0", "")).unwrap_err();
+        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = 1000.0")).unwrap_err();
         assert!(
             e.to_string()
-                .contains("needs both [mission] and [top_balloon]"),
+                .contains("`mission.target_altitude_m` = 1000 is not valid: must be above the ground altitude 1440 m"),
             "{e}"
         );
+        let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = nan")).unwrap_err();
+        assert!(e.to_string().contains("`mission.target_altitude_m` = NaN"), "{e}");
+        let e = load(&T1.replace("[mission]\ntarget_altitude_m = 30000.0", "")).unwrap_err();
+        assert!(e.to_string().contains("needs both [mission] and [top_balloon]"), "{e}");
     }
 }

@@ -107,10 +107,7 @@ pub struct AerodynamicsSection {
 
 impl Default for AerodynamicsSection {
     fn default() -> Self {
-        Self {
-            balloon_drag_coefficient: default_cbd(),
-            balloon_lift_coefficient: default_cbl(),
-        }
+        Self { balloon_drag_coefficient: default_cbd(), balloon_lift_coefficient: default_cbl() }
     }
 }
 

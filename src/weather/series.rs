@@ -98,11 +98,7 @@ impl WindSeries {
     }
 
     /// The instants with `from ≤ time ≤ to` (either bound optional).
-    pub fn between(
-        &self,
-        from: Option<DateTime<Utc>>,
-        to: Option<DateTime<Utc>>,
-    ) -> Result<Self, SeriesError> {
+    pub fn between(&self, from: Option<DateTime<Utc>>, to: Option<DateTime<Utc>>) -> Result<Self, SeriesError> {
         let instants: Vec<WindInstant> = self
             .instants
             .iter()
@@ -111,20 +107,14 @@ impl WindSeries {
             .collect();
         if instants.is_empty() {
             let show = |t: Option<DateTime<Utc>>| t.map_or("…".to_string(), |t| t.to_rfc3339());
-            return Err(SeriesError::EmptyRange {
-                from: show(from),
-                to: show(to),
-            });
+            return Err(SeriesError::EmptyRange { from: show(from), to: show(to) });
         }
         Ok(Self { instants })
     }
 
     /// The lowest top altitude of all profiles, m: the series covers altitudes up to here.
     pub fn lowest_top_m(&self) -> f64 {
-        self.instants
-            .iter()
-            .map(|i| i.profile.top_altitude_m())
-            .fold(f64::INFINITY, f64::min)
+        self.instants.iter().map(|i| i.profile.top_altitude_m()).fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -144,12 +134,12 @@ mod tests {
     fn validates_times() {
         assert_eq!(WindSeries::new(vec![]), Err(SeriesError::Empty));
         let dup = WindSeries::new(vec![instant(0), instant(6), instant(6)]);
-        assert_eq!(
-            dup.unwrap_err().to_string(),
-            "duplicate valid time 2019-07-01 06:00:00 UTC"
-        );
+        assert_eq!(dup.unwrap_err().to_string(), "duplicate valid time 2019-07-01 06:00:00 UTC");
         let back = WindSeries::new(vec![instant(6), instant(0)]);
-        assert_eq!(back.unwrap_err().to_string(), "valid times must increase: 2019-07-01 06:00:00 UTC is followed by 2019-07-01 00:00:00 UTC");
+        assert_eq!(
+            back.unwrap_err().to_string(),
+            "valid times must increase: 2019-07-01 06:00:00 UTC is followed by 2019-07-01 00:00:00 UTC"
+        );
         let s = WindSeries::new(vec![instant(0), instant(6), instant(12)]).unwrap();
         assert_eq!(s.between(Some(instant(6).time), None).unwrap().len(), 2);
         assert!(s.between(Some(instant(13).time), None).is_err());

@@ -32,9 +32,8 @@ pub fn lag_one_autocorrelation(x: &[f64]) -> f64 {
 
 /// Circular mean of meteorological directions, degrees in [0, 360).
 pub fn mean_direction_deg(directions_deg: &[f64]) -> f64 {
-    let (s, c) = directions_deg.iter().fold((0.0, 0.0), |(s, c), d| {
-        (s + d.to_radians().sin(), c + d.to_radians().cos())
-    });
+    let (s, c) =
+        directions_deg.iter().fold((0.0, 0.0), |(s, c), d| (s + d.to_radians().sin(), c + d.to_radians().cos()));
     let mean = s.atan2(c).to_degrees().rem_euclid(360.0);
     if mean >= 360.0 {
         0.0
@@ -97,18 +96,10 @@ pub fn altitude_stats(series: &WindSeries, altitudes_m: &[f64]) -> Vec<AltitudeS
 /// every `step_m` from the highest bottom to the lowest top.
 pub fn report_altitudes_m(series: &WindSeries, step_m: f64) -> Vec<f64> {
     let first = series.instants()[0].profile.altitudes_m();
-    if series
-        .instants()
-        .iter()
-        .all(|i| i.profile.altitudes_m() == first)
-    {
+    if series.instants().iter().all(|i| i.profile.altitudes_m() == first) {
         return first.to_vec();
     }
-    let bottom = series
-        .instants()
-        .iter()
-        .map(|i| i.profile.bottom_altitude_m())
-        .fold(f64::NEG_INFINITY, f64::max);
+    let bottom = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).fold(f64::NEG_INFINITY, f64::max);
     let top = series.lowest_top_m();
     let mut h = (bottom / step_m).ceil() * step_m;
     let mut out = Vec::new();
@@ -136,14 +127,8 @@ mod tests {
 
     #[test]
     fn autocorrelation_and_mean_direction() {
-        let alternating: Vec<f64> = (0..100)
-            .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
-            .collect();
-        assert_relative_eq!(
-            lag_one_autocorrelation(&alternating),
-            -0.99,
-            epsilon = 1e-12
-        );
+        let alternating: Vec<f64> = (0..100).map(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        assert_relative_eq!(lag_one_autocorrelation(&alternating), -0.99, epsilon = 1e-12);
         let north = mean_direction_deg(&[350.0, 10.0]);
         assert!(north.min(360.0 - north) < 1e-9, "{north}");
         assert_relative_eq!(mean_direction_deg(&[260.0, 280.0]), 270.0, epsilon = 1e-9);

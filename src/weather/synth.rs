@@ -95,13 +95,7 @@ fn quantile_nodes(envelope: &WindEnvelope) -> Vec<(f64, f64)> {
     let mut nodes: Vec<(f64, f64)> = envelope
         .quantile_scales()
         .iter()
-        .filter_map(|q| {
-            q.name
-                .strip_prefix('p')?
-                .parse::<f64>()
-                .ok()
-                .map(|p| (p / 100.0, q.scale))
-        })
+        .filter_map(|q| q.name.strip_prefix('p')?.parse::<f64>().ok().map(|p| (p / 100.0, q.scale)))
         .filter(|(p, _)| *p > 0.0 && *p < 1.0)
         .collect();
     nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -124,20 +118,13 @@ fn interpolate(nodes: &[(f64, f64)], x: f64) -> f64 {
 /// The altitude levels: the envelope's, with the intervals where the mean direction turns by
 /// 30° or more (and their neighbours) refined to `step_m`.
 fn levels(envelope: &WindEnvelope, step_m: f64) -> Vec<(f64, f64)> {
-    let (h, s, d) = (
-        envelope.altitudes_m(),
-        envelope.max_speeds_m_s(),
-        envelope.directions_deg(),
-    );
+    let (h, s, d) = (envelope.altitudes_m(), envelope.max_speeds_m_s(), envelope.directions_deg());
     let n = h.len();
-    let turning: Vec<bool> = (0..n - 1)
-        .map(|i| angle_between(d[i], d[i + 1]) >= 30.0)
-        .collect();
+    let turning: Vec<bool> = (0..n - 1).map(|i| angle_between(d[i], d[i + 1]) >= 30.0).collect();
     let mut out = Vec::new();
     for i in 0..n - 1 {
         out.push((h[i], s[i]));
-        let near_turn =
-            turning[i] || (i > 0 && turning[i - 1]) || (i + 1 < n - 1 && turning[i + 1]);
+        let near_turn = turning[i] || (i > 0 && turning[i - 1]) || (i + 1 < n - 1 && turning[i + 1]);
         if near_turn {
             let parts = ((h[i + 1] - h[i]) / step_m).ceil() as usize;
             for k in 1..parts {
@@ -185,52 +172,27 @@ fn vertical_noise(rng: &mut ChaCha8Rng, levels_m: &[f64], length_m: f64) -> Vec<
 }
 
 /// Generates a synthetic series from `envelope` (see the module documentation).
-pub fn synthesize(
-    envelope: &WindEnvelope,
-    settings: &SynthSettings,
-) -> Result<WindSeries, SynthError> {
+pub fn synthesize(envelope: &WindEnvelope, settings: &SynthSettings) -> Result<WindSeries, SynthError> {
     let s = settings;
     if s.count < 2 || s.every <= TimeDelta::zero() {
-        return Err(SynthError::Size {
-            count: s.count,
-            every_s: s.every.num_seconds(),
-        });
+        return Err(SynthError::Size { count: s.count, every_s: s.every.num_seconds() });
     }
     let check = |name, value: f64, ok: bool, expected| {
         if ok {
             Ok(())
         } else {
-            Err(SynthError::Setting {
-                name,
-                value,
-                expected,
-            })
+            Err(SynthError::Setting { name, value, expected })
         }
     };
-    check(
-        "time_correlation",
-        s.time_correlation,
-        (0.0..1.0).contains(&s.time_correlation),
-        "[0, 1)",
-    )?;
-    check(
-        "altitude_correlation_m",
-        s.altitude_correlation_m,
-        s.altitude_correlation_m > 0.0,
-        "> 0",
-    )?;
+    check("time_correlation", s.time_correlation, (0.0..1.0).contains(&s.time_correlation), "[0, 1)")?;
+    check("altitude_correlation_m", s.altitude_correlation_m, s.altitude_correlation_m > 0.0, "> 0")?;
     check(
         "direction_scatter_deg",
         s.direction_scatter_deg,
         (0.0..=45.0).contains(&s.direction_scatter_deg),
         "[0, 45]",
     )?;
-    check(
-        "refine_step_m",
-        s.refine_step_m,
-        s.refine_step_m > 0.0,
-        "> 0",
-    )?;
+    check("refine_step_m", s.refine_step_m, s.refine_step_m > 0.0, "> 0")?;
     check(
         "max_direction_shift_m",
         s.max_direction_shift_m,
@@ -241,10 +203,7 @@ pub fn synthesize(
     let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
     let levels = levels(envelope, s.refine_step_m);
     let heights: Vec<f64> = levels.iter().map(|l| l.0).collect();
-    let (phi, innovation) = (
-        s.time_correlation,
-        (1.0 - s.time_correlation.powi(2)).sqrt(),
-    );
+    let (phi, innovation) = (s.time_correlation, (1.0 - s.time_correlation.powi(2)).sqrt());
     let direction_phi: f64 = 0.7;
     let direction_innovation = (1.0 - direction_phi * direction_phi).sqrt();
 
@@ -256,15 +215,9 @@ pub fn synthesize(
     for t in 0..s.count {
         if t > 0 {
             let fresh = vertical_noise(&mut rng, &heights, s.altitude_correlation_m);
-            latent
-                .iter_mut()
-                .zip(&fresh)
-                .for_each(|(x, n)| *x = phi * *x + innovation * n);
+            latent.iter_mut().zip(&fresh).for_each(|(x, n)| *x = phi * *x + innovation * n);
             let fresh = vertical_noise(&mut rng, &heights, 2_000.0);
-            scatter
-                .iter_mut()
-                .zip(&fresh)
-                .for_each(|(x, n)| *x = direction_phi * *x + direction_innovation * n);
+            scatter.iter_mut().zip(&fresh).for_each(|(x, n)| *x = direction_phi * *x + direction_innovation * n);
             let fresh: f64 = rng.sample(StandardNormal);
             shift = direction_phi * shift + direction_innovation * fresh;
         }
@@ -292,22 +245,13 @@ pub fn synthesize(
             .iter()
             .enumerate()
             .map(|(k, &h)| {
-                let noise = (s.direction_scatter_deg * scatter[k]).clamp(
-                    -3.0 * s.direction_scatter_deg,
-                    3.0 * s.direction_scatter_deg,
-                );
-                wind_components_m_s(
-                    speeds[t][k],
-                    mean_direction_deg(envelope, h - delta_m) + noise,
-                )
+                let noise = (s.direction_scatter_deg * scatter[k])
+                    .clamp(-3.0 * s.direction_scatter_deg, 3.0 * s.direction_scatter_deg);
+                wind_components_m_s(speeds[t][k], mean_direction_deg(envelope, h - delta_m) + noise)
             })
             .unzip();
-        let profile = WindProfile::new(heights.clone(), u, v)
-            .map_err(|e| SynthError::Invalid(e.to_string()))?;
-        instants.push(WindInstant {
-            time: s.start + s.every * t as i32,
-            profile,
-        });
+        let profile = WindProfile::new(heights.clone(), u, v).map_err(|e| SynthError::Invalid(e.to_string()))?;
+        instants.push(WindInstant { time: s.start + s.every * t as i32, profile });
     }
     WindSeries::new(instants).map_err(|e| SynthError::Invalid(e.to_string()))
 }
@@ -323,21 +267,13 @@ mod tests {
             vec![0.0, 10_000.0, 19_000.0, 20_000.0, 30_000.0],
             vec![10.0, 50.0, 8.0, 6.0, 20.0],
             vec![270.0, 270.0, 270.0, 90.0, 90.0],
-            vec![QuantileScale {
-                name: "p90".into(),
-                scale: 0.745,
-            }],
+            vec![QuantileScale { name: "p90".into(), scale: 0.745 }],
         )
         .unwrap()
     }
 
     fn settings(seed: u64) -> SynthSettings {
-        SynthSettings::new(
-            Utc.with_ymd_and_hms(2019, 7, 1, 0, 0, 0).unwrap(),
-            50,
-            TimeDelta::hours(6),
-            seed,
-        )
+        SynthSettings::new(Utc.with_ymd_and_hms(2019, 7, 1, 0, 0, 0).unwrap(), 50, TimeDelta::hours(6), seed)
     }
 
     #[test]
@@ -349,10 +285,7 @@ mod tests {
         for (k, &h) in e.altitudes_m().iter().enumerate() {
             let (speeds, _) = super::super::stats::speeds_and_directions_at(&a, h);
             let max = speeds.iter().copied().fold(0.0, f64::max);
-            assert!(
-                (max - e.max_speeds_m_s()[k]).abs() < 1e-9,
-                "max {max} at {h} m"
-            );
+            assert!((max - e.max_speeds_m_s()[k]).abs() < 1e-9, "max {max} at {h} m");
         }
         // The turning interval 19–20 km and its neighbours are refined to 250 m.
         assert!(a.instants()[0].profile.altitudes_m().contains(&19_250.0));
@@ -362,18 +295,9 @@ mod tests {
     fn rejects_bad_settings() {
         let mut s = settings(1);
         s.count = 1;
-        assert!(matches!(
-            synthesize(&envelope(), &s),
-            Err(SynthError::Size { .. })
-        ));
+        assert!(matches!(synthesize(&envelope(), &s), Err(SynthError::Size { .. })));
         let mut s = settings(1);
         s.time_correlation = 1.0;
-        assert!(matches!(
-            synthesize(&envelope(), &s),
-            Err(SynthError::Setting {
-                name: "time_correlation",
-                ..
-            })
-        ));
+        assert!(matches!(synthesize(&envelope(), &s), Err(SynthError::Setting { name: "time_correlation", .. })));
     }
 }

@@ -9,9 +9,7 @@ use stratotether::scenario::load::Scenario;
 pub const G: f64 = 9.80665;
 
 pub fn scenario_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(format!("{name}.toml"))
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(format!("{name}.toml"))
 }
 
 pub fn scenario(name: &str) -> Scenario {
@@ -19,8 +17,7 @@ pub fn scenario(name: &str) -> Scenario {
 }
 
 pub fn envelope() -> WindEnvelope {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/wind/siziwangqi-2019-07-envelope.csv");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-envelope.csv");
     read_envelope_path(&path).unwrap().envelope
 }
 

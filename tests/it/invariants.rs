@@ -6,9 +6,7 @@ use crate::common::{envelope, held, scenario};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use stratotether::physics::environment::Environment;
-use stratotether::physics::equilibrium::{
-    solve_equilibrium, Solution, SolveOutcome, SolverSettings, TetherSystem,
-};
+use stratotether::physics::equilibrium::{solve_equilibrium, Solution, SolveOutcome, SolverSettings, TetherSystem};
 use stratotether::physics::tether::Tether;
 use stratotether::physics::wind::WindProfile;
 
@@ -20,14 +18,7 @@ fn t1() -> TetherSystem {
 }
 
 fn solve(system: &TetherSystem, profile: &WindProfile, settings: &SolverSettings) -> SolveOutcome {
-    solve_equilibrium(
-        system,
-        &Environment::standard(profile),
-        TOP_M,
-        GROUND_M,
-        settings,
-    )
-    .unwrap()
+    solve_equilibrium(system, &Environment::standard(profile), TOP_M, GROUND_M, settings).unwrap()
 }
 
 /// Residual of the global force balance on the whole tether, relative to the top pull:
@@ -50,13 +41,9 @@ fn force_balance_residual(system: &TetherSystem, profile: &WindProfile, s: &Solu
             let (wind, density) = env.wind_and_density_in(piece, position.z);
             tether.load_per_length_n_m(&tension.normalize(), &wind, density)
         };
-        let (load_a, load_b) = (
-            load(&a.position_enu_m, &a.tension_n),
-            load(&b.position_enu_m, &b.tension_n),
-        );
+        let (load_a, load_b) = (load(&a.position_enu_m, &a.tension_n), load(&b.position_enu_m, &b.tension_n));
         let (slope_a, slope_b) = (-a.tension_n.normalize(), -b.tension_n.normalize());
-        let mid_position =
-            (a.position_enu_m + b.position_enu_m) * 0.5 + (slope_a - slope_b) * (ds / 8.0);
+        let mid_position = (a.position_enu_m + b.position_enu_m) * 0.5 + (slope_a - slope_b) * (ds / 8.0);
         let mid_tension = (a.tension_n + b.tension_n) * 0.5 + (load_a - load_b) * (ds / 8.0);
         integral += (load_a + load(&mid_position, &mid_tension) * 4.0 + load_b) * (ds / 6.0);
     }
@@ -66,10 +53,7 @@ fn force_balance_residual(system: &TetherSystem, profile: &WindProfile, s: &Solu
 }
 
 fn fine() -> SolverSettings {
-    SolverSettings {
-        max_step_m: 20.0,
-        ..SolverSettings::default()
-    }
+    SolverSettings { max_step_m: 20.0, ..SolverSettings::default() }
 }
 
 #[test]
@@ -79,10 +63,7 @@ fn global_force_balance_on_the_envelope_levels() {
         let profile = envelope().profile(scale);
         let s = held(solve(&system, &profile, &fine()));
         let residual = force_balance_residual(&system, &profile, &s);
-        assert!(
-            residual < 1e-7,
-            "force balance residual {residual} at scale {scale}"
-        );
+        assert!(residual < 1e-7, "force balance residual {residual} at scale {scale}");
     }
 }
 
@@ -109,11 +90,7 @@ fn assert_weight_law(system: &TetherSystem, s: &Solution) {
 #[test]
 fn tension_magnitude_changes_by_the_tether_weight_only() {
     let system = t1();
-    let s = held(solve(
-        &system,
-        envelope().max_profile(),
-        &SolverSettings::default(),
-    ));
+    let s = held(solve(&system, envelope().max_profile(), &SolverSettings::default()));
     assert_weight_law(&system, &s);
 }
 
@@ -135,18 +112,13 @@ fn outputs(s: &Solution) -> Vec<(&'static str, f64)> {
 
 fn assert_converged(system: &TetherSystem, profile: &WindProfile, limit: f64) {
     let default = SolverSettings::default();
-    let (SolveOutcome::Held(a), SolveOutcome::Held(b)) = (
-        solve(system, profile, &default),
-        solve(system, profile, &default.with_tolerance_scaled(0.1)),
-    ) else {
+    let (SolveOutcome::Held(a), SolveOutcome::Held(b)) =
+        (solve(system, profile, &default), solve(system, profile, &default.with_tolerance_scaled(0.1)))
+    else {
         return;
     };
     for ((name, x), (_, y)) in outputs(&a).into_iter().zip(outputs(&b)) {
-        assert!(
-            relative_change(x, y) <= limit,
-            "{name} changed by {} relative: {x} → {y}",
-            relative_change(x, y)
-        );
+        assert!(relative_change(x, y) <= limit, "{name} changed by {} relative: {x} → {y}", relative_change(x, y));
     }
 }
 
@@ -168,16 +140,8 @@ fn mirrored_wind_gives_a_mirrored_tether() {
     assert_eq!(a.nodes.len(), b.nodes.len());
     for (p, q) in a.nodes.iter().zip(&b.nodes) {
         let mirror = Vector3::new(-p.position_enu_m.x, p.position_enu_m.y, p.position_enu_m.z);
-        assert!(
-            (q.position_enu_m - mirror).norm() < 1e-6,
-            "{} vs {}",
-            q.position_enu_m,
-            mirror
-        );
-        assert!(
-            (q.tension_n.x + p.tension_n.x).abs() < 1e-6
-                && (q.tension_n.z - p.tension_n.z).abs() < 1e-6
-        );
+        assert!((q.position_enu_m - mirror).norm() < 1e-6, "{} vs {}", q.position_enu_m, mirror);
+        assert!((q.tension_n.x + p.tension_n.x).abs() < 1e-6 && (q.tension_n.z - p.tension_n.z).abs() < 1e-6);
     }
     assert_eq!(a.tether_length_m, b.tether_length_m);
 }
@@ -192,12 +156,7 @@ fn rotated_wind_gives_a_rotated_tether() {
     let b = held(solve(&system, &rotated, &SolverSettings::default()));
     assert!(relative_change(a.tether_length_m, b.tether_length_m) < 1e-9);
     let turned = nalgebra::Vector2::new(-a.top_offset_m.y, a.top_offset_m.x);
-    assert!(
-        (b.top_offset_m - turned).norm() < 1e-5,
-        "{} vs {}",
-        b.top_offset_m,
-        turned
-    );
+    assert!((b.top_offset_m - turned).norm() < 1e-5, "{} vs {}", b.top_offset_m, turned);
     assert!(relative_change(a.ground_angle_deg(), b.ground_angle_deg()) < 1e-9);
 }
 
@@ -212,29 +171,17 @@ fn rk4_in_altitude(system: &TetherSystem, profile: &WindProfile, dz: f64) -> (f6
         let load = t.load_per_length_n_m(&tangent, &env.wind_m_s(z), env.air_density_kg_m3(z));
         // d/dζ for the depth ζ = −z: d/ds · ds/dζ with ds/dζ = 1/t_z, so a positive step goes down.
         let k = 1.0 / tangent.z;
-        [
-            -tangent.x * k,
-            -tangent.y * k,
-            k,
-            load.x * k,
-            load.y * k,
-            load.z * k,
-        ]
+        [-tangent.x * k, -tangent.y * k, k, load.x * k, load.y * k, load.z * k]
     };
     let step = |z: f64, y: &[f64; 6], h: f64| -> [f64; 6] {
-        let add = |y: &[f64; 6], k: &[f64; 6], f: f64| -> [f64; 6] {
-            std::array::from_fn(|i| y[i] + f * k[i])
-        };
+        let add = |y: &[f64; 6], k: &[f64; 6], f: f64| -> [f64; 6] { std::array::from_fn(|i| y[i] + f * k[i]) };
         let k1 = rhs(z, y);
         let k2 = rhs(z - h / 2.0, &add(y, &k1, h / 2.0));
         let k3 = rhs(z - h / 2.0, &add(y, &k2, h / 2.0));
         let k4 = rhs(z - h, &add(y, &k3, h));
         std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
     };
-    let top = system
-        .top
-        .load(&env.air(TOP_M), &env.wind_m_s(TOP_M))
-        .force_n;
+    let top = system.top.load(&env.air(TOP_M), &env.wind_m_s(TOP_M)).force_n;
     let mut y = [0.0, 0.0, 0.0, top.x, top.y, top.z];
     let mut z = TOP_M;
     let mut middle = system.middle;
@@ -269,20 +216,14 @@ fn agrees_with_an_independent_integrator_in_altitude() {
     let system = t1();
     // A profile the model was not calibrated on: a sheared, veering wind.
     let profile = WindProfile::new(
-        vec![
-            0.0, 4_000.0, 9_000.0, 13_500.0, 17_000.0, 21_000.0, 26_000.0, 33_000.0,
-        ],
+        vec![0.0, 4_000.0, 9_000.0, 13_500.0, 17_000.0, 21_000.0, 26_000.0, 33_000.0],
         vec![3.0, 15.0, 38.0, 30.0, 6.0, -7.0, -14.0, -16.0],
         vec![-2.0, 5.0, 12.0, 14.0, 3.0, 2.0, -4.0, -6.0],
     )
     .unwrap();
     let s = held(solve(&system, &profile, &SolverSettings::default()));
     let (length, ground) = rk4_in_altitude(&system, &profile, 0.5);
-    assert!(
-        relative_change(s.tether_length_m, length) < 1e-6,
-        "length {} vs RK4 {length}",
-        s.tether_length_m
-    );
+    assert!(relative_change(s.tether_length_m, length) < 1e-6, "length {} vs RK4 {length}", s.tether_length_m);
     assert!(
         (s.ground_tension_n - ground).norm() < 1e-5 * ground.norm(),
         "ground tension {} vs RK4 {ground}",

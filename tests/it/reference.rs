@@ -4,9 +4,7 @@
 use crate::common::{envelope, held, scenario, G};
 use stratotether::design::method::{design_system, Design, DesignOutcome};
 use stratotether::physics::environment::Environment;
-use stratotether::physics::equilibrium::{
-    solve_equilibrium, FailureReason, Solution, SolveOutcome,
-};
+use stratotether::physics::equilibrium::{solve_equilibrium, FailureReason, Solution, SolveOutcome};
 
 const LEVELS: [f64; 4] = [0.508, 0.610, 0.745, 1.0];
 
@@ -27,23 +25,14 @@ fn solve_system(name: &str, scale: f64) -> SolveOutcome {
 fn design(name: &str) -> Design {
     let s = scenario(name);
     let e = envelope();
-    match design_system(
-        &s.design.unwrap(),
-        &Environment::standard(e.max_profile()),
-        &s.solver,
-    )
-    .unwrap()
-    {
+    match design_system(&s.design.unwrap(), &Environment::standard(e.max_profile()), &s.solver).unwrap() {
         DesignOutcome::Feasible(d) => d,
         DesignOutcome::Infeasible(why) => panic!("{name}: {why}"),
     }
 }
 
 fn assert_within(what: &str, value: f64, expected: f64, tolerance: f64) {
-    assert!(
-        (value - expected).abs() <= tolerance,
-        "{what}: {value} differs from {expected} by more than {tolerance}"
-    );
+    assert!((value - expected).abs() <= tolerance, "{what}: {value} differs from {expected} by more than {tolerance}");
 }
 
 fn assert_volume(what: &str, value: f64, expected: f64) {
@@ -54,12 +43,7 @@ fn assert_volume(what: &str, value: f64, expected: f64) {
 fn t1_design() {
     let d = design("t1-design");
     assert_volume("V1", d.system.top.volume_m3, 452_199.0);
-    assert_within(
-        "top mass with payload kg",
-        d.system.top.structural_mass_kg(),
-        2195.1,
-        0.05,
-    );
+    assert_within("top mass with payload kg", d.system.top.structural_mass_kg(), 2195.1, 0.05);
     let m = d.system.middle.unwrap();
     assert_volume("V2", m.balloon.volume_m3, 14_140.0);
     assert_within("middle mass kg", m.balloon.envelope_mass_kg, 172.8, 0.05);
@@ -67,12 +51,7 @@ fn t1_design() {
     assert_within("θ at max wind", d.solution.ground_angle_deg(), 29.0, 0.1);
     assert_within("tether length m", d.solution.tether_length_m, 33_450.0, 5.0);
     // Constant K_SF: the tension is T_max at the top and just below the middle balloon.
-    assert_within(
-        "max tension kgf",
-        d.solution.max_tension_n / G,
-        16_157.0 / 3.1,
-        1e-3,
-    );
+    assert_within("max tension kgf", d.solution.max_tension_n / G, 16_157.0 / 3.1, 1e-3);
 }
 
 #[test]
@@ -93,10 +72,7 @@ fn s1_design() {
 }
 
 fn thetas(name: &str, levels: &[f64]) -> Vec<f64> {
-    levels
-        .iter()
-        .map(|&k| held(solve_system(name, k)).ground_angle_deg())
-        .collect()
+    levels.iter().map(|&k| held(solve_system(name, k)).ground_angle_deg()).collect()
 }
 
 fn assert_thetas(name: &str, levels: &[f64], expected: &[f64]) {
@@ -112,15 +88,9 @@ fn t1_system_ground_angles() {
 
 #[test]
 fn t1_system_tension_and_middle_altitude_range() {
-    let solutions: Vec<Solution> = LEVELS
-        .iter()
-        .map(|&k| held(solve_system("t1", k)))
-        .collect();
+    let solutions: Vec<Solution> = LEVELS.iter().map(|&k| held(solve_system("t1", k))).collect();
     let tensions: Vec<f64> = solutions.iter().map(|s| s.max_tension_n / G).collect();
-    let middles: Vec<f64> = solutions
-        .iter()
-        .map(|s| s.middle.unwrap().altitude_m)
-        .collect();
+    let middles: Vec<f64> = solutions.iter().map(|s| s.middle.unwrap().altitude_m).collect();
     assert_within("max tension at 70 %", tensions[0], 4952.0, 1.0);
     assert_within("max tension at 100 %", tensions[3], 5210.0, 1.0);
     assert_within("middle altitude at 70 %", middles[0], 19_847.0, 5.0);
@@ -133,18 +103,8 @@ fn t1_system_tension_and_middle_altitude_range() {
 #[test]
 fn t1_system_at_max_wind() {
     let s = held(solve_system("t1", 1.0));
-    assert_within(
-        "ground tension east kgf",
-        s.ground_tension_n.x / G,
-        3087.0,
-        1.0,
-    );
-    assert_within(
-        "ground tension up kgf",
-        s.ground_tension_n.z / G,
-        1692.0,
-        1.0,
-    );
+    assert_within("ground tension east kgf", s.ground_tension_n.x / G, 3087.0, 1.0);
+    assert_within("ground tension up kgf", s.ground_tension_n.z / G, 1692.0, 1.0);
     assert_within("tether length m", s.tether_length_m, 33_503.0, 5.0);
 }
 
@@ -161,10 +121,7 @@ fn s2_system_holds_to_90_percent_and_fails_at_max_near_2000_m() {
             assert_eq!(f.reason, FailureReason::TetherHorizontal);
             assert_within("failure altitude m", f.altitude_m, 2000.0, 100.0);
         }
-        SolveOutcome::Held(s) => panic!(
-            "S2 should not hold the max wind, got θ = {}",
-            s.ground_angle_deg()
-        ),
+        SolveOutcome::Held(s) => panic!("S2 should not hold the max wind, got θ = {}", s.ground_angle_deg()),
     }
 }
 
@@ -185,16 +142,6 @@ fn t1_leakage_over_31_days_at_max_wind() {
     let env = Environment::standard(&profile);
     let before = held(solve_system("t1", 1.0));
     let after = held(solve_equilibrium(&leaked, &env, 30_000.0, 1440.0, &s.solver).unwrap());
-    assert_within(
-        "drop of max tension kgf",
-        (before.max_tension_n - after.max_tension_n) / G,
-        90.0,
-        1.0,
-    );
-    assert_within(
-        "drop of θ",
-        before.ground_angle_deg() - after.ground_angle_deg(),
-        1.7,
-        0.1,
-    );
+    assert_within("drop of max tension kgf", (before.max_tension_n - after.max_tension_n) / G, 90.0, 1.0);
+    assert_within("drop of θ", before.ground_angle_deg() - after.ground_angle_deg(), 1.7, 0.1);
 }

@@ -34,12 +34,9 @@ fn t1_mission() -> (Mission, Option<f64>) {
 }
 
 fn month() -> WindSeries {
-    read_wind_csv_path(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"),
-    )
-    .unwrap()
-    .0
+    read_wind_csv_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"))
+        .unwrap()
+        .0
 }
 
 struct Keep(Vec<InstantRecord>);
@@ -73,14 +70,7 @@ fn run(
     let mut keep = Keep(Vec::new());
     let summary = {
         let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log, &mut keep];
-        replay(
-            mission,
-            series,
-            settings,
-            &mut observers,
-            &AtomicBool::new(false),
-        )
-        .unwrap()
+        replay(mission, series, settings, &mut observers, &AtomicBool::new(false)).unwrap()
     };
     (summary, keep.0, log.finish().unwrap().into_inner())
 }
@@ -101,15 +91,10 @@ fn t1_holds_the_bundled_month() {
     for (k, r) in records.iter().enumerate() {
         assert_eq!(r.index, k);
     }
-    let lengths: Vec<f64> = records
-        .iter()
-        .map(|r| r.solution().unwrap().tether_length_m)
-        .collect();
+    let lengths: Vec<f64> = records.iter().map(|r| r.solution().unwrap().tether_length_m).collect();
     let paid: f64 = records.iter().filter_map(|r| r.payout_m).sum();
     assert!((lengths[0] + paid - lengths[123]).abs() < 1e-6);
-    assert!(
-        (records[1].payout_rate_m_per_h.unwrap() - records[1].payout_m.unwrap() / 6.0).abs() < 1e-9
-    );
+    assert!((records[1].payout_rate_m_per_h.unwrap() - records[1].payout_m.unwrap() / 6.0).abs() < 1e-9);
 }
 
 #[test]
@@ -118,28 +103,17 @@ fn leakage_lowers_lift_monotonically_and_no_leak_removes_it() {
     let (summary, records, _) = run(&mission, &month(), &ReplaySettings::default());
     for pair in records.windows(2) {
         assert!(pair[1].top_helium_kg < pair[0].top_helium_kg);
-        assert!(
-            pair[1].top_net_lift_n < pair[0].top_net_lift_n,
-            "net lift must fall as helium leaks"
-        );
+        assert!(pair[1].top_net_lift_n < pair[0].top_net_lift_n, "net lift must fall as helium leaks");
     }
     let days = 30.75;
     assert!(
         (summary.helium_lost_kg.0 - 0.459 * days).abs() < 1e-9
             && (summary.helium_lost_kg.1 - 0.046 * days).abs() < 1e-9
     );
-    let (tight, tight_records, _) = run(
-        &mission,
-        &month(),
-        &ReplaySettings {
-            leakage: false,
-            ..ReplaySettings::default()
-        },
-    );
+    let (tight, tight_records, _) =
+        run(&mission, &month(), &ReplaySettings { leakage: false, ..ReplaySettings::default() });
     assert_eq!(tight.helium_lost_kg, (0.0, 0.0));
-    assert!(tight_records
-        .iter()
-        .all(|r| r.top_net_lift_n == tight_records[0].top_net_lift_n));
+    assert!(tight_records.iter().all(|r| r.top_net_lift_n == tight_records[0].top_net_lift_n));
     // With leakage the tension at the end of the month is lower than without.
     let last = |r: &[InstantRecord]| r.last().unwrap().solution().unwrap().max_tension_n;
     assert!(last(&records) < last(&tight_records));
@@ -153,50 +127,25 @@ fn a_failed_instant_is_logged_and_the_replay_goes_on() {
     let instants = [0.6, 1.6, 0.6]
         .iter()
         .enumerate()
-        .map(|(k, &scale)| WindInstant {
-            time: t0 + TimeDelta::hours(6 * k as i64),
-            profile: e.profile(scale),
-        })
+        .map(|(k, &scale)| WindInstant { time: t0 + TimeDelta::hours(6 * k as i64), profile: e.profile(scale) })
         .collect();
     let series = WindSeries::new(instants).unwrap();
     let (summary, records, bytes) = run(&mission, &series, &ReplaySettings::default());
     assert_eq!(summary.delivered, 3);
     assert_eq!(summary.failed.len(), 1);
     assert!(records[0].solution().is_some() && records[2].solution().is_some());
-    let failure = records[1]
-        .failure()
-        .expect("160 % of the maximum wind cannot be held");
+    let failure = records[1].failure().expect("160 % of the maximum wind cannot be held");
     assert_eq!(failure.reason.code(), "tether_horizontal");
-    assert_eq!(
-        records[2].payout_m, None,
-        "no pay-out across a failed instant"
-    );
+    assert_eq!(records[2].payout_m, None, "no pay-out across a failed instant");
     let messages = read_messages(&bytes);
     let events: Vec<_> = messages.iter().filter(|m| m.0 == "/events").collect();
     assert_eq!(events.len(), 1);
-    let states: Vec<Value> = messages
-        .iter()
-        .filter(|m| m.0 == "/mission/state")
-        .map(|m| serde_json::from_slice(&m.3).unwrap())
-        .collect();
+    let states: Vec<Value> =
+        messages.iter().filter(|m| m.0 == "/mission/state").map(|m| serde_json::from_slice(&m.3).unwrap()).collect();
     assert_eq!(states[1]["status"], "failed");
-    assert!(
-        states[1]["tether_length_m"].is_null()
-            && states[1]["failure_altitude_m"].as_f64().is_some()
-    );
-    let scene = SceneUpdate::decode(
-        &messages
-            .iter()
-            .filter(|m| m.0 == "/tether/scene")
-            .nth(1)
-            .unwrap()
-            .3[..],
-    )
-    .unwrap();
-    assert!(
-        scene.entities.iter().any(|e| e.id == "status")
-            && scene.deletions.iter().any(|d| d.id == "tether")
-    );
+    assert!(states[1]["tether_length_m"].is_null() && states[1]["failure_altitude_m"].as_f64().is_some());
+    let scene = SceneUpdate::decode(&messages.iter().filter(|m| m.0 == "/tether/scene").nth(1).unwrap().3[..]).unwrap();
+    assert!(scene.entities.iter().any(|e| e.id == "status") && scene.deletions.iter().any(|d| d.id == "tether"));
 }
 
 #[test]
@@ -208,16 +157,7 @@ fn records_and_mcap_bytes_are_identical_across_thread_counts() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| {
-                run(
-                    &mission,
-                    &series,
-                    &ReplaySettings {
-                        batch_size: 16,
-                        ..ReplaySettings::default()
-                    },
-                )
-            })
+            .install(|| run(&mission, &series, &ReplaySettings { batch_size: 16, ..ReplaySettings::default() }))
     };
     let (_, one_records, one_bytes) = in_pool(1);
     let (_, two_records, two_bytes) = in_pool(2);
@@ -274,24 +214,14 @@ fn validate(value: &Value, schema: &Value, root: &Value) -> Result<(), String> {
             return Err(format!("{value} is {actual}, schema allows {allowed:?}"));
         }
     }
-    if let (Some(props), Value::Object(map)) =
-        (schema.get("properties").and_then(Value::as_object), value)
-    {
-        for key in schema
-            .get("required")
-            .and_then(Value::as_array)
-            .into_iter()
-            .flatten()
-            .filter_map(Value::as_str)
-        {
+    if let (Some(props), Value::Object(map)) = (schema.get("properties").and_then(Value::as_object), value) {
+        for key in schema.get("required").and_then(Value::as_array).into_iter().flatten().filter_map(Value::as_str) {
             if !map.contains_key(key) {
                 return Err(format!("missing required `{key}`"));
             }
         }
         for (key, v) in map {
-            let property = props
-                .get(key)
-                .ok_or_else(|| format!("`{key}` is not in the schema"))?;
+            let property = props.get(key).ok_or_else(|| format!("`{key}` is not in the schema"))?;
             validate(v, property, root).map_err(|e| format!("{key}: {e}"))?;
         }
     }
@@ -308,35 +238,15 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
     let (mission, _) = t1_mission();
     let series = month();
     let (_, _, bytes) = run(&mission, &series, &ReplaySettings::default());
-    let summary = mcap::Summary::read(&bytes)
-        .unwrap()
-        .expect("a summary section");
-    assert!(
-        !summary.chunk_indexes.is_empty(),
-        "chunk indexes for seeking"
-    );
-    assert!(summary
-        .chunk_indexes
-        .iter()
-        .all(|c| c.compression == "zstd"));
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    assert!(!summary.chunk_indexes.is_empty(), "chunk indexes for seeking");
+    assert!(summary.chunk_indexes.iter().all(|c| c.compression == "zstd"));
     assert_eq!(summary.metadata_indexes.len(), 1);
     let expected: BTreeMap<&str, (&str, &str, &str)> = [
-        (
-            "/mission/state",
-            ("stratotether.MissionState", "jsonschema", "json"),
-        ),
-        (
-            "/tether/profile",
-            ("stratotether.TetherProfile", "jsonschema", "json"),
-        ),
-        (
-            "/wind/profile",
-            ("stratotether.WindProfile", "jsonschema", "json"),
-        ),
-        (
-            "/tether/scene",
-            ("foxglove.SceneUpdate", "protobuf", "protobuf"),
-        ),
+        ("/mission/state", ("stratotether.MissionState", "jsonschema", "json")),
+        ("/tether/profile", ("stratotether.TetherProfile", "jsonschema", "json")),
+        ("/wind/profile", ("stratotether.WindProfile", "jsonschema", "json")),
+        ("/tether/scene", ("foxglove.SceneUpdate", "protobuf", "protobuf")),
         ("/tf", ("foxglove.FrameTransforms", "protobuf", "protobuf")),
         ("/events", ("foxglove.Log", "protobuf", "protobuf")),
     ]
@@ -347,90 +257,40 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
         .values()
         .map(|c| {
             let s = c.schema.as_ref().unwrap();
-            (
-                c.topic.clone(),
-                (
-                    s.name.clone(),
-                    s.encoding.clone(),
-                    c.message_encoding.clone(),
-                ),
-            )
+            (c.topic.clone(), (s.name.clone(), s.encoding.clone(), c.message_encoding.clone()))
         })
         .collect();
     assert_eq!(channels.len(), expected.len());
     for (topic, (name, encoding, message_encoding)) in &expected {
-        assert_eq!(
-            channels[*topic],
-            (
-                name.to_string(),
-                encoding.to_string(),
-                message_encoding.to_string()
-            ),
-            "{topic}"
-        );
+        assert_eq!(channels[*topic], (name.to_string(), encoding.to_string(), message_encoding.to_string()), "{topic}");
     }
 
     let messages = read_messages(&bytes);
-    let times: Vec<u64> = series
-        .instants()
-        .iter()
-        .map(|i| i.time.timestamp_nanos_opt().unwrap() as u64)
-        .collect();
-    for topic in [
-        "/mission/state",
-        "/tether/scene",
-        "/tf",
-        "/tether/profile",
-        "/wind/profile",
-    ] {
+    let times: Vec<u64> = series.instants().iter().map(|i| i.time.timestamp_nanos_opt().unwrap() as u64).collect();
+    for topic in ["/mission/state", "/tether/scene", "/tf", "/tether/profile", "/wind/profile"] {
         let on_topic: Vec<&Message> = messages.iter().filter(|m| m.0 == topic).collect();
         assert_eq!(on_topic.len(), 124, "{topic}: one message per instant");
         let logged: Vec<u64> = on_topic.iter().map(|m| m.2).collect();
         assert_eq!(logged, times, "{topic}: log time = valid time");
-        assert!(
-            logged.windows(2).all(|w| w[1] > w[0]),
-            "{topic}: strictly increasing"
-        );
-        assert!(
-            on_topic.iter().enumerate().all(|(k, m)| m.4 == k as u32),
-            "{topic}: sequence = instant index"
-        );
+        assert!(logged.windows(2).all(|w| w[1] > w[0]), "{topic}: strictly increasing");
+        assert!(on_topic.iter().enumerate().all(|(k, m)| m.4 == k as u32), "{topic}: sequence = instant index");
     }
     for topic in ["/mission/state", "/tether/profile", "/wind/profile"] {
-        let schema_data = &summary
-            .channels
-            .values()
-            .find(|c| c.topic == topic)
-            .unwrap()
-            .schema
-            .as_ref()
-            .unwrap()
-            .data;
+        let schema_data = &summary.channels.values().find(|c| c.topic == topic).unwrap().schema.as_ref().unwrap().data;
         let schema: Value = serde_json::from_slice(schema_data).unwrap();
         for m in messages.iter().filter(|m| m.0 == topic) {
-            let value: Value =
-                serde_json::from_slice(&m.3).unwrap_or_else(|e| panic!("{topic}: not JSON: {e}"));
+            let value: Value = serde_json::from_slice(&m.3).unwrap_or_else(|e| panic!("{topic}: not JSON: {e}"));
             validate(&value, &schema, &schema).unwrap_or_else(|e| panic!("{topic}: {e}"));
         }
     }
     let first_state: Value =
-        serde_json::from_slice(&messages.iter().find(|m| m.0 == "/mission/state").unwrap().3)
-            .unwrap();
-    for key in [
-        "max_tension_kgf",
-        "ksf",
-        "theta_ground_deg",
-        "tether_length_m",
-        "middle_altitude_m",
-        "top_helium_kg",
-    ] {
+        serde_json::from_slice(&messages.iter().find(|m| m.0 == "/mission/state").unwrap().3).unwrap();
+    for key in ["max_tension_kgf", "ksf", "theta_ground_deg", "tether_length_m", "middle_altitude_m", "top_helium_kg"] {
         assert!(first_state[key].as_f64().is_some(), "{key}");
     }
 
     // The scene: the tether starts at the top balloon and ends on the winch; balloons are sized.
-    let scene =
-        SceneUpdate::decode(&messages.iter().find(|m| m.0 == "/tether/scene").unwrap().3[..])
-            .unwrap();
+    let scene = SceneUpdate::decode(&messages.iter().find(|m| m.0 == "/tether/scene").unwrap().3[..]).unwrap();
     let tether = scene.entities.iter().find(|e| e.id == "tether").unwrap();
     assert_eq!(tether.frame_id, "site");
     let points = &tether.lines[0].points;
@@ -438,17 +298,10 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
     let last = points.last().unwrap();
     assert!(last.x.abs() < 1e-6 && last.y.abs() < 1e-6 && last.z.abs() < 1e-6);
     assert!((points[0].z - (30_000.0 - 1440.0)).abs() < 1e-6);
-    let top = scene
-        .entities
-        .iter()
-        .find(|e| e.id == "top_balloon")
-        .unwrap();
+    let top = scene.entities.iter().find(|e| e.id == "top_balloon").unwrap();
     assert!((top.spheres[0].size.unwrap().x - 108.5).abs() < 0.1);
     let stamp = tether.timestamp.unwrap();
-    assert_eq!(
-        stamp,
-        foxglove::messages::Timestamp::new(times[0].div_euclid(1_000_000_000) as u32, 0)
-    );
+    assert_eq!(stamp, foxglove::messages::Timestamp::new(times[0].div_euclid(1_000_000_000) as u32, 0));
 }
 
 #[test]
@@ -471,17 +324,8 @@ fn replay_command_json_contract_and_csv() {
     let s = &v["summary"];
     assert_eq!(s["instants"], 124);
     assert_eq!(s["failed"], 0);
-    for key in [
-        "max_tension_kgf",
-        "ksf",
-        "theta_ground_deg",
-        "tether_length_m",
-        "middle_altitude_m",
-    ] {
-        let (lo, hi) = (
-            s[key]["min"].as_f64().unwrap(),
-            s[key]["max"].as_f64().unwrap(),
-        );
+    for key in ["max_tension_kgf", "ksf", "theta_ground_deg", "tether_length_m", "middle_altitude_m"] {
+        let (lo, hi) = (s[key]["min"].as_f64().unwrap(), s[key]["max"].as_f64().unwrap());
         assert!(lo <= hi, "{key}");
     }
     assert_eq!(v["instants"].as_array().unwrap().len(), 124);
@@ -490,13 +334,7 @@ fn replay_command_json_contract_and_csv() {
     assert_eq!(rows.lines().count(), 125);
     assert!(rows.starts_with("time,index,status,"));
     let bytes = std::fs::read(&mcap).unwrap();
-    assert_eq!(
-        read_messages(&bytes)
-            .iter()
-            .filter(|m| m.0 == "/mission/state")
-            .count(),
-        124
-    );
+    assert_eq!(read_messages(&bytes).iter().filter(|m| m.0 == "/mission/state").count(), 124);
 
     // --from/--to and --no-leak.
     let v = json(&stratotether(&[
@@ -517,35 +355,13 @@ fn replay_command_json_contract_and_csv() {
     // Bad input: a scenario without a flight system, a missing wind file, a range with nothing.
     let out = stratotether(&["replay", "scenarios/t1-design.toml"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("this command needs a flight system"),
-        "{}",
-        stderr(&out)
-    );
-    let out = stratotether(&[
-        "replay",
-        "scenarios/t1.toml",
-        "--wind",
-        "no-such.csv",
-        "-o",
-        mcap.to_str().unwrap(),
-    ]);
+    assert!(stderr(&out).contains("this command needs a flight system"), "{}", stderr(&out));
+    let out = stratotether(&["replay", "scenarios/t1.toml", "--wind", "no-such.csv", "-o", mcap.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("no-such.csv: cannot read"));
-    let out = stratotether(&[
-        "replay",
-        "scenarios/t1.toml",
-        "--from",
-        "2020-01-01",
-        "-o",
-        mcap.to_str().unwrap(),
-    ]);
+    let out = stratotether(&["replay", "scenarios/t1.toml", "--from", "2020-01-01", "-o", mcap.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("no profile between"),
-        "{}",
-        stderr(&out)
-    );
+    assert!(stderr(&out).contains("no profile between"), "{}", stderr(&out));
 }
 
 #[test]
@@ -553,17 +369,8 @@ fn an_interrupted_replay_leaves_a_readable_mcap_and_a_flushed_csv() {
     let dir = scratch("interrupt");
     let series_path = dir.join("long.csv");
     let start = Utc.with_ymd_and_hms(2019, 1, 1, 0, 0, 0).unwrap();
-    let long = synthesize(
-        &envelope(),
-        &SynthSettings::new(start, 40_000, TimeDelta::hours(1), 3),
-    )
-    .unwrap();
-    write_wind_csv(
-        std::io::BufWriter::new(std::fs::File::create(&series_path).unwrap()),
-        &long,
-        &[],
-    )
-    .unwrap();
+    let long = synthesize(&envelope(), &SynthSettings::new(start, 40_000, TimeDelta::hours(1), 3)).unwrap();
+    write_wind_csv(std::io::BufWriter::new(std::fs::File::create(&series_path).unwrap()), &long, &[]).unwrap();
     let mcap = dir.join("long.mcap");
     let csv = dir.join("long-state.csv");
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_stratotether"))
@@ -589,28 +396,14 @@ fn an_interrupted_replay_leaves_a_readable_mcap_and_a_flushed_csv() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
-    let status = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
+    let status = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(status.success());
     let out = child.wait_with_output().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(130),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stdout).contains("INTERRUPTED after"));
     let bytes = std::fs::read(&mcap).unwrap();
-    assert!(
-        mcap::Summary::read(&bytes).unwrap().is_some(),
-        "the file was finished"
-    );
-    let states = read_messages(&bytes)
-        .iter()
-        .filter(|m| m.0 == "/mission/state")
-        .count();
+    assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "the file was finished");
+    let states = read_messages(&bytes).iter().filter(|m| m.0 == "/mission/state").count();
     assert!(states > 0 && states < 40_000, "{states} instants written");
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
     assert_eq!(rows, states, "the CSV holds the same finished instants");

@@ -19,38 +19,23 @@ use stratotether::weather::synth::{synthesize, SynthSettings};
 const SYNTHETIC: &str = "scenarios/wind/siziwangqi-2019-07-synthetic.csv";
 
 fn bundled() -> WindSeries {
-    read_wind_csv_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join(SYNTHETIC))
-        .unwrap()
-        .0
+    read_wind_csv_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join(SYNTHETIC)).unwrap().0
 }
 
 #[test]
 fn bundled_month_matches_the_envelope_maxima_and_quantiles() {
     let series = bundled();
     assert_eq!(series.len(), 124);
-    assert_eq!(
-        series.start(),
-        Utc.with_ymd_and_hms(2019, 7, 1, 0, 0, 0).unwrap()
-    );
-    assert_eq!(
-        series.end(),
-        Utc.with_ymd_and_hms(2019, 7, 31, 18, 0, 0).unwrap()
-    );
+    assert_eq!(series.start(), Utc.with_ymd_and_hms(2019, 7, 1, 0, 0, 0).unwrap());
+    assert_eq!(series.end(), Utc.with_ymd_and_hms(2019, 7, 31, 18, 0, 0).unwrap());
     let e = envelope();
     for (k, &h) in e.altitudes_m().iter().enumerate() {
         let (speeds, _) = speeds_and_directions_at(&series, h);
         let max = e.max_speeds_m_s()[k];
-        assert!(
-            (quantile(&speeds, 1.0) - max).abs() <= 0.01 * max,
-            "maximum at {h} m"
-        );
+        assert!((quantile(&speeds, 1.0) - max).abs() <= 0.01 * max, "maximum at {h} m");
         for (p, scale) in [(0.7, 0.508), (0.8, 0.610), (0.9, 0.745)] {
             let q = quantile(&speeds, p);
-            assert!(
-                (q - scale * max).abs() <= 0.05 * scale * max,
-                "{p} quantile {q} at {h} m vs {}",
-                scale * max
-            );
+            assert!((q - scale * max).abs() <= 0.05 * scale * max, "{p} quantile {q} at {h} m vs {}", scale * max);
         }
     }
 }
@@ -60,10 +45,7 @@ fn bundled_month_is_correlated_in_time_and_altitude() {
     let series = bundled();
     let (jet, _) = speeds_and_directions_at(&series, 12_000.0);
     let r = lag_one_autocorrelation(&jet);
-    assert!(
-        (0.6..=0.9).contains(&r),
-        "lag-one autocorrelation of the 12 km speed: {r}"
-    );
+    assert!((0.6..=0.9).contains(&r), "lag-one autocorrelation of the 12 km speed: {r}");
     // Neighbouring levels of the envelope move together.
     let e = envelope();
     let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
@@ -76,23 +58,11 @@ fn bundled_month_is_correlated_in_time_and_altitude() {
     let pairs: Vec<f64> = e
         .altitudes_m()
         .windows(2)
-        .map(|w| {
-            correlation(
-                &speeds_and_directions_at(&series, w[0]).0,
-                &speeds_and_directions_at(&series, w[1]).0,
-            )
-        })
+        .map(|w| correlation(&speeds_and_directions_at(&series, w[0]).0, &speeds_and_directions_at(&series, w[1]).0))
         .collect();
-    assert!(
-        mean(&pairs) > 0.5,
-        "mean correlation of neighbouring levels {}: {pairs:?}",
-        mean(&pairs)
-    );
+    assert!(mean(&pairs) > 0.5, "mean correlation of neighbouring levels {}: {pairs:?}", mean(&pairs));
     let (below, _) = speeds_and_directions_at(&series, 10_000.0);
-    assert!(
-        correlation(&jet, &below) > 0.3,
-        "the jet moves as one: 10 km vs 12 km"
-    );
+    assert!(correlation(&jet, &below) > 0.3, "the jet moves as one: 10 km vs 12 km");
 }
 
 /// The altitude between 17 and 23 km where the eastward wind turns westward.
@@ -106,50 +76,25 @@ fn reversal_altitude_m(profile: &stratotether::physics::wind::WindProfile) -> Op
 #[test]
 fn bundled_month_directions_scatter_and_the_reversal_moves_between_19_and_20_5_km() {
     let series = bundled();
-    let reversals: Vec<f64> = series
-        .instants()
-        .iter()
-        .map(|i| reversal_altitude_m(&i.profile).expect("a reversal"))
-        .collect();
-    let (lo, hi) = reversals
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
-    assert!(
-        lo >= 19_000.0 && hi <= 20_500.0,
-        "reversal between {lo} and {hi} m"
-    );
+    let reversals: Vec<f64> =
+        series.instants().iter().map(|i| reversal_altitude_m(&i.profile).expect("a reversal")).collect();
+    let (lo, hi) = reversals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(lo >= 19_000.0 && hi <= 20_500.0, "reversal between {lo} and {hi} m");
     assert!(hi - lo > 500.0, "the reversal moves: {lo}…{hi} m");
     let (_, directions) = speeds_and_directions_at(&series, 12_000.0);
-    let spread = directions
-        .iter()
-        .map(|d| (d - 270.0).abs())
-        .fold(0.0, f64::max);
-    assert!(
-        spread > 5.0 && spread < 30.0,
-        "jet directions scatter about 270° by up to {spread}°"
-    );
+    let spread = directions.iter().map(|d| (d - 270.0).abs()).fold(0.0, f64::max);
+    assert!(spread > 5.0 && spread < 30.0, "jet directions scatter about 270° by up to {spread}°");
 }
 
 #[test]
 fn bundled_month_is_what_its_command_makes() {
-    let text =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SYNTHETIC)).unwrap();
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SYNTHETIC)).unwrap();
     assert!(text.starts_with("# SYNTHETIC wind series"));
     assert!(text.contains("not ECMWF data"));
-    let settings = SynthSettings::new(
-        Utc.with_ymd_and_hms(2019, 7, 1, 0, 0, 0).unwrap(),
-        124,
-        TimeDelta::hours(6),
-        2019,
-    );
+    let settings =
+        SynthSettings::new(Utc.with_ymd_and_hms(2019, 7, 1, 0, 0, 0).unwrap(), 124, TimeDelta::hours(6), 2019);
     let series = synthesize(&envelope(), &settings).unwrap();
-    assert_eq!(
-        series,
-        bundled(),
-        "regenerating with seed 2019 gives the bundled month"
-    );
+    assert_eq!(series, bundled(), "regenerating with seed 2019 gives the bundled month");
     let dir = scratch("synth");
     let out = dir.join("again.csv");
     let run = stratotether(&[
@@ -169,21 +114,12 @@ fn bundled_month_is_what_its_command_makes() {
     ]);
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     let again = std::fs::read_to_string(&out).unwrap();
-    let data = |t: &str| {
-        t.lines()
-            .filter(|l| !l.starts_with('#'))
-            .collect::<Vec<_>>()
-            .join("\n")
-    };
+    let data = |t: &str| t.lines().filter(|l| !l.starts_with('#')).collect::<Vec<_>>().join("\n");
     assert_eq!(data(&again), data(&text), "same seed, same file");
 }
 
 fn site() -> Era5Site {
-    Era5Site {
-        latitude_deg: 41.78,
-        longitude_deg: 111.9,
-        ground_altitude_m: 1440.0,
-    }
+    Era5Site { latitude_deg: 41.78, longitude_deg: 111.9, ground_altitude_m: 1440.0 }
 }
 
 /// The fixture's values at the site, to compare with what the reader gives.
@@ -192,37 +128,20 @@ fn check_against_fixture(series: &WindSeries, fixture: &Era5Fixture, tolerance: 
     for (ti, instant) in series.instants().iter().enumerate() {
         assert_eq!(instant.time.timestamp(), fixture.times_s[ti]);
         let p = &instant.profile;
-        let thermo = p
-            .thermo()
-            .expect("ERA5 profiles carry temperature and pressure");
+        let thermo = p.thermo().expect("ERA5 profiles carry temperature and pressure");
         for (k, &h) in p.altitudes_m().iter().enumerate() {
             assert!(h > 1440.0, "levels underground are dropped");
             let pressure_hpa = thermo.pressure_pa[k] / 100.0;
             let standard = us1976_altitude_of_pressure_m(pressure_hpa * 100.0);
             // Geopotential: standard altitude + 10 m per degree north of 41°, interpolated.
-            assert!(
-                (h - (standard + 7.8)).abs() < 0.05 + tolerance * 100.0,
-                "altitude {h} at {pressure_hpa} hPa"
-            );
+            assert!((h - (standard + 7.8)).abs() < 0.05 + tolerance * 100.0, "altitude {h} at {pressure_hpa} hPa");
             let (u, _) = fixture_wind(standard, ti, 41.78, 111.9);
             let v_site = (41.78 - 41.0) * 4.0 + (111.9 - 111.0) * 2.0;
-            assert!(
-                (p.u_m_s()[k] - u).abs() < 1e-4 + tolerance,
-                "u {} vs {u}",
-                p.u_m_s()[k]
-            );
-            assert!(
-                (p.v_m_s()[k] - v_site).abs() < 1e-4 + tolerance,
-                "v {} vs {v_site}",
-                p.v_m_s()[k]
-            );
+            assert!((p.u_m_s()[k] - u).abs() < 1e-4 + tolerance, "u {} vs {u}", p.u_m_s()[k]);
+            assert!((p.v_m_s()[k] - v_site).abs() < 1e-4 + tolerance, "v {} vs {v_site}", p.v_m_s()[k]);
         }
         assert!(p.altitudes_m().windows(2).all(|w| w[1] > w[0]));
-        assert_eq!(
-            p.altitudes_m().len(),
-            31,
-            "levels 850 hPa and up are above 1440 m"
-        );
+        assert_eq!(p.altitudes_m().len(), 31, "levels 850 hPa and up are above 1440 m");
     }
 }
 
@@ -244,9 +163,7 @@ fn reads_the_legacy_layout_with_packing_and_expver() {
 }
 
 fn era5_error(bytes: &[u8], site: &Era5Site) -> String {
-    read_era5_bytes(bytes, "bad.nc", site)
-        .unwrap_err()
-        .to_string()
+    read_era5_bytes(bytes, "bad.nc", site).unwrap_err().to_string()
 }
 
 #[test]
@@ -257,23 +174,14 @@ fn era5_bad_input_gets_exact_messages() {
             *value = "u_component".into();
         }
     });
-    assert_eq!(
-        era5_error(&renamed, &site()),
-        "bad.nc: missing variable `u` (ERA5 short name `u`)"
-    );
+    assert_eq!(era5_error(&renamed, &site()), "bad.nc: missing variable `u` (ERA5 short name `u`)");
     let units = fixture.new_cds_with(|key, value| {
         if key == "t.units" {
             *value = "degC".into();
         }
     });
-    assert_eq!(
-        era5_error(&units, &site()),
-        "bad.nc: variable `t` has units `degC`, expected `K`"
-    );
-    let far = Era5Site {
-        latitude_deg: 45.0,
-        ..site()
-    };
+    assert_eq!(era5_error(&units, &site()), "bad.nc: variable `t` has units `degC`, expected `K`");
+    let far = Era5Site { latitude_deg: 45.0, ..site() };
     assert_eq!(
         era5_error(&fixture.new_cds(), &far),
         "bad.nc: the site (45° N, 111.9° E) is outside the file's grid (latitude 41.5…42, longitude 111.75…112.25)"
@@ -290,11 +198,7 @@ fn era5_bad_input_gets_exact_messages() {
     );
     // … but not underground (1000 hPa is below the 1440 m site).
     let mut underground = Era5Fixture::new(4, 21_600, true);
-    let l1000 = underground
-        .levels_hpa
-        .iter()
-        .position(|&p| p == 1000.0)
-        .unwrap();
+    let l1000 = underground.levels_hpa.iter().position(|&p| p == 1000.0).unwrap();
     let i = underground.index(1, l1000, 1, 1);
     underground.u[i] = f64::NAN;
     assert!(read_era5_bytes(&underground.new_cds(), "ok.nc", &site()).is_ok());
@@ -316,9 +220,7 @@ fn era5_bad_input_gets_exact_messages() {
     let truncated = era5_error(&bytes[..bytes.len() / 2], &site());
     assert!(truncated.starts_with("bad.nc: "), "{truncated}");
     assert!(era5_error(&[], &site()).starts_with("bad.nc: not a readable NetCDF file"));
-    assert!(
-        era5_error(b"time,altitude_m\n", &site()).starts_with("bad.nc: not a readable NetCDF file")
-    );
+    assert!(era5_error(b"time,altitude_m\n", &site()).starts_with("bad.nc: not a readable NetCDF file"));
     let legacy = fixture.legacy(false);
     assert!(era5_error(&legacy[..legacy.len() - 100], &site()).starts_with("bad.nc: "));
 }
@@ -368,19 +270,10 @@ fn convert_and_info_on_the_command_line() {
     assert_eq!(v["spacing_s"][0], 21_600);
 
     // The bundled month against T1: it reaches 30 km, so no warning; a 25 km cap warns.
-    let v = json(&stratotether(&[
-        "wind",
-        "info",
-        SYNTHETIC,
-        "--scenario",
-        "scenarios/t1.toml",
-        "--format",
-        "json",
-    ]));
+    let v = json(&stratotether(&["wind", "info", SYNTHETIC, "--scenario", "scenarios/t1.toml", "--format", "json"]));
     assert_eq!(v["warnings"].as_array().unwrap().len(), 0);
     assert!(v["notices"][0].as_str().unwrap().contains("synthetic"));
-    let (bundled, _) =
-        read_wind_csv_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join(SYNTHETIC)).unwrap();
+    let (bundled, _) = read_wind_csv_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join(SYNTHETIC)).unwrap();
     let mut text = Vec::new();
     write_wind_csv(&mut text, &bundled, &[]).unwrap();
     let capped: String = String::from_utf8(text)
@@ -444,23 +337,14 @@ fn convert_and_info_on_the_command_line() {
 fn csv_reader_errors_reach_the_user_with_file_and_line() {
     let dir = scratch("csv");
     let bad = dir.join("bad.csv");
-    std::fs::write(
-        &bad,
-        "time,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1,1\n2019-07-01T00:00:00Z,10,1\n",
-    )
-    .unwrap();
+    std::fs::write(&bad, "time,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1,1\n2019-07-01T00:00:00Z,10,1\n")
+        .unwrap();
     let run = stratotether(&["wind", "info", bad.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(
-        stderr(&run).contains("bad.csv: line 3: expected 4 fields, found 3"),
-        "{}",
-        stderr(&run)
-    );
+    assert!(stderr(&run).contains("bad.csv: line 3: expected 4 fields, found 3"), "{}", stderr(&run));
     let empty = dir.join("empty.csv");
     std::fs::write(&empty, "").unwrap();
-    assert!(
-        stderr(&stratotether(&["wind", "info", empty.to_str().unwrap()]))
-            .contains("empty.csv: line 1: missing column `time`")
-    );
+    assert!(stderr(&stratotether(&["wind", "info", empty.to_str().unwrap()]))
+        .contains("empty.csv: line 1: missing column `time`"));
     assert!(read_wind_csv("".as_bytes(), "x").is_err());
 }
