@@ -10,6 +10,7 @@
 
 pub mod design;
 pub mod io;
+pub mod launch;
 pub mod mission;
 pub mod numerics;
 pub mod physics;

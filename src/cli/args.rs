@@ -76,6 +76,13 @@ pub enum Command {
     /// failed instants, and the helium lost; writes an MCAP file for Foxglove (and a CSV with
     /// --csv). Ctrl-C stops after the current batch and still finishes both files.
     Replay(ReplayArgs),
+    /// Screen launch windows: the quasi-static lift-off through every profile of a wind series.
+    ///
+    /// The top balloon rises from the ground to the target in steps (slack balloons, the middle
+    /// balloon joining once the paid-out tether exceeds L₁₂); each profile is classed by its peak
+    /// tension against F_break/K_SF_design: safe, marginal (≤ 1.2×), dangerous (above, or the
+    /// ascent fails). Prints every instant and the launch windows (runs of safe instants).
+    Launch(LaunchArgs),
     /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
     #[command(subcommand)]
     Wind(WindCommand),
@@ -107,6 +114,43 @@ pub struct ReplayArgs {
     /// Log θ(h_gnd) below this as an event, degrees.
     #[arg(long, default_value_t = 10.0, value_name = "DEG")]
     pub theta_warning_deg: f64,
+}
+
+/// `launch`.
+#[derive(Debug, Args)]
+pub struct LaunchArgs {
+    /// Scenario TOML file with a flight system (and `mission.design_safety_factor`).
+    pub scenario: PathBuf,
+    /// Wind series to use instead of the scenario's.
+    #[arg(long, value_name = "FILE")]
+    pub wind: Option<PathBuf>,
+    /// First valid time, UTC.
+    #[arg(long, value_name = "TIME")]
+    pub from: Option<String>,
+    /// Last valid time, UTC.
+    #[arg(long, value_name = "TIME")]
+    pub to: Option<String>,
+    /// Altitude step of the ascent, m.
+    #[arg(long, default_value_t = 100.0, value_name = "M")]
+    pub step_m: f64,
+    /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
+    #[arg(long, value_name = "K")]
+    pub design_ksf: Option<f64>,
+    /// Safe up to this factor on the allowable tension.
+    #[arg(long, default_value_t = 1.0, value_name = "F")]
+    pub safe_factor: f64,
+    /// Marginal up to this factor on the allowable tension.
+    #[arg(long, default_value_t = 1.2, value_name = "F")]
+    pub marginal_factor: f64,
+    /// Also write one CSV row per instant.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Log every ascent (tether scene and tension per step) to this MCAP file for Foxglove.
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
+    /// Print the tension-versus-altitude table of the ascent at this valid time.
+    #[arg(long, value_name = "TIME")]
+    pub detail: Option<String>,
 }
 
 /// `wind` subcommands.

@@ -3,13 +3,17 @@
 use super::args::ScenarioArgs;
 use anyhow::{anyhow, bail, Context, Result};
 use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, Utc};
+use sha2::{Digest, Sha256};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
+use stratotether::io::wind_file::read_wind_series;
+use stratotether::mission::replay::Mission;
 use stratotether::physics::envelope::EnvelopeLevel;
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
+use stratotether::weather::series::WindSeries;
 
 /// A scenario with its envelope loaded.
 pub struct Loaded {
@@ -117,4 +121,70 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&mut BufWriter<File>) ->
             Err(e.context(format!("{}: not written", path.display())))
         }
     }
+}
+
+/// A scenario's flight system with the wind series it replays.
+pub struct FlightSeries {
+    pub scenario: Scenario,
+    pub mission: Mission,
+    pub design_safety_factor: Option<f64>,
+    pub wind_path: PathBuf,
+    pub wind_sha256: String,
+    pub series: WindSeries,
+    pub notices: Vec<String>,
+}
+
+/// Loads `scenario_path`'s flight system and its wind series (or `wind`), cut to `from`…`to`.
+pub fn load_flight_series(
+    scenario_path: &Path,
+    wind: Option<&Path>,
+    from: Option<&str>,
+    to: Option<&str>,
+) -> Result<FlightSeries> {
+    let scenario = Scenario::load(scenario_path)?;
+    let flight = scenario.require_flight()?.clone();
+    let wind_path = wind.map(Path::to_path_buf).or(scenario.series_path.clone()).ok_or_else(|| {
+        anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", scenario_path.display())
+    })?;
+    let (series, comments) = read_wind_series(&wind_path, scenario.era5_site().as_ref()).with_context(|| {
+        if wind.is_some() {
+            "--wind".to_string()
+        } else {
+            format!("{}: `wind.series`", scenario_path.display())
+        }
+    })?;
+    let from = from.map(parse_utc).transpose().context("--from")?;
+    let to = to.map(parse_utc).transpose().context("--to")?;
+    let series = series.between(from, to)?;
+    let bytes = std::fs::read(&wind_path).with_context(|| format!("{}: cannot read", wind_path.display()))?;
+    let wind_sha256 = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
+    let notices = comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
+    let mission = Mission {
+        system: flight.system,
+        target_altitude_m: flight.target_altitude_m,
+        ground_altitude_m: scenario.site.ground_altitude_m,
+        top_leak_kg_per_day: flight.top_leak_kg_per_day,
+        middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
+    };
+    Ok(FlightSeries {
+        design_safety_factor: flight.design_safety_factor,
+        scenario,
+        mission,
+        wind_path,
+        wind_sha256,
+        series,
+        notices,
+    })
+}
+
+/// Provenance for MCAP metadata.
+pub fn provenance(f: &FlightSeries) -> std::collections::BTreeMap<String, String> {
+    std::collections::BTreeMap::from([
+        ("scenario".into(), f.scenario.name.clone()),
+        ("scenario_path".into(), f.scenario.path.display().to_string()),
+        ("scenario_toml".into(), std::fs::read_to_string(&f.scenario.path).unwrap_or_default()),
+        ("wind_path".into(), f.wind_path.display().to_string()),
+        ("wind_sha256".into(), f.wind_sha256.clone()),
+        ("notices".into(), f.notices.join("; ")),
+    ])
 }

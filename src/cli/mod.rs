@@ -4,6 +4,7 @@ mod args;
 mod common;
 mod compare;
 mod design;
+mod launch;
 mod output;
 mod progress;
 mod replay;
@@ -34,5 +35,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Compare(args) => compare::run(&args, &global),
         Command::Wind(command) => wind::run(&command, &global),
         Command::Replay(args) => replay::run(&args, &global),
+        Command::Launch(args) => launch::run(&args, &global),
     }
 }

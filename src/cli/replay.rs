@@ -1,14 +1,12 @@
 //! `stratotether replay`: a wind time series against a fixed system, logged to MCAP and CSV.
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::parse_utc;
+use super::common::{load_flight_series, FlightSeries};
 use super::output::{key_values, num, print_json, Table};
 use super::progress::{bar, ProgressObserver};
-use super::wind::notices;
 use super::Outcome;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -17,12 +15,10 @@ use std::sync::Arc;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
-use stratotether::io::wind_file::read_wind_series;
 use stratotether::mission::replay::{
-    replay, InstantRecord, Mission, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
+    replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
-use stratotether::scenario::load::Scenario;
 
 /// Keeps every state for `--format json`.
 struct Collect(Vec<MissionState>);
@@ -74,11 +70,6 @@ struct ReplayJson {
     instants: Vec<MissionState>,
 }
 
-fn sha256_hex(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    Ok(Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect())
-}
-
 fn default_output(scenario: &Path) -> PathBuf {
     let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
     PathBuf::from(format!("{stem}.mcap"))
@@ -89,31 +80,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let stop = Arc::new(AtomicBool::new(false));
     let handler_flag = Arc::clone(&stop);
     let _ = ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
-    let scenario = Scenario::load(&args.scenario)?;
-    let flight = scenario.require_flight()?;
-    let wind_path = args.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
-        anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", args.scenario.display())
-    })?;
-    let (series, comments) = read_wind_series(&wind_path, scenario.era5_site().as_ref()).with_context(|| {
-        if args.wind.is_some() {
-            "--wind".to_string()
-        } else {
-            format!("{}: `wind.series`", args.scenario.display())
-        }
-    })?;
-    let from = args.from.as_deref().map(parse_utc).transpose().context("--from")?;
-    let to = args.to.as_deref().map(parse_utc).transpose().context("--to")?;
-    let series = series.between(from, to)?;
-    let wind_sha256 = sha256_hex(&wind_path)?;
-    let notices = notices(&comments);
-
-    let mission = Mission {
-        system: flight.system,
-        target_altitude_m: flight.target_altitude_m,
-        ground_altitude_m: scenario.site.ground_altitude_m,
-        top_leak_kg_per_day: flight.top_leak_kg_per_day,
-        middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
-    };
+    let loaded = load_flight_series(&args.scenario, args.wind.as_deref(), args.from.as_deref(), args.to.as_deref())?;
+    let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
     let settings = ReplaySettings {
         leakage: !args.no_leak,
         density: scenario.density,
@@ -128,9 +96,9 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         wind_path: wind_path.display().to_string(),
         wind_sha256: wind_sha256.clone(),
         notices: notices.clone(),
-        system: flight.system,
-        ground_altitude_m: scenario.site.ground_altitude_m,
-        design_safety_factor: flight.design_safety_factor,
+        system: mission.system,
+        ground_altitude_m: mission.ground_altitude_m,
+        design_safety_factor,
         theta_warning_deg: args.theta_warning_deg,
     };
     let file = File::create(&output).with_context(|| format!("{}: cannot create", output.display()))?;

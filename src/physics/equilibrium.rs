@@ -514,6 +514,11 @@ impl<'a> TetherMarch<'a> {
             if stop_arc_length_m.is_finite() && remaining <= 1e-9 * stop_arc_length_m.max(1.0) {
                 return Ok(SegmentEnd::ArcLength);
             }
+            // A step that ended on the stop altitude up to rounding (a calm, straight tether).
+            if self.y[2] - stop_altitude_m <= 1e-9 * stop_altitude_m.abs().max(1.0) {
+                self.snap_to_altitude(stop_altitude_m);
+                return Ok(SegmentEnd::Altitude);
+            }
             if self.s >= self.settings.max_tether_length_m {
                 let limit_m = self.settings.max_tether_length_m;
                 return Err(self.failure(FailureReason::TetherTooLong { limit_m }, self.y[2], self.s));

@@ -3,6 +3,7 @@
 mod cli;
 mod common;
 mod invariants;
+mod launch;
 mod limits;
 mod reference;
 mod replay;

@@ -1,0 +1,136 @@
+//! Lift-offs as an MCAP file, so that a chosen launch can be watched in Foxglove.
+//!
+//! Each screened profile's ascent is logged from its valid time on, one step per second of log
+//! time (so consecutive profiles, hours apart, never overlap): `/launch/scene`
+//! (`foxglove.SceneUpdate`, the tether and the slack balloons as they rise), `/launch/state`
+//! (JSON: the step's top altitude, tether length and tension against the allowable), and `/tf`.
+
+use super::mcap_log::{
+    encode, json_channel, open_writer, protobuf_channel, tether_scene, timestamp, to_json, unix_ns, write_message,
+    McapLogError, SITE_FRAME, WORLD_FRAME,
+};
+use crate::launch::liftoff::Ascent;
+use crate::launch::screen::LaunchClass;
+use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
+use crate::physics::equilibrium::TetherSystem;
+use chrono::{DateTime, SecondsFormat, Utc};
+use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, SceneUpdate, Vector3};
+use mcap::Writer;
+use schemars::JsonSchema;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::{Seek, Write};
+
+/// One step of one lift-off (`/launch/state`).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct LaunchStepMessage {
+    /// Valid time of the profile, RFC 3339 UTC.
+    pub profile_time: String,
+    /// Step number from 1.
+    pub step: u64,
+    /// Top balloon altitude, m.
+    pub top_altitude_m: f64,
+    /// Tether paid out, m.
+    pub tether_length_m: f64,
+    /// Largest tension, kgf.
+    pub max_tension_kgf: f64,
+    /// Allowable tension F_break/K_SF_design, kgf.
+    pub allowable_tension_kgf: f64,
+    /// Whether the middle balloon is on the tether.
+    pub middle_attached: bool,
+    /// The class of the whole ascent.
+    pub class: String,
+}
+
+/// The launch MCAP writer.
+pub struct LaunchLog<W: Write + Seek> {
+    writer: Writer<W>,
+    scene: u16,
+    state: u16,
+    tf: u16,
+    system: TetherSystem,
+    ground_altitude_m: f64,
+    allowable_tension_n: f64,
+    design_safety_factor: f64,
+    sequence: u32,
+}
+
+impl<W: Write + Seek> LaunchLog<W> {
+    /// Starts the file, with `metadata` (provenance) as its metadata record.
+    pub fn new(
+        writer: W,
+        metadata: BTreeMap<String, String>,
+        system: TetherSystem,
+        ground_altitude_m: f64,
+        design_safety_factor: f64,
+    ) -> Result<Self, McapLogError> {
+        let mut writer = open_writer(writer, metadata)?;
+        let scene = protobuf_channel::<SceneUpdate, W>(&mut writer, "/launch/scene")?;
+        let state = json_channel::<LaunchStepMessage, W>(&mut writer, "/launch/state", "stratotether.LaunchStep")?;
+        let tf = protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?;
+        let allowable_tension_n = system.tether.breaking_force_n / design_safety_factor;
+        Ok(Self {
+            writer,
+            scene,
+            state,
+            tf,
+            system,
+            ground_altitude_m,
+            allowable_tension_n,
+            design_safety_factor,
+            sequence: 0,
+        })
+    }
+
+    /// Logs the steps of `ascent` (kept with their solutions) through the profile of `time`.
+    pub fn write_ascent(
+        &mut self,
+        time: DateTime<Utc>,
+        ascent: &Ascent,
+        class: LaunchClass,
+    ) -> Result<(), McapLogError> {
+        let start = unix_ns(time);
+        for (k, step) in ascent.steps.iter().enumerate() {
+            let ns = start + k as u64 * 1_000_000_000;
+            let sequence = self.sequence;
+            self.sequence += 1;
+            let scene = tether_scene(
+                step.solution.as_ref(),
+                &self.system,
+                self.ground_altitude_m,
+                Some(self.design_safety_factor),
+                ns,
+                "",
+            );
+            write_message(&mut self.writer, self.scene, sequence, ns, &encode(&scene)?)?;
+            let message = LaunchStepMessage {
+                profile_time: time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+                step: k as u64 + 1,
+                top_altitude_m: step.top_altitude_m,
+                tether_length_m: step.tether_length_m,
+                max_tension_kgf: step.max_tension_n / G,
+                allowable_tension_kgf: self.allowable_tension_n / G,
+                middle_attached: step.middle_attached,
+                class: class.name().into(),
+            };
+            write_message(&mut self.writer, self.state, sequence, ns, &to_json(&message)?)?;
+            let tf = FrameTransforms {
+                transforms: vec![FrameTransform {
+                    timestamp: Some(timestamp(ns)),
+                    parent_frame_id: WORLD_FRAME.into(),
+                    child_frame_id: SITE_FRAME.into(),
+                    translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.ground_altitude_m }),
+                    rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+                }],
+            };
+            write_message(&mut self.writer, self.tf, sequence, ns, &encode(&tf)?)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the summary, indexes and footer.
+    pub fn finish(mut self) -> Result<W, McapLogError> {
+        self.writer.finish()?;
+        Ok(self.writer.into_inner())
+    }
+}
