@@ -214,12 +214,14 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) {
     println!("ascent through the profile of {} ({}):", launch.time.to_rfc3339(), launch.class.name());
     let peak_altitude = launch.ascent.peak().map(|p| p.top_altitude_m);
     let mut t = Table::new(&["top altitude m", "tether m", "max tension kgf", "× allowable", "middle on tether"]);
-    for step in &launch.ascent.steps {
-        let on_grid = (step.top_altitude_m / 1000.0).fract().abs() < 1e-9 || (step.top_altitude_m % 1000.0) < 1e-6;
-        if on_grid || Some(step.top_altitude_m) == peak_altitude {
-            let marker = if Some(step.top_altitude_m) == peak_altitude { " ← peak" } else { "" };
+    // One row per kilometre of ascent, plus the first, the peak and the last step.
+    let steps = &launch.ascent.steps;
+    for (k, step) in steps.iter().enumerate() {
+        let new_kilometre = k > 0 && (step.top_altitude_m / 1000.0).floor() > (steps[k - 1].top_altitude_m / 1000.0).floor();
+        let peak = Some(step.top_altitude_m) == peak_altitude;
+        if k == 0 || k + 1 == steps.len() || new_kilometre || peak {
             t.row(vec![
-                format!("{}{marker}", num(step.top_altitude_m, 0)),
+                format!("{}{}", num(step.top_altitude_m, 0), if peak { " ← peak" } else { "" }),
                 num(step.tether_length_m, 0),
                 num(step.max_tension_n / G, 0),
                 format!("{:.2}", step.max_tension_n / allowable_n),
