@@ -83,6 +83,16 @@ pub enum Command {
     /// tension against F_break/K_SF_design: safe, marginal (≤ 1.2×), dangerous (above, or the
     /// ascent fails). Prints every instant and the launch windows (runs of safe instants).
     Launch(LaunchArgs),
+    /// Sensitivity sweep of one parameter (the paper's Figs. 13, 15–28).
+    ///
+    /// Design stage: the design method re-run at each value (diameter, ksf, cn, cbd, cbl,
+    /// altitude), giving volumes, L₁₂, θ(h_gnd) and max K_SF. Flight stage: the scenario's fixed
+    /// system re-solved at the envelope maximum with cn, cbd or cbl changed. Infeasible points are
+    /// listed with their reason.
+    Sweep(SweepArgs),
+    /// The paper's Table 4 (and Fig. 13's findings): the direction of each effect measured on the
+    /// model by the sweeps, beside the paper's statement.
+    Table4(Table4Args),
     /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
     #[command(subcommand)]
     Wind(WindCommand),
@@ -151,6 +161,45 @@ pub struct LaunchArgs {
     /// Print the tension-versus-altitude table of the ascent at this valid time.
     #[arg(long, value_name = "TIME")]
     pub detail: Option<String>,
+}
+
+/// `sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The parameter: diameter (mm), ksf, cn, cbd, cbl, altitude (m).
+    #[arg(long, value_parser = ["diameter", "ksf", "cn", "cbd", "cbl", "altitude"])]
+    pub param: String,
+    /// Values, comma-separated (default: the paper's range for the parameter).
+    #[arg(long, value_name = "A,B,C", conflicts_with = "range", allow_hyphen_values = true)]
+    pub values: Option<String>,
+    /// A range LO:HI:STEP.
+    #[arg(long, value_name = "LO:HI:STEP", allow_hyphen_values = true)]
+    pub range: Option<String>,
+    /// Design stage (the design re-run) or flight stage (the fixed system re-solved).
+    #[arg(long, default_value = "design", value_parser = ["design", "flight"])]
+    pub stage: String,
+    /// Design wind direction: the envelope's mean (actual) or constant:DEG.
+    #[arg(long, default_value = "actual", value_name = "actual|constant:DEG")]
+    pub direction: String,
+    /// Tether diameters for a K_SF × diameter grid (with --param ksf), comma-separated mm.
+    #[arg(long, value_name = "D1,D2")]
+    pub diameters: Option<String>,
+    /// Also write the points as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// `table4`.
+#[derive(Debug, Args)]
+pub struct Table4Args {
+    /// A scenario with both a flight system and a [design] section.
+    #[arg(default_value = "scenarios/t1.toml")]
+    pub scenario: PathBuf,
+    /// Envelope CSV to use instead of the scenario's.
+    #[arg(long, value_name = "FILE")]
+    pub wind_envelope: Option<PathBuf>,
 }
 
 /// `wind` subcommands.

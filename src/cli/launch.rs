@@ -217,7 +217,8 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) {
     // One row per kilometre of ascent, plus the first, the peak and the last step.
     let steps = &launch.ascent.steps;
     for (k, step) in steps.iter().enumerate() {
-        let new_kilometre = k > 0 && (step.top_altitude_m / 1000.0).floor() > (steps[k - 1].top_altitude_m / 1000.0).floor();
+        let new_kilometre =
+            k > 0 && (step.top_altitude_m / 1000.0).floor() > (steps[k - 1].top_altitude_m / 1000.0).floor();
         let peak = Some(step.top_altitude_m) == peak_altitude;
         if k == 0 || k + 1 == steps.len() || new_kilometre || peak {
             t.row(vec![

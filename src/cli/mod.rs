@@ -9,6 +9,7 @@ mod output;
 mod progress;
 mod replay;
 mod solve;
+mod sweep;
 mod wind;
 
 pub use args::Cli;
@@ -36,5 +37,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Wind(command) => wind::run(&command, &global),
         Command::Replay(args) => replay::run(&args, &global),
         Command::Launch(args) => launch::run(&args, &global),
+        Command::Sweep(args) => sweep::run(&args, &global),
+        Command::Table4(args) => sweep::table4(&args, &global),
     }
 }

@@ -7,4 +7,5 @@ mod launch;
 mod limits;
 mod reference;
 mod replay;
+mod studies;
 mod weather;
