@@ -33,11 +33,18 @@ pub fn num(value: f64, decimals: usize) -> String {
 pub struct Table {
     header: Vec<String>,
     rows: Vec<Vec<String>>,
+    left_columns: usize,
 }
 
 impl Table {
     pub fn new(header: &[&str]) -> Self {
-        Self { header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new() }
+        Self { header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new(), left_columns: 1 }
+    }
+
+    /// Left-aligns the first `n` columns (text), instead of only the first.
+    pub fn left(mut self, n: usize) -> Self {
+        self.left_columns = n;
+        self
     }
 
     pub fn row(&mut self, cells: Vec<String>) {
@@ -59,7 +66,10 @@ impl Table {
             for (i, w) in widths.iter().enumerate() {
                 let cell = cells.get(i).map_or("", String::as_str);
                 let pad = w - cell.chars().count();
-                if i == 0 {
+                if i > 0 && i < self.left_columns {
+                    out.push_str("  ");
+                }
+                if i < self.left_columns {
                     out.push_str(cell);
                     out.push_str(&" ".repeat(pad));
                 } else {

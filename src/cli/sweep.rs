@@ -278,7 +278,7 @@ pub fn table4(args: &Table4Args, global: &GlobalArgs) -> Result<Outcome> {
                 println!("note: {n}");
             }
             println!();
-            let mut t = Table::new(&["where", "parameter", "output", "this model", "paper", "agrees"]);
+            let mut t = Table::new(&["where", "parameter", "output", "this model", "paper", "agrees"]).left(6);
             for row in &report.rows {
                 t.row(vec![
                     row.source.into(),
