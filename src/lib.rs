@@ -14,5 +14,6 @@ pub mod launch;
 pub mod mission;
 pub mod numerics;
 pub mod physics;
+pub mod report;
 pub mod scenario;
 pub mod weather;

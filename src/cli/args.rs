@@ -93,6 +93,12 @@ pub enum Command {
     /// The paper's Table 4 (and Fig. 13's findings): the direction of each effect measured on the
     /// model by the sweeps, beside the paper's statement.
     Table4(Table4Args),
+    /// Write a self-contained HTML report of a scenario's system (inline SVG, no network).
+    ///
+    /// Tether profiles and tensions at the 70–100 % envelope winds (Figs. 9–12), the month's
+    /// replay (Figs. 29–30), the launch screen and one ascent (Figs. 33–34), the design and the
+    /// tandem-versus-single tables (Tables 2–3), and the provenance of every input.
+    Report(ReportArgs),
     /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
     #[command(subcommand)]
     Wind(WindCommand),
@@ -200,6 +206,25 @@ pub struct Table4Args {
     /// Envelope CSV to use instead of the scenario's.
     #[arg(long, value_name = "FILE")]
     pub wind_envelope: Option<PathBuf>,
+}
+
+/// `report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Scenario TOML file with a flight system, an envelope and a wind series.
+    pub scenario: PathBuf,
+    /// Wind series to use instead of the scenario's.
+    #[arg(long, value_name = "FILE")]
+    pub wind: Option<PathBuf>,
+    /// The HTML file to write.
+    #[arg(short, long, value_name = "FILE", default_value = "report.html")]
+    pub output: PathBuf,
+    /// Also write every figure as DIR/<figure>.svg.
+    #[arg(long, value_name = "DIR")]
+    pub svg_dir: Option<PathBuf>,
+    /// The launch whose ascent is drawn (default: the one with the lowest peak tension).
+    #[arg(long, value_name = "TIME")]
+    pub ascent: Option<String>,
 }
 
 /// `wind` subcommands.

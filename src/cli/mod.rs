@@ -8,6 +8,7 @@ mod launch;
 mod output;
 mod progress;
 mod replay;
+mod report;
 mod solve;
 mod sweep;
 mod wind;
@@ -39,5 +40,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Launch(args) => launch::run(&args, &global),
         Command::Sweep(args) => sweep::run(&args, &global),
         Command::Table4(args) => sweep::table4(&args, &global),
+        Command::Report(args) => report::run(&args, &global),
     }
 }

@@ -140,7 +140,9 @@ fn write_csv(path: &std::path::Path, parameter: SweepParameter, points: &[SweepP
     let rows: Vec<serde_json::Map<String, Value>> = points
         .iter()
         .map(|p| match serde_json::to_value(p) {
-            Ok(Value::Object(map)) => map.into_iter().filter(|(k, v)| !v.is_array() && !k.starts_with("profile_")).collect(),
+            Ok(Value::Object(map)) => {
+                map.into_iter().filter(|(k, v)| !v.is_array() && !k.starts_with("profile_")).collect()
+            }
             _ => serde_json::Map::new(),
         })
         .collect();

@@ -7,5 +7,6 @@ mod launch;
 mod limits;
 mod reference;
 mod replay;
+mod report;
 mod studies;
 mod weather;

@@ -1,0 +1,254 @@
+//! The report's figures as SVG (plotters' SVG backend): line charts with units on the axes and
+//! legends, and a bar chart with threshold lines. Sized for an A4 page (720 × 430 px).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use thiserror::Error;
+
+/// Figure width, px.
+pub const WIDTH: u32 = 720;
+/// Figure height, px.
+pub const HEIGHT: u32 = 430;
+
+/// A figure that could not be drawn.
+#[derive(Debug, Error)]
+#[error("drawing the figure `{title}`: {message}")]
+pub struct FigureError {
+    /// The figure.
+    pub title: String,
+    /// What went wrong.
+    pub message: String,
+}
+
+/// One line of a chart.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label (empty: not in the legend).
+    pub label: String,
+    /// Points (x, y).
+    pub points: Vec<(f64, f64)>,
+    /// Colour index in the palette, or `None` for light grey (a background family of lines).
+    pub color: Option<usize>,
+    /// Line width, px.
+    pub width: u32,
+}
+
+impl Series {
+    /// A coloured, labelled line.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, color: usize) -> Self {
+        Self { label: label.into(), points, color: Some(color), width: 2 }
+    }
+
+    /// A thin grey unlabelled line.
+    pub fn background(points: Vec<(f64, f64)>) -> Self {
+        Self { label: String::new(), points, color: None, width: 1 }
+    }
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(0, 0, 0),
+];
+
+fn colour(index: Option<usize>) -> RGBColor {
+    index.map_or(RGBColor(190, 190, 190), |i| PALETTE[i % PALETTE.len()])
+}
+
+/// The range of `values` with a 5 % margin (a unit range around a constant).
+fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let span = (hi - lo).max(1e-9 * hi.abs().max(1.0));
+    if span < 1e-6 * hi.abs().max(1.0) {
+        return (lo - 0.5, hi + 0.5);
+    }
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+fn error(title: &str, e: impl std::fmt::Display) -> FigureError {
+    FigureError { title: title.to_string(), message: e.to_string() }
+}
+
+/// A line chart; `equal_aspect` keeps one unit on x as long as on y (plan views).
+pub fn line_chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    equal_aspect: bool,
+) -> Result<String, FigureError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        draw_lines(&root, title, x_label, y_label, series, equal_aspect).map_err(|e| error(title, e))?;
+        root.present().map_err(|e| error(title, e))?;
+    }
+    Ok(svg)
+}
+
+fn draw_lines(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    equal_aspect: bool,
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let all = || series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1) = padded(all().map(|p| p.0));
+    let (mut y0, mut y1) = padded(all().map(|p| p.1));
+    if equal_aspect {
+        // Plot area ≈ 620 × 330 px: widen the narrower span.
+        let (sx, sy) = ((x1 - x0) / 620.0, (y1 - y0) / 330.0);
+        if sx < sy {
+            let grow = (sy * 620.0 - (x1 - x0)) / 2.0;
+            (x0, x1) = (x0 - grow, x1 + grow);
+        } else {
+            let grow = (sx * 330.0 - (y1 - y0)) / 2.0;
+            (y0, y1) = (y0 - grow, y1 + grow);
+        }
+    }
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    let mut labelled = false;
+    for s in series.iter().filter(|s| s.color.is_none()).chain(series.iter().filter(|s| s.color.is_some())) {
+        let style = ShapeStyle::from(colour(s.color)).stroke_width(s.width);
+        let drawn = chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?;
+        if !s.label.is_empty() {
+            labelled = true;
+            drawn.label(s.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+        }
+    }
+    if labelled {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font(("sans-serif", 16))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// One bar of a bar chart.
+#[derive(Debug, Clone, Copy)]
+pub struct Bar {
+    /// Position on x.
+    pub x: f64,
+    /// Height.
+    pub y: f64,
+    /// Colour index.
+    pub color: usize,
+}
+
+/// A bar chart with horizontal threshold lines `(label, y, colour index)`.
+pub fn bar_chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    bars: &[Bar],
+    width: f64,
+    thresholds: &[(String, f64, usize)],
+) -> Result<String, FigureError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        draw_bars(&root, title, x_label, y_label, bars, width, thresholds).map_err(|e| error(title, e))?;
+        root.present().map_err(|e| error(title, e))?;
+    }
+    Ok(svg)
+}
+
+fn draw_bars(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    bars: &[Bar],
+    width: f64,
+    thresholds: &[(String, f64, usize)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let (x0, x1) = padded(bars.iter().flat_map(|b| [b.x - width, b.x + width]));
+    let top = bars.iter().map(|b| b.y).chain(thresholds.iter().map(|t| t.1)).fold(0.0, f64::max) * 1.08;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, 0.0..top.max(1.0))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    chart.draw_series(bars.iter().map(|b| {
+        Rectangle::new([(b.x - width / 2.0, 0.0), (b.x + width / 2.0, b.y)], colour(Some(b.color)).filled())
+    }))?;
+    for (label, y, color) in thresholds {
+        let style = ShapeStyle::from(colour(Some(*color))).stroke_width(2);
+        chart
+            .draw_series(LineSeries::new([(x0, *y), (x1, *y)], style))?
+            .label(label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn charts_are_svg_with_titles_and_labels() {
+        let svg = line_chart(
+            "profile",
+            "east (km)",
+            "altitude (km)",
+            &[Series::new("max", vec![(0.0, 1.0), (1.0, 2.0)], 0)],
+            false,
+        )
+        .unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("altitude (km)") && svg.contains("\nmax\n"));
+        let bars = bar_chart(
+            "launch",
+            "day",
+            "kgf",
+            &[Bar { x: 1.0, y: 5.0, color: 2 }],
+            0.5,
+            &[("allowable".into(), 4.0, 3)],
+        )
+        .unwrap();
+        assert!(bars.contains("<rect") && bars.contains("allowable"));
+        // An empty or constant series still draws.
+        assert!(line_chart("empty", "x", "y", &[], false).is_ok());
+        assert!(line_chart("flat", "x", "y", &[Series::new("c", vec![(0.0, 3.0), (1.0, 3.0)], 1)], true).is_ok());
+    }
+}
