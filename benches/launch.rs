@@ -14,13 +14,8 @@ fn bench_launch(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
     let flight = scenario.flight.clone().unwrap();
-    let mission = Mission {
-        system: flight.system,
-        target_altitude_m: flight.target_altitude_m,
-        ground_altitude_m: scenario.site.ground_altitude_m,
-        top_leak_kg_per_day: 0.0,
-        middle_leak_kg_per_day: 0.0,
-    };
+    // Fresh balloons at launch: no leakage.
+    let mission = Mission { top_leak_kg_per_day: 0.0, middle_leak_kg_per_day: 0.0, ..scenario.mission().unwrap() };
     let month = read_wind_csv_path(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv")).unwrap().0;
     let thresholds = Thresholds {
         allowable_tension_n: flight.system.tether.breaking_force_n / 3.1,

@@ -25,13 +25,7 @@ fn bench_replay(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
     let flight = scenario.flight.clone().unwrap();
-    let mission = Mission {
-        system: flight.system,
-        target_altitude_m: flight.target_altitude_m,
-        ground_altitude_m: scenario.site.ground_altitude_m,
-        top_leak_kg_per_day: flight.top_leak_kg_per_day,
-        middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
-    };
+    let mission = scenario.mission().unwrap();
     let info = McapInfo {
         scenario_name: scenario.name.clone(),
         scenario_path: "scenarios/t1.toml".into(),

@@ -222,6 +222,9 @@ pub struct ReportArgs {
     /// Also write every figure as DIR/<figure>.svg.
     #[arg(long, value_name = "DIR")]
     pub svg_dir: Option<PathBuf>,
+    /// Also write every figure as DIR/<figure>.png (rendered with the system's fonts).
+    #[arg(long, value_name = "DIR")]
+    pub png_dir: Option<PathBuf>,
     /// The launch whose ascent is drawn (default: the one with the lowest peak tension).
     #[arg(long, value_name = "TIME")]
     pub ascent: Option<String>,

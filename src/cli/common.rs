@@ -159,13 +159,7 @@ pub fn load_flight_series(
     let bytes = std::fs::read(&wind_path).with_context(|| format!("{}: cannot read", wind_path.display()))?;
     let wind_sha256 = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
     let notices = comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
-    let mission = Mission {
-        system: flight.system,
-        target_altitude_m: flight.target_altitude_m,
-        ground_altitude_m: scenario.site.ground_altitude_m,
-        top_leak_kg_per_day: flight.top_leak_kg_per_day,
-        middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
-    };
+    let mission = scenario.mission()?;
     Ok(FlightSeries {
         design_safety_factor: flight.design_safety_factor,
         scenario,

@@ -17,7 +17,7 @@ use stratotether::physics::balloon::{diameter_m, height_m};
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{solve_equilibrium, Solution, SolveOutcome, TetherSystem};
 use stratotether::physics::wind::WindProfile;
-use stratotether::report::figures::{bar_chart, line_chart, Bar, Series};
+use stratotether::report::figures::{bar_chart, line_chart, Bar, PngRenderer, Series};
 use stratotether::report::html::{Cell, Figure, Report, Section, Table};
 
 /// A row of the design table: id suffix, label, decimals, and the value of a system.
@@ -501,6 +501,18 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let path = dir.join(format!("{}.svg", figure.id));
             write_atomically(&path, |w| Ok(w.write_all(figure.svg.as_bytes())?))?;
+        }
+    }
+    if let Some(dir) = &args.png_dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+        let renderer = PngRenderer::new();
+        if !renderer.has_fonts() {
+            eprintln!("warning: no system fonts found: the PNG figures will have no text (install fonts-dejavu-core)");
+        }
+        for figure in report.sections.iter().flat_map(|s| &s.figures) {
+            let png = renderer.png(&figure.id, &figure.svg)?;
+            let path = dir.join(format!("{}.png", figure.id));
+            write_atomically(&path, |w| Ok(w.write_all(&png)?))?;
         }
     }
     if !global.quiet {

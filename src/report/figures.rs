@@ -222,6 +222,45 @@ fn draw_bars(
     Ok(())
 }
 
+/// Renders the SVG figures to PNG with the system's fonts (loaded once).
+pub struct PngRenderer {
+    options: resvg::usvg::Options<'static>,
+}
+
+impl Default for PngRenderer {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl PngRenderer {
+    /// A renderer with the system fonts; "sans-serif" is DejaVu Sans where installed.
+    pub fn new() -> Self {
+        let mut options = resvg::usvg::Options::default();
+        let fonts = options.fontdb_mut();
+        fonts.load_system_fonts();
+        if fonts.faces().any(|f| f.families.iter().any(|(name, _)| name == "DejaVu Sans")) {
+            fonts.set_sans_serif_family("DejaVu Sans");
+        }
+        Self { options }
+    }
+
+    /// Whether any font was found (without one the PNG has no text).
+    pub fn has_fonts(&self) -> bool {
+        !self.options.fontdb.is_empty()
+    }
+
+    /// The PNG of `svg`, at twice the SVG's size for print.
+    pub fn png(&self, title: &str, svg: &str) -> Result<Vec<u8>, FigureError> {
+        let tree = resvg::usvg::Tree::from_str(svg, &self.options).map_err(|e| error(title, e))?;
+        let size = tree.size().to_int_size().scale_by(2.0).ok_or_else(|| error(title, "empty figure"))?;
+        let mut pixmap =
+            resvg::tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| error(title, "empty figure"))?;
+        resvg::render(&tree, resvg::tiny_skia::Transform::from_scale(2.0, 2.0), &mut pixmap.as_mut());
+        pixmap.encode_png().map_err(|e| error(title, e))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -247,6 +286,8 @@ mod tests {
         )
         .unwrap();
         assert!(bars.contains("<rect") && bars.contains("allowable"));
+        let png = PngRenderer::new().png("profile", &svg).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
         // An empty or constant series still draws.
         assert!(line_chart("empty", "x", "y", &[], false).is_ok());
         assert!(line_chart("flat", "x", "y", &[Series::new("c", vec![(0.0, 3.0), (1.0, 3.0)], 1)], true).is_ok());

@@ -309,6 +309,19 @@ impl Scenario {
         })
     }
 
+    /// The flight system as a mission (with the site's winch altitude), or an error naming what
+    /// the file lacks.
+    pub fn mission(&self) -> Result<crate::mission::replay::Mission, ScenarioError> {
+        let flight = self.require_flight()?;
+        Ok(crate::mission::replay::Mission {
+            system: flight.system,
+            target_altitude_m: flight.target_altitude_m,
+            ground_altitude_m: self.site.ground_altitude_m,
+            top_leak_kg_per_day: flight.top_leak_kg_per_day,
+            middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
+        })
+    }
+
     /// The site as the ERA5 reader needs it, if the scenario gives latitude and longitude.
     pub fn era5_site(&self) -> Option<crate::io::era5::Era5Site> {
         Some(crate::io::era5::Era5Site {

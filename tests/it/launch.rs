@@ -12,15 +12,7 @@ use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};
 
 fn t1() -> Mission {
-    let s = scenario("t1");
-    let f = s.flight.unwrap();
-    Mission {
-        system: f.system,
-        target_altitude_m: 30_000.0,
-        ground_altitude_m: 1440.0,
-        top_leak_kg_per_day: 0.0,
-        middle_leak_kg_per_day: 0.0,
-    }
+    Mission { top_leak_kg_per_day: 0.0, middle_leak_kg_per_day: 0.0, ..scenario("t1").mission().unwrap() }
 }
 
 fn ascent(profile: &WindProfile) -> Ascent {

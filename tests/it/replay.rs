@@ -22,15 +22,7 @@ use stratotether::weather::synth::{synthesize, SynthSettings};
 
 fn t1_mission() -> (Mission, Option<f64>) {
     let s = scenario("t1");
-    let f = s.flight.unwrap();
-    let mission = Mission {
-        system: f.system,
-        target_altitude_m: f.target_altitude_m,
-        ground_altitude_m: s.site.ground_altitude_m,
-        top_leak_kg_per_day: f.top_leak_kg_per_day,
-        middle_leak_kg_per_day: f.middle_leak_kg_per_day,
-    };
-    (mission, f.design_safety_factor)
+    (s.mission().unwrap(), s.flight.unwrap().design_safety_factor)
 }
 
 fn month() -> WindSeries {

@@ -19,6 +19,7 @@ fn the_report_is_well_formed_complete_and_agrees_with_the_other_commands() {
     let dir = scratch("report");
     let html = dir.join("t1.html");
     let svg_dir = dir.join("svg");
+    let png_dir = dir.join("png");
     let out = stratotether(&[
         "report",
         "scenarios/t1.toml",
@@ -26,6 +27,8 @@ fn the_report_is_well_formed_complete_and_agrees_with_the_other_commands() {
         html.to_str().unwrap(),
         "--svg-dir",
         svg_dir.to_str().unwrap(),
+        "--png-dir",
+        png_dir.to_str().unwrap(),
         "--quiet",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
@@ -73,6 +76,8 @@ fn the_report_is_well_formed_complete_and_agrees_with_the_other_commands() {
         );
         let file = std::fs::read_to_string(svg_dir.join(format!("{id}.svg"))).unwrap();
         Document::parse(&file).unwrap_or_else(|e| panic!("{id}.svg: {e}"));
+        let png = std::fs::read(png_dir.join(format!("{id}.png"))).unwrap();
+        assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "{id}.png");
     }
     assert!(text.contains("not ECMWF data"), "the synthetic-data notice");
     let provenance = doc.descendants().find(|n| n.attribute("id") == Some("provenance")).unwrap();

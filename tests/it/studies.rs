@@ -7,15 +7,9 @@ use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, Sweep
 use stratotether::design::table4::{table4, Trend};
 use stratotether::physics::envelope::WindEnvelope;
 
-fn run(
-    envelope: &WindEnvelope,
-    parameter: SweepParameter,
-    stage: Stage,
-    direction: WindDirection,
-    values: &[f64],
-) -> Vec<SweepPoint> {
+fn t1_base(envelope: &WindEnvelope, direction: WindDirection) -> SweepBase<'_> {
     let s = scenario("t1");
-    let base = SweepBase {
+    SweepBase {
         design: s.design,
         ground_altitude_m: 1440.0,
         flight: s.flight.as_ref().map(|f| (f.system, f.target_altitude_m)),
@@ -24,8 +18,17 @@ fn run(
         density: s.density,
         solver: s.solver,
         max_ksf_ground_angle_deg: 10.0,
-    };
-    sweep(&base, parameter, stage, values, &|| {}).unwrap()
+    }
+}
+
+fn run(
+    envelope: &WindEnvelope,
+    parameter: SweepParameter,
+    stage: Stage,
+    direction: WindDirection,
+    values: &[f64],
+) -> Vec<SweepPoint> {
+    sweep(&t1_base(envelope, direction), parameter, stage, values, &|| {}).unwrap()
 }
 
 fn max_ksf(points: &[SweepPoint]) -> Vec<f64> {
@@ -135,19 +138,8 @@ fn flight_stage_coefficients_act_as_the_paper_says() {
 
 #[test]
 fn table4_measures_every_row_and_reports_the_disagreement() {
-    let s = scenario("t1");
     let e = envelope();
-    let base = SweepBase {
-        design: s.design,
-        ground_altitude_m: 1440.0,
-        flight: s.flight.as_ref().map(|f| (f.system, f.target_altitude_m)),
-        envelope: &e,
-        direction: WindDirection::Actual,
-        density: s.density,
-        solver: s.solver,
-        max_ksf_ground_angle_deg: 10.0,
-    };
-    let rows = table4(&base, &|| {}).unwrap();
+    let rows = table4(&t1_base(&e, WindDirection::Actual), &|| {}).unwrap();
     assert_eq!(rows.len(), 15);
     let tandem = rows.iter().find(|r| r.output == "tandem max K_SF").unwrap();
     // With the reconstructed envelope the tandem's max K_SF peaks near 26 km instead of growing to 30 km.
