@@ -104,20 +104,27 @@ pub enum Command {
     Wind(WindCommand),
 }
 
-/// `replay`.
-#[derive(Debug, Args)]
-pub struct ReplayArgs {
+/// A scenario's flight system and the stretch of its wind series to use.
+#[derive(Debug, Clone, Args)]
+pub struct FlightArgs {
     /// Scenario TOML file with a flight system and `[wind] series`.
     pub scenario: PathBuf,
     /// Wind series to use instead of the scenario's (CSV, or ERA5 NetCDF read at the site).
     #[arg(long, value_name = "FILE")]
     pub wind: Option<PathBuf>,
-    /// First valid time to replay, UTC (2019-07-10T00:00Z).
+    /// First valid time to use, UTC (2019-07-10T00:00Z).
     #[arg(long, value_name = "TIME")]
     pub from: Option<String>,
-    /// Last valid time to replay, UTC.
+    /// Last valid time to use, UTC.
     #[arg(long, value_name = "TIME")]
     pub to: Option<String>,
+}
+
+/// `replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    #[command(flatten)]
+    pub flight: FlightArgs,
     /// MCAP output (default: the scenario's name with .mcap, in the current folder).
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -135,17 +142,8 @@ pub struct ReplayArgs {
 /// `launch`.
 #[derive(Debug, Args)]
 pub struct LaunchArgs {
-    /// Scenario TOML file with a flight system (and `mission.design_safety_factor`).
-    pub scenario: PathBuf,
-    /// Wind series to use instead of the scenario's.
-    #[arg(long, value_name = "FILE")]
-    pub wind: Option<PathBuf>,
-    /// First valid time, UTC.
-    #[arg(long, value_name = "TIME")]
-    pub from: Option<String>,
-    /// Last valid time, UTC.
-    #[arg(long, value_name = "TIME")]
-    pub to: Option<String>,
+    #[command(flatten)]
+    pub flight: FlightArgs,
     /// Altitude step of the ascent, m.
     #[arg(long, default_value_t = 100.0, value_name = "M")]
     pub step_m: f64,

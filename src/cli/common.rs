@@ -1,6 +1,6 @@
 //! Loading what every scenario command needs: the scenario, its envelope, the wind level.
 
-use super::args::ScenarioArgs;
+use super::args::{FlightArgs, ScenarioArgs};
 use anyhow::{anyhow, bail, Context, Result};
 use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, Utc};
 use sha2::{Digest, Sha256};
@@ -134,13 +134,10 @@ pub struct FlightSeries {
     pub notices: Vec<String>,
 }
 
-/// Loads `scenario_path`'s flight system and its wind series (or `wind`), cut to `from`…`to`.
-pub fn load_flight_series(
-    scenario_path: &Path,
-    wind: Option<&Path>,
-    from: Option<&str>,
-    to: Option<&str>,
-) -> Result<FlightSeries> {
+/// Loads the scenario's flight system and its wind series (or `--wind`), cut to `--from`…`--to`.
+pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
+    let (scenario_path, wind) = (args.scenario.as_path(), args.wind.as_deref());
+    let (from, to) = (args.from.as_deref(), args.to.as_deref());
     let scenario = Scenario::load(scenario_path)?;
     let flight = scenario.require_flight()?.clone();
     let wind_path = wind.map(Path::to_path_buf).or(scenario.series_path.clone()).ok_or_else(|| {

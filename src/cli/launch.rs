@@ -66,9 +66,9 @@ fn to_json(launch: &ScreenedLaunch, allowable_n: f64) -> LaunchJson {
 }
 
 pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let f = load_flight_series(&args.scenario, args.wind.as_deref(), args.from.as_deref(), args.to.as_deref())?;
+    let f = load_flight_series(&args.flight)?;
     let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
-        anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.scenario.display())
+        anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
     })?;
     for (name, value) in
         [("--design-ksf", design_ksf), ("--safe-factor", args.safe_factor), ("--marginal-factor", args.marginal_factor)]

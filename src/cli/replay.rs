@@ -80,7 +80,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let stop = Arc::new(AtomicBool::new(false));
     let handler_flag = Arc::clone(&stop);
     let _ = ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
-    let loaded = load_flight_series(&args.scenario, args.wind.as_deref(), args.from.as_deref(), args.to.as_deref())?;
+    let loaded = load_flight_series(&args.flight)?;
     let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
     let settings = ReplaySettings {
         leakage: !args.no_leak,
@@ -88,11 +88,11 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         solver: scenario.solver,
         ..ReplaySettings::default()
     };
-    let output = args.output.clone().unwrap_or_else(|| default_output(&args.scenario));
+    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
     let info = McapInfo {
         scenario_name: scenario.name.clone(),
-        scenario_path: args.scenario.display().to_string(),
-        scenario_toml: std::fs::read_to_string(&args.scenario).unwrap_or_default(),
+        scenario_path: args.flight.scenario.display().to_string(),
+        scenario_toml: std::fs::read_to_string(&args.flight.scenario).unwrap_or_default(),
         wind_path: wind_path.display().to_string(),
         wind_sha256: wind_sha256.clone(),
         notices: notices.clone(),

@@ -1,6 +1,6 @@
 //! `stratotether report`: the figures and tables of a study in one self-contained HTML file.
 
-use super::args::{GlobalArgs, ReportArgs};
+use super::args::{FlightArgs, GlobalArgs, ReportArgs};
 use super::common::{load_flight_series, load_scenario, parse_utc, write_atomically, FlightSeries};
 use super::output::num;
 use super::progress::bar;
@@ -62,7 +62,12 @@ fn theta_cell(outcome: &SolveOutcome, id: String) -> Cell {
 }
 
 pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let f = load_flight_series(&args.scenario, args.wind.as_deref(), None, None)?;
+    let f = load_flight_series(&FlightArgs {
+        scenario: args.scenario.clone(),
+        wind: args.wind.clone(),
+        from: None,
+        to: None,
+    })?;
     let loaded = load_scenario(&args.scenario, None)?;
     let envelope = &loaded.envelope.envelope;
     let system = f.mission.system;

@@ -1,6 +1,7 @@
 //! The report's figures as SVG (plotters' SVG backend): line charts with units on the axes and
 //! legends, and a bar chart with threshold lines. Sized for an A4 page (720 × 430 px).
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use thiserror::Error;
@@ -72,6 +73,44 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The caption, axes with their labels and the light grid shared by every figure.
+fn axes<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<Chart<'a, 'b>, Box<dyn std::error::Error>> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    Ok(chart)
+}
+
+/// The legend box of the labelled series.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> Result<(), Box<dyn std::error::Error>> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
+
 fn error(title: &str, e: impl std::fmt::Display) -> FigureError {
     FigureError { title: title.to_string(), message: e.to_string() }
 }
@@ -116,19 +155,7 @@ fn draw_lines(
             (y0, y1) = (y0 - grow, y1 + grow);
         }
     }
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style(("sans-serif", 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    let mut chart = axes(root, title, x_label, y_label, x0..x1, y0..y1)?;
     let mut labelled = false;
     for s in series.iter().filter(|s| s.color.is_none()).chain(series.iter().filter(|s| s.color.is_some())) {
         let style = ShapeStyle::from(colour(s.color)).stroke_width(s.width);
@@ -139,12 +166,7 @@ fn draw_lines(
         }
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .label_font(("sans-serif", 16))
-            .draw()?;
+        legend(&mut chart)?;
     }
     Ok(())
 }
@@ -190,19 +212,7 @@ fn draw_bars(
     root.fill(&WHITE)?;
     let (x0, x1) = padded(bars.iter().flat_map(|b| [b.x - width, b.x + width]));
     let top = bars.iter().map(|b| b.y).chain(thresholds.iter().map(|t| t.1)).fold(0.0, f64::max) * 1.08;
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x0..x1, 0.0..top.max(1.0))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style(("sans-serif", 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    let mut chart = axes(root, title, x_label, y_label, x0..x1, 0.0..top.max(1.0))?;
     chart.draw_series(bars.iter().map(|b| {
         Rectangle::new([(b.x - width / 2.0, 0.0), (b.x + width / 2.0, b.y)], colour(Some(b.color)).filled())
     }))?;
@@ -213,12 +223,7 @@ fn draw_bars(
             .label(label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .label_font(("sans-serif", 16))
-        .draw()?;
+    legend(&mut chart)?;
     Ok(())
 }
 
