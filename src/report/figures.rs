@@ -123,10 +123,18 @@ pub fn line_chart(
     series: &[Series],
     equal_aspect: bool,
 ) -> Result<String, FigureError> {
+    render(title, |root| draw_lines(root, title, x_label, y_label, series, equal_aspect))
+}
+
+/// Draws with `draw` on a fresh figure and returns its SVG.
+fn render(
+    title: &str,
+    draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), Box<dyn std::error::Error>>,
+) -> Result<String, FigureError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw_lines(&root, title, x_label, y_label, series, equal_aspect).map_err(|e| error(title, e))?;
+        draw(&root).map_err(|e| error(title, e))?;
         root.present().map_err(|e| error(title, e))?;
     }
     Ok(svg)
@@ -191,13 +199,7 @@ pub fn bar_chart(
     width: f64,
     thresholds: &[(String, f64, usize)],
 ) -> Result<String, FigureError> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw_bars(&root, title, x_label, y_label, bars, width, thresholds).map_err(|e| error(title, e))?;
-        root.present().map_err(|e| error(title, e))?;
-    }
-    Ok(svg)
+    render(title, |root| draw_bars(root, title, x_label, y_label, bars, width, thresholds))
 }
 
 fn draw_bars(

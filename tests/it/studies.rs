@@ -197,7 +197,7 @@ fn sweep_and_table4_commands() {
         "json",
     ]));
     assert_eq!(grid["points"].as_array().unwrap().len(), 4);
-    let flight = json(&stratotether(&[
+    let flight_args = [
         "sweep",
         "scenarios/t1.toml",
         "--param",
@@ -208,21 +208,11 @@ fn sweep_and_table4_commands() {
         "flight",
         "--format",
         "json",
-    ]));
+    ];
+    let flight = json(&stratotether(&flight_args));
     assert!(flight["points"][0]["profile_altitude_m"].as_array().unwrap().len() > 10);
     // Same command, same output.
-    let again = json(&stratotether(&[
-        "sweep",
-        "scenarios/t1.toml",
-        "--param",
-        "cbd",
-        "--values",
-        "0.3,0.9",
-        "--stage",
-        "flight",
-        "--format",
-        "json",
-    ]));
+    let again = json(&stratotether(&flight_args));
     assert_eq!(flight, again);
 
     let t4 = json(&stratotether(&["table4", "--format", "json"]));
