@@ -114,6 +114,14 @@ pub enum DesignError {
         /// What is expected.
         expected: &'static str,
     },
+    /// θ(h_gnd) stays above the asked angle for every K_SF tried.
+    #[error("θ(h_gnd) stays above {target_deg}° up to K_SF = {safety_factor}: no max K_SF below it")]
+    AngleNotReached {
+        /// The largest K_SF tried.
+        safety_factor: f64,
+        /// The ground angle asked for, degrees.
+        target_deg: f64,
+    },
     /// No K_SF from 1 up gives the asked ground angle.
     #[error("even K_SF = {safety_factor} gives θ(h_gnd) below {target_deg}°")]
     NoMaxSafetyFactor {
@@ -291,11 +299,7 @@ pub fn max_safety_factor(
     while excess(high) > 0.0 {
         high *= 1.5;
         if high > 1000.0 {
-            return Err(DesignError::InvalidParameter {
-                name: "ground_angle_deg",
-                value: ground_angle_deg,
-                expected: "reachable",
-            });
+            return Err(DesignError::AngleNotReached { safety_factor: high, target_deg: ground_angle_deg });
         }
     }
     let safety_factor = brent(&mut excess, low, high, 1e-7)
