@@ -71,6 +71,31 @@ fn solve_levels_and_cannot_hold_exit_code() {
 }
 
 #[test]
+fn a_balloon_that_cannot_lift_is_a_clean_no_go() {
+    let dir = scratch("nolift");
+    let envelope = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-envelope.csv");
+    let text = std::fs::read_to_string(scenario_path("s2"))
+        .unwrap()
+        .replace("wind/siziwangqi-2019-07-envelope.csv", path(&envelope))
+        .replace("volume_m3 = 452062.0", "volume_m3 = 50000.0");
+    let file = write(&dir, "small.toml", &text);
+    let out = stratotether(&["solve", path(&file), "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["failure"]["reason"], "no_net_lift");
+    assert_eq!(v["failure"]["altitude_m"], 30_000.0);
+    // Density from the profile, which the envelope does not carry, is bad input.
+    let t1 = std::fs::read_to_string(scenario_path("t1")).unwrap();
+    let density_text = t1
+        .replace("wind/siziwangqi-2019-07-envelope.csv", path(&envelope))
+        .replace("series = ", "density = \"profile\"\nseries = ");
+    let density = write(&dir, "density.toml", &density_text);
+    let out = stratotether(&["solve", path(&density)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("carries no temperature and pressure"), "{}", stderr(&out));
+}
+
+#[test]
 fn solve_writes_the_profile_csv() {
     let dir = scratch("profile");
     let file = dir.join("profile.csv");
