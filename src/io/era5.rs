@@ -229,6 +229,9 @@ impl Era5Reader<'_> {
 
     /// Bracketing indices and weights of `x` on the axis `grid` (any direction).
     fn weights(grid: &[f64], x: f64) -> Option<Weights> {
+        if grid.is_empty() {
+            return None;
+        }
         if grid.len() == 1 {
             return ((grid[0] - x).abs() < 1e-9).then(|| vec![(0, 1.0)]);
         }
@@ -463,6 +466,7 @@ mod tests {
         assert!((w[0].1 - 0.12).abs() < 1e-9 && (w[1].1 - 0.88).abs() < 1e-9);
         assert!(Era5Reader::weights(&[42.0, 41.75], 43.0).is_none());
         assert_eq!(Era5Reader::weights(&[41.78], 41.78).unwrap(), vec![(0, 1.0)]);
+        assert!(Era5Reader::weights(&[], 41.78).is_none());
         assert_eq!(normalise_longitude(-10.0, &[340.0, 350.5]), 350.0);
     }
 }

@@ -101,6 +101,8 @@ pub fn report_altitudes_m(series: &WindSeries, step_m: f64) -> Vec<f64> {
     }
     let bottom = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).fold(f64::NEG_INFINITY, f64::max);
     let top = series.lowest_top_m();
+    // At most 1,000 levels, whatever the altitudes span.
+    let step_m = step_m.max((top - bottom) / 1000.0);
     let mut h = (bottom / step_m).ceil() * step_m;
     let mut out = Vec::new();
     while h <= top {
