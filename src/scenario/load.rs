@@ -212,13 +212,27 @@ impl Scenario {
                         let fill_m = c.above_ground("middle_balloon.fill_altitude_m", m.fill_altitude_m, ground_m)?;
                         let l12 =
                             c.positive("middle_balloon.tether_length_below_top_m", m.tether_length_below_top_m)?;
-                        let leak = c.non_negative("middle_balloon.helium_leak_kg_per_day", m.helium_leak_kg_per_day)?;
+                        let leak = leak_rate(
+                            &c,
+                            "middle_balloon",
+                            volume,
+                            m.helium_leak_kg_per_day,
+                            m.helium_leak_l_per_m2_day,
+                            m.leak_helium_density_kg_m3,
+                        )?;
                         let balloon = filled_balloon(volume, mass, 0.0, fill_m, cbd, cbl);
                         (Some(MiddleBalloon { balloon, tether_length_below_top_m: l12 }), leak)
                     }
                     None => (None, 0.0),
                 };
-                let top_leak = c.non_negative("top_balloon.helium_leak_kg_per_day", top.helium_leak_kg_per_day)?;
+                let top_leak = leak_rate(
+                    &c,
+                    "top_balloon",
+                    top.volume_m3,
+                    top.helium_leak_kg_per_day,
+                    top.helium_leak_l_per_m2_day,
+                    top.leak_helium_density_kg_m3,
+                )?;
                 Some(Flight {
                     target_altitude_m: target_m,
                     design_safety_factor,
@@ -340,6 +354,34 @@ impl Scenario {
     }
 }
 
+/// The leak rate, kg/day, given directly or as L/(m²·day) through the envelope area at a stated
+/// helium density (MODEL.md §3).
+fn leak_rate(
+    c: &Checker<'_>,
+    section: &str,
+    volume_m3: f64,
+    kg_per_day: Option<f64>,
+    l_per_m2_day: Option<f64>,
+    helium_density_kg_m3: Option<f64>,
+) -> Result<f64, ScenarioError> {
+    let key = |name: &str| format!("{section}.{name}");
+    match (kg_per_day, l_per_m2_day, helium_density_kg_m3) {
+        (Some(rate), None, None) => c.non_negative(&key("helium_leak_kg_per_day"), rate),
+        (None, None, None) => Ok(0.0),
+        (None, Some(litres), Some(density)) => {
+            let litres = c.non_negative(&key("helium_leak_l_per_m2_day"), litres)?;
+            let density = c.positive(&key("leak_helium_density_kg_m3"), density)?;
+            Ok(crate::physics::balloon::leak_rate_kg_per_day(litres, volume_m3, density))
+        }
+        _ => Err(ScenarioError::Missing {
+            path: c.path.to_path_buf(),
+            message: format!(
+                "[{section}] gives the helium leak either as helium_leak_kg_per_day, or as helium_leak_l_per_m2_day with leak_helium_density_kg_m3"
+            ),
+        }),
+    }
+}
+
 fn tether(c: &Checker<'_>, t: &TetherSection) -> Result<Tether, ScenarioError> {
     let diameter_mm = c.positive("tether.diameter_mm", t.diameter_mm)?;
     let cn = c.non_negative("tether.normal_drag_coefficient", t.normal_drag_coefficient)?;
@@ -442,6 +484,25 @@ fill_altitude_m = 20000.0
         let middle = f.system.middle.unwrap();
         assert!((middle.balloon.envelope_mass_kg - 172.8).abs() < 0.1, "shape-law mass by default");
         assert!(s.design.is_none());
+    }
+
+    #[test]
+    fn leak_rates_in_litres_per_square_metre_and_day() {
+        let litres = T1.replace(
+            "fill_altitude_m = 20000.0",
+            "fill_altitude_m = 20000.0\nhelium_leak_l_per_m2_day = 5.0\nleak_helium_density_kg_m3 = 0.00333",
+        );
+        let f = load(&litres).unwrap().flight.unwrap();
+        assert!((f.middle_leak_kg_per_day - 0.046).abs() < 0.001, "{}", f.middle_leak_kg_per_day);
+        assert_eq!(f.top_leak_kg_per_day, 0.0);
+        let both = litres.replace("helium_leak_l_per_m2_day", "helium_leak_kg_per_day = 0.1\nhelium_leak_l_per_m2_day");
+        assert!(load(&both)
+            .unwrap_err()
+            .to_string()
+            .contains("either as helium_leak_kg_per_day, or as helium_leak_l_per_m2_day"));
+        let no_density =
+            T1.replace("fill_altitude_m = 20000.0", "fill_altitude_m = 20000.0\nhelium_leak_l_per_m2_day = 5.0");
+        assert!(load(&no_density).is_err());
     }
 
     #[test]

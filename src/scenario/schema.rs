@@ -158,7 +158,13 @@ pub struct TopBalloonSection {
     pub fill_altitude_m: Option<f64>,
     /// Helium leak, kg/day (default 0).
     #[serde(default)]
-    pub helium_leak_kg_per_day: f64,
+    pub helium_leak_kg_per_day: Option<f64>,
+    /// Helium leak through the envelope, L/(m²·day) (instead of kg/day).
+    #[serde(default)]
+    pub helium_leak_l_per_m2_day: Option<f64>,
+    /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
+    #[serde(default)]
+    pub leak_helium_density_kg_m3: Option<f64>,
 }
 
 /// `[middle_balloon]`.
@@ -176,7 +182,13 @@ pub struct MiddleBalloonSection {
     pub fill_altitude_m: f64,
     /// Helium leak, kg/day (default 0).
     #[serde(default)]
-    pub helium_leak_kg_per_day: f64,
+    pub helium_leak_kg_per_day: Option<f64>,
+    /// Helium leak through the envelope, L/(m²·day) (instead of kg/day).
+    #[serde(default)]
+    pub helium_leak_l_per_m2_day: Option<f64>,
+    /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
+    #[serde(default)]
+    pub leak_helium_density_kg_m3: Option<f64>,
 }
 
 /// `[design]`.
