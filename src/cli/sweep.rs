@@ -180,7 +180,6 @@ fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
         SweepParameter::Diameter => 0,
         _ => 2,
     };
-    let mut reasons = Vec::new();
     let table = match stage {
         Stage::Design => {
             let mut header = vec![
@@ -214,9 +213,6 @@ fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
                     row.push(opt(p.max_ksf_single, 3));
                 }
                 t.row(row);
-                if let Some(reason) = &p.reason {
-                    reasons.push(format!("{} = {}: {reason}", r.value_column, num(p.value, decimals)));
-                }
             }
             t
         }
@@ -240,16 +236,15 @@ fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
                     opt(p.top_offset_m, 0),
                     opt(p.middle_altitude_m, 0),
                 ]);
-                if let Some(reason) = &p.reason {
-                    reasons.push(format!("{} = {}: {reason}", r.value_column, num(p.value, decimals)));
-                }
             }
             t
         }
     };
     println!("{}", table.render());
-    for reason in reasons {
-        println!("infeasible: {reason}");
+    for p in &r.points {
+        if let Some(reason) = &p.reason {
+            println!("infeasible: {} = {}: {reason}", r.value_column, num(p.value, decimals));
+        }
     }
 }
 
