@@ -20,6 +20,16 @@ pub enum RootError {
         /// f at the right end.
         fb: f64,
     },
+    /// The iteration limit was reached before the bracket shrank to the tolerance.
+    #[error("no convergence after {iterations} iterations: the root lies in [{low}, {high}]")]
+    NotConverged {
+        /// Iterations made.
+        iterations: usize,
+        /// Lower end of the last bracket.
+        low: f64,
+        /// Upper end of the last bracket.
+        high: f64,
+    },
     /// f returned NaN.
     #[error("the function is not finite at x = {x}")]
     NotFinite {
@@ -28,8 +38,22 @@ pub enum RootError {
     },
 }
 
+/// Iterations [`brent`] makes before it gives up with [`RootError::NotConverged`].
+pub const MAX_ITERATIONS: usize = 200;
+
 /// A root of `f` in [a, b] to within `x_tolerance` (absolute), given f(a)·f(b) ≤ 0.
-pub fn brent(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tolerance: f64) -> Result<f64, RootError> {
+pub fn brent(f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tolerance: f64) -> Result<f64, RootError> {
+    brent_within(f, a, b, x_tolerance, MAX_ITERATIONS)
+}
+
+/// [`brent`] with at most `max_iterations` iterations.
+pub fn brent_within(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    x_tolerance: f64,
+    max_iterations: usize,
+) -> Result<f64, RootError> {
     let (mut a, mut b) = (a, b);
     let (mut fa, mut fb) = (f(a), f(b));
     if !fa.is_finite() {
@@ -50,7 +74,7 @@ pub fn brent(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tolerance: f64) ->
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
-    for _ in 0..200 {
+    for _ in 0..max_iterations {
         if fb.signum() == fc.signum() {
             c = a;
             fc = fa;
@@ -106,7 +130,8 @@ pub fn brent(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tolerance: f64) ->
             return Err(RootError::NotFinite { x: b });
         }
     }
-    Ok(b)
+    let partner = if fb.signum() == fc.signum() { a } else { c };
+    Err(RootError::NotConverged { iterations: max_iterations, low: b.min(partner), high: b.max(partner) })
 }
 
 #[cfg(test)]
@@ -129,5 +154,17 @@ mod tests {
     fn reports_a_missing_bracket() {
         assert!(matches!(brent(|x| x * x + 1.0, -1.0, 1.0, 1e-9), Err(RootError::NotBracketed { .. })));
         assert!(matches!(brent(|_| f64::NAN, -1.0, 1.0, 1e-9), Err(RootError::NotFinite { .. })));
+    }
+
+    #[test]
+    fn reports_no_convergence_at_the_iteration_limit() {
+        // Three iterations cannot shrink [0, 1] to 1e-14 around the root of cos x − x.
+        let error = brent_within(|x| x.cos() - x, 0.0, 1.0, 1e-14, 3).unwrap_err();
+        let RootError::NotConverged { iterations, low, high } = error else { panic!("{error}") };
+        assert_eq!(iterations, 3);
+        assert!(low <= 0.739_085_133 && 0.739_085_133 <= high, "[{low}, {high}] brackets the root");
+        assert!(high - low > 1e-14);
+        // The same problem converges within the default limit.
+        assert!(brent(|x| x.cos() - x, 0.0, 1.0, 1e-14).is_ok());
     }
 }

@@ -442,6 +442,8 @@ pub(crate) struct TetherMarch<'a> {
     nodes: Vec<TetherNode>,
     max_tension_n: f64,
     max_tension_at: (f64, f64),
+    /// Altitude of the top balloon (where the march starts), m.
+    top_altitude_m: f64,
 }
 
 impl<'a> TetherMarch<'a> {
@@ -469,6 +471,7 @@ impl<'a> TetherMarch<'a> {
             nodes: Vec::new(),
             max_tension_n: top_force_n.norm(),
             max_tension_at: (0.0, top_altitude_m),
+            top_altitude_m,
         };
         march.record();
         march
@@ -551,8 +554,11 @@ impl<'a> TetherMarch<'a> {
 
             let crosses_target = step.y1[2] <= target_m;
             let slack = step.y1[5] <= 0.0;
-            let theta_target = if crosses_target { crossing(&step, 2, target_m) } else { f64::INFINITY };
-            let theta_slack = if slack { crossing(&step, 5, 0.0) } else { f64::INFINITY };
+            // A crossing the root finder cannot locate is a failure of the solve, not a guess.
+            let stalled = |_| self.failure(FailureReason::IntegratorStalled, self.y[2], self.s);
+            let theta_target =
+                if crosses_target { crossing(&step, 2, target_m).map_err(stalled)? } else { f64::INFINITY };
+            let theta_slack = if slack { crossing(&step, 5, 0.0).map_err(stalled)? } else { f64::INFINITY };
 
             if slack && theta_slack <= theta_target {
                 let at = step.dense(theta_slack);
@@ -623,7 +629,9 @@ impl<'a> TetherMarch<'a> {
             node.position_enu_m.x -= ground.x;
             node.position_enu_m.y -= ground.y;
         }
-        let top_altitude_m = self.nodes.first().map_or(self.max_tension_at.1, |n| n.position_enu_m.z);
+        // The march starts at the top balloon, recorded nodes or not (issue #11: not the
+        // altitude of the maximum tension).
+        let top_altitude_m = self.top_altitude_m;
         Solution {
             nodes: self.nodes,
             tether_length_m: self.s,
@@ -641,6 +649,6 @@ impl<'a> TetherMarch<'a> {
 }
 
 /// Fraction of `step` where component `i` of the dense output crosses `target` (from above).
-fn crossing(step: &Step<6>, i: usize, target: f64) -> f64 {
-    brent(|theta| step.dense_component(i, theta) - target, 0.0, 1.0, 1e-14).unwrap_or(1.0)
+fn crossing(step: &Step<6>, i: usize, target: f64) -> Result<f64, crate::numerics::roots::RootError> {
+    brent(|theta| step.dense_component(i, theta) - target, 0.0, 1.0, 1e-14)
 }
