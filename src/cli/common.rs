@@ -1,11 +1,12 @@
 //! Loading what every scenario command needs: the scenario, its envelope, the wind level.
 
 use super::args::{FlightArgs, ScenarioArgs};
+use super::outputs::OutputPlan;
 use anyhow::{anyhow, bail, Context, Result};
 use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, Utc};
 use sha2::{Digest, Sha256};
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
 use stratotether::io::wind_file::read_wind_series;
@@ -107,20 +108,42 @@ pub fn parse_span(text: &str) -> Result<TimeDelta> {
     Ok(span)
 }
 
-/// Writes `path` whole or not at all: into a temporary file beside it, renamed at the end.
+/// Writes `path` whole or not at all: into a temporary file beside it, synced and renamed at the
+/// end (see `outputs`).
 pub fn write_atomically(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
-    let name = path.file_name().ok_or_else(|| anyhow!("{}: not a file name", path.display()))?;
-    let temporary = path.with_file_name(format!(".{}.partial", name.to_string_lossy()));
-    let file = File::create(&temporary).with_context(|| format!("{}: cannot create", path.display()))?;
-    let mut writer = BufWriter::new(file);
-    let result = write(&mut writer).and_then(|()| writer.flush().map_err(anyhow::Error::from));
-    match result {
-        Ok(()) => std::fs::rename(&temporary, path).with_context(|| format!("{}: cannot write", path.display())),
-        Err(e) => {
-            let _ = std::fs::remove_file(&temporary);
-            Err(e.context(format!("{}: not written", path.display())))
-        }
+    super::outputs::write_file(path, write)
+}
+
+/// The inputs of a flight command, for its [`OutputPlan`]: the scenario, the files it names and
+/// the `--wind` override.
+pub fn flight_plan(args: &FlightArgs) -> Result<OutputPlan> {
+    let mut plan = OutputPlan::new();
+    plan.input("SCENARIO", &args.scenario);
+    let scenario = Scenario::load(&args.scenario)?;
+    if let Some(p) = &scenario.series_path {
+        plan.input("wind.series", p);
     }
+    if let Some(p) = &scenario.envelope_path {
+        plan.input("wind.envelope", p);
+    }
+    if let Some(p) = &args.wind {
+        plan.input("--wind", p);
+    }
+    Ok(plan)
+}
+
+/// The inputs of a scenario command, for its [`OutputPlan`].
+pub fn scenario_plan(args: &ScenarioArgs) -> Result<OutputPlan> {
+    let mut plan = OutputPlan::new();
+    plan.input("SCENARIO", &args.scenario);
+    let scenario = Scenario::load(&args.scenario)?;
+    if let Some(p) = &scenario.envelope_path {
+        plan.input("wind.envelope", p);
+    }
+    if let Some(p) = &args.wind_envelope {
+        plan.input("--wind-envelope", p);
+    }
+    Ok(plan)
 }
 
 /// A scenario's flight system with the wind series it replays.
@@ -157,6 +180,16 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     let wind_sha256 = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
     let notices = comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
     let mission = scenario.mission()?;
+    let highest_top_m = series.instants().iter().map(|i| i.profile.top_altitude_m()).fold(f64::NEG_INFINITY, f64::max);
+    if highest_top_m < mission.target_altitude_m {
+        bail!(
+            "{}: every profile ends below the target altitude {} m (the highest reaches {} m); \
+             use a series that covers the top balloon",
+            wind_path.display(),
+            super::output::num(mission.target_altitude_m, 0),
+            super::output::num(highest_top_m, 0)
+        );
+    }
     Ok(FlightSeries {
         design_safety_factor: flight.design_safety_factor,
         scenario,

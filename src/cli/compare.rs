@@ -6,6 +6,7 @@
 
 use super::args::{CompareArgs, Format, GlobalArgs};
 use super::common::load_scenario;
+use super::output::outln;
 use super::output::{num, print_json, Table};
 use super::solve::flight_system;
 use super::Outcome;
@@ -135,7 +136,7 @@ pub fn run(args: &CompareArgs, global: &GlobalArgs) -> Result<Outcome> {
     let report = CompareJson { table_3, table_2, notices };
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => print_tables(&report),
+        Format::Table => print_tables(&report)?,
     }
     Ok(Outcome::Done)
 }
@@ -145,8 +146,8 @@ fn cell(pair: &Pair, decimals: usize) -> String {
     format!("{} | {}", show(pair.model), show(pair.paper))
 }
 
-fn print_tables(report: &CompareJson) {
-    println!("Table 3 — θ(h_gnd) in degrees and max tension in kgf; each cell: model | paper");
+fn print_tables(report: &CompareJson) -> Result<()> {
+    outln!("Table 3 — θ(h_gnd) in degrees and max tension in kgf; each cell: model | paper");
     let mut t = Table::new(&["system", "70 % wind", "80 % wind", "90 % wind", "max wind", "max tension (max wind)"]);
     for row in &report.table_3 {
         let mut cells = vec![row.system.clone()];
@@ -154,14 +155,14 @@ fn print_tables(report: &CompareJson) {
         cells.push(cell(&row.max_tension_kgf, 1));
         t.row(cells);
     }
-    println!("{}", t.render());
+    outln!("{}", t.render());
     for row in &report.table_3 {
         if let Some(f) = &row.max_wind_failure {
-            println!("  {} at max wind: {f}", row.system);
+            outln!("  {} at max wind: {f}", row.system);
         }
     }
-    println!();
-    println!("Table 2 — designed values at the envelope's maximum wind; each cell: model | paper");
+    outln!();
+    outln!("Table 2 — designed values at the envelope's maximum wind; each cell: model | paper");
     let mut t =
         Table::new(&["design", "V₁ m³", "top + payload kg", "V₂ m³", "middle kg", "L₁₂ m", "θ max wind °", "tether m"]);
     for row in &report.table_2 {
@@ -183,8 +184,9 @@ fn print_tables(report: &CompareJson) {
             row.tether_length_m.map_or("—".into(), |v| num(v, 0)),
         ]);
     }
-    println!("{}", t.render());
+    outln!("{}", t.render());
     for notice in &report.notices {
-        println!("note: {notice}");
+        outln!("note: {notice}");
     }
+    Ok(())
 }

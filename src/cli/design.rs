@@ -2,6 +2,7 @@
 
 use super::args::{DesignArgs, Format, GlobalArgs};
 use super::common::Loaded;
+use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
 use anyhow::{bail, Result};
@@ -116,18 +117,13 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-            println!(
-                "design wind: envelope {} (×{:.3}) from {}",
-                wind.level,
-                wind.scale,
-                loaded.envelope_path.display()
-            );
+            outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
+            outln!("design wind: envelope {} (×{:.3}) from {}", wind.level, wind.scale, loaded.envelope_path.display());
             for notice in &report.notices {
-                println!("note: {notice}");
+                outln!("note: {notice}");
             }
-            println!();
-            println!("{}", design_table(&report));
+            outln!();
+            outln!("{}", design_table(&report));
         }
     }
     Ok(if design.is_some() { Outcome::Done } else { Outcome::NoGo })

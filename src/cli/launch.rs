@@ -1,14 +1,15 @@
 //! `stratotether launch`: lift-off screening of launch windows over a wind series.
 
 use super::args::{Format, GlobalArgs, LaunchArgs};
-use super::common::{load_flight_series, parse_utc, provenance};
+use super::common::{flight_plan, load_flight_series, parse_utc, provenance, write_atomically};
+use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
+use super::outputs::AtomicFile;
 use super::progress::bar;
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::fs::File;
 use std::io::BufWriter;
 use stratotether::io::mcap_launch::LaunchLog;
 use stratotether::launch::liftoff::{lift_off, LiftoffSettings};
@@ -66,6 +67,14 @@ fn to_json(launch: &ScreenedLaunch, allowable_n: f64) -> LaunchJson {
 }
 
 pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = flight_plan(&args.flight)?;
+    if let Some(path) = &args.csv {
+        plan.output("--csv", path);
+    }
+    if let Some(path) = &args.mcap {
+        plan.output("--mcap", path);
+    }
+    plan.check()?;
     let f = load_flight_series(&args.flight)?;
     let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
         anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
@@ -87,8 +96,8 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         safe_factor: args.safe_factor,
         marginal_factor: args.marginal_factor,
     };
-    let settings =
-        LiftoffSettings { step_m: args.step_m, solver: LiftoffSettings::default().solver, keep_solutions: false };
+    // The scenario's [solver] section (lift_off records the profile only with keep_solutions).
+    let settings = LiftoffSettings { step_m: args.step_m, solver: f.scenario.solver, keep_solutions: false };
     let density = f.scenario.density;
 
     let progress = bar(f.series.len() as u64, "lift-off", global.quiet);
@@ -96,7 +105,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     progress.finish_and_clear();
 
     if let Some(path) = &args.mcap {
-        let file = File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+        let (atomic, file) = AtomicFile::create(path)?;
         let mut log = LaunchLog::new(
             BufWriter::new(file),
             provenance(&f),
@@ -118,15 +127,18 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
             }
         }
         bar.finish_and_clear();
-        log.finish().with_context(|| format!("{}: cannot finish", path.display()))?;
+        let writer = log.finish().with_context(|| format!("{}: cannot finish", path.display()))?;
+        atomic.commit_buffered(writer)?;
     }
     let instants: Vec<LaunchJson> = launches.iter().map(|l| to_json(l, allowable_n)).collect();
     if let Some(path) = &args.csv {
-        let mut csv = csv::Writer::from_path(path).with_context(|| format!("{}: cannot create", path.display()))?;
-        for row in &instants {
-            csv.serialize(row)?;
-        }
-        csv.flush()?;
+        write_atomically(path, |w| {
+            let mut csv = csv::Writer::from_writer(w);
+            for row in &instants {
+                csv.serialize(row)?;
+            }
+            Ok(csv.flush()?)
+        })?;
     }
     let count = |name: &str| instants.iter().filter(|i| i.class == name).count();
     let summary = SummaryJson {
@@ -154,26 +166,26 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&ScreenJson { summary, instants })?,
         Format::Table => {
-            print_table(&summary, &instants);
+            print_table(&summary, &instants)?;
             if let Some(launch) = detail {
-                print_detail(launch, allowable_n);
+                print_detail(launch, allowable_n)?;
             }
         }
     }
     Ok(Outcome::Done)
 }
 
-fn print_table(s: &SummaryJson, instants: &[LaunchJson]) {
-    println!("{} lift-off screen over {} ({} profiles, Δh = {} m)", s.scenario, s.wind, instants.len(), s.step_m);
+fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
+    outln!("{} lift-off screen over {} ({} profiles, Δh = {} m)", s.scenario, s.wind, instants.len(), s.step_m);
     for n in &s.notices {
-        println!("note: {n}");
+        outln!("note: {n}");
     }
-    println!(
+    outln!(
         "allowable tension F_break/K_SF_design = {} kgf (K_SF_design {})",
         num(s.allowable_tension_kgf, 1),
         s.design_ksf
     );
-    println!();
+    outln!();
     let mut t = Table::new(&["time (UTC)", "max tension kgf", "× allowable", "top altitude at max m", "class"]);
     for i in instants {
         let class = match (i.class, i.failure_top_altitude_m) {
@@ -188,8 +200,8 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) {
             class,
         ]);
     }
-    println!("{}", t.render());
-    println!();
+    outln!("{}", t.render());
+    outln!();
     let windows: Vec<String> = s
         .windows
         .iter()
@@ -198,7 +210,7 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) {
             format!("{} → {} ({} profiles)", w.start.format("%m-%d %H:%MZ"), w.end.format("%m-%d %H:%MZ"), w.instants)
         })
         .collect();
-    println!(
+    outln!(
         "{}",
         key_values(&[
             ("safe", format!("{} of {}", s.safe, instants.len())),
@@ -207,11 +219,12 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) {
             ("longest launch windows", if windows.is_empty() { "none".into() } else { windows.join("; ") }),
         ])
     );
+    Ok(())
 }
 
-fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) {
-    println!();
-    println!("ascent through the profile of {} ({}):", launch.time.to_rfc3339(), launch.class.name());
+fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) -> Result<()> {
+    outln!();
+    outln!("ascent through the profile of {} ({}):", launch.time.to_rfc3339(), launch.class.name());
     let peak_altitude = launch.ascent.peak().map(|p| p.top_altitude_m);
     let mut t = Table::new(&["top altitude m", "tether m", "max tension kgf", "× allowable", "middle on tether"]);
     // One row per kilometre of ascent, plus the first, the peak and the last step.
@@ -230,8 +243,9 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) {
             ]);
         }
     }
-    println!("{}", t.render());
+    outln!("{}", t.render());
     if let Some((h, f)) = &launch.ascent.failure {
-        println!("the ascent stops at a top altitude of {} m: {f}", num(*h, 0));
+        outln!("the ascent stops at a top altitude of {} m: {f}", num(*h, 0));
     }
+    Ok(())
 }

@@ -6,6 +6,7 @@ mod compare;
 mod design;
 mod launch;
 mod output;
+mod outputs;
 mod progress;
 mod replay;
 mod report;
@@ -14,6 +15,7 @@ mod sweep;
 mod wind;
 
 pub use args::Cli;
+pub use outputs::install_signal_handler;
 
 use args::Command;
 

@@ -1,10 +1,24 @@
-//! Output helpers: aligned tables, number formatting, JSON.
+//! Output helpers: aligned tables, number formatting, JSON, and stdout writes that report errors.
+//!
+//! Everything on stdout goes through [`outln!`]: a closed pipe (`| head`) or a full disk
+//! (`> /dev/full`) becomes an `io::Error` that `main` turns into a quiet exit 0 (broken pipe) or
+//! an error exit 2, never a panic.
 
 use serde::Serialize;
 
+/// `println!` on stdout that returns the write error with `?` instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| anyhow::Error::from(e).context("cannot write to stdout"))?
+    }};
+}
+pub(crate) use outln;
+
 /// Prints `value` as one pretty JSON object on stdout.
 pub fn print_json(value: &impl Serialize) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    outln!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
 }
 

@@ -1,17 +1,16 @@
 //! `stratotether replay`: a wind time series against a fixed system, logged to MCAP and CSV.
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::{load_flight_series, FlightSeries};
+use super::common::{flight_plan, load_flight_series, FlightSeries};
+use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
+use super::outputs::{stop_gracefully, AtomicFile, STOP};
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use serde::Serialize;
-use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
@@ -46,6 +45,7 @@ struct SummaryJson {
     notices: Vec<String>,
     instants: usize,
     delivered: usize,
+    held: usize,
     interrupted: bool,
     failed: usize,
     failed_instants: Vec<FailedJson>,
@@ -76,10 +76,20 @@ fn default_output(scenario: &Path) -> PathBuf {
 }
 
 pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
-    // First of all, so that Ctrl-C at any later point finishes the files instead of killing.
-    let stop = Arc::new(AtomicBool::new(false));
-    let handler_flag = Arc::clone(&stop);
-    let _ = ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
+    // Every output checked before any work and before any file is touched.
+    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
+    let mut plan = flight_plan(&args.flight)?;
+    plan.output("-o", &output);
+    if let Some(csv) = &args.csv {
+        plan.output("--csv", csv);
+    }
+    plan.check()?;
+    if !(args.theta_warning_deg.is_finite() && (0.0..=90.0).contains(&args.theta_warning_deg)) {
+        bail!("--theta-warning-deg {}: must be an angle from 0 to 90°", args.theta_warning_deg);
+    }
+    // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
+    // are still finished.
+    let stop = stop_gracefully();
     let loaded = load_flight_series(&args.flight)?;
     let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
     let settings = ReplaySettings {
@@ -88,7 +98,6 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         solver: scenario.solver,
         ..ReplaySettings::default()
     };
-    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
     let info = McapInfo {
         scenario_name: scenario.name.clone(),
         scenario_path: args.flight.scenario.display().to_string(),
@@ -101,14 +110,16 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         design_safety_factor,
         theta_warning_deg: args.theta_warning_deg,
     };
-    let file = File::create(&output).with_context(|| format!("{}: cannot create", output.display()))?;
+    let (mcap_file, file) = AtomicFile::create(&output)?;
     let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;
-    let mut csv = match &args.csv {
-        Some(path) => Some(ReplayCsv::new(BufWriter::new(
-            File::create(path).with_context(|| format!("{}: cannot create", path.display()))?,
-        ))),
-        None => None,
+    let (csv_file, mut csv) = match &args.csv {
+        Some(path) => {
+            let (atomic, file) = AtomicFile::create(path)?;
+            (Some(atomic), Some(ReplayCsv::new(BufWriter::new(file))))
+        }
+        None => (None, None),
     };
+    let mut pause = PauseForTest::from_env();
     let mut collect = Collect(Vec::new());
     let mut progress = ProgressObserver(bar(series.len() as u64, "replay", global.quiet));
 
@@ -120,16 +131,23 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         if global.format == Format::Json {
             observers.push(&mut collect);
         }
-        replay(&mission, &series, &settings, &mut observers, &stop)
+        if let Some(pause) = pause.as_mut() {
+            observers.push(pause);
+        }
+        replay(&mission, &series, &settings, &mut observers, stop)
     };
     progress.0.finish_and_clear();
-    // Whatever happened, finish the files: every delivered instant stays readable.
-    let messages = mcap.messages();
-    mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
-    if let Some(csv) = csv.as_mut() {
-        csv.flush().context("cannot flush the CSV file")?;
-    }
+    // A replay that failed with an error leaves the previous files as they were (the temporary
+    // files are dropped); an interrupted one finishes them: every delivered instant stays readable.
     let summary = result?;
+    let messages = mcap.messages();
+    let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
+    if let (Some(atomic), Some(csv)) = (csv_file, csv) {
+        let writer = csv.into_inner().with_context(|| format!("{}: cannot write", atomic_path(&args.csv)))?;
+        atomic.commit_buffered(writer)?;
+    }
+    mcap_file.commit_buffered(writer)?;
+    let held = summary.delivered - summary.failed.len();
 
     let report = SummaryJson {
         scenario: scenario.name.clone(),
@@ -138,6 +156,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         notices,
         instants: summary.instants,
         delivered: summary.delivered,
+        held,
         interrupted: summary.interrupted,
         failed: summary.failed.len(),
         failed_instants: summary
@@ -166,9 +185,15 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     };
     match global.format {
         Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
-        Format::Table => print_summary(&report, &series_span(&summary, &series)),
+        Format::Table => print_summary(&report, &series_span(&summary, &series))?,
     }
-    Ok(if summary.interrupted { Outcome::Interrupted } else { Outcome::Done })
+    Ok(if summary.interrupted {
+        Outcome::Interrupted
+    } else if held == 0 {
+        Outcome::NoGo
+    } else {
+        Outcome::Done
+    })
 }
 
 fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::WindSeries) -> String {
@@ -180,15 +205,15 @@ fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::
     )
 }
 
-fn print_summary(r: &SummaryJson, span: &str) {
-    println!("{} replayed over {}: {span}", r.scenario, r.wind);
+fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {
+    outln!("{} replayed over {}: {span}", r.scenario, r.wind);
     for n in &r.notices {
-        println!("note: {n}");
+        outln!("note: {n}");
     }
     if r.interrupted {
-        println!("INTERRUPTED after {} of {} instants; the files hold every finished instant", r.delivered, r.instants);
+        outln!("INTERRUPTED after {} of {} instants; the files hold every finished instant", r.delivered, r.instants);
     }
-    println!();
+    outln!();
     let mut t = Table::new(&["quantity", "min", "max"]);
     let mut row = |name: &str, range: Option<Range>, decimals: usize| {
         let (lo, hi) = range.map_or(("—".into(), "—".into()), |r| (num(r.min, decimals), num(r.max, decimals)));
@@ -199,8 +224,8 @@ fn print_summary(r: &SummaryJson, span: &str) {
     row("θ(h_gnd), °", r.theta_ground_deg, 2);
     row("tether length, m", r.tether_length_m, 0);
     row("middle balloon altitude, m", r.middle_altitude_m, 0);
-    println!("{}", t.render());
-    println!();
+    outln!("{}", t.render());
+    outln!();
     let failed = if r.failed == 0 {
         "none".to_string()
     } else {
@@ -208,10 +233,23 @@ fn print_summary(r: &SummaryJson, span: &str) {
             r.failed_instants.iter().take(5).map(|f| format!("{} ({})", f.time, f.message)).collect();
         format!("{}: {}{}", r.failed, first.join("; "), if r.failed > 5 { "; …" } else { "" })
     };
-    println!(
+    outln!(
         "{}",
         key_values(&[
-            ("instants solved", format!("{} of {}", r.delivered, r.instants)),
+            (
+                "instants held",
+                if r.delivered == r.instants {
+                    format!("{} of {}", num(r.held as f64, 0), num(r.instants as f64, 0))
+                } else {
+                    format!(
+                        "{} of {} ({} of {} solved)",
+                        num(r.held as f64, 0),
+                        num(r.delivered as f64, 0),
+                        num(r.delivered as f64, 0),
+                        num(r.instants as f64, 0)
+                    )
+                }
+            ),
             ("failed instants", failed),
             ("fastest winch", r.max_payout_rate_m_per_h.map_or("—".into(), |v| format!("{} m/h", num(v, 0)))),
             (
@@ -231,4 +269,42 @@ fn print_summary(r: &SummaryJson, span: &str) {
             ("CSV", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
         ])
     );
+    if r.held == 0 && !r.interrupted {
+        outln!();
+        outln!("NO-GO: the system held its altitude at none of the {} solved instants", num(r.delivered as f64, 0));
+    }
+    Ok(())
+}
+
+fn atomic_path(path: &Option<PathBuf>) -> String {
+    path.as_ref().map_or(String::new(), |p| p.display().to_string())
+}
+
+/// For the integration tests only: with `STRATOTETHER_TEST_PAUSE_AFTER=N` the replay says so on
+/// stderr after N instants and waits (at most 60 s) for a signal, so a test can send SIGTERM or
+/// SIGKILL at a known point instead of sleeping.
+struct PauseForTest {
+    after: usize,
+    seen: usize,
+}
+
+impl PauseForTest {
+    fn from_env() -> Option<Self> {
+        let after = std::env::var("STRATOTETHER_TEST_PAUSE_AFTER").ok()?.parse().ok()?;
+        Some(Self { after, seen: 0 })
+    }
+}
+
+impl ReplayObserver for PauseForTest {
+    fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+        self.seen += 1;
+        if self.seen == self.after {
+            eprintln!("test: paused after {} instants", self.after);
+            let start = std::time::Instant::now();
+            while !STOP.load(std::sync::atomic::Ordering::SeqCst) && start.elapsed().as_secs() < 60 {
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+        }
+        Ok(())
+    }
 }

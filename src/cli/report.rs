@@ -1,8 +1,8 @@
 //! `stratotether report`: the figures and tables of a study in one self-contained HTML file.
 
-use super::args::{FlightArgs, GlobalArgs, ReportArgs};
-use super::common::{load_flight_series, load_scenario, parse_utc, write_atomically, FlightSeries};
-use super::output::num;
+use super::args::{FlightArgs, Format, GlobalArgs, ReportArgs};
+use super::common::{flight_plan, load_flight_series, load_scenario, parse_utc, write_atomically, FlightSeries};
+use super::output::{num, print_json};
 use super::progress::bar;
 use super::Outcome;
 use anyhow::{anyhow, Context, Result};
@@ -62,12 +62,17 @@ fn theta_cell(outcome: &SolveOutcome, id: String) -> Cell {
 }
 
 pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let f = load_flight_series(&FlightArgs {
-        scenario: args.scenario.clone(),
-        wind: args.wind.clone(),
-        from: None,
-        to: None,
-    })?;
+    let flight_args = FlightArgs { scenario: args.scenario.clone(), wind: args.wind.clone(), from: None, to: None };
+    let mut plan = flight_plan(&flight_args)?;
+    plan.output("-o", &args.output);
+    if let Some(dir) = &args.svg_dir {
+        plan.output_folder("--svg-dir", dir);
+    }
+    if let Some(dir) = &args.png_dir {
+        plan.output_folder("--png-dir", dir);
+    }
+    plan.check()?;
+    let f = load_flight_series(&flight_args)?;
     let loaded = load_scenario(&args.scenario, None)?;
     let envelope = &loaded.envelope.envelope;
     let system = f.mission.system;
@@ -271,7 +276,8 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
     })?;
     let allowable_n = system.tether.breaking_force_n / design_ksf;
     let thresholds = Thresholds { allowable_tension_n: allowable_n, safe_factor: 1.0, marginal_factor: 1.2 };
-    let liftoff = LiftoffSettings::default();
+    // The scenario's [solver] section, as every other stage of the report.
+    let liftoff = LiftoffSettings { solver: f.scenario.solver, ..LiftoffSettings::default() };
     let launches = screen_launches(&f.mission, &f.series, f.scenario.density, &liftoff, &thresholds, &|| {})?;
     let bars: Vec<Bar> = launches
         .iter()
@@ -505,6 +511,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let path = dir.join(format!("{}.svg", figure.id));
+            plan.check_inside("--svg-dir", &path)?;
             write_atomically(&path, |w| Ok(w.write_all(figure.svg.as_bytes())?))?;
         }
     }
@@ -517,10 +524,13 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let png = renderer.png(&figure.id, &figure.svg)?;
             let path = dir.join(format!("{}.png", figure.id));
+            plan.check_inside("--png-dir", &path)?;
             write_atomically(&path, |w| Ok(w.write_all(&png)?))?;
         }
     }
-    if !global.quiet {
+    if global.format == Format::Json {
+        print_json(&report_json(&report, args))?;
+    } else if !global.quiet {
         eprintln!(
             "wrote {} ({} figures)",
             args.output.display(),
@@ -528,4 +538,38 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         );
     }
     Ok(Outcome::Done)
+}
+
+/// `report --format json`: every number of the report's tables (each cell's text, value and id),
+/// the figures' captions and the files written.
+fn report_json(report: &Report, args: &ReportArgs) -> serde_json::Value {
+    use serde_json::json;
+    let sections: Vec<_> = report
+        .sections
+        .iter()
+        .map(|section| {
+            json!({
+                "heading": section.heading,
+                "paragraphs": section.paragraphs,
+                "figures": section.figures.iter().map(|f| json!({ "id": f.id, "caption": f.caption })).collect::<Vec<_>>(),
+                "tables": section.tables.iter().map(|t| json!({
+                    "id": t.id,
+                    "caption": t.caption,
+                    "header": t.header,
+                    "rows": t.rows.iter().map(|row| row.iter().map(|c| json!({
+                        "text": c.text, "value": c.value, "id": c.id,
+                    })).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "title": report.title,
+        "output": args.output,
+        "svg_dir": args.svg_dir,
+        "png_dir": args.png_dir,
+        "notices": report.notices,
+        "sections": sections,
+        "provenance": report.provenance.iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
+    })
 }

@@ -1,7 +1,8 @@
 //! `stratotether solve`: one equilibrium of a scenario's system under an envelope wind.
 
 use super::args::{Format, GlobalArgs, SolveArgs};
-use super::common::Loaded;
+use super::common::{scenario_plan, write_atomically, Loaded};
+use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
 use anyhow::{bail, Context, Result};
@@ -75,6 +76,11 @@ pub fn flight_system(loaded: &Loaded) -> Result<(TetherSystem, f64)> {
 }
 
 pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = scenario_plan(&args.scenario)?;
+    if let Some(path) = &args.profile_csv {
+        plan.output("--profile-csv", path);
+    }
+    plan.check()?;
     let loaded = Loaded::from_args(&args.scenario)?;
     let wind = loaded.level(&args.envelope)?;
     let scenario = &loaded.scenario;
@@ -119,21 +125,21 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-            println!(
+            outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
+            outln!(
                 "wind: envelope {} (×{:.3} of the maximum) from {}",
                 wind.level,
                 wind.scale,
                 loaded.envelope_path.display()
             );
             for notice in &loaded.envelope.notices {
-                println!("note: {notice}");
+                outln!("note: {notice}");
             }
-            println!();
+            outln!();
             match (solution, failure) {
-                (Some(s), _) => println!("{}", solution_table(s)),
+                (Some(s), _) => outln!("{}", solution_table(s)),
                 (None, Some(f)) => {
-                    println!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
+                    outln!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
                 }
                 (None, None) => {}
             }
@@ -170,6 +176,5 @@ pub fn solution_table(s: &Solution) -> String {
 }
 
 fn write_profile_file(path: &Path, solution: &Solution) -> Result<()> {
-    let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
-    write_profile(std::io::BufWriter::new(file), solution).with_context(|| format!("{}: cannot write", path.display()))
+    write_atomically(path, |w| Ok(write_profile(w, solution)?))
 }

@@ -1,7 +1,8 @@
 //! `stratotether sweep` and `stratotether table4`: the paper's sensitivity studies.
 
 use super::args::{Format, GlobalArgs, SweepArgs, Table4Args};
-use super::common::{load_scenario, Loaded};
+use super::common::{load_scenario, scenario_plan, write_atomically, Loaded};
+use super::output::outln;
 use super::output::{num, print_json, Table};
 use super::progress::bar;
 use super::Outcome;
@@ -82,6 +83,11 @@ struct SweepJson<'a> {
 }
 
 pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = scenario_plan(&args.scenario)?;
+    if let Some(path) = &args.csv {
+        plan.output("--csv", path);
+    }
+    plan.check()?;
     let loaded = Loaded::from_args(&args.scenario)?;
     let parameter = parameter(&args.param)?;
     let stage = if args.stage == "flight" { Stage::Flight } else { Stage::Design };
@@ -129,14 +135,18 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
     };
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => print_points(&report, parameter, stage),
+        Format::Table => print_points(&report, parameter, stage)?,
     }
     Ok(Outcome::Done)
 }
 
 /// The scalar fields of the points (profiles are JSON only), the swept value first.
 fn write_csv(path: &std::path::Path, parameter: SweepParameter, points: &[SweepPoint]) -> Result<()> {
-    let mut csv = csv::Writer::from_path(path).with_context(|| format!("{}: cannot create", path.display()))?;
+    write_atomically(path, |w| write_csv_to(w, parameter, points))
+}
+
+fn write_csv_to(w: impl std::io::Write, parameter: SweepParameter, points: &[SweepPoint]) -> Result<()> {
+    let mut csv = csv::Writer::from_writer(w);
     let rows: Vec<serde_json::Map<String, Value>> = points
         .iter()
         .map(|p| match serde_json::to_value(p) {
@@ -169,12 +179,12 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map_or("—".into(), |x| num(x, decimals))
 }
 
-fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
-    println!("{} — sweep of {} ({} stage, wind direction {})", r.scenario, r.value_column, r.stage, r.direction);
+fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) -> Result<()> {
+    outln!("{} — sweep of {} ({} stage, wind direction {})", r.scenario, r.value_column, r.stage, r.direction);
     for n in &r.notices {
-        println!("note: {n}");
+        outln!("note: {n}");
     }
-    println!();
+    outln!();
     let decimals = match parameter {
         SweepParameter::Altitude => 0,
         SweepParameter::Diameter => 0,
@@ -240,12 +250,13 @@ fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
             t
         }
     };
-    println!("{}", table.render());
+    outln!("{}", table.render());
     for p in &r.points {
         if let Some(reason) = &p.reason {
-            println!("infeasible: {} = {}: {reason}", r.value_column, num(p.value, decimals));
+            outln!("infeasible: {} = {}: {reason}", r.value_column, num(p.value, decimals));
         }
     }
+    Ok(())
 }
 
 #[derive(Serialize)]
@@ -267,14 +278,11 @@ pub fn table4(args: &Table4Args, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!(
-                "Table 4 and Fig. 13 — the direction of each effect, measured on {} by the sweeps",
-                report.scenario
-            );
+            outln!("Table 4 and Fig. 13 — the direction of each effect, measured on {} by the sweeps", report.scenario);
             for n in &report.notices {
-                println!("note: {n}");
+                outln!("note: {n}");
             }
-            println!();
+            outln!();
             let mut t = Table::new(&["where", "parameter", "output", "this model", "paper", "agrees"]).left(6);
             for row in &report.rows {
                 t.row(vec![
@@ -286,10 +294,10 @@ pub fn table4(args: &Table4Args, global: &GlobalArgs) -> Result<Outcome> {
                     if row.agrees { "yes" } else { "NO" }.into(),
                 ]);
             }
-            println!("{}", t.render());
-            println!();
+            outln!("{}", t.render());
+            outln!();
             for row in &report.rows {
-                println!("- {} / {} / {}: the paper: \"{}\"", row.source, row.parameter, row.output, row.paper);
+                outln!("- {} / {} / {}: the paper: \"{}\"", row.source, row.parameter, row.output, row.paper);
             }
         }
     }

@@ -2,7 +2,9 @@
 
 use super::args::{ConvertArgs, Format, GlobalArgs, InfoArgs, SiteArgs, SynthArgs, WindCommand};
 use super::common::{parse_span, parse_utc, write_atomically};
+use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
+use super::outputs::OutputPlan;
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
@@ -66,6 +68,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
 }
 
 fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
+    OutputPlan::new().input("ENVELOPE", &args.envelope).output("-o", &args.output).check()?;
     let envelope_file = read_envelope_path(&args.envelope)?;
     let start = parse_utc(&args.start).context("--start")?;
     let every = parse_span(&args.every).context("--every")?;
@@ -166,9 +169,9 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!("{}", report.file);
+            outln!("{}", report.file);
             for n in &report.notices {
-                println!("note: {n}");
+                outln!("note: {n}");
             }
             let [lo, hi] = report.spacing_s;
             let spacing = if lo == hi {
@@ -176,7 +179,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
             } else {
                 format!("every {} to {}", span_text(lo), span_text(hi))
             };
-            println!(
+            outln!(
                 "{}",
                 key_values(&[
                     ("profiles", format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)),
@@ -184,7 +187,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                     ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
                 ])
             );
-            println!();
+            outln!();
             let mut t =
                 Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
             for a in &report.altitudes {
@@ -198,9 +201,9 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                     num(a.mean_direction_deg, 0),
                 ]);
             }
-            println!("{}", t.render());
+            outln!("{}", t.render());
             for w in &report.warnings {
-                println!("warning: {w}");
+                outln!("warning: {w}");
             }
         }
     }
@@ -208,6 +211,12 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
 }
 
 fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = OutputPlan::new();
+    plan.input("INPUT", &args.input);
+    if let Some(scenario) = &args.site.scenario {
+        plan.input("--scenario", scenario);
+    }
+    plan.output("-o", &args.output).check()?;
     let resolved = resolve_site(&args.site, true)?;
     let site = resolved.site.ok_or_else(|| anyhow!("no site"))?;
     let series = read_era5_path(&args.input, &site)?;

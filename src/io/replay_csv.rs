@@ -21,6 +21,11 @@ impl<W: Write> ReplayCsv<W> {
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.writer.flush()
     }
+
+    /// Flushes and returns the underlying writer (to sync and rename the file it writes).
+    pub fn into_inner(self) -> std::io::Result<W> {
+        self.writer.into_inner().map_err(|e| std::io::Error::other(e.error().to_string()))
+    }
 }
 
 impl<W: Write> ReplayObserver for ReplayCsv<W> {

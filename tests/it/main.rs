@@ -8,5 +8,6 @@ mod limits;
 mod reference;
 mod replay;
 mod report;
+mod safety;
 mod studies;
 mod weather;

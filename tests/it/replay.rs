@@ -12,13 +12,12 @@ use std::io::Cursor;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
-use stratotether::io::wind_csv::{read_wind_csv_path, write_wind_csv};
+use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::mission::replay::{
     replay, InstantRecord, Mission, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};
-use stratotether::weather::synth::{synthesize, SynthSettings};
 
 fn t1_mission() -> (Mission, Option<f64>) {
     let s = scenario("t1");
@@ -158,9 +157,9 @@ fn records_and_mcap_bytes_are_identical_across_thread_counts() {
 }
 
 /// (topic, schema name, log time, data, sequence, schema encoding, message encoding).
-type Message = (String, String, u64, Vec<u8>, u32, String, String);
+pub type Message = (String, String, u64, Vec<u8>, u32, String, String);
 
-fn read_messages(bytes: &[u8]) -> Vec<Message> {
+pub fn read_messages(bytes: &[u8]) -> Vec<Message> {
     mcap::MessageStream::new(bytes)
         .unwrap()
         .map(|m| {
@@ -354,49 +353,4 @@ fn replay_command_json_contract_and_csv() {
     let out = stratotether(&["replay", "scenarios/t1.toml", "--from", "2020-01-01", "-o", mcap.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("no profile between"), "{}", stderr(&out));
-}
-
-#[test]
-fn an_interrupted_replay_leaves_a_readable_mcap_and_a_flushed_csv() {
-    let dir = scratch("interrupt");
-    let series_path = dir.join("long.csv");
-    let start = Utc.with_ymd_and_hms(2019, 1, 1, 0, 0, 0).unwrap();
-    let long = synthesize(&envelope(), &SynthSettings::new(start, 40_000, TimeDelta::hours(1), 3)).unwrap();
-    write_wind_csv(std::io::BufWriter::new(std::fs::File::create(&series_path).unwrap()), &long, &[]).unwrap();
-    let mcap = dir.join("long.mcap");
-    let csv = dir.join("long-state.csv");
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_stratotether"))
-        .args([
-            "replay",
-            "scenarios/t1.toml",
-            "--wind",
-            series_path.to_str().unwrap(),
-            "-o",
-            mcap.to_str().unwrap(),
-            "--csv",
-            csv.to_str().unwrap(),
-            "--quiet",
-        ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The handler is set before the MCAP file is created: wait for the file, let it run a little.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    while !mcap.exists() && std::time::Instant::now() < deadline {
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    let status = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("INTERRUPTED after"));
-    let bytes = std::fs::read(&mcap).unwrap();
-    assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "the file was finished");
-    let states = read_messages(&bytes).iter().filter(|m| m.0 == "/mission/state").count();
-    assert!(states > 0 && states < 40_000, "{states} instants written");
-    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
-    assert_eq!(rows, states, "the CSV holds the same finished instants");
 }
