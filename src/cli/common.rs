@@ -66,6 +66,9 @@ impl Loaded {
                 names.join(", ")
             )
         })?;
+        if !(scale.is_finite() && scale > 0.0) {
+            bail!("--envelope {level}: the wind scale must be a positive number (1 is the maximum curve)");
+        }
         Ok(LevelWind { level: parsed, scale, profile: self.envelope.envelope.profile(scale) })
     }
 }
@@ -96,12 +99,16 @@ pub fn parse_span(text: &str) -> Result<TimeDelta> {
     let (number, unit) = t.split_at(split);
     let n: i64 = number.parse().map_err(|_| anyhow!("`{text}` is not a span such as 6h, 30m, 1d or 3600s"))?;
     let span = match unit {
-        "s" => TimeDelta::seconds(n),
-        "m" | "min" => TimeDelta::minutes(n),
-        "h" => TimeDelta::hours(n),
-        "d" => TimeDelta::days(n),
+        "s" => TimeDelta::try_seconds(n),
+        "m" | "min" => TimeDelta::try_minutes(n),
+        "h" => TimeDelta::try_hours(n),
+        "d" => TimeDelta::try_days(n),
         _ => bail!("`{text}` is not a span such as 6h, 30m, 1d or 3600s"),
     };
+    // Ten thousand years is beyond any wind series (and beyond the times chrono represents).
+    let span = span
+        .filter(|s| s.num_days() <= 3_652_500)
+        .ok_or_else(|| anyhow!("`{text}`: the span is too long (at most 3,652,500 days)"))?;
     if span <= TimeDelta::zero() {
         bail!("`{text}`: the span must be positive");
     }

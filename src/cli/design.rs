@@ -85,8 +85,8 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = &loaded.scenario;
     let mut spec = *scenario.require_design()?;
     if let Some(k) = args.ksf {
-        if !(k.is_finite() && k > 0.0) {
-            bail!("--ksf {k}: K_SF must be a positive number");
+        if !(k.is_finite() && k > 1.0) {
+            bail!("--ksf {k}: K_SF must be a number above 1 (at or below 1 the tether's working tension reaches its breaking force)");
         }
         spec.safety_factor = k;
     }

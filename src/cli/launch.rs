@@ -79,6 +79,9 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
         anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
     })?;
+    if !(args.step_m.is_finite() && args.step_m > 0.0) {
+        bail!("--step-m {}: must be a positive number of metres", args.step_m);
+    }
     for (name, value) in
         [("--design-ksf", design_ksf), ("--safe-factor", args.safe_factor), ("--marginal-factor", args.marginal_factor)]
     {

@@ -46,11 +46,38 @@ fn parse_range(text: &str) -> Result<Vec<f64>> {
     Ok((0..=n).map(|k| lo + k as f64 * step).collect())
 }
 
+/// Refuses sweep values outside the physical range of the parameter, with the range.
+fn check_values(parameter: SweepParameter, values: &[f64]) -> Result<()> {
+    let (lo, hi, unit) = match parameter {
+        SweepParameter::Diameter => (0.5, 100.0, " mm"),
+        SweepParameter::SafetyFactor => (1.0, 100.0, ""),
+        SweepParameter::TetherDrag => (0.0, 10.0, ""),
+        SweepParameter::BalloonDrag => (0.0, 10.0, ""),
+        SweepParameter::BalloonLift => (0.0, 10.0, ""),
+        SweepParameter::Altitude => (1_000.0, 50_000.0, " m"),
+    };
+    for &v in values {
+        let inside = if parameter == SweepParameter::SafetyFactor { v > lo && v <= hi } else { v >= lo && v <= hi };
+        if !inside {
+            bail!(
+                "--param {}: the value {v} is outside {}{lo} … {hi}{unit}",
+                parameter.column(),
+                if parameter == SweepParameter::SafetyFactor { "(excluded) " } else { "" }
+            );
+        }
+    }
+    Ok(())
+}
+
 fn direction(text: &str) -> Result<WindDirection> {
     match text.strip_prefix("constant:") {
         None if text == "actual" => Ok(WindDirection::Actual),
         Some(deg) => {
-            let d: f64 = deg.parse().map_err(|_| anyhow!("--direction {text}: `{deg}` is not a number of degrees"))?;
+            let d: f64 = deg
+                .parse()
+                .ok()
+                .filter(|d: &f64| d.is_finite())
+                .ok_or_else(|| anyhow!("--direction {text}: `{deg}` is not a number of degrees"))?;
             Ok(WindDirection::Constant(d))
         }
         None => bail!("--direction {text}: use `actual` or `constant:DEG`"),
@@ -96,6 +123,7 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
         (None, Some(r)) => parse_range(r)?,
         (None, None) => parameter.default_values(),
     };
+    check_values(parameter, &values)?;
     let direction = direction(&args.direction)?;
     let diameters = match &args.diameters {
         Some(list) if parameter == SweepParameter::SafetyFactor => parse_list(list, "--diameters")?,

@@ -7,6 +7,7 @@ use super::output::{key_values, num, print_json, Table};
 use super::outputs::OutputPlan;
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
+use chrono::Datelike;
 use serde::Serialize;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::era5::{read_era5_path, Era5Site};
@@ -16,6 +17,9 @@ use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
 use stratotether::weather::synth::{synthesize, SynthSettings};
+
+/// The most profiles `wind synth` writes (a 6-hourly series of 137 years).
+const MAX_SYNTH_COUNT: usize = 200_000;
 
 pub fn run(command: &WindCommand, global: &GlobalArgs) -> Result<Outcome> {
     match command {
@@ -72,6 +76,23 @@ fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
     let envelope_file = read_envelope_path(&args.envelope)?;
     let start = parse_utc(&args.start).context("--start")?;
     let every = parse_span(&args.every).context("--every")?;
+    if !(2..=MAX_SYNTH_COUNT).contains(&args.count) {
+        bail!("--count {}: a synthetic series has from 2 to {} profiles", args.count, num(MAX_SYNTH_COUNT as f64, 0));
+    }
+    let last = i32::try_from(args.count - 1)
+        .ok()
+        .and_then(|n| every.checked_mul(n))
+        .and_then(|span| start.checked_add_signed(span))
+        .filter(|t| t.year() <= 9999)
+        .ok_or_else(|| {
+            anyhow!(
+                "--start {} --count {} --every {}: the last profile would fall after the year 9999",
+                args.start,
+                args.count,
+                args.every
+            )
+        })?;
+    let _ = last;
     let settings = SynthSettings::new(start, args.count, every, args.seed);
     let series = synthesize(&envelope_file.envelope, &settings)?;
     let command = format!(

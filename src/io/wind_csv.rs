@@ -74,8 +74,7 @@ struct Layout {
 const KNOWN: [&str; 8] =
     ["time", "altitude_m", "u_m_s", "v_m_s", "speed_m_s", "direction_deg", "temperature_k", "pressure_pa"];
 
-fn layout(header: &csv::StringRecord, source_name: &str) -> Result<Layout, WindCsvError> {
-    let line = header.position().map_or(1, |p| p.line());
+fn layout(header: &csv::StringRecord, source_name: &str, line: u64) -> Result<Layout, WindCsvError> {
     let bad = |message: String| WindCsvError::Header { source_name: source_name.to_string(), line, message };
     for (i, name) in header.iter().enumerate() {
         if !KNOWN.contains(&name) {
@@ -147,9 +146,14 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
     let comments: Vec<String> =
         text.lines().filter_map(|l| l.trim_start().strip_prefix('#')).map(|c| c.trim().to_string()).collect();
     let mut csv = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
-    let header =
-        csv.headers().map_err(|e| WindCsvError::Row { source_name: name(), line: 1, message: e.to_string() })?.clone();
-    let layout = layout(&header, source_name)?;
+    // The header's own line, after the comment lines (the csv crate does not count those).
+    let header_line =
+        text.lines().position(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#')).map_or(1, |k| k as u64 + 1);
+    let header = csv
+        .headers()
+        .map_err(|e| WindCsvError::Row { source_name: name(), line: header_line, message: e.to_string() })?
+        .clone();
+    let layout = layout(&header, source_name, header_line)?;
 
     let mut instants: Vec<WindInstant> = Vec::new();
     let mut group = Group::default();
@@ -181,13 +185,24 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
         let (a, b) = match layout.wind {
             WindColumns::Components { u, v } => (number(u, "u_m_s")?, number(v, "v_m_s")?),
             WindColumns::Polar { speed, direction } => {
-                (number(speed, "speed_m_s")?, number(direction, "direction_deg")?)
+                let (speed_m_s, direction_deg) = (number(speed, "speed_m_s")?, number(direction, "direction_deg")?);
+                if speed_m_s < 0.0 {
+                    return Err(row_error(format!("`speed_m_s` = {speed_m_s}: a wind speed cannot be negative")));
+                }
+                if !(0.0..=360.0).contains(&direction_deg) {
+                    return Err(row_error(format!(
+                        "`direction_deg` = {direction_deg}: a direction is from 0 to 360° (where the wind blows from)"
+                    )));
+                }
+                (speed_m_s, direction_deg)
             }
         };
         if group.time != Some(time) {
             if let Some(previous) = group.time {
-                if time <= previous || instants.iter().any(|i| i.time == time) {
-                    let what = if time == previous || instants.iter().any(|i| i.time == time) {
+                // Times strictly increase, so only a time not after the previous one can repeat
+                // an earlier one: the search runs once, on the error path (linear reading).
+                if time <= previous {
+                    let what = if instants.iter().any(|i| i.time == time) || time == previous {
                         "appears again"
                     } else {
                         "goes back"
@@ -203,6 +218,13 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
             group.time = Some(time);
             group.first_line = line;
         } else if let Some(&last) = group.altitude.last() {
+            if group.altitude.first().is_some_and(|&first| altitude <= first) {
+                return Err(row_error(format!(
+                    "time {} appears again: its altitudes restart at {altitude} m after {last} m \
+                     (each time's rows once, altitudes increasing)",
+                    time.to_rfc3339()
+                )));
+            }
             if altitude <= last {
                 return Err(row_error(format!(
                     "altitude {altitude} m does not increase on {last} m within time {}",
