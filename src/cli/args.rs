@@ -7,7 +7,7 @@ use std::path::PathBuf;
 ///
 /// A top balloon held near 30 km by a ground winch through a 30-40 km tether, with a small middle
 /// balloon in the weak-wind layer near 20 km. stratotether solves the 3-D static equilibrium of
-/// the tether under a wind profile (Zhang et al., MODEL.md), designs balloons by the constant
+/// the tether under a wind profile (Zhang et al.; the model: docs/model.md), designs balloons by the constant
 /// tether safety factor (K_SF) method, and compares with the paper's tables.
 ///
 /// Exit status: 0 done; 1 the system cannot hold its altitude or no design exists; 2 bad input.
