@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::io::BufWriter;
 use stratotether::io::mcap_launch::LaunchLog;
+use stratotether::io::utc::utc_text;
 use stratotether::launch::liftoff::{lift_off, LiftoffSettings};
 use stratotether::launch::screen::{launch_windows, screen_launches, LaunchWindow, ScreenedLaunch, Thresholds};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
@@ -54,7 +55,7 @@ struct ScreenJson {
 fn to_json(launch: &ScreenedLaunch, allowable_n: f64) -> LaunchJson {
     let peak = launch.ascent.peak();
     LaunchJson {
-        time: launch.time.to_rfc3339(),
+        time: utc_text(launch.time),
         max_tension_kgf: peak.map(|p| p.max_tension_n / G),
         max_tension_top_altitude_m: peak.map(|p| p.top_altitude_m),
         max_tension_arc_length_m: peak.map(|p| p.max_tension_arc_length_m),
@@ -196,7 +197,7 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
             (c, _) => c.to_string(),
         };
         t.row(vec![
-            i.time.trim_end_matches("+00:00").replace('T', " "),
+            i.time.clone(),
             i.max_tension_kgf.map_or("—".into(), |v| num(v, 0)),
             i.ratio_to_allowable.map_or("—".into(), |v| format!("{v:.2}")),
             i.max_tension_top_altitude_m.map_or("—".into(), |v| num(v, 0)),
@@ -209,9 +210,7 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
         .windows
         .iter()
         .take(5)
-        .map(|w| {
-            format!("{} → {} ({} profiles)", w.start.format("%m-%d %H:%MZ"), w.end.format("%m-%d %H:%MZ"), w.instants)
-        })
+        .map(|w| format!("{} → {} ({} profiles)", utc_text(w.start), utc_text(w.end), num(w.instants as f64, 0)))
         .collect();
     outln!(
         "{}",
@@ -227,7 +226,7 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
 
 fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) -> Result<()> {
     outln!();
-    outln!("ascent through the profile of {} ({}):", launch.time.to_rfc3339(), launch.class.name());
+    outln!("ascent through the profile of {} ({}):", utc_text(launch.time), launch.class.name());
     let peak_altitude = launch.ascent.peak().map(|p| p.top_altitude_m);
     let mut t = Table::new(&["top altitude m", "tether m", "max tension kgf", "× allowable", "middle on tether"]);
     // One row per kilometre of ascent, plus the first, the peak and the last step.

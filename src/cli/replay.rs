@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
+use stratotether::io::utc::utc_text;
 use stratotether::mission::replay::{
     replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
@@ -163,7 +164,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
             .failed
             .iter()
             .map(|(t, f)| FailedJson {
-                time: t.to_rfc3339(),
+                time: utc_text(*t),
                 reason: f.reason.code(),
                 message: f.to_string(),
                 altitude_m: f.altitude_m,
@@ -197,12 +198,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
 }
 
 fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::WindSeries) -> String {
-    format!(
-        "{} profiles, {} … {}",
-        summary.instants,
-        series.start().format("%Y-%m-%d %H:%MZ"),
-        series.end().format("%Y-%m-%d %H:%MZ")
-    )
+    format!("{} profiles, {} … {}", num(summary.instants as f64, 0), utc_text(series.start()), utc_text(series.end()))
 }
 
 fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {

@@ -9,6 +9,7 @@ use anyhow::{anyhow, Context, Result};
 use std::io::Write;
 use std::sync::atomic::AtomicBool;
 use stratotether::design::method::{design_system, DesignOutcome};
+use stratotether::io::utc::utc_text;
 use stratotether::launch::liftoff::{lift_off, LiftoffSettings};
 use stratotether::launch::screen::{launch_windows, screen_launches, LaunchClass, Thresholds};
 use stratotether::mission::replay::{replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings};
@@ -178,7 +179,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
             &format!("{title} at each profile of the series."),
             line_chart(
                 title,
-                &format!("days since {}", start.format("%Y-%m-%d %H:%M UTC")),
+                &format!("days since {}", utc_text(start)),
                 unit,
                 &[Series::new(title, points, k)],
                 false,
@@ -306,7 +307,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         "Maximum lift-off tension at each profile, with the allowable and marginal limits.",
         bar_chart(
             "Maximum tension during lift-off",
-            &format!("days since {}", start.format("%Y-%m-%d %H:%M UTC")),
+            &format!("days since {}", utc_text(start)),
             "tension (kgf)",
             &bars,
             spacing * 0.8,
@@ -341,7 +342,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         "fig-ascent",
         &format!(
             "Maximum tension during the lift-off through the profile of {} ({}).",
-            chosen.time.to_rfc3339(),
+            utc_text(chosen.time),
             chosen.class.name()
         ),
         line_chart(
@@ -374,13 +375,8 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
     if let Some(w) = windows.first() {
         launch_table.rows.push(vec![
             Cell::text("longest window"),
-            Cell::text(format!(
-                "{} → {} ({} profiles)",
-                w.start.format("%Y-%m-%d %H:%MZ"),
-                w.end.format("%Y-%m-%d %H:%MZ"),
-                w.instants
-            ))
-            .with_id("launch-window"),
+            Cell::text(format!("{} → {} ({} profiles)", utc_text(w.start), utc_text(w.end), w.instants))
+                .with_id("launch-window"),
         ]);
     }
     launch.tables.push(launch_table);
@@ -501,7 +497,12 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
             ("wind envelope".into(), loaded.envelope_path.display().to_string()),
             (
                 "profiles".into(),
-                format!("{} … {} ({})", f.series.start().to_rfc3339(), f.series.end().to_rfc3339(), f.series.len()),
+                format!(
+                    "{} … {} ({})",
+                    utc_text(f.series.start()),
+                    utc_text(f.series.end()),
+                    num(f.series.len() as f64, 0)
+                ),
             ),
         ],
     };

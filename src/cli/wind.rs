@@ -11,6 +11,7 @@ use chrono::Datelike;
 use serde::Serialize;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::era5::{read_era5_path, Era5Site};
+use stratotether::io::utc::utc_text;
 use stratotether::io::wind_csv::write_wind_csv;
 use stratotether::io::wind_file::{is_netcdf, read_wind_series};
 use stratotether::scenario::load::Scenario;
@@ -170,7 +171,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                 short.len(),
                 series.len(),
                 num(top, 0),
-                first.time.to_rfc3339(),
+                utc_text(first.time),
                 num(first.profile.top_altitude_m(), 0)
             ));
         }
@@ -179,8 +180,8 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
         file: args.file.display().to_string(),
         notices: notices(&comments),
         instants: series.len(),
-        first: series.start().to_rfc3339(),
-        last: series.end().to_rfc3339(),
+        first: utc_text(series.start()),
+        last: utc_text(series.end()),
         spacing_s: spacing_s(&series),
         bottom_m: range(&bottoms),
         top_m: range(&tops),

@@ -12,6 +12,7 @@
 //! strictly increase. `#` lines are comments. The writer emits u and v with Rust's shortest
 //! round-trip float formatting, so write → read is exact.
 
+use super::utc::utc_text;
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, SecondsFormat, Utc};
@@ -116,7 +117,7 @@ impl Group {
         let err = |e: crate::physics::wind::WindProfileError| WindCsvError::Row {
             source_name: source_name.to_string(),
             line: self.first_line,
-            message: format!("profile at {}: {e}", self.time.map_or(String::new(), |t| t.to_rfc3339())),
+            message: format!("profile at {}: {e}", self.time.map_or(String::new(), utc_text)),
         };
         let mut profile = match layout.wind {
             WindColumns::Components { .. } => WindProfile::new(self.altitude, self.a, self.b),
@@ -209,8 +210,8 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
                     };
                     return Err(row_error(format!(
                         "time {} {what} after {} (rows of one time must be contiguous, times increasing)",
-                        time.to_rfc3339(),
-                        previous.to_rfc3339()
+                        utc_text(time),
+                        utc_text(previous)
                     )));
                 }
                 instants.push(std::mem::take(&mut group).finish(&layout, source_name)?);
@@ -218,17 +219,17 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
             group.time = Some(time);
             group.first_line = line;
         } else if let Some(&last) = group.altitude.last() {
-            if group.altitude.first().is_some_and(|&first| altitude <= first) {
+            if group.altitude.len() > 1 && group.altitude.first() == Some(&altitude) {
                 return Err(row_error(format!(
                     "time {} appears again: its altitudes restart at {altitude} m after {last} m \
                      (each time's rows once, altitudes increasing)",
-                    time.to_rfc3339()
+                    utc_text(time)
                 )));
             }
             if altitude <= last {
                 return Err(row_error(format!(
                     "altitude {altitude} m does not increase on {last} m within time {}",
-                    time.to_rfc3339()
+                    utc_text(time)
                 )));
             }
         }
@@ -286,7 +287,7 @@ pub fn write_wind_csv(writer: impl Write, series: &WindSeries, comments: &[Strin
 mod tests {
     use super::*;
 
-    const GOOD: &str = "# a test\ntime,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1.5,-2\n2019-07-01T00:00:00Z,1000,0.1,0.30000000000000004\n2019-07-01T06:00:00+00:00,0,3,4\n2019-07-01T06:00:00Z,1000,5,6\n";
+    const GOOD: &str = "# a test\ntime,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1.5,-2\n2019-07-01T00:00:00Z,1000,0.1,0.30000000000000004\n2019-07-01T06:00Z,0,3,4\n2019-07-01T06:00:00Z,1000,5,6\n";
 
     #[test]
     fn round_trip_is_exact() {
@@ -336,24 +337,19 @@ mod tests {
             .starts_with("w.csv: line 2: `time` = `yesterday` is not an RFC 3339 time"));
         assert_eq!(
             message(&format!("{h}2019-07-01T00:00:00Z,100,1,1\n2019-07-01T00:00:00Z,50,1,1\n")),
-            "w.csv: line 3: altitude 50 m does not increase on 100 m within time 2019-07-01T00:00:00+00:00"
+            "w.csv: line 3: altitude 50 m does not increase on 100 m within time 2019-07-01T00:00Z"
         );
         let back = format!("{h}2019-07-01T06:00:00Z,0,1,1\n2019-07-01T06:00:00Z,9,1,1\n2019-07-01T00:00:00Z,0,1,1\n");
         assert!(
-            message(&back)
-                .starts_with("w.csv: line 4: time 2019-07-01T00:00:00+00:00 goes back after 2019-07-01T06:00:00+00:00"),
+            message(&back).starts_with("w.csv: line 4: time 2019-07-01T00:00Z goes back after 2019-07-01T06:00Z"),
             "{}",
             message(&back)
         );
         let again = format!("{h}2019-07-01T00:00:00Z,0,1,1\n2019-07-01T00:00:00Z,9,1,1\n2019-07-01T06:00:00Z,0,1,1\n2019-07-01T06:00:00Z,9,1,1\n2019-07-01T00:00:00Z,0,1,1\n");
-        assert!(
-            message(&again).contains("line 6: time 2019-07-01T00:00:00+00:00 appears again"),
-            "{}",
-            message(&again)
-        );
+        assert!(message(&again).contains("line 6: time 2019-07-01T00:00Z appears again"), "{}", message(&again));
         assert_eq!(
             message(&format!("{h}2019-07-01T00:00:00Z,0,1,1\n")),
-            "w.csv: line 2: profile at 2019-07-01T00:00:00+00:00: a wind profile needs at least two altitude samples, got 1"
+            "w.csv: line 2: profile at 2019-07-01T00:00Z: a wind profile needs at least two altitude samples, got 1"
         );
     }
 }

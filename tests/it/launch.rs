@@ -135,10 +135,7 @@ fn launch_command_json_contract_csv_mcap_and_detail() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("ascent through the profile of 2019-07-15T00:00:00+00:00") && text.contains("← peak"),
-        "{text}"
-    );
+    assert!(text.contains("ascent through the profile of 2019-07-15T00:00Z") && text.contains("← peak"), "{text}");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! written here with netcdf-writer), the CSV round trip, and bad input.
 
 #[path = "../fixtures/era5.rs"]
-mod fixtures;
+pub(crate) mod fixtures;
 
 use crate::cli::{json, scratch, stderr, stratotether};
 use crate::common::envelope;
