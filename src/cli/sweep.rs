@@ -10,7 +10,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
 use serde_json::Value;
 use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, SweepPoint, WindDirection};
-use stratotether::design::table4::{table4 as measure_table4, EffectRow};
+use stratotether::design::table4::{table4 as measure_table4, table4_points, EffectRow};
 
 fn parameter(name: &str) -> Result<SweepParameter> {
     Ok(match name {
@@ -299,7 +299,7 @@ pub fn table4(args: &Table4Args, global: &GlobalArgs) -> Result<Outcome> {
     if loaded.scenario.flight.is_none() || loaded.scenario.design.is_none() {
         bail!("{}: table4 needs both a flight system and a [design] section", args.scenario.display());
     }
-    let progress = bar(0, "sweeps", global.quiet);
+    let progress = bar(table4_points() as u64, "sweeps", global.quiet);
     let rows = measure_table4(&base(&loaded, WindDirection::Actual), &|| progress.inc(1))?;
     progress.finish_and_clear();
     let report = Table4Json { scenario: loaded.scenario.name.clone(), notices: loaded.envelope.notices.clone(), rows };

@@ -98,6 +98,18 @@ fn row(
     EffectRow { source, parameter, output, paper, paper_trend, model_trend, agrees: model_trend == paper_trend, values }
 }
 
+/// Altitudes of the two altitude sweeps of [`table4`], m.
+fn table4_altitudes_m() -> Vec<f64> {
+    (0..=12).map(|k| 24_000.0 + 500.0 * k as f64).collect()
+}
+
+/// How many sweep points [`table4`] solves (each one calls `progress` once).
+pub fn table4_points() -> usize {
+    use SweepParameter::*;
+    let n = |p: SweepParameter| p.default_values().len();
+    2 * (n(TetherDrag) + n(BalloonDrag) + n(BalloonLift)) + n(Diameter) + 2 * table4_altitudes_m().len()
+}
+
 /// Runs the sweeps behind Table 4 and Fig. 13 on `base` (which needs a flight system).
 pub fn table4(base: &SweepBase<'_>, progress: &(dyn Fn() + Sync)) -> Result<Vec<EffectRow>, SweepError> {
     use SweepParameter::*;
@@ -109,7 +121,7 @@ pub fn table4(base: &SweepBase<'_>, progress: &(dyn Fn() + Sync)) -> Result<Vec<
         (run(TetherDrag, Stage::Flight)?, run(BalloonDrag, Stage::Flight)?, run(BalloonLift, Stage::Flight)?);
     let diameters = run(Diameter, Stage::Design)?;
     let constant = SweepBase { direction: WindDirection::Constant(270.0), ..*base };
-    let altitudes: Vec<f64> = (0..=12).map(|k| 24_000.0 + 500.0 * k as f64).collect();
+    let altitudes = table4_altitudes_m();
     let actual = sweep(base, Altitude, Stage::Design, &altitudes, progress)?;
     let steady = sweep(&constant, Altitude, Stage::Design, &altitudes, progress)?;
     let max_ksf = |p: &SweepPoint| p.max_ksf;

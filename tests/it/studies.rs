@@ -4,7 +4,7 @@
 use crate::cli::{json, scratch, stderr, stratotether};
 use crate::common::{envelope, scenario};
 use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, SweepPoint, WindDirection};
-use stratotether::design::table4::{table4, Trend};
+use stratotether::design::table4::{table4, table4_points, Trend};
 use stratotether::physics::envelope::WindEnvelope;
 
 fn t1_base(envelope: &WindEnvelope, direction: WindDirection) -> SweepBase<'_> {
@@ -139,8 +139,14 @@ fn flight_stage_coefficients_act_as_the_paper_says() {
 #[test]
 fn table4_measures_every_row_and_reports_the_disagreement() {
     let e = envelope();
-    let rows = table4(&t1_base(&e, WindDirection::Actual), &|| {}).unwrap();
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let count = || {
+        calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    };
+    let rows = table4(&t1_base(&e, WindDirection::Actual), &count).unwrap();
     assert_eq!(rows.len(), 15);
+    // The progress bar's length (issue #11: it showed 1/0 … 19/0) is the number of points solved.
+    assert_eq!(calls.into_inner(), table4_points());
     let tandem = rows.iter().find(|r| r.output == "tandem max K_SF").unwrap();
     // With the reconstructed envelope the tandem's max K_SF peaks near 26 km instead of growing to 30 km.
     assert_eq!(tandem.model_trend, Trend::NonMonotonic);
