@@ -112,10 +112,23 @@ fn outputs(s: &Solution) -> Vec<(&'static str, f64)> {
 
 fn assert_converged(system: &TetherSystem, profile: &WindProfile, limit: f64) {
     let default = SolverSettings::default();
-    let (SolveOutcome::Held(a), SolveOutcome::Held(b)) =
-        (solve(system, profile, &default), solve(system, profile, &default.with_tolerance_scaled(0.1)))
-    else {
-        return;
+    let (a, b) = match (solve(system, profile, &default), solve(system, profile, &default.with_tolerance_scaled(0.1))) {
+        (SolveOutcome::Held(a), SolveOutcome::Held(b)) => (a, b),
+        // Both fail: the tighter tolerance must fail the same way, at nearly the same place.
+        (SolveOutcome::CannotHold(a), SolveOutcome::CannotHold(b)) => {
+            assert_eq!(a.reason.code(), b.reason.code(), "{a} vs {b}");
+            assert!((a.altitude_m - b.altitude_m).abs() < 50.0, "failure altitude {a} vs {b}");
+            return;
+        }
+        // One holds, one fails: only at the margin, where the ground angle is almost zero.
+        (SolveOutcome::Held(s), SolveOutcome::CannotHold(f)) | (SolveOutcome::CannotHold(f), SolveOutcome::Held(s)) => {
+            assert!(
+                s.ground_angle_deg() < 0.5,
+                "the outcome changed with the tolerance: held at θ {}°, else {f}",
+                s.ground_angle_deg()
+            );
+            return;
+        }
     };
     for ((name, x), (_, y)) in outputs(&a).into_iter().zip(outputs(&b)) {
         assert!(relative_change(x, y) <= limit, "{name} changed by {} relative: {x} → {y}", relative_change(x, y));
@@ -274,7 +287,9 @@ proptest! {
             SolveOutcome::CannotHold(f) => {
                 prop_assert!(f.altitude_m.is_finite() && f.arc_length_m.is_finite());
                 prop_assert!(f.altitude_m >= GROUND_M && f.altitude_m <= TOP_M);
-                prop_assert!(!f.reason.code().is_empty());
+                // The profile covers 0–32 km and T1's balloons lift: the only way to fail is the
+                // tether turning horizontal (any other reason is a solver bug).
+                prop_assert_eq!(f.reason.code(), "tether_horizontal", "{}", f);
             }
         }
     }

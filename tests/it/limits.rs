@@ -1,6 +1,6 @@
 //! Analytic limits: the calm tether and the catenary.
 
-use crate::common::{held, scenario, G};
+use crate::common::{held, scenario};
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{solve_equilibrium, SolverSettings, TetherSystem};
 use stratotether::physics::wind::WindProfile;
@@ -89,5 +89,6 @@ fn weight_only_tether_under_a_horizontal_pull_is_a_catenary() {
     }
     let direction = s.top_offset_m.normalize();
     assert!((direction - top.xy().normalize()).norm() < 1e-9, "the top balloon drifts downwind of the winch");
-    assert!(s.max_tension_n / G > 0.0);
+    // A weight-only tether hanging from a balloon is tightest at the top: T_max = |T(0)|.
+    assert!((s.max_tension_n - top.norm()).abs() < 1e-9 * top.norm(), "max {} vs top {}", s.max_tension_n, top.norm());
 }
