@@ -12,6 +12,7 @@ use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
 use stratotether::io::wind_file::read_wind_series;
 use stratotether::mission::replay::Mission;
 use stratotether::physics::envelope::EnvelopeLevel;
+use stratotether::physics::environment::DensitySource;
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
@@ -46,6 +47,14 @@ pub fn load_scenario(path: &Path, override_envelope: Option<&Path>) -> Result<Lo
             (p, envelope)
         }
     };
+    if scenario.density == DensitySource::Profile && envelope.envelope.max_profile().thermo().is_none() {
+        bail!(
+            "{}: `wind.density = \"profile\"` takes the air density from the wind's temperature and pressure, \
+             but the envelope {} has none; use `density = \"standard\"` with an envelope",
+            path.display(),
+            envelope_path.display()
+        );
+    }
     Ok(Loaded { scenario, envelope_path, envelope })
 }
 
@@ -180,13 +189,41 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
             format!("{}: `wind.series`", scenario_path.display())
         }
     })?;
+    if scenario.density == DensitySource::Profile {
+        if let Some(bare) = series.instants().iter().find(|i| i.profile.thermo().is_none()) {
+            bail!(
+                "{}: `wind.density = \"profile\"` needs temperature_k and pressure_pa in every profile of {}; \
+                 the profile at {} has none",
+                scenario_path.display(),
+                wind_path.display(),
+                stratotether::io::utc::utc_text(bare.time)
+            );
+        }
+    }
     let from = from.map(parse_utc).transpose().context("--from")?;
     let to = to.map(parse_utc).transpose().context("--to")?;
     let series = series.between(from, to)?;
     let bytes = std::fs::read(&wind_path).with_context(|| format!("{}: cannot read", wind_path.display()))?;
     let wind_sha256 = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
-    let notices = comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
+    let mut notices: Vec<String> =
+        comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
     let mission = scenario.mission()?;
+    let above: Vec<f64> = series
+        .instants()
+        .iter()
+        .map(|i| i.profile.bottom_altitude_m())
+        .filter(|&b| b > mission.ground_altitude_m)
+        .collect();
+    if !above.is_empty() {
+        notices.push(format!(
+            "{} of {} profiles start above the ground at {} m (lowest sample up to {} m): below it the lowest \
+             sample's wind is held (docs/model.md §1)",
+            super::output::num(above.len() as f64, 0),
+            super::output::num(series.len() as f64, 0),
+            super::output::num(mission.ground_altitude_m, 0),
+            super::output::num(above.iter().copied().fold(f64::NEG_INFINITY, f64::max), 0)
+        ));
+    }
     let highest_top_m = series.instants().iter().map(|i| i.profile.top_altitude_m()).fold(f64::NEG_INFINITY, f64::max);
     if highest_top_m < mission.target_altitude_m {
         bail!(

@@ -24,23 +24,7 @@ pub fn print_json(value: &impl Serialize) -> anyhow::Result<()> {
 
 /// `value` with `decimals` decimals and thousands separators: 33502.71 → "33,502.7".
 pub fn num(value: f64, decimals: usize) -> String {
-    if !value.is_finite() {
-        return "—".into();
-    }
-    let text = format!("{:.*}", decimals, value.abs());
-    let (int, frac) = text.split_once('.').map_or((text.as_str(), None), |(i, f)| (i, Some(f)));
-    let mut grouped = String::new();
-    for (i, c) in int.chars().enumerate() {
-        if i > 0 && (int.len() - i) % 3 == 0 {
-            grouped.push(',');
-        }
-        grouped.push(c);
-    }
-    let sign = if value < 0.0 && text.chars().any(|c| c.is_ascii_digit() && c != '0') { "-" } else { "" };
-    match frac {
-        Some(f) => format!("{sign}{grouped}.{f}"),
-        None => format!("{sign}{grouped}"),
-    }
+    stratotether::numerics::text::grouped(value, decimals)
 }
 
 /// A table with a header row; the first column is left-aligned, the others right-aligned.

@@ -90,8 +90,10 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         .with_context(|| format!("{}", scenario.path.display()))?;
     if let SolveOutcome::CannotHold(Failure { reason: FailureReason::ProfileTooLow { profile_top_m }, .. }) = &outcome {
         bail!(
-            "{}: the envelope ends at {profile_top_m} m, below the top balloon's {top_m} m",
-            loaded.envelope_path.display()
+            "{}: the envelope ends at {} m, below the top balloon's {} m",
+            loaded.envelope_path.display(),
+            num(*profile_top_m, 0),
+            num(top_m, 0)
         );
     }
     if let (Some(path), SolveOutcome::Held(solution)) = (&args.profile_csv, &outcome) {
@@ -120,7 +122,19 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         ground_tension_n: solution.map(|s| s.ground_tension_n.into()),
         top_offset_m: solution.map(|s| s.top_offset_m.into()),
         middle_offset_m: solution.and_then(|s| s.middle.map(|m| m.offset_m.into())),
-        notices: loaded.envelope.notices.clone(),
+        notices: {
+            let mut notices = loaded.envelope.notices.clone();
+            if let (Some(m), Some(s)) = (&system.middle, solution) {
+                if s.middle.is_none() {
+                    notices.push(format!(
+                        "the middle balloon is not on the tether: L₁₂ = {} m is longer than the {} m paid out",
+                        num(m.tether_length_below_top_m, 0),
+                        num(s.tether_length_m, 0)
+                    ));
+                }
+            }
+            notices
+        },
     };
     match global.format {
         Format::Json => print_json(&report)?,
@@ -132,7 +146,7 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
                 wind.scale,
                 loaded.envelope_path.display()
             );
-            for notice in &loaded.envelope.notices {
+            for notice in &report.notices {
                 outln!("note: {notice}");
             }
             outln!();

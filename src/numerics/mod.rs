@@ -1,4 +1,5 @@
-//! General numerical methods the physics stands on: ODE stepping and scalar root finding.
+//! General numerical methods the physics stands on: ODE stepping, scalar root finding, and numbers as text.
 
 pub mod ode;
 pub mod roots;
+pub mod text;

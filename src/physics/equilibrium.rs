@@ -20,6 +20,7 @@ use super::environment::{Environment, Piece};
 use super::tether::Tether;
 use crate::numerics::ode::{Dopri5, OdeError, OdeSystem, Step, Tolerances};
 use crate::numerics::roots::brent;
+use crate::numerics::text::grouped;
 use nalgebra::{Vector2, Vector3};
 use std::cell::Cell;
 use thiserror::Error;
@@ -143,15 +144,15 @@ impl std::fmt::Display for FailureReason {
                 write!(f, "the top balloon has no net lift (vertical pull {vertical_force_n:.1} N)")
             }
             Self::ProfileTooLow { profile_top_m } => {
-                write!(f, "the wind profile ends at {profile_top_m:.0} m, below the top balloon")
+                write!(f, "the wind profile ends at {} m, below the top balloon", grouped(*profile_top_m, 0))
             }
             Self::TetherTooLong { limit_m } => {
-                write!(f, "the tether exceeds {limit_m:.0} m without reaching the ground")
+                write!(f, "the tether exceeds {} m without reaching the ground", grouped(*limit_m, 0))
             }
             Self::IntegratorStalled => {
                 write!(f, "the integrator stalled (singular or non-finite state)")
             }
-            Self::TooManySteps { limit } => write!(f, "more than {limit} integrator steps"),
+            Self::TooManySteps { limit } => write!(f, "more than {} integrator steps", grouped(*limit as f64, 0)),
         }
     }
 }
@@ -169,7 +170,13 @@ pub struct Failure {
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} at {:.0} m altitude ({:.0} m below the top)", self.reason, self.altitude_m, self.arc_length_m)
+        write!(
+            f,
+            "{} at {} m altitude ({} m of tether below the top balloon)",
+            self.reason,
+            grouped(self.altitude_m, 0),
+            grouped(self.arc_length_m, 0)
+        )
     }
 }
 

@@ -212,6 +212,15 @@ impl Scenario {
                         let fill_m = c.above_ground("middle_balloon.fill_altitude_m", m.fill_altitude_m, ground_m)?;
                         let l12 =
                             c.positive("middle_balloon.tether_length_below_top_m", m.tether_length_below_top_m)?;
+                        // L₁₂ beyond the longest tether the solver pays out puts the middle
+                        // balloon nowhere on the tether.
+                        let longest_m = solver.max_tether_length_m;
+                        c.check(
+                            "middle_balloon.tether_length_below_top_m",
+                            l12,
+                            "must be shorter than the longest tether (solver limit 500,000 m)",
+                            |v| v < longest_m,
+                        )?;
                         let leak = leak_rate(
                             &c,
                             "middle_balloon",

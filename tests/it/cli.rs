@@ -223,7 +223,7 @@ fn bad_envelopes_and_levels_get_clear_errors() {
     let out = stratotether(&["solve", "scenarios/t1.toml", "--wind-envelope", path(&low)]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        stderr(&out).contains("low.csv: the envelope ends at 25000 m, below the top balloon's 30000 m"),
+        stderr(&out).contains("low.csv: the envelope ends at 25,000 m, below the top balloon's 30,000 m"),
         "{}",
         stderr(&out)
     );
