@@ -167,7 +167,7 @@ impl Scenario {
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, ScenarioError> {
         let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
+            message: shorten_lines(e.to_string().trim_end()),
         })?;
         let c = Checker { path };
         let ground_m = c.altitude("site.ground_altitude_m", file.site.ground_altitude_m)?;
@@ -435,6 +435,19 @@ fn top_balloon(
     Ok(filled_balloon(volume, mass, payload, fill_m, cbd, cbl))
 }
 
+/// `text` with every line cut to 160 characters, so that an error on a huge line (a 200 MB
+/// one-line file) does not echo the line.
+fn shorten_lines(text: &str) -> String {
+    const LIMIT: usize = 160;
+    text.lines()
+        .map(|line| match line.char_indices().nth(LIMIT) {
+            Some((cut, _)) => format!("{} … ({} more characters)", &line[..cut], line[cut..].chars().count()),
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (MODEL.md §10).
 fn filled_balloon(
     volume_m3: f64,
@@ -539,5 +552,14 @@ fill_altitude_m = 20000.0
         assert!(e.to_string().contains("`mission.target_altitude_m` = NaN"), "{e}");
         let e = load(&T1.replace("[mission]\ntarget_altitude_m = 30000.0", "")).unwrap_err();
         assert!(e.to_string().contains("needs both [mission] and [top_balloon]"), "{e}");
+    }
+
+    #[test]
+    fn a_syntax_error_on_a_huge_line_does_not_echo_it() {
+        let text = format!("name = \"T1\"\ndescription = {}", "x".repeat(100_000));
+        let message = Scenario::from_toml(&text, Path::new("big.toml")).unwrap_err().to_string();
+        assert!(message.starts_with("big.toml"), "{message}");
+        assert!(message.len() < 2_000, "{} characters", message.len());
+        assert!(message.contains("more characters"), "{message}");
     }
 }
