@@ -92,7 +92,9 @@ fn a_balloon_that_cannot_lift_is_a_clean_no_go() {
     let density = write(&dir, "density.toml", &density_text);
     let out = stratotether(&["solve", path(&density)]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("carries no temperature and pressure"), "{}", stderr(&out));
+    let message = stderr(&out);
+    assert!(message.contains("density.toml: `wind.density = \"profile\"`"), "names the file and key: {message}");
+    assert!(message.contains("siziwangqi-2019-07-envelope.csv has none"), "names the envelope: {message}");
 }
 
 #[test]
