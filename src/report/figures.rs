@@ -87,17 +87,30 @@ fn axes<'a, 'b>(
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 22))
         .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(64)
+        .x_label_area_size(46)
+        // Room for a tick such as "25,000" and the rotated axis label beside it.
+        .y_label_area_size(88)
         .build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
+        .x_label_formatter(&|v| tick_text(*v))
+        .y_label_formatter(&|v| tick_text(*v))
         .label_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     Ok(chart)
+}
+
+/// A tick label: an integer without decimals and with thousands separators ("25,000", not
+/// "25000.0"), else at most three decimals without trailing zeros.
+fn tick_text(value: f64) -> String {
+    if (value - value.round()).abs() < 1e-9 * value.abs().max(1.0) {
+        return crate::numerics::text::grouped(value, 0);
+    }
+    let text = crate::numerics::text::grouped(value, 3);
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// The legend box of the labelled series.
@@ -271,6 +284,15 @@ impl PngRenderer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn integer_ticks_print_without_decimals() {
+        assert_eq!(tick_text(25_000.0), "25,000");
+        assert_eq!(tick_text(0.0), "0");
+        assert_eq!(tick_text(-2.0), "-2");
+        assert_eq!(tick_text(2.5), "2.5");
+        assert_eq!(tick_text(0.125), "0.125");
+    }
 
     #[test]
     fn charts_are_svg_with_titles_and_labels() {
