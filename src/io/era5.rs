@@ -10,17 +10,30 @@
 //!   `expver` dimension mixing final ERA5 (expver 1) and preliminary ERA5T (expver 5): each value
 //!   is taken from final ERA5 where present, else from ERA5T.
 //!
-//! Geopotential z (m²/s²) becomes geometric altitude by H = z/g₀ and h = R·H/(R − H) with
-//! R = 6,371,000 m (z/g alone is 0.5 % off at 30 km). Values are interpolated bilinearly to the
-//! site; levels at or below the site's ground altitude are dropped (ERA5 extrapolates them
-//! underground); the rest, sorted by altitude, keep their temperature and pressure so that
-//! density can come from the data (MODEL.md §2).
+//! - cfgrib/xarray conversions of GRIB: `isobaricInhPa`, `time` (+ `step`, `valid_time`);
+//! - ensembles (ERA5 EDA, 10 members): a `number` dimension, one member read at a time.
+//!
+//! Dimensions are found by name, in any order. Geopotential z (m²/s²) becomes geometric altitude by
+//! H = z/g₀ and h = R·H/(R − H) with R = 6,371,000 m (z/g alone is 0.5 % off at 30 km). Values are
+//! interpolated bilinearly to the site (or taken at the nearest grid point with `nearest`, or at
+//! the only point of a 1 × 1 / 1 × n grid within half a grid step); levels at or below the site's
+//! ground altitude are dropped (ERA5 extrapolates them underground); the rest, sorted by altitude,
+//! keep their temperature and pressure so that density can come from the data (MODEL.md §2).
+//!
+//! Without temperature `t` the profiles carry no thermodynamics (density then comes from the
+//! standard atmosphere). Without geopotential `z` the reader refuses, unless asked to take
+//! altitudes from the pressure levels: hypsometric integration of `t` (dry air, anchored at the
+//! US-1976 altitude of the deepest level) or, without `t`, the US-1976 altitude of each level.
+//! The site core here ([`SiteColumns`], [`site_weights`], [`build_series`]) is shared with the
+//! GRIB reader (`io/grib.rs`).
 
-use crate::physics::atmosphere::{us1976_altitude_of_pressure_m, STANDARD_GRAVITY_M_S2};
+use crate::physics::atmosphere::{
+    us1976_altitude_of_pressure_m, DRY_AIR_GAS_CONSTANT_J_KG_K, STANDARD_GRAVITY_M_S2,
+};
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
-use chrono::{DateTime, NaiveDate, NaiveDateTime, TimeDelta, Utc};
-use netcdf_reader::{NcFile, NcVariable};
+use chrono::{DateTime, NaiveDate, NaiveDateTime, Utc};
+use netcdf_reader::{NcFile, NcFormat, NcVariable};
 use std::path::Path;
 use thiserror::Error;
 
@@ -113,6 +126,12 @@ pub enum Era5Error {
         /// Pressure level, hPa.
         level_hpa: f64,
     },
+    /// No geopotential, and altitudes from pressure were not asked for.
+    #[error("{source_name}: no geopotential (variable `z`, ERA5 short name z, GRIB parameter 129): the levels' altitudes are unknown; add geopotential to the CDS request, or pass --altitude-from-pressure to compute them from the pressure levels (hypsometric with temperature `t` if present, else US-1976; expect tens of metres of error at 30 km)")]
+    NoGeopotential {
+        /// The file.
+        source_name: String,
+    },
     /// Times, coordinates or profile values that make no series.
     #[error("{source_name}: {message}")]
     Invalid {
@@ -123,19 +142,79 @@ pub enum Era5Error {
     },
 }
 
+/// How to read a file at the site.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Era5Options {
+    /// Take the nearest grid point instead of interpolating bilinearly.
+    pub nearest: bool,
+    /// Without geopotential, compute altitudes from the pressure levels.
+    pub altitude_from_pressure: bool,
+    /// The ensemble member (`number`) to read; needed when a file holds several.
+    pub member: Option<i64>,
+}
+
+/// What a wind file holds, as `wind info` reports it.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct WindFileInfo {
+    /// Detected format: `NetCDF-4/HDF5`, `NetCDF-3 classic`, `GRIB edition 1`, …
+    pub format: String,
+    /// Detected layout: new CDS, legacy CDS, cfgrib, GRIB messages.
+    pub layout: String,
+    /// The variables read (ERA5 short names).
+    pub variables: Vec<String>,
+    /// Pressure levels, hPa, as in the file.
+    pub levels_hpa: Vec<f64>,
+    /// Ensemble members in the file (empty: none).
+    pub members: Vec<i64>,
+    /// The member read, if the file has members.
+    pub member: Option<i64>,
+    /// Grid latitudes, degrees north: first, last, count.
+    pub latitudes_deg: (f64, f64, usize),
+    /// Grid longitudes, degrees east: first, last, count.
+    pub longitudes_deg: (f64, f64, usize),
+    /// The grid points used for the site and their weights.
+    pub cell: String,
+}
+
+/// A series read at a site, with what the reader noticed and what the file holds.
+#[derive(Debug, Clone)]
+pub struct SiteRead {
+    /// The profiles, one per valid time.
+    pub series: WindSeries,
+    /// Notices for every output (`notice:` lines in CSV, `notices` in JSON).
+    pub notices: Vec<String>,
+    /// What the file holds.
+    pub info: WindFileInfo,
+}
+
 /// Reads the ERA5 file at `path` at `site`.
 pub fn read_era5_path(path: &Path, site: &Era5Site) -> Result<WindSeries, Era5Error> {
-    let source_name = path.display().to_string();
-    let file =
-        NcFile::open(path).map_err(|e| Era5Error::Open { source_name: source_name.clone(), message: e.to_string() })?;
-    Era5Reader { file: &file, source_name: &source_name }.read(site)
+    Ok(read_era5_path_with(path, site, &Era5Options::default())?.series)
 }
 
 /// Reads ERA5 file contents `bytes` at `site`; `source_name` names them in errors.
 pub fn read_era5_bytes(bytes: &[u8], source_name: &str, site: &Era5Site) -> Result<WindSeries, Era5Error> {
+    Ok(read_era5_bytes_with(bytes, source_name, site, &Era5Options::default())?.series)
+}
+
+/// Reads the NetCDF file at `path` at `site` with `options`.
+pub fn read_era5_path_with(path: &Path, site: &Era5Site, options: &Era5Options) -> Result<SiteRead, Era5Error> {
+    let source_name = path.display().to_string();
+    let file =
+        NcFile::open(path).map_err(|e| Era5Error::Open { source_name: source_name.clone(), message: e.to_string() })?;
+    Era5Reader { file: &file, source_name: &source_name }.read(site, options)
+}
+
+/// Reads NetCDF contents `bytes` at `site` with `options`; `source_name` names them in errors.
+pub fn read_era5_bytes_with(
+    bytes: &[u8],
+    source_name: &str,
+    site: &Era5Site,
+    options: &Era5Options,
+) -> Result<SiteRead, Era5Error> {
     let file = NcFile::from_bytes(bytes)
         .map_err(|e| Era5Error::Open { source_name: source_name.to_string(), message: e.to_string() })?;
-    Era5Reader { file: &file, source_name }.read(site)
+    Era5Reader { file: &file, source_name }.read(site, options)
 }
 
 /// Geometric altitude, m, of geopotential `z_m2_s2` (m²/s²).
@@ -144,18 +223,266 @@ pub fn geometric_altitude_m(z_m2_s2: f64) -> f64 {
     EARTH_RADIUS_M * h / (EARTH_RADIUS_M - h)
 }
 
+/// Geopotential, m²/s², of geometric altitude `altitude_m` (inverse of [`geometric_altitude_m`]).
+pub fn geopotential_m2_s2(altitude_m: f64) -> f64 {
+    STANDARD_GRAVITY_M_S2 * EARTH_RADIUS_M * altitude_m / (EARTH_RADIUS_M + altitude_m)
+}
+
 const WIND_UNITS: [&str; 3] = ["m s**-1", "m s-1", "m/s"];
 const GEOPOTENTIAL_UNITS: [&str; 3] = ["m**2 s**-2", "m2 s-2", "m^2/s^2"];
 const TEMPERATURE_UNITS: [&str; 1] = ["K"];
 const LEVEL_UNITS: [&str; 4] = ["hPa", "millibars", "mbar", "millibar"];
+const LEVEL_NAMES: [&str; 3] = ["pressure_level", "level", "isobaricInhPa"];
+const TIME_NAMES: [&str; 3] = ["valid_time", "time", "step"];
+
+/// Interpolation weights of the site on one axis: (index, weight) pairs.
+pub type Weights = Vec<(usize, f64)>;
+
+/// The site's four fields at every (valid time, level), before they become profiles.
+#[derive(Debug, Clone)]
+pub struct SiteColumns {
+    /// Valid times.
+    pub times: Vec<DateTime<Utc>>,
+    /// Pressure levels, hPa.
+    pub levels_hpa: Vec<f64>,
+    /// Eastward wind, m/s: [time][level].
+    pub u: Vec<Vec<f64>>,
+    /// Northward wind, m/s: [time][level].
+    pub v: Vec<Vec<f64>>,
+    /// Geopotential, m²/s², if the file has it.
+    pub z: Option<Vec<Vec<f64>>>,
+    /// Temperature, K, if the file has it.
+    pub t: Option<Vec<Vec<f64>>>,
+}
+
+/// Great-circle distance, km, between two points (spherical Earth, R = 6371 km).
+fn distance_km(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
+    let (p1, p2) = (lat1.to_radians(), lat2.to_radians());
+    let dp = p2 - p1;
+    let dl = (lon2 - lon1).to_radians();
+    let a = (dp / 2.0).sin().powi(2) + p1.cos() * p2.cos() * (dl / 2.0).sin().powi(2);
+    2.0 * EARTH_RADIUS_M / 1000.0 * a.sqrt().min(1.0).asin()
+}
+
+/// The smallest spacing between neighbouring values of `axis` (None for fewer than two).
+fn axis_step(axis: &[f64]) -> Option<f64> {
+    axis.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|d| *d > 0.0).min_by(f64::total_cmp)
+}
+
+/// Bracketing indices and weights of `x` on `grid` (any direction), or the nearest index when
+/// `nearest` or when the axis has one point, accepted within `half_step` of it.
+fn axis_weights(grid: &[f64], x: f64, nearest: bool, half_step: f64) -> Option<Weights> {
+    if grid.is_empty() || !x.is_finite() {
+        return None;
+    }
+    if nearest || grid.len() == 1 {
+        let (i, g) = grid.iter().enumerate().min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))?;
+        return ((g - x).abs() <= half_step + 1e-9).then(|| vec![(i, 1.0)]);
+    }
+    for i in 0..grid.len() - 1 {
+        let (a, b) = (grid[i], grid[i + 1]);
+        if (a.min(b)..=a.max(b)).contains(&x) && a != b {
+            let f = (x - a) / (b - a);
+            return Some(vec![(i, 1.0 - f), (i + 1, f)]);
+        }
+    }
+    None
+}
+
+/// Default grid step of ERA5 pressure levels, degrees (for 1 × 1 files, which state none).
+pub const ERA5_GRID_STEP_DEG: f64 = 0.25;
+
+/// The site's weights on the latitude and longitude axes, a description of the grid points used,
+/// and the notices a single or nearest point deserves.
+pub fn site_weights(
+    lats: &[f64],
+    lons: &[f64],
+    site: &Era5Site,
+    options: &Era5Options,
+    source_name: &str,
+) -> Result<(Weights, Weights, String, Vec<String>), Era5Error> {
+    let site_lon = normalise_longitude(site.longitude_deg, lons);
+    let range = |v: &[f64]| {
+        (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+    };
+    let outside = || {
+        let ((lat_min, lat_max), (lon_min, lon_max)) = (range(lats), range(lons));
+        Era5Error::OutsideGrid {
+            source_name: source_name.to_string(),
+            latitude_deg: site.latitude_deg,
+            longitude_deg: site.longitude_deg,
+            lat_min,
+            lat_max,
+            lon_min,
+            lon_max,
+        }
+    };
+    let step = match (axis_step(lats), axis_step(lons)) {
+        (Some(a), Some(b)) => a.min(b),
+        (Some(a), None) | (None, Some(a)) => a,
+        (None, None) => ERA5_GRID_STEP_DEG,
+    };
+    let half = step / 2.0;
+    let lat_w = axis_weights(lats, site.latitude_deg, options.nearest, half).ok_or_else(outside)?;
+    let lon_w = axis_weights(lons, site_lon, options.nearest, half).ok_or_else(outside)?;
+    let mut notices = Vec::new();
+    let cell = if lat_w.len() == 1 && lon_w.len() == 1 {
+        let (lat, lon) = (lats[lat_w[0].0], lons[lon_w[0].0]);
+        let km = distance_km(site.latitude_deg, site_lon, lat, lon);
+        let why = if options.nearest { "nearest grid point (--nearest)" } else { "the file's only grid point" };
+        notices.push(format!(
+            "values are those of the {why} {lat}° N, {lon}° E, {} km from the site, not interpolated to it",
+            (km * 10.0).round() / 10.0
+        ));
+        format!("grid point {lat}° N, {lon}° E ({why}), {:.1} km from the site", km)
+    } else {
+        let pts: Vec<String> = lat_w
+            .iter()
+            .flat_map(|&(i, wi)| {
+                lon_w.iter().map(move |&(j, wj)| format!("{}° N {}° E × {:.3}", lats[i], lons[j], wi * wj))
+            })
+            .collect();
+        if lat_w.len() == 1 || lon_w.len() == 1 {
+            notices.push(format!(
+                "the grid has a single {} ({}°): values are interpolated along the other axis only",
+                if lat_w.len() == 1 { "latitude" } else { "longitude" },
+                if lat_w.len() == 1 { lats[lat_w[0].0] } else { lons[lon_w[0].0] }
+            ));
+        }
+        format!("bilinear: {}", pts.join(", "))
+    };
+    Ok((lat_w, lon_w, cell, notices))
+}
+
+/// Altitudes, m, of `levels_hpa` from pressure alone: hypsometric with `temperature_k` (dry air,
+/// anchored at the US-1976 altitude of the deepest level), else US-1976 at each level. NaN
+/// temperatures fall back to US-1976 for the whole column.
+pub fn altitudes_from_pressure_m(levels_hpa: &[f64], temperature_k: Option<&[f64]>) -> Vec<f64> {
+    let standard: Vec<f64> = levels_hpa.iter().map(|p| us1976_altitude_of_pressure_m(p * 100.0)).collect();
+    let Some(t) = temperature_k.filter(|t| t.iter().all(|v| v.is_finite() && *v > 0.0)) else {
+        return standard;
+    };
+    let mut order: Vec<usize> = (0..levels_hpa.len()).collect();
+    order.sort_by(|&a, &b| levels_hpa[b].total_cmp(&levels_hpa[a]));
+    let mut out = vec![f64::NAN; levels_hpa.len()];
+    let Some(&first) = order.first() else {
+        return out;
+    };
+    let mut z = geopotential_m2_s2(standard[first]);
+    out[first] = standard[first];
+    for w in order.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        z += DRY_AIR_GAS_CONSTANT_J_KG_K * 0.5 * (t[a] + t[b]) * (levels_hpa[a] / levels_hpa[b]).ln();
+        out[b] = geometric_altitude_m(z);
+    }
+    out
+}
+
+/// Measured error of altitudes from pressure, as the notice states it (README "ERA5 notices").
+pub const ALTITUDE_FROM_PRESSURE_NOTICE_HYPSOMETRIC: &str = "altitudes computed from the pressure levels (hypsometric equation with the file's temperature, dry air, anchored at the US-1976 altitude of the deepest level), not from geopotential: expect errors of tens of metres up to about 200 m (on the EuRoC files, up to 0.2 km at 30 km), mostly the anchor's surface-pressure error";
+/// The same without temperature.
+pub const ALTITUDE_FROM_PRESSURE_NOTICE_STANDARD: &str = "altitudes computed from the pressure levels by the US-1976 standard atmosphere, not from geopotential (the file has neither z nor t): expect errors of hundreds of metres (on the EuRoC files, up to 0.7 km at 30 km)";
+/// Density from the standard atmosphere because the file has no temperature.
+pub const NO_TEMPERATURE_NOTICE: &str = "the file has no temperature `t`: profiles carry no temperature or pressure, so density can only come from the standard atmosphere (`[wind] density = \"standard\"`)";
+
+/// Turns the site's columns into a series: altitudes, levels above the ground, sorted.
+pub fn build_series(
+    cols: &SiteColumns,
+    site: &Era5Site,
+    options: &Era5Options,
+    source_name: &str,
+    time_name: &str,
+) -> Result<(WindSeries, Vec<String>), Era5Error> {
+    let invalid = |message: String| Era5Error::Invalid { source_name: source_name.to_string(), message };
+    let missing = |variable: &str, time: &DateTime<Utc>, level_hpa: f64| Era5Error::MissingValue {
+        source_name: source_name.to_string(),
+        variable: variable.to_string(),
+        time: time.to_rfc3339(),
+        level_hpa,
+    };
+    let mut notices = Vec::new();
+    if cols.z.is_none() {
+        if !options.altitude_from_pressure {
+            return Err(Era5Error::NoGeopotential { source_name: source_name.to_string() });
+        }
+        notices.push(
+            if cols.t.is_some() {
+                ALTITUDE_FROM_PRESSURE_NOTICE_HYPSOMETRIC
+            } else {
+                ALTITUDE_FROM_PRESSURE_NOTICE_STANDARD
+            }
+            .to_string(),
+        );
+    }
+    if cols.t.is_none() {
+        notices.push(NO_TEMPERATURE_NOTICE.to_string());
+    }
+    let levels = &cols.levels_hpa;
+    let mut instants = Vec::with_capacity(cols.times.len());
+    for (ti, time) in cols.times.iter().enumerate() {
+        let altitudes: Vec<f64> = match &cols.z {
+            Some(z) => z[ti].iter().map(|&z| if z.is_nan() { f64::NAN } else { geometric_altitude_m(z) }).collect(),
+            None => altitudes_from_pressure_m(levels, cols.t.as_ref().map(|t| t[ti].as_slice())),
+        };
+        // (altitude, level index) of the levels above the ground, lowest first.
+        let mut kept: Vec<(f64, usize)> = Vec::new();
+        for (li, &h) in altitudes.iter().enumerate() {
+            if h.is_nan() {
+                // A missing geopotential leaves the level's altitude unknown: the level is
+                // needed unless its standard-atmosphere altitude is well underground.
+                if us1976_altitude_of_pressure_m(levels[li] * 100.0) < site.ground_altitude_m - 1_000.0 {
+                    continue;
+                }
+                return Err(missing("z", time, levels[li]));
+            }
+            if h > site.ground_altitude_m {
+                kept.push((h, li));
+            }
+        }
+        kept.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for &(_, li) in &kept {
+            for (name, field) in [("u", Some(&cols.u)), ("v", Some(&cols.v)), ("t", cols.t.as_ref())] {
+                if field.is_some_and(|f| f[ti][li].is_nan()) {
+                    return Err(missing(name, time, levels[li]));
+                }
+            }
+        }
+        let pick = |f: &Vec<Vec<f64>>| kept.iter().map(|&(_, li)| f[ti][li]).collect::<Vec<f64>>();
+        let profile = WindProfile::new(kept.iter().map(|k| k.0).collect(), pick(&cols.u), pick(&cols.v))
+            .and_then(|p| match &cols.t {
+                Some(t) => p.with_thermo(pick(t), kept.iter().map(|&(_, li)| levels[li] * 100.0).collect()),
+                None => Ok(p),
+            })
+            .map_err(|e| invalid(format!("profile at {}: {e}", time.to_rfc3339())))?;
+        instants.push(WindInstant { time: *time, profile });
+    }
+    let series = WindSeries::new(instants).map_err(|e| invalid(format!("`{time_name}`: {e}")))?;
+    Ok((series, notices))
+}
 
 struct Era5Reader<'a> {
     file: &'a NcFile,
     source_name: &'a str,
 }
 
-/// Bilinear interpolation weights of the site: (index, weight) pairs on each axis.
-type Weights = Vec<(usize, f64)>;
+/// A variable's values with its dimension names and sizes (row-major).
+struct Array {
+    dims: Vec<String>,
+    shape: Vec<usize>,
+    data: Vec<f64>,
+}
+
+impl Array {
+    /// The flat index of the named indices (dimensions not named take index 0).
+    fn flat(&self, at: &[(&str, usize)]) -> usize {
+        let mut index = 0;
+        for (d, name) in self.dims.iter().enumerate() {
+            let i = at.iter().find(|(n, _)| n == name).map_or(0, |a| a.1);
+            index = index * self.shape[d] + i;
+        }
+        index
+    }
+}
 
 impl Era5Reader<'_> {
     fn invalid(&self, message: String) -> Era5Error {
@@ -164,15 +491,19 @@ impl Era5Reader<'_> {
 
     /// The first of `names` that the file has.
     fn variable(&self, names: &[&str], hint: &str) -> Result<&NcVariable, Era5Error> {
-        names.iter().find_map(|n| self.file.variable(n).ok()).ok_or_else(|| Era5Error::MissingVariable {
+        self.find(names).ok_or_else(|| Era5Error::MissingVariable {
             source_name: self.source_name.to_string(),
             variable: names[0].to_string(),
             hint: hint.to_string(),
         })
     }
 
+    fn find(&self, names: &[&str]) -> Option<&NcVariable> {
+        names.iter().find_map(|n| self.file.variable(n).ok())
+    }
+
     fn units(&self, var: &NcVariable, accepted: &[&str]) -> Result<(), Era5Error> {
-        let found = var.attribute("units").and_then(|a| a.value.as_string()).unwrap_or_default();
+        let found = units_of(var);
         if accepted.contains(&found.trim()) {
             Ok(())
         } else {
@@ -185,23 +516,23 @@ impl Era5Reader<'_> {
         }
     }
 
-    fn values(&self, var: &NcVariable) -> Result<Vec<f64>, Era5Error> {
-        let data = self
-            .file
-            .read_variable_unpacked_masked(var.name())
-            .map_err(|e| self.invalid(format!("cannot read `{}`: {e}", var.name())))?;
-        Ok(data.iter().copied().collect())
+    fn array(&self, var: &NcVariable, raw: bool) -> Result<Array, Era5Error> {
+        let data = if raw {
+            self.file.read_variable_as_f64(var.name())
+        } else {
+            self.file.read_variable_unpacked_masked(var.name())
+        }
+        .map_err(|e| self.invalid(format!("cannot read `{}`: {e}", var.name())))?;
+        Ok(Array {
+            dims: var.dimensions().iter().map(|d| d.name.clone()).collect(),
+            shape: var.dimensions().iter().map(|d| d.size as usize).collect(),
+            data: data.iter().copied().collect(),
+        })
     }
 
-    fn times(&self) -> Result<(String, Vec<DateTime<Utc>>), Era5Error> {
-        let var = self.variable(&["valid_time", "time"], "the time coordinate `valid_time` or `time`")?;
-        let units = var.attribute("units").and_then(|a| a.value.as_string()).unwrap_or_default();
-        let (step, epoch) = parse_time_units(&units).ok_or_else(|| Era5Error::Units {
-            source_name: self.source_name.to_string(),
-            variable: var.name().to_string(),
-            found: units.clone(),
-            expected: "`seconds|minutes|hours|days since YYYY-MM-DD[ hh:mm:ss]`".into(),
-        })?;
+    /// Times in milliseconds from a CF `units` attribute, as UTC.
+    fn time_values(&self, var: &NcVariable) -> Result<Array, Era5Error> {
+        let units = units_of(var);
         if let Some(calendar) = var.attribute("calendar").and_then(|a| a.value.as_string()) {
             if !["standard", "gregorian", "proleptic_gregorian"].contains(&calendar.as_str()) {
                 return Err(self.invalid(format!(
@@ -210,154 +541,199 @@ impl Era5Reader<'_> {
                 )));
             }
         }
-        let raw = self
-            .file
-            .read_variable_as_f64(var.name())
-            .map_err(|e| self.invalid(format!("cannot read `{}`: {e}", var.name())))?;
-        let times = raw
-            .iter()
-            .map(|&v| {
-                let ms = v * step;
-                if !ms.is_finite() || ms.abs() > 1e16 {
-                    return Err(self.invalid(format!("`{}` holds an invalid time value {v}", var.name())));
+        let (step, epoch_ms) = match parse_time_units(&units) {
+            Some((step, epoch)) => (step, epoch.timestamp_millis() as f64),
+            None => match span_unit_ms(&units) {
+                Some(step) if var.name() == "step" => (step, 0.0),
+                _ => {
+                    return Err(Era5Error::Units {
+                        source_name: self.source_name.to_string(),
+                        variable: var.name().to_string(),
+                        found: units.clone(),
+                        expected: "`seconds|minutes|hours|days since YYYY-MM-DD[ hh:mm:ss]`".into(),
+                    })
                 }
-                Ok(epoch + TimeDelta::milliseconds(ms.round() as i64))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok((var.name().to_string(), times))
-    }
-
-    /// Bracketing indices and weights of `x` on the axis `grid` (any direction).
-    fn weights(grid: &[f64], x: f64) -> Option<Weights> {
-        if grid.is_empty() {
-            return None;
-        }
-        if grid.len() == 1 {
-            return ((grid[0] - x).abs() < 1e-9).then(|| vec![(0, 1.0)]);
-        }
-        for i in 0..grid.len() - 1 {
-            let (a, b) = (grid[i], grid[i + 1]);
-            if (a.min(b)..=a.max(b)).contains(&x) && a != b {
-                let f = (x - a) / (b - a);
-                return Some(vec![(i, 1.0 - f), (i + 1, f)]);
+            },
+        };
+        let mut array = self.array(var, true)?;
+        for v in &mut array.data {
+            let ms = *v * step;
+            if !ms.is_finite() || ms.abs() > 1e16 {
+                return Err(self.invalid(format!("`{}` holds an invalid time value {v}", var.name())));
             }
+            *v = epoch_ms + ms.round();
         }
-        None
+        Ok(array)
     }
 
-    fn read(&self, site: &Era5Site) -> Result<WindSeries, Era5Error> {
-        let (time_name, times) = self.times()?;
-        let level_var =
-            self.variable(&["pressure_level", "level"], "the pressure coordinate `pressure_level` or `level`")?;
+    fn read(&self, site: &Era5Site, options: &Era5Options) -> Result<SiteRead, Era5Error> {
+        let u_var = self.variable(&["u"], "ERA5 short name `u`")?;
+        let v_var = self.variable(&["v"], "ERA5 short name `v`")?;
+        let dims: Vec<String> = u_var.dimensions().iter().map(|d| d.name.clone()).collect();
+        // Time-like dimensions of the data, in their order.
+        let time_dims: Vec<String> = dims.iter().filter(|d| TIME_NAMES.contains(&d.as_str())).cloned().collect();
+        let level_var = match dims.iter().find(|d| LEVEL_NAMES.contains(&d.as_str())) {
+            Some(name) => self.variable(&[name], "the pressure coordinate")?,
+            None => self.variable(&LEVEL_NAMES, "the pressure coordinate `pressure_level` or `level`")?,
+        };
         self.units(level_var, &LEVEL_UNITS)?;
         let level_name = level_var.name().to_string();
-        let levels_hpa = self.values(level_var)?;
+        let levels_hpa = self.array(level_var, false)?.data;
         let lat_var = self.variable(&["latitude", "lat"], "the coordinate `latitude`")?;
         let lon_var = self.variable(&["longitude", "lon"], "the coordinate `longitude`")?;
         let (lat_name, lon_name) = (lat_var.name().to_string(), lon_var.name().to_string());
-        let lats = self.values(lat_var)?;
-        let lons = self.values(lon_var)?;
-        let site_lon = normalise_longitude(site.longitude_deg, &lons);
-        let range = |v: &[f64]| {
-            (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max))
-        };
-        let outside = || {
-            let ((lat_min, lat_max), (lon_min, lon_max)) = (range(&lats), range(&lons));
-            Era5Error::OutsideGrid {
-                source_name: self.source_name.to_string(),
-                latitude_deg: site.latitude_deg,
-                longitude_deg: site.longitude_deg,
-                lat_min,
-                lat_max,
-                lon_min,
-                lon_max,
-            }
-        };
-        let lat_w = Self::weights(&lats, site.latitude_deg).ok_or_else(outside)?;
-        let lon_w = Self::weights(&lons, site_lon).ok_or_else(outside)?;
+        let lats = self.array(lat_var, false)?.data;
+        let lons = self.array(lon_var, false)?.data;
 
-        // The four fields at the site: [field][time][level].
-        let names = [
-            ("u", &WIND_UNITS[..]),
-            ("v", &WIND_UNITS[..]),
-            ("z", &GEOPOTENTIAL_UNITS[..]),
-            ("t", &TEMPERATURE_UNITS[..]),
-        ];
-        let mut fields = Vec::with_capacity(4);
-        for (name, units) in names {
-            let var = self.variable(&[name], &format!("ERA5 short name `{name}`"))?;
-            self.units(var, units)?;
-            fields.push(self.at_site(
-                var,
-                &[&time_name, &level_name, &lat_name, &lon_name],
-                times.len(),
-                levels_hpa.len(),
-                &lat_w,
-                &lon_w,
-            )?);
+        // Valid times: one per combination of the time-like dimensions.
+        let time_shape: Vec<usize> = time_dims
+            .iter()
+            .map(|d| u_var.dimensions().iter().find(|x| &x.name == d).map_or(1, |x| x.size as usize))
+            .collect();
+        let combos: Vec<Vec<(String, usize)>> = {
+            let mut all = vec![Vec::new()];
+            for (d, &n) in time_dims.iter().zip(&time_shape) {
+                all = all
+                    .into_iter()
+                    .flat_map(|c: Vec<(String, usize)>| {
+                        (0..n).map(move |i| {
+                            let mut c = c.clone();
+                            c.push((d.clone(), i));
+                            c
+                        })
+                    })
+                    .collect();
+            }
+            all
+        };
+        let valid = self.find(&["valid_time"]);
+        let covers = |var: &NcVariable| var.dimensions().iter().all(|d| time_dims.contains(&d.name));
+        let (time_name, times_ms): (String, Vec<f64>) = if let Some(valid) = valid.filter(|v| covers(v)) {
+            let a = self.time_values(valid)?;
+            (valid.name().to_string(), combos.iter().map(|c| a.data[a.flat(&named(c))]).collect())
+        } else {
+            let time = self.variable(&["time"], "the time coordinate `valid_time` or `time`")?;
+            if !covers(time) {
+                return Err(self.invalid("the time coordinate `time` has dimensions the data lacks".into()));
+            }
+            let t = self.time_values(time)?;
+            let step = match self.find(&["step"]).filter(|s| covers(s)) {
+                Some(s) => Some(self.time_values(s)?),
+                None => None,
+            };
+            let ms = combos
+                .iter()
+                .map(|c| {
+                    let at = named(c);
+                    t.data[t.flat(&at)] + step.as_ref().map_or(0.0, |s| s.data[s.flat(&at)])
+                })
+                .collect();
+            (if step.is_some() { "time + step".into() } else { "time".into() }, ms)
+        };
+        let times: Vec<DateTime<Utc>> = times_ms
+            .iter()
+            .map(|&ms| DateTime::<Utc>::from_timestamp_millis(ms as i64).ok_or_else(|| self.invalid(format!("`{time_name}` holds an invalid time"))))
+            .collect::<Result<_, _>>()?;
+        // cfgrib's time × step grid need not be in valid-time order.
+        let mut order: Vec<usize> = (0..times.len()).collect();
+        if time_dims.len() > 1 {
+            order.sort_by_key(|&i| times[i]);
         }
 
-        let mut instants = Vec::with_capacity(times.len());
-        for (ti, time) in times.iter().enumerate() {
-            // (altitude, level index) of the levels above the ground, lowest first.
-            let mut kept: Vec<(f64, usize)> = Vec::new();
-            for li in 0..levels_hpa.len() {
-                let z = fields[2][ti][li];
-                if z.is_nan() {
-                    // A missing geopotential leaves the level's altitude unknown: the level is
-                    // needed unless its standard-atmosphere altitude is well underground.
-                    if us1976_altitude_of_pressure_m(levels_hpa[li] * 100.0) < site.ground_altitude_m - 1_000.0 {
-                        continue;
-                    }
-                    return Err(self.missing("z", time, levels_hpa[li]));
-                }
-                let h = geometric_altitude_m(z);
-                if h > site.ground_altitude_m {
-                    kept.push((h, li));
-                }
-            }
-            kept.sort_by(|a, b| a.0.total_cmp(&b.0));
-            for &(_, li) in &kept {
-                for (k, name) in ["u", "v", "z", "t"].iter().enumerate() {
-                    if fields[k][ti][li].is_nan() {
-                        return Err(self.missing(name, time, levels_hpa[li]));
-                    }
+        // Ensemble members.
+        let members: Vec<i64> = match self.find(&["number"]) {
+            Some(n) => self.array(n, true)?.data.iter().map(|&v| v as i64).collect(),
+            None => Vec::new(),
+        };
+        let member_dim = dims.iter().any(|d| d == "number");
+        let member_index = if member_dim {
+            match options.member {
+                Some(m) => members.iter().position(|&x| x == m).ok_or_else(|| {
+                    self.invalid(format!("no ensemble member {m}: the file holds members {}", list(&members)))
+                })?,
+                None if members.len() == 1 => 0,
+                None => {
+                    return Err(self.invalid(format!(
+                        "the file holds {} ensemble members (`number` {}): choose one with --member N",
+                        members.len(),
+                        list(&members)
+                    )))
                 }
             }
-            let pick = |k: usize| kept.iter().map(|&(_, li)| fields[k][ti][li]).collect::<Vec<f64>>();
-            let profile = WindProfile::new(kept.iter().map(|k| k.0).collect(), pick(0), pick(1))
-                .and_then(|p| p.with_thermo(pick(3), kept.iter().map(|&(_, li)| levels_hpa[li] * 100.0).collect()))
-                .map_err(|e| self.invalid(format!("profile at {}: {e}", time.to_rfc3339())))?;
-            instants.push(WindInstant { time: *time, profile });
-        }
-        WindSeries::new(instants).map_err(|e| self.invalid(format!("`{time_name}`: {e}")))
+        } else {
+            if let (Some(m), Some(&only)) = (options.member, members.first()) {
+                if m != only {
+                    return Err(self.invalid(format!("no ensemble member {m}: the file holds member {only} only")));
+                }
+            }
+            0
+        };
+
+        let (lat_w, lon_w, cell, mut notices) = site_weights(&lats, &lons, site, options, self.source_name)?;
+        let axes = Axes {
+            time_dims: &time_dims,
+            level: &level_name,
+            lat: &lat_name,
+            lon: &lon_name,
+            combos: &combos,
+            order: &order,
+            nl: levels_hpa.len(),
+            lat_w: &lat_w,
+            lon_w: &lon_w,
+            member: member_index,
+        };
+        let u = self.at_site(u_var, &axes, &WIND_UNITS)?;
+        let v = self.at_site(v_var, &axes, &WIND_UNITS)?;
+        let z = match self.find(&["z"]) {
+            Some(var) => Some(self.at_site(var, &axes, &GEOPOTENTIAL_UNITS)?),
+            None => None,
+        };
+        let t = match self.find(&["t"]) {
+            Some(var) => Some(self.at_site(var, &axes, &TEMPERATURE_UNITS)?),
+            None => None,
+        };
+        let variables: Vec<String> =
+            [Some("u"), Some("v"), z.as_ref().map(|_| "z"), t.as_ref().map(|_| "t")].into_iter().flatten().map(String::from).collect();
+        let cols = SiteColumns { times: order.iter().map(|&i| times[i]).collect(), levels_hpa: levels_hpa.clone(), u, v, z, t };
+        let (series, more) = build_series(&cols, site, options, self.source_name, &time_name)?;
+        notices.extend(more);
+        let format = match self.file.format() {
+            NcFormat::Classic => "NetCDF-3 classic",
+            NcFormat::Offset64 => "NetCDF-3 64-bit offset",
+            NcFormat::Cdf5 => "NetCDF-3 CDF-5",
+            NcFormat::Nc4 => "NetCDF-4/HDF5",
+            NcFormat::Nc4Classic => "NetCDF-4/HDF5 (classic model)",
+        };
+        let layout = match (level_name.as_str(), time_name.as_str()) {
+            ("isobaricInhPa", _) => format!("cfgrib/xarray conversion of GRIB ({time_name}, isobaricInhPa)"),
+            ("pressure_level", "valid_time") => "new CDS (valid_time, pressure_level)".to_string(),
+            ("level", "time") => "legacy CDS (time, level)".to_string(),
+            (l, t) => format!("NetCDF ({t}, {l})"),
+        };
+        let info = WindFileInfo {
+            format: format.into(),
+            layout: if member_dim { format!("{layout}, ensemble (`number`)") } else { layout },
+            variables,
+            levels_hpa,
+            member: member_dim.then(|| members[member_index]),
+            members,
+            latitudes_deg: (lats.first().copied().unwrap_or(f64::NAN), lats.last().copied().unwrap_or(f64::NAN), lats.len()),
+            longitudes_deg: (lons.first().copied().unwrap_or(f64::NAN), lons.last().copied().unwrap_or(f64::NAN), lons.len()),
+            cell,
+        };
+        Ok(SiteRead { series, notices, info })
     }
 
-    fn missing(&self, variable: &str, time: &DateTime<Utc>, level_hpa: f64) -> Era5Error {
-        Era5Error::MissingValue {
-            source_name: self.source_name.to_string(),
-            variable: variable.to_string(),
-            time: time.to_rfc3339(),
-            level_hpa,
-        }
-    }
-
-    /// `var` interpolated to the site: [time][level]. Collapses an `expver` dimension.
-    fn at_site(
-        &self,
-        var: &NcVariable,
-        axes: &[&str; 4],
-        nt: usize,
-        nl: usize,
-        lat_w: &Weights,
-        lon_w: &Weights,
-    ) -> Result<Vec<Vec<f64>>, Era5Error> {
+    /// `var` at the site: [instant][level] in `axes.order`. Collapses an `expver` dimension
+    /// (final ERA5 first) and picks the ensemble member.
+    fn at_site(&self, var: &NcVariable, axes: &Axes<'_>, units: &[&str]) -> Result<Vec<Vec<f64>>, Era5Error> {
+        self.units(var, units)?;
         let dims: Vec<&str> = var.dimensions().iter().map(|d| d.name.as_str()).collect();
-        let shape: Vec<usize> = var.dimensions().iter().map(|d| d.size as usize).collect();
-        let has_expver = dims.len() == 5 && dims[1] == "expver";
-        let expected: Vec<&str> =
-            if has_expver { vec![axes[0], "expver", axes[1], axes[2], axes[3]] } else { axes.to_vec() };
-        if dims != expected {
+        let mut expected: Vec<&str> = axes.time_dims.iter().map(String::as_str).collect();
+        expected.extend([axes.level, axes.lat, axes.lon]);
+        let known = |d: &&str| expected.contains(d) || *d == "expver" || *d == "number";
+        let complete = expected.iter().all(|e| dims.contains(e));
+        if !dims.iter().all(known) || !complete {
             return Err(Era5Error::Dimensions {
                 source_name: self.source_name.to_string(),
                 variable: var.name().to_string(),
@@ -365,34 +741,39 @@ impl Era5Reader<'_> {
                 expected: expected.join(", "),
             });
         }
-        let data = self.values(var)?;
-        let (ne, nlat, nlon) = if has_expver { (shape[1], shape[3], shape[4]) } else { (1, shape[2], shape[3]) };
-        if shape[0] != nt || shape[if has_expver { 2 } else { 1 }] != nl {
+        let a = self.array(var, false)?;
+        let size = |name: &str| a.dims.iter().position(|d| d == name).map_or(1, |i| a.shape[i]);
+        if size(axes.level) != axes.nl {
             return Err(
-                self.invalid(format!("`{}` has shape {shape:?}, which does not match its coordinates", var.name()))
+                self.invalid(format!("`{}` has shape {:?}, which does not match its coordinates", var.name(), a.shape))
             );
         }
+        let ne = size("expver");
         // Final ERA5 (expver 1) first, then the rest (ERA5T, expver 5).
-        let mut order: Vec<usize> = (0..ne).collect();
-        if has_expver {
+        let mut expvers: Vec<usize> = (0..ne).collect();
+        if ne > 1 {
             if let Ok(expver) = self.file.read_variable_as_f64("expver") {
                 let codes: Vec<f64> = expver.iter().copied().collect();
-                order.sort_by_key(|&e| if codes.get(e) == Some(&1.0) { 0 } else { 1 });
+                expvers.sort_by_key(|&e| if codes.get(e) == Some(&1.0) { 0 } else { 1 });
             }
         }
-        let index = |t: usize, e: usize, l: usize, i: usize, j: usize| (((t * ne + e) * nl + l) * nlat + i) * nlon + j;
-        let mut out = vec![vec![f64::NAN; nl]; nt];
-        for (t, row) in out.iter_mut().enumerate() {
+        let mut out = vec![vec![f64::NAN; axes.nl]; axes.order.len()];
+        for (row, &k) in out.iter_mut().zip(axes.order) {
+            let mut at: Vec<(&str, usize)> = named(&axes.combos[k]);
+            at.push(("number", axes.member));
+            let base = at.len();
             for (l, cell) in row.iter_mut().enumerate() {
-                *cell = order
+                *cell = expvers
                     .iter()
                     .map(|&e| {
                         let mut sum = 0.0;
-                        for &(i, wi) in lat_w {
-                            for &(j, wj) in lon_w {
+                        for &(i, wi) in axes.lat_w {
+                            for &(j, wj) in axes.lon_w {
                                 let w = wi * wj;
                                 if w != 0.0 {
-                                    sum += w * data[index(t, e, l, i, j)];
+                                    at.truncate(base);
+                                    at.extend([("expver", e), (axes.level, l), (axes.lat, i), (axes.lon, j)]);
+                                    sum += w * a.data[a.flat(&at)];
                                 }
                             }
                         }
@@ -404,6 +785,43 @@ impl Era5Reader<'_> {
         }
         Ok(out)
     }
+}
+
+/// Where the data's axes are and how the site sits on them.
+struct Axes<'a> {
+    time_dims: &'a [String],
+    level: &'a str,
+    lat: &'a str,
+    lon: &'a str,
+    combos: &'a [Vec<(String, usize)>],
+    order: &'a [usize],
+    nl: usize,
+    lat_w: &'a Weights,
+    lon_w: &'a Weights,
+    member: usize,
+}
+
+fn named(c: &[(String, usize)]) -> Vec<(&str, usize)> {
+    c.iter().map(|(n, i)| (n.as_str(), *i)).collect()
+}
+
+fn list(values: &[i64]) -> String {
+    values.iter().map(i64::to_string).collect::<Vec<_>>().join(", ")
+}
+
+fn units_of(var: &NcVariable) -> String {
+    var.attribute("units").and_then(|a| a.value.as_string()).unwrap_or_default()
+}
+
+/// Milliseconds per unit of a time span unit without epoch (cfgrib's `step`: `hours`).
+fn span_unit_ms(units: &str) -> Option<f64> {
+    Some(match units.trim() {
+        "seconds" | "second" | "s" => 1e3,
+        "minutes" | "minute" | "min" => 6e4,
+        "hours" | "hour" | "h" => 3.6e6,
+        "days" | "day" | "d" => 8.64e7,
+        _ => return None,
+    })
 }
 
 /// The site's longitude in the grid's convention (0…360 or −180…180).
@@ -422,13 +840,7 @@ fn normalise_longitude(longitude_deg: f64, grid: &[f64]) -> f64 {
 /// Parses CF time units `<unit> since <date>[ <time>]`: (milliseconds per unit, epoch).
 fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
     let (unit, reference) = units.trim().split_once(" since ")?;
-    let ms = match unit.trim() {
-        "seconds" | "second" | "s" => 1e3,
-        "minutes" | "minute" | "min" => 6e4,
-        "hours" | "hour" | "h" => 3.6e6,
-        "days" | "day" | "d" => 8.64e7,
-        _ => return None,
-    };
+    let ms = span_unit_ms(unit)?;
     let reference = reference.trim().trim_end_matches(" UTC").trim_end_matches('Z').replace('T', " ");
     let epoch = ["%Y-%m-%d %H:%M:%S%.f", "%Y-%m-%d %H:%M:%S", "%Y-%m-%d %H:%M"]
         .iter()
@@ -461,12 +873,17 @@ mod tests {
 
     #[test]
     fn weights_on_descending_and_single_axes() {
-        let w = Era5Reader::weights(&[42.0, 41.75, 41.5], 41.78).unwrap();
+        let w = axis_weights(&[42.0, 41.75, 41.5], 41.78, false, 0.125).unwrap();
         assert_eq!(w[0].0, 0);
         assert!((w[0].1 - 0.12).abs() < 1e-9 && (w[1].1 - 0.88).abs() < 1e-9);
-        assert!(Era5Reader::weights(&[42.0, 41.75], 43.0).is_none());
-        assert_eq!(Era5Reader::weights(&[41.78], 41.78).unwrap(), vec![(0, 1.0)]);
-        assert!(Era5Reader::weights(&[], 41.78).is_none());
+        assert!(axis_weights(&[42.0, 41.75], 43.0, false, 0.125).is_none());
+        assert_eq!(axis_weights(&[41.78], 41.78, false, 0.125).unwrap(), vec![(0, 1.0)]);
+        assert!(axis_weights(&[], 41.78, false, 0.125).is_none());
+        // One point: usable within half a grid step, refused beyond.
+        assert_eq!(axis_weights(&[41.75], 41.87, false, 0.125).unwrap(), vec![(0, 1.0)]);
+        assert!(axis_weights(&[41.75], 41.88, false, 0.125).is_none());
+        // Nearest: the closer of the two bracketing points.
+        assert_eq!(axis_weights(&[42.0, 41.75, 41.5], 41.78, true, 0.125).unwrap(), vec![(1, 1.0)]);
         assert_eq!(normalise_longitude(-10.0, &[340.0, 350.5]), 350.0);
     }
 }

@@ -1,9 +1,14 @@
-//! Reading a wind series from whichever file a user has: the long CSV format, or an ERA5
-//! NetCDF file (`.nc`) read at the site.
+//! Reading a wind series from whichever file a user has, recognised by its content (never its
+//! name): the long CSV format, ERA5 NetCDF-3 (`CDF\x01`, `CDF\x02`, `CDF\x05`), NetCDF-4/HDF5
+//! (`\x89HDF`), or GRIB editions 1 and 2 (`GRIB`), read at the site. A zip archive (`PK`, what the
+//! CDS returns for some requests) is refused with the name of the member that looks like data.
+//! This is the one entry point of `replay --wind`, `[wind] series`, `wind info` and `wind convert`.
 
-use super::era5::{read_era5_path, Era5Error, Era5Site};
+use super::era5::{read_era5_path_with, Era5Error, Era5Options, Era5Site, WindFileInfo};
+use super::grib::{read_grib_path, GribError};
 use super::wind_csv::{read_wind_csv_path, WindCsvError};
 use crate::weather::series::WindSeries;
+use std::io::Read;
 use std::path::Path;
 use thiserror::Error;
 
@@ -16,25 +21,182 @@ pub enum WindFileError {
     /// The NetCDF reader's error.
     #[error(transparent)]
     Era5(#[from] Era5Error),
-    /// A NetCDF file but no site to read it at.
-    #[error("{0}: a NetCDF file is read at a site: give the site's latitude and longitude")]
-    NoSite(String),
+    /// The GRIB reader's error.
+    #[error(transparent)]
+    Grib(#[from] GribError),
+    /// A gridded file but no site to read it at.
+    #[error("{0}: a {1} file is read at a site: give the site's latitude and longitude")]
+    NoSite(String, &'static str),
+    /// A zip archive.
+    #[error("{path}: this is a zip archive (the CDS zips some downloads), not a wind file: unzip it and read {member}")]
+    Zip {
+        /// The file.
+        path: String,
+        /// Which member looks like the data.
+        member: String,
+    },
+    /// The file cannot be opened.
+    #[error("{path}: cannot read: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
 }
 
-/// Whether `path` names a NetCDF file (by its extension).
+/// A wind file's format, from its first bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WindFormat {
+    /// NetCDF-3 (classic, 64-bit offset or CDF-5).
+    NetCdf3,
+    /// NetCDF-4 (an HDF5 file).
+    NetCdf4,
+    /// GRIB edition 1 or 2.
+    Grib,
+    /// A zip archive.
+    Zip,
+    /// Anything else: read as the long CSV format.
+    Csv,
+}
+
+impl WindFormat {
+    /// Whether the format is a grid read at a site.
+    pub fn is_gridded(self) -> bool {
+        matches!(self, Self::NetCdf3 | Self::NetCdf4 | Self::Grib)
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::NetCdf3 | Self::NetCdf4 => "NetCDF",
+            Self::Grib => "GRIB",
+            Self::Zip => "zip",
+            Self::Csv => "CSV",
+        }
+    }
+}
+
+/// The format of `magic`, a file's first bytes.
+pub fn format_of(magic: &[u8]) -> WindFormat {
+    match magic {
+        [b'C', b'D', b'F', 1 | 2 | 5, ..] => WindFormat::NetCdf3,
+        [0x89, b'H', b'D', b'F', ..] => WindFormat::NetCdf4,
+        [b'G', b'R', b'I', b'B', ..] => WindFormat::Grib,
+        [b'P', b'K', 3, 4, ..] | [b'P', b'K', 5, 6, ..] => WindFormat::Zip,
+        _ => WindFormat::Csv,
+    }
+}
+
+/// The format of the file at `path`, from its first bytes.
+pub fn detect_format(path: &Path) -> Result<WindFormat, WindFileError> {
+    let io = |e: std::io::Error| WindFileError::Io { path: path.display().to_string(), message: e.to_string() };
+    let mut magic = Vec::with_capacity(8);
+    std::fs::File::open(path).map_err(io)?.take(8).read_to_end(&mut magic).map_err(io)?;
+    Ok(format_of(&magic))
+}
+
+/// Whether `path` holds a gridded file (NetCDF or GRIB) that needs a site.
+pub fn is_gridded(path: &Path) -> bool {
+    detect_format(path).is_ok_and(WindFormat::is_gridded)
+}
+
+/// Whether `path` holds a NetCDF or GRIB file (by content).
 pub fn is_netcdf(path: &Path) -> bool {
-    matches!(
-        path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref(),
-        Some("nc" | "nc4" | "netcdf" | "cdf")
-    )
+    is_gridded(path)
 }
 
-/// Reads the series in `path` (CSV, or NetCDF at `site`), with the CSV's comment lines.
+/// A series read from a file, with its comment lines (`notice: …` among them) and, for gridded
+/// files, what the file holds.
+#[derive(Debug, Clone)]
+pub struct WindRead {
+    /// The profiles.
+    pub series: WindSeries,
+    /// Comment lines; notices start with `notice:`.
+    pub comments: Vec<String>,
+    /// What a NetCDF or GRIB file holds (None for CSV).
+    pub info: Option<WindFileInfo>,
+}
+
+/// Reads the series in `path`, whatever its format, at `site` with `options`.
+pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Options) -> Result<WindRead, WindFileError> {
+    let format = detect_format(path)?;
+    let source = path.display().to_string();
+    let gridded = |site: Option<&Era5Site>| site.copied().ok_or(WindFileError::NoSite(source.clone(), format.name()));
+    let read = match format {
+        WindFormat::Csv => {
+            let (series, comments) = read_wind_csv_path(path)?;
+            return Ok(WindRead { series, comments, info: None });
+        }
+        WindFormat::Zip => {
+            let bytes = std::fs::read(path)
+                .map_err(|e| WindFileError::Io { path: source.clone(), message: e.to_string() })?;
+            return Err(WindFileError::Zip { path: source.clone(), member: zip_data_member(&bytes) });
+        }
+        WindFormat::NetCdf3 | WindFormat::NetCdf4 => read_era5_path_with(path, &gridded(site)?, options)?,
+        WindFormat::Grib => read_grib_path(path, &gridded(site)?, options)?,
+    };
+    let mut comments = vec![format!("ERA5 pressure levels ({}, {}) from {source}", read.info.format, read.info.layout)];
+    comments.extend(read.notices.iter().map(|n| format!("notice: {n}")));
+    Ok(WindRead { series: read.series, comments, info: Some(read.info) })
+}
+
+/// Reads the series in `path` (CSV, NetCDF or GRIB at `site`), with the comment lines.
 pub fn read_wind_series(path: &Path, site: Option<&Era5Site>) -> Result<(WindSeries, Vec<String>), WindFileError> {
-    if is_netcdf(path) {
-        let site = site.ok_or_else(|| WindFileError::NoSite(path.display().to_string()))?;
-        Ok((read_era5_path(path, site)?, vec![format!("ERA5 pressure levels from {}", path.display())]))
-    } else {
-        Ok(read_wind_csv_path(path)?)
+    let read = read_wind_file(path, site, &Era5Options::default())?;
+    Ok((read.series, read.comments))
+}
+
+/// The member of a zip archive that looks like the data (a NetCDF or GRIB name, else the
+/// largest), named for the error message.
+pub fn zip_data_member(bytes: &[u8]) -> String {
+    let u16_at = |i: usize| bytes.get(i..i + 2).map(|b| u16::from_le_bytes([b[0], b[1]]) as usize);
+    let u32_at = |i: usize| bytes.get(i..i + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+    // (name, uncompressed size) from the central directory.
+    let mut members: Vec<(String, usize)> = Vec::new();
+    if let Some(end) = bytes.windows(4).rposition(|w| w == [b'P', b'K', 5, 6]) {
+        let (count, mut at) = (u16_at(end + 10).unwrap_or(0), u32_at(end + 16).unwrap_or(usize::MAX));
+        for _ in 0..count {
+            if bytes.get(at..at + 4) != Some(&[b'P', b'K', 1, 2][..]) {
+                break;
+            }
+            let (Some(size), Some(n), Some(extra), Some(comment)) =
+                (u32_at(at + 24), u16_at(at + 28), u16_at(at + 30), u16_at(at + 32))
+            else {
+                break;
+            };
+            let Some(name) = bytes.get(at + 46..at + 46 + n) else { break };
+            members.push((String::from_utf8_lossy(name).into_owned(), size));
+            at += 46 + n + extra + comment;
+        }
+    }
+    let data_like = |n: &str| {
+        let n = n.to_ascii_lowercase();
+        [".nc", ".nc4", ".netcdf", ".grib", ".grb", ".grib1", ".grib2", ".grb2"].iter().any(|e| n.ends_with(e))
+    };
+    let mut data: Vec<&(String, usize)> = members.iter().filter(|m| data_like(&m.0)).collect();
+    if data.is_empty() {
+        data = members.iter().collect();
+    }
+    data.sort_by_key(|m| std::cmp::Reverse(m.1));
+    match (data.first(), members.len()) {
+        (Some(m), 1) => format!("its only member `{}`", m.0),
+        (Some(m), n) => format!("its member `{}` (the largest data-like of {n} members)", m.0),
+        (None, _) => "the NetCDF or GRIB file inside".to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_by_magic() {
+        assert_eq!(format_of(b"CDF\x01\0\0"), WindFormat::NetCdf3);
+        assert_eq!(format_of(b"CDF\x02\0\0"), WindFormat::NetCdf3);
+        assert_eq!(format_of(b"\x89HDF\r\n\x1a\n"), WindFormat::NetCdf4);
+        assert_eq!(format_of(b"GRIB\0\0\0\x01"), WindFormat::Grib);
+        assert_eq!(format_of(b"PK\x03\x04"), WindFormat::Zip);
+        assert_eq!(format_of(b"time,altitude_m"), WindFormat::Csv);
+        assert_eq!(format_of(b""), WindFormat::Csv);
     }
 }
