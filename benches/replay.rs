@@ -36,7 +36,7 @@ fn bench_replay(c: &mut Criterion) {
         system: flight.system,
         ground_altitude_m: scenario.site.ground_altitude_m,
         design_safety_factor: flight.design_safety_factor,
-        theta_warning_deg: 10.0,
+        events: scenario.events,
     };
     let month = read_wind_csv_path(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv")).unwrap().0;
     let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap().envelope;

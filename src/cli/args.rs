@@ -134,9 +134,10 @@ pub struct ReplayArgs {
     /// No helium leakage.
     #[arg(long)]
     pub no_leak: bool,
-    /// Log θ(h_gnd) below this as an event, degrees.
-    #[arg(long, default_value_t = 10.0, value_name = "DEG")]
-    pub theta_warning_deg: f64,
+    /// Log θ(h_gnd) below this as an event, degrees (default: the scenario's
+    /// `events.theta_warning_deg`, else 10).
+    #[arg(long, value_name = "DEG")]
+    pub theta_warning_deg: Option<f64>,
 }
 
 /// `launch`.

@@ -99,7 +99,14 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor,
-        theta_warning_deg: args.theta_warning_deg,
+        events: {
+            let mut events = scenario.events;
+            if let Some(theta) = args.theta_warning_deg {
+                anyhow::ensure!((0.0..=90.0).contains(&theta), "--theta-warning-deg {theta}: must be within [0, 90]");
+                events.theta_warning_deg = theta;
+            }
+            events
+        },
     };
     let file = File::create(&output).with_context(|| format!("{}: cannot create", output.display()))?;
     let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;

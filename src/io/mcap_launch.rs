@@ -3,7 +3,11 @@
 //! Each screened profile's ascent is logged from its valid time on, one step per second of log
 //! time (so consecutive profiles, hours apart, never overlap): `/launch/scene`
 //! (`foxglove.SceneUpdate`, the tether and the slack balloons as they rise), `/launch/state`
-//! (JSON: the step's top altitude, tether length and tension against the allowable), and `/tf`.
+//! (JSON: the step's top altitude, tether length and tension against the allowable),
+//! `/launch/ascent` (JSON, one message at the start of each ascent: its whole tension against
+//! top-balloon altitude as arrays, for an X-Y plot of the current ascent), and `/tf`: world → site,
+//! and site → `ascent_view`, a frame at the middle of the winch-to-top-balloon segment that a 3D
+//! panel can follow as the system rises.
 
 use super::mcap_log::{
     encode, json_channel, open_writer, protobuf_channel, tether_scene, timestamp, to_json, unix_ns, write_message,
@@ -42,17 +46,39 @@ pub struct LaunchStepMessage {
     pub class: String,
 }
 
+/// One whole lift-off (`/launch/ascent`), logged at its start.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct LaunchAscentMessage {
+    /// Valid time of the profile, RFC 3339 UTC.
+    pub profile_time: String,
+    /// The class of the ascent.
+    pub class: String,
+    /// Top balloon altitude of each step, m.
+    pub top_altitude_m: Vec<f64>,
+    /// Largest tension of each step, kgf.
+    pub max_tension_kgf: Vec<f64>,
+    /// Allowable tension F_break/K_SF_design at each step (a constant, for a reference line), kgf.
+    pub allowable_tension_kgf: Vec<f64>,
+    /// Tether paid out at each step, m.
+    pub tether_length_m: Vec<f64>,
+}
+
+/// The frame a 3D panel follows during the ascent.
+pub const ASCENT_VIEW_FRAME: &str = "ascent_view";
+
 /// The launch MCAP writer.
 pub struct LaunchLog<W: Write + Seek> {
     writer: Writer<W>,
     scene: u16,
     state: u16,
+    ascent: u16,
     tf: u16,
     system: TetherSystem,
     ground_altitude_m: f64,
     allowable_tension_n: f64,
     design_safety_factor: f64,
     sequence: u32,
+    ascents: u32,
 }
 
 impl<W: Write + Seek> LaunchLog<W> {
@@ -67,18 +93,22 @@ impl<W: Write + Seek> LaunchLog<W> {
         let mut writer = open_writer(writer, metadata)?;
         let scene = protobuf_channel::<SceneUpdate, W>(&mut writer, "/launch/scene")?;
         let state = json_channel::<LaunchStepMessage, W>(&mut writer, "/launch/state", "stratotether.LaunchStep")?;
+        let ascent =
+            json_channel::<LaunchAscentMessage, W>(&mut writer, "/launch/ascent", "stratotether.LaunchAscent")?;
         let tf = protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?;
         let allowable_tension_n = system.tether.breaking_force_n / design_safety_factor;
         Ok(Self {
             writer,
             scene,
             state,
+            ascent,
             tf,
             system,
             ground_altitude_m,
             allowable_tension_n,
             design_safety_factor,
             sequence: 0,
+            ascents: 0,
         })
     }
 
@@ -90,6 +120,17 @@ impl<W: Write + Seek> LaunchLog<W> {
         class: LaunchClass,
     ) -> Result<(), McapLogError> {
         let start = unix_ns(time);
+        let allowable_kgf = self.allowable_tension_n / G;
+        let whole = LaunchAscentMessage {
+            profile_time: time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            class: class.name().into(),
+            top_altitude_m: ascent.steps.iter().map(|s| s.top_altitude_m).collect(),
+            max_tension_kgf: ascent.steps.iter().map(|s| s.max_tension_n / G).collect(),
+            allowable_tension_kgf: vec![allowable_kgf; ascent.steps.len()],
+            tether_length_m: ascent.steps.iter().map(|s| s.tether_length_m).collect(),
+        };
+        write_message(&mut self.writer, self.ascent, self.ascents, start, &to_json(&whole)?)?;
+        self.ascents += 1;
         for (k, step) in ascent.steps.iter().enumerate() {
             let ns = start + k as u64 * 1_000_000_000;
             let sequence = self.sequence;
@@ -114,14 +155,21 @@ impl<W: Write + Seek> LaunchLog<W> {
                 class: class.name().into(),
             };
             write_message(&mut self.writer, self.state, sequence, ns, &to_json(&message)?)?;
+            // The middle of the winch-to-top segment (the top's drift is known only when solved).
+            let (east, north) = step.solution.as_ref().map_or((0.0, 0.0), |s| (s.top_offset_m.x, s.top_offset_m.y));
+            let up = step.top_altitude_m - self.ground_altitude_m;
+            let frame = |parent: &str, child: &str, x: f64, y: f64, z: f64| FrameTransform {
+                timestamp: Some(timestamp(ns)),
+                parent_frame_id: parent.into(),
+                child_frame_id: child.into(),
+                translation: Some(Vector3 { x, y, z }),
+                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+            };
             let tf = FrameTransforms {
-                transforms: vec![FrameTransform {
-                    timestamp: Some(timestamp(ns)),
-                    parent_frame_id: WORLD_FRAME.into(),
-                    child_frame_id: SITE_FRAME.into(),
-                    translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.ground_altitude_m }),
-                    rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
-                }],
+                transforms: vec![
+                    frame(WORLD_FRAME, SITE_FRAME, 0.0, 0.0, self.ground_altitude_m),
+                    frame(SITE_FRAME, ASCENT_VIEW_FRAME, 0.5 * east, 0.5 * north, 0.5 * up),
+                ],
             };
             write_message(&mut self.writer, self.tf, sequence, ns, &encode(&tf)?)?;
         }

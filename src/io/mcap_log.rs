@@ -1,20 +1,27 @@
 //! The replay as an MCAP file for Foxglove, and the MCAP pieces the launch log shares.
 //!
 //! Channels (log time = publish time = the profile's valid time in Unix ns, sequence = instant
-//! index): `/mission/state` (JSON, every scalar, for the Plot panel), `/tether/scene`
-//! (`foxglove.SceneUpdate`: the tether as a line strip coloured by tension, both balloons as
-//! spheres of their real size, the winch), `/tf` (`foxglove.FrameTransforms`: world → site),
-//! `/tether/profile` and `/wind/profile` (JSON arrays), `/events` (`foxglove.Log`: failures,
-//! K_SF below design, θ(h_gnd) below a threshold). A metadata record carries the provenance.
+//! index): `/mission/state` (JSON, every scalar and the event thresholds, for the Plot panel),
+//! `/tether/scene` (`foxglove.SceneUpdate`: the tether as a line strip coloured by tension on the
+//! scale of [`tension_color`], both balloons as spheres of their real size with a label giving
+//! altitude and tension, the winch), `/tf` (`foxglove.FrameTransforms`: world → site),
+//! `/tether/profile` and `/wind/profile` (JSON arrays), `/events` (`foxglove.Log`: a failed
+//! instant as an error; K_SF, θ(h_gnd) and winch speed against the scenario's `[events]`
+//! thresholds as warnings). A metadata record carries the provenance.
+//!
+//! The JSON Schemas are what Foxglove-family viewers parse (Lichtblick's and Foxglove Studio's
+//! `parseJsonSchema`): every property has one `type` (no unions, no `null`, no `$ref`), and a
+//! value that does not exist is left out of the message instead of being written as `null`.
 //! Chunks are zstd-compressed and the summary and indexes are written, so Foxglove seeks at once.
 //! The writer must be finished ([`McapLog::finish`]) to be readable: the CLI does so on Ctrl-C.
 
-use super::mission_state::{MissionState, TetherProfileMessage, WindProfileMessage};
+use super::mission_state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
 use crate::physics::wind::WindProfile;
+use crate::scenario::events::EventThresholds;
 use chrono::{DateTime, Utc};
 use foxglove::messages::{
     log, scene_entity_deletion, Color, CubePrimitive, FrameTransform, FrameTransforms, KeyValuePair, LinePrimitive,
@@ -61,13 +68,70 @@ pub fn open_writer<W: Write + Seek>(
     Ok(writer)
 }
 
-/// A JSON channel on `topic` whose schema is derived from `T`.
+/// The JSON Schema of `T` as the viewers read it: inlined (no `$ref`), and every optional value
+/// typed by what it is when present (`["number", "null"]` → `"number"`; it is not `required`),
+/// since absent values are left out of the messages ([`to_json`]).
+pub fn viewer_schema<T: JsonSchema>() -> serde_json::Value {
+    let settings = schemars::generate::SchemaSettings::draft2020_12().with(|s| {
+        s.inline_subschemas = true;
+        s.contract = schemars::generate::Contract::Serialize;
+    });
+    let mut schema = serde_json::Value::from(settings.into_generator().into_root_schema_for::<T>());
+    drop_null_types(&mut schema);
+    schema
+}
+
+/// Rewrites `type: [T, "null"]` as `type: T` and `anyOf: [S, {type: null}]` as `S`, everywhere.
+fn drop_null_types(schema: &mut serde_json::Value) {
+    use serde_json::Value;
+    let Value::Object(map) = schema else {
+        if let Value::Array(items) = schema {
+            items.iter_mut().for_each(drop_null_types);
+        }
+        return;
+    };
+    if let Some(Value::Array(types)) = map.get("type") {
+        let kept: Vec<Value> = types.iter().filter(|t| t.as_str() != Some("null")).cloned().collect();
+        let single = if kept.len() == 1 { kept[0].clone() } else { Value::Array(kept) };
+        map.insert("type".into(), single);
+    }
+    let is_null = |v: &Value| v.get("type").and_then(Value::as_str) == Some("null");
+    for key in ["anyOf", "oneOf"] {
+        if let Some(Value::Array(alternatives)) = map.get(key) {
+            let kept: Vec<Value> = alternatives.iter().filter(|a| !is_null(a)).cloned().collect();
+            if kept.len() == 1 && kept.len() < alternatives.len() {
+                map.remove(key);
+                if let Value::Object(only) = &kept[0] {
+                    for (k, v) in only {
+                        map.entry(k.clone()).or_insert_with(|| v.clone());
+                    }
+                }
+            }
+        }
+    }
+    map.values_mut().for_each(drop_null_types);
+}
+
+/// `value` without its `null` members, at any depth (array items stay where they are).
+fn strip_nulls(value: &mut serde_json::Value) {
+    use serde_json::Value;
+    match value {
+        Value::Object(map) => {
+            map.retain(|_, v| !v.is_null());
+            map.values_mut().for_each(strip_nulls);
+        }
+        Value::Array(items) => items.iter_mut().for_each(strip_nulls),
+        _ => {}
+    }
+}
+
+/// A JSON channel on `topic` whose schema is [`viewer_schema`] of `T`.
 pub fn json_channel<T: JsonSchema, W: Write + Seek>(
     writer: &mut Writer<W>,
     topic: &str,
     schema_name: &str,
 ) -> Result<u16, McapLogError> {
-    let schema = serde_json::to_vec(&schemars::schema_for!(T)).map_err(|e| McapLogError::Encode(e.to_string()))?;
+    let schema = serde_json::to_vec(&viewer_schema::<T>()).map_err(|e| McapLogError::Encode(e.to_string()))?;
     let id = writer.add_schema(schema_name, "jsonschema", &schema)?;
     Ok(writer.add_channel(id, topic, "json", &BTreeMap::new())?)
 }
@@ -91,9 +155,13 @@ pub fn write_message<W: Write + Seek>(
     Ok(writer.write_to_known_channel(&header, data)?)
 }
 
-/// Serialises `value` as JSON for a JSON channel.
+/// Serialises `value` as JSON for a JSON channel, leaving out every `null` member (the schema
+/// of [`viewer_schema`] does not allow `null`).
 pub fn to_json(value: &impl Serialize) -> Result<Vec<u8>, McapLogError> {
-    serde_json::to_vec(value).map_err(|e| McapLogError::Encode(e.to_string()))
+    let encode = |e: serde_json::Error| McapLogError::Encode(e.to_string());
+    let mut value = serde_json::to_value(value).map_err(encode)?;
+    strip_nulls(&mut value);
+    serde_json::to_vec(&value).map_err(encode)
 }
 
 /// Encodes a Foxglove message as protobuf.
@@ -117,13 +185,37 @@ fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
     Color { r, g, b, a }
 }
 
-/// Blue (slack) through green to red (at or over the allowed tension), by `fraction` of it.
-fn tension_color(fraction: f64) -> Color {
-    let f = ((fraction - 0.5) / 0.6).clamp(0.0, 1.0);
-    if f < 0.5 {
-        color(0.1, 0.3 + 1.2 * f, 1.0 - 1.6 * f, 1.0)
-    } else {
-        color(0.1 + 1.8 * (f - 0.5), 0.9 - 1.6 * (f - 0.5), 0.2, 1.0)
+/// The tether's colour scale: (fraction of the allowable tension F_break/K_SF_design, r, g, b),
+/// linear between stops, clamped outside: blue up to 50 %, green at 75 %, yellow at 90 %, red at
+/// and above 100 % (the README states the same).
+pub const TENSION_COLOUR_STOPS: [(f64, f64, f64, f64); 4] =
+    [(0.5, 0.1, 0.3, 1.0), (0.75, 0.1, 0.85, 0.2), (0.9, 1.0, 0.9, 0.1), (1.0, 1.0, 0.1, 0.1)];
+
+/// The colour of a tether node at `fraction` of the allowable tension, on [`TENSION_COLOUR_STOPS`].
+pub fn tension_color(fraction: f64) -> Color {
+    let stops = &TENSION_COLOUR_STOPS;
+    let (first, last) = (stops[0], stops[stops.len() - 1]);
+    if !(fraction > first.0) {
+        return color(first.1, first.2, first.3, 1.0);
+    }
+    if fraction >= last.0 {
+        return color(last.1, last.2, last.3, 1.0);
+    }
+    let k = stops.windows(2).position(|w| fraction < w[1].0).unwrap_or(stops.len() - 2);
+    let (a, b) = (stops[k], stops[k + 1]);
+    let t = (fraction - a.0) / (b.0 - a.0);
+    color(a.1 + t * (b.1 - a.1), a.2 + t * (b.2 - a.2), a.3 + t * (b.3 - a.3), 1.0)
+}
+
+/// A scale-invariant label `text` at `(x, y, z)` in the site frame.
+fn label(text: String, x: f64, y: f64, z: f64) -> TextPrimitive {
+    TextPrimitive {
+        pose: Some(pose(x, y, z)),
+        billboard: true,
+        font_size: 14.0,
+        scale_invariant: true,
+        color: Some(color(1.0, 1.0, 0.85, 1.0)),
+        text,
     }
 }
 
@@ -190,24 +282,42 @@ pub fn tether_scene(
     tether
         .metadata
         .push(KeyValuePair { key: "max_tension_kgf".into(), value: format!("{:.1}", solution.max_tension_n / G) });
-    let balloon = |id: &str, gas_volume_m3: f64, x: f64, y: f64, z: f64| {
+    tether.metadata.push(KeyValuePair {
+        key: "colour_scale".into(),
+        value: format!(
+            "fraction of the allowable {:.0} kgf: blue <= 50 %, green 75 %, yellow 90 %, red >= 100 %",
+            allowed_n / G
+        ),
+    });
+    // Tension where the tether meets a balloon: at the node nearest to its altitude.
+    let tension_at_kgf = |altitude_m: f64| {
+        let nearest = solution.nodes.iter().min_by(|a, b| {
+            (a.position_enu_m.z - altitude_m).abs().total_cmp(&(b.position_enu_m.z - altitude_m).abs())
+        });
+        nearest.map_or(0.0, |n| n.tension_n.norm() / G)
+    };
+    let balloon = |id: &str, name: &str, gas_volume_m3: f64, x: f64, y: f64, altitude_m: f64| {
         let d = diameter_m(gas_volume_m3);
+        let z = altitude_m - ground_altitude_m;
         let mut e = entity(id, ns);
         e.spheres.push(SpherePrimitive {
             pose: Some(pose(x, y, z + 0.3 * d)),
             size: Some(Vector3 { x: d, y: d, z: 0.6 * d }),
             color: Some(color(0.95, 0.95, 0.9, 0.9)),
         });
+        let text = format!("{name} {:.0} m, {:.0} kgf", altitude_m, tension_at_kgf(altitude_m));
+        e.texts.push(label(text, x, y, z + d));
         e
     };
     let top = &solution.top_offset_m;
-    let top_z = solution.top_altitude_m - ground_altitude_m;
-    let mut entities = vec![winch, balloon("top_balloon", solution.top_load.gas_volume_m3, top.x, top.y, top_z)];
+    let top_balloon =
+        balloon("top_balloon", "top", solution.top_load.gas_volume_m3, top.x, top.y, solution.top_altitude_m);
+    let mut entities = vec![winch, top_balloon];
     let mut deletions = vec![delete("status")];
     match (&solution.middle, system.middle.is_some()) {
         (Some(m), _) => {
-            let z = m.altitude_m - ground_altitude_m;
-            entities.push(balloon("middle_balloon", m.load.gas_volume_m3, m.offset_m.x, m.offset_m.y, z));
+            let (x, y) = (m.offset_m.x, m.offset_m.y);
+            entities.push(balloon("middle_balloon", "middle", m.load.gas_volume_m3, x, y, m.altitude_m));
         }
         (None, true) => deletions.push(delete("middle_balloon")),
         (None, false) => {}
@@ -235,10 +345,10 @@ pub struct McapInfo {
     pub system: TetherSystem,
     /// Winch altitude, m (the site frame's origin).
     pub ground_altitude_m: f64,
-    /// K_SF the system was designed for: lower values are logged as events.
+    /// K_SF the system was designed for (the tension colour scale's allowable, a plot's reference).
     pub design_safety_factor: Option<f64>,
-    /// θ(h_gnd) below this is logged as an event, degrees.
-    pub theta_warning_deg: f64,
+    /// What is logged on `/events` (the scenario's `[events]`).
+    pub events: EventThresholds,
 }
 
 impl McapInfo {
@@ -278,7 +388,7 @@ impl<W: Write + Seek> McapLog<W> {
     pub fn new(writer: W, info: McapInfo) -> Result<Self, McapLogError> {
         let mut writer = open_writer(writer, info.metadata())?;
         let channels = Channels {
-            state: json_channel::<MissionState, W>(&mut writer, "/mission/state", "stratotether.MissionState")?,
+            state: json_channel::<MissionStateMessage, W>(&mut writer, "/mission/state", "stratotether.MissionState")?,
             profile: json_channel::<TetherProfileMessage, W>(
                 &mut writer,
                 "/tether/profile",
@@ -302,7 +412,8 @@ impl<W: Write + Seek> McapLog<W> {
     pub fn write_instant(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), McapLogError> {
         let ns = unix_ns(record.time);
         let sequence = record.index as u32;
-        self.write(self.channels.state, sequence, ns, &to_json(&MissionState::new(record))?)?;
+        let state = MissionStateMessage::new(record, self.info.design_safety_factor, &self.info.events);
+        self.write(self.channels.state, sequence, ns, &to_json(&state)?)?;
         let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
         let info = &self.info;
         let scene =
@@ -342,16 +453,25 @@ impl<W: Write + Seek> McapLog<W> {
         if let Some(f) = record.failure() {
             events.push((log::Level::Error, format!("{time}: cannot hold: {f}")));
         }
+        let limits = &self.info.events;
         if let Some(s) = record.solution() {
-            if let Some(design) = self.info.design_safety_factor {
-                if s.safety_factor() < design {
-                    let message = format!("{time}: K_SF {:.3} below the design {design}", s.safety_factor());
+            if let Some(warning) = limits.ksf_warning {
+                if s.safety_factor() < warning {
+                    let design = self.info.design_safety_factor.map_or(String::new(), |d| format!(", design {d}"));
+                    let message = format!("{time}: K_SF {:.3} under the warning {warning}{design}", s.safety_factor());
                     events.push((log::Level::Warning, message));
                 }
             }
-            if s.ground_angle_deg() < self.info.theta_warning_deg {
+            if s.ground_angle_deg() < limits.theta_warning_deg {
                 let message =
-                    format!("{time}: θ(h_gnd) {:.1}° below {}°", s.ground_angle_deg(), self.info.theta_warning_deg);
+                    format!("{time}: θ(h_gnd) {:.1}° under the warning {}°", s.ground_angle_deg(), limits.theta_warning_deg);
+                events.push((log::Level::Warning, message));
+            }
+        }
+        if let (Some(rate), Some(limit)) = (record.payout_rate_m_per_h, limits.max_winch_rate_m_per_h) {
+            if rate.abs() > limit {
+                let way = if rate > 0.0 { "paying out" } else { "reeling in" };
+                let message = format!("{time}: winch {way} at {:.0} m/h, above the limit {limit} m/h", rate.abs());
                 events.push((log::Level::Warning, message));
             }
         }

@@ -1,10 +1,14 @@
 //! The flat, unit-suffixed view of one replay instant and of its profiles, shared by the MCAP
-//! JSON channels, the CSV log and `--format json`: absent values are `null` (an empty CSV
-//! cell), never NaN. Their JSON Schemas are derived from these types.
+//! JSON channels, the CSV log and `--format json`. An absent value (a failed instant has no
+//! tension, the first instant no winch rate) is never NaN: it is an empty CSV cell, `null` in
+//! `--format json`, and left out of the MCAP JSON messages, whose JSON Schemas (derived from these
+//! types by [`crate::io::mcap_log::viewer_schema`]) give every field a single type, as the
+//! Foxglove-family viewers require.
 
 use crate::mission::replay::InstantRecord;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::wind::{wind_direction_deg, WindProfile};
+use crate::scenario::events::EventThresholds;
 use chrono::SecondsFormat;
 use schemars::JsonSchema;
 use serde::Serialize;
@@ -109,6 +113,44 @@ impl MissionState {
     }
 }
 
+/// `/mission/state` in the MCAP log: the instant's [`MissionState`] and, for the viewer's plots,
+/// the winch speed and the operator's thresholds (constants of the run, so that a plot can draw
+/// them as reference lines beside the value).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct MissionStateMessage {
+    /// The instant's scalars.
+    #[serde(flatten)]
+    pub state: MissionState,
+    /// Winch speed |pay-out rate| since the previous instant, m/h.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub winch_speed_m_per_h: Option<f64>,
+    /// K_SF the system was designed for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ksf_design: Option<f64>,
+    /// K_SF under this is an event.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ksf_warning: Option<f64>,
+    /// θ(h_gnd) under this is an event, degrees.
+    pub theta_warning_deg: f64,
+    /// A winch speed above this is an event, m/h.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_winch_rate_m_per_h: Option<f64>,
+}
+
+impl MissionStateMessage {
+    /// The message of `record` with the run's `design_ksf` and event `thresholds`.
+    pub fn new(record: &InstantRecord, design_ksf: Option<f64>, thresholds: &EventThresholds) -> Self {
+        Self {
+            state: MissionState::new(record),
+            winch_speed_m_per_h: record.payout_rate_m_per_h.map(f64::abs),
+            ksf_design: design_ksf,
+            ksf_warning: thresholds.ksf_warning,
+            theta_warning_deg: thresholds.theta_warning_deg,
+            max_winch_rate_m_per_h: thresholds.max_winch_rate_m_per_h,
+        }
+    }
+}
+
 /// The tether profile of one instant as arrays (`/tether/profile`), for X-Y plots.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct TetherProfileMessage {
@@ -162,8 +204,10 @@ pub struct WindProfileMessage {
     /// Meteorological direction (FROM), degrees.
     pub direction_deg: Vec<f64>,
     /// Air temperature, K, if the profile has it.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub temperature_k: Option<Vec<f64>>,
     /// Air pressure, Pa, if the profile has it.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub pressure_pa: Option<Vec<f64>>,
 }
 

@@ -115,6 +115,8 @@ pub struct Scenario {
     pub design: Option<DesignSpec>,
     /// θ(h_gnd) defining max K_SF, degrees.
     pub max_ksf_ground_angle_deg: f64,
+    /// What the replay flags on `/events` (`[events]`).
+    pub events: super::events::EventThresholds,
 }
 
 struct Checker<'a> {
@@ -291,6 +293,11 @@ impl Scenario {
             });
         }
 
+        let events = super::events::EventThresholds::from_section(
+            file.events.as_ref(),
+            flight.as_ref().and_then(|f| f.design_safety_factor),
+            path,
+        )?;
         let base = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             path: path.to_path_buf(),
@@ -312,6 +319,7 @@ impl Scenario {
             flight,
             design,
             max_ksf_ground_angle_deg,
+            events,
         })
     }
 

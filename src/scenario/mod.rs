@@ -1,4 +1,5 @@
 //! Scenario files: TOML with unit-suffixed keys, validated into domain values.
 
+pub mod events;
 pub mod load;
 pub mod schema;

@@ -38,6 +38,9 @@ pub struct ScenarioFile {
     /// Inputs of the design method.
     #[serde(default)]
     pub design: Option<DesignSection>,
+    /// Thresholds of the replay's operator events (`/events`).
+    #[serde(default)]
+    pub events: Option<super::events::EventsSection>,
 }
 
 /// `[site]`.

@@ -56,7 +56,7 @@ fn run(
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor: design,
-        theta_warning_deg: 10.0,
+        events: stratotether::scenario::events::EventThresholds { ksf_warning: design, ..Default::default() },
     };
     let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap();
     let mut keep = Keep(Vec::new());
