@@ -4,6 +4,7 @@ mod cli;
 mod common;
 mod invariants;
 mod launch;
+mod layouts;
 mod limits;
 mod reference;
 mod replay;
