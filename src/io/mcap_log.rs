@@ -291,9 +291,10 @@ pub fn tether_scene(
     });
     // Tension where the tether meets a balloon: at the node nearest to its altitude.
     let tension_at_kgf = |altitude_m: f64| {
-        let nearest = solution.nodes.iter().min_by(|a, b| {
-            (a.position_enu_m.z - altitude_m).abs().total_cmp(&(b.position_enu_m.z - altitude_m).abs())
-        });
+        let nearest = solution
+            .nodes
+            .iter()
+            .min_by(|a, b| (a.position_enu_m.z - altitude_m).abs().total_cmp(&(b.position_enu_m.z - altitude_m).abs()));
         nearest.map_or(0.0, |n| n.tension_n.norm() / G)
     };
     let balloon = |id: &str, name: &str, gas_volume_m3: f64, x: f64, y: f64, altitude_m: f64| {
@@ -463,8 +464,11 @@ impl<W: Write + Seek> McapLog<W> {
                 }
             }
             if s.ground_angle_deg() < limits.theta_warning_deg {
-                let message =
-                    format!("{time}: θ(h_gnd) {:.1}° under the warning {}°", s.ground_angle_deg(), limits.theta_warning_deg);
+                let message = format!(
+                    "{time}: θ(h_gnd) {:.1}° under the warning {}°",
+                    s.ground_angle_deg(),
+                    limits.theta_warning_deg
+                );
                 events.push((log::Level::Warning, message));
             }
         }

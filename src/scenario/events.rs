@@ -63,7 +63,9 @@ impl EventThresholds {
         };
         let section = section.cloned().unwrap_or_default();
         let ksf_warning = match section.ksf_warning {
-            Some(k) if !(k.is_finite() && k > 0.0) => return Err(invalid("ksf_warning", k, "must be a finite number > 0")),
+            Some(k) if !(k.is_finite() && k > 0.0) => {
+                return Err(invalid("ksf_warning", k, "must be a finite number > 0"))
+            }
             Some(k) => Some(k),
             None => design_safety_factor,
         };
@@ -89,7 +91,11 @@ mod tests {
         let p = Path::new("s.toml");
         let d = EventThresholds::from_section(None, Some(3.1), p).unwrap();
         assert_eq!(d, EventThresholds { ksf_warning: Some(3.1), ..EventThresholds::default() });
-        let s = EventsSection { ksf_warning: Some(3.2), theta_warning_deg: Some(28.7), max_winch_rate_m_per_h: Some(500.0) };
+        let s = EventsSection {
+            ksf_warning: Some(3.2),
+            theta_warning_deg: Some(28.7),
+            max_winch_rate_m_per_h: Some(500.0),
+        };
         let t = EventThresholds::from_section(Some(&s), Some(3.1), p).unwrap();
         assert_eq!((t.ksf_warning, t.theta_warning_deg, t.max_winch_rate_m_per_h), (Some(3.2), 28.7, Some(500.0)));
         let bad = EventsSection { theta_warning_deg: Some(95.0), ..EventsSection::default() };

@@ -117,7 +117,8 @@ fn logs() -> &'static Logs {
     static LOGS: std::sync::OnceLock<Logs> = std::sync::OnceLock::new();
     LOGS.get_or_init(|| {
         let dir = scratch("layouts");
-        let logs = Logs { t1: dir.join("t1.mcap"), undersized: dir.join("undersized.mcap"), launch: dir.join("launch.mcap") };
+        let logs =
+            Logs { t1: dir.join("t1.mcap"), undersized: dir.join("undersized.mcap"), launch: dir.join("launch.mcap") };
         for (scenario, out) in [("scenarios/t1.toml", &logs.t1), ("scenarios/t1-undersized.toml", &logs.undersized)] {
             let o = stratotether(&["replay", scenario, "-o", out.to_str().unwrap(), "--quiet"]);
             assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -351,8 +352,11 @@ fn check_layout(file: &str, path: &Path) -> (usize, usize) {
                     assert!(sliced && topic == x_topic, "{file}: {y} against {x}");
                     let mut non_empty = 0;
                     for m in &messages {
-                        let xs = field(m, &x_fields).and_then(Value::as_array).unwrap_or_else(|| panic!("{x}: not an array"));
-                        let vs = field(m, &fields).and_then(Value::as_array).unwrap_or_else(|| panic!("{y}: not an array"));
+                        let xs = field(m, &x_fields)
+                            .and_then(Value::as_array)
+                            .unwrap_or_else(|| panic!("{x}: not an array"));
+                        let vs =
+                            field(m, &fields).and_then(Value::as_array).unwrap_or_else(|| panic!("{y}: not an array"));
                         assert_eq!(xs.len(), vs.len(), "{file}: {y} against {x}: one y per x");
                         assert!(xs.iter().chain(vs).all(Value::is_number), "{file}: {y}: numbers");
                         non_empty += usize::from(xs.len() > 1);
@@ -401,10 +405,8 @@ fn every_panel_of_every_layout_reads_fields_the_logs_write() {
     }
     // The bundled month flags what an operator wants to see.
     let events = &read_log(&l.t1)["/events"].messages;
-    let texts: Vec<String> = events
-        .iter()
-        .map(|(_, d)| foxglove::messages::Log::decode(&d[..]).unwrap().message)
-        .collect();
+    let texts: Vec<String> =
+        events.iter().map(|(_, d)| foxglove::messages::Log::decode(&d[..]).unwrap().message).collect();
     for kind in ["K_SF", "θ(h_gnd)", "winch"] {
         assert!(texts.iter().any(|t| t.contains(kind)), "no {kind} event: {texts:?}");
     }
@@ -425,14 +427,12 @@ fn every_panel_of_every_layout_reads_fields_the_logs_write() {
 fn project(camera: &Camera, target: [f64; 3], p: [f64; 3]) -> (f64, f64) {
     let (phi, theta) = (camera.phi_deg.to_radians(), camera.theta_offset_deg.to_radians());
     let d = camera.distance;
-    let eye = [
-        target[0] - d * phi.sin() * theta.sin(),
-        target[1] - d * phi.sin() * theta.cos(),
-        target[2] + d * phi.cos(),
-    ];
+    let eye =
+        [target[0] - d * phi.sin() * theta.sin(), target[1] - d * phi.sin() * theta.cos(), target[2] + d * phi.cos()];
     let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let cross =
+        |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
     let unit = |a: [f64; 3]| {
         let n = dot(a, a).sqrt();
         [a[0] / n, a[1] / n, a[2] / n]
