@@ -84,8 +84,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output("--csv", csv);
     }
     plan.check()?;
-    if !(args.theta_warning_deg.is_finite() && (0.0..=90.0).contains(&args.theta_warning_deg)) {
-        bail!("--theta-warning-deg {}: must be an angle from 0 to 90°", args.theta_warning_deg);
+    if let Some(theta) = args.theta_warning_deg {
+        if !(theta.is_finite() && (0.0..=90.0).contains(&theta)) {
+            bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
+        }
     }
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
@@ -111,7 +113,6 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         events: {
             let mut events = scenario.events;
             if let Some(theta) = args.theta_warning_deg {
-                anyhow::ensure!((0.0..=90.0).contains(&theta), "--theta-warning-deg {theta}: must be within [0, 90]");
                 events.theta_warning_deg = theta;
             }
             events
