@@ -5,6 +5,7 @@ mod common;
 mod fuzz;
 mod invariants;
 mod launch;
+mod layouts;
 mod limits;
 mod reference;
 mod replay;
