@@ -5,7 +5,8 @@
 //! Zhang et al., *Tandem, long-duration, ultra-high-altitude tethered balloon and its system
 //! characteristics*, as specified in `MODEL.md`: [`physics`] is the pure model (atmosphere,
 //! wind, balloons, tether, static solve), [`design`] the constant-K_SF design method, and the
-//! scenario and file formats sit at the edges.
+//! scenario and file formats sit at the edges. [`prelude`] re-exports the common types and entry
+//! points; `examples/` shows them at work.
 #![warn(missing_docs)]
 
 pub mod design;
@@ -14,6 +15,7 @@ pub mod launch;
 pub mod mission;
 pub mod numerics;
 pub mod physics;
+pub mod prelude;
 pub mod report;
 pub mod scenario;
 pub mod weather;
