@@ -2,7 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use stratotether::physics::wind::WindProfile;
 
 /// A bar over `total` items labelled `what`.
@@ -24,6 +24,11 @@ pub struct ProgressObserver(pub ProgressBar);
 impl ReplayObserver for ProgressObserver {
     fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
         self.0.inc(1);
+        Ok(())
+    }
+
+    fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        self.0.finish_and_clear();
         Ok(())
     }
 }

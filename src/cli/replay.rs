@@ -102,7 +102,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         theta_warning_deg: args.theta_warning_deg,
     };
     let file = File::create(&output).with_context(|| format!("{}: cannot create", output.display()))?;
-    let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;
+    // Unbuffered: the MCAP writer sends whole chunks, and its finish hook leaves nothing behind.
+    let mut mcap = McapLog::new(file, info).with_context(|| format!("{}", output.display()))?;
     let mut csv = match &args.csv {
         Some(path) => Some(ReplayCsv::new(BufWriter::new(
             File::create(path).with_context(|| format!("{}: cannot create", path.display()))?,
@@ -122,13 +123,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         }
         replay(&mission, &series, &settings, &mut observers, &stop)
     };
-    progress.0.finish_and_clear();
-    // Whatever happened, finish the files: every delivered instant stays readable.
+    // Whatever happened, the sinks finished themselves: every delivered instant stays readable.
     let messages = mcap.messages();
-    mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
-    if let Some(csv) = csv.as_mut() {
-        csv.flush().context("cannot flush the CSV file")?;
-    }
     let summary = result?;
 
     let report = SummaryJson {

@@ -10,7 +10,7 @@
 //! The writer must be finished ([`McapLog::finish`]) to be readable: the CLI does so on Ctrl-C.
 
 use super::mission_state::{MissionState, TetherProfileMessage, WindProfileMessage};
-use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
@@ -363,7 +363,8 @@ impl<W: Write + Seek> McapLog<W> {
         self.messages
     }
 
-    /// Writes the summary, indexes and footer; the file is complete after this.
+    /// Writes the summary, indexes and footer (unless the replay's finish hook did) and hands back
+    /// the writer; the file is complete after this.
     pub fn finish(mut self) -> Result<W, McapLogError> {
         self.writer.finish()?;
         Ok(self.writer.into_inner())
@@ -373,5 +374,14 @@ impl<W: Write + Seek> McapLog<W> {
 impl<W: Write + Seek> ReplayObserver for McapLog<W> {
     fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError> {
         Ok(self.write_instant(record, wind)?)
+    }
+
+    /// Writes the last chunk, then the summary, indexes and footer, whether the replay completed,
+    /// was stopped or failed: every delivered instant stays readable. [`McapLog::finish`] after
+    /// this only hands back the writer.
+    fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        self.writer.flush()?;
+        self.writer.finish()?;
+        Ok(())
     }
 }

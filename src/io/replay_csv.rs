@@ -1,8 +1,9 @@
 //! The replay as CSV: one row per instant with every scalar of `/mission/state` (empty cells
-//! where a value does not exist), for spreadsheets.
+//! where a value does not exist), for spreadsheets. As a replay observer it flushes itself when
+//! the replay finishes.
 
 use super::mission_state::MissionState;
-use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::wind::WindProfile;
 use std::io::Write;
 
@@ -27,5 +28,10 @@ impl<W: Write> ReplayObserver for ReplayCsv<W> {
     fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
         self.writer.serialize(MissionState::new(record))?;
         Ok(())
+    }
+
+    /// Flushes every row, whether the replay completed, was stopped or failed.
+    fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        Ok(self.writer.flush()?)
     }
 }

@@ -99,10 +99,44 @@ impl InstantRecord {
 /// An observer's error, boxed: the driver only passes it on.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
 
-/// Receives every record, in time order, with the wind profile it was solved in.
+/// Observes a replay from outside (argmin's observer seam): `start` once before the first
+/// record, `record` for every record in time order with the wind profile it was solved in, and
+/// `finish` once at the end — after the last record, after an interruption, and also when the
+/// run failed — so that a sink completes its file itself. `start` and `finish` default to doing
+/// nothing.
+///
+/// # Example
+/// ```
+/// use stratotether::prelude::*;
+///
+/// /// Counts the instants the system held.
+/// #[derive(Default)]
+/// struct Held(usize);
+///
+/// impl ReplayObserver for Held {
+///     fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+///         self.0 += usize::from(record.solution().is_some());
+///         Ok(())
+///     }
+/// }
+/// # let _ = Held::default();
+/// ```
 pub trait ReplayObserver {
+    /// Before the first record, with the series about to be replayed.
+    fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
+        let _ = series;
+        Ok(())
+    }
+
     /// One more record.
     fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError>;
+
+    /// After the last delivered record: the summary of the run, or `None` when it failed (the
+    /// records before the failure were delivered).
+    fn finish(&mut self, summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        let _ = summary;
+        Ok(())
+    }
 }
 
 /// Why a replay could not run or stopped.
@@ -179,8 +213,48 @@ pub struct ReplaySummary {
 }
 
 /// Replays `mission` over `series`, delivering each record to every observer in time order.
-/// Setting `stop` ends the run after the current batch.
+/// Setting `stop` ends the run after the current batch. Every observer is started before the
+/// first instant and finished at the end, whether the run completed, was stopped or failed.
+///
+/// # Example
+/// ```
+/// use std::sync::atomic::AtomicBool;
+/// use stratotether::prelude::*;
+///
+/// let scenario = Scenario::load("scenarios/t1.toml".as_ref())?;
+/// let mission = scenario.mission()?;
+/// let (month, _notices) = read_wind_series("scenarios/wind/siziwangqi-2019-07-synthetic.csv".as_ref(), None)?;
+/// let first_day = month.between(None, Some(month.start() + chrono::TimeDelta::hours(18)))?;
+/// let summary = replay(&mission, &first_day, &ReplaySettings::default(), &mut [], &AtomicBool::new(false))?;
+/// assert_eq!(summary.delivered, 4);
+/// assert!(summary.failed.is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn replay(
+    mission: &Mission,
+    series: &WindSeries,
+    settings: &ReplaySettings,
+    observers: &mut [&mut dyn ReplayObserver],
+    stop: &AtomicBool,
+) -> Result<ReplaySummary, ReplayError> {
+    for observer in observers.iter_mut() {
+        observer.start(series).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
+    }
+    let result = replay_records(mission, series, settings, observers, stop);
+    // Finish every observer, even after a failure; the first error is the one reported.
+    let mut finished: Result<(), ReplayError> = Ok(());
+    for observer in observers.iter_mut() {
+        if let Err(error) = observer.finish(result.as_ref().ok()) {
+            let delivered = result.as_ref().map_or(0, |s| s.delivered);
+            finished = finished.and(Err(ReplayError::Observer { delivered, error }));
+        }
+    }
+    let summary = result?;
+    finished.map(|()| summary)
+}
+
+/// The driver loop: solves the instants batch by batch and delivers their records.
+fn replay_records(
     mission: &Mission,
     series: &WindSeries,
     settings: &ReplaySettings,
