@@ -14,6 +14,12 @@
 //! density law's seams), on the middle balloon's arc length, on the ground, and on T_z = 0.
 //! Between the balloons |T| falls by exactly λ·g·Δz (the drag is normal to the tether), so the
 //! tension maximum is at the top balloon or just below the middle one.
+//!
+//! The march itself is public ([`TetherMarch`]): start at the top balloon ([`start_load`]),
+//! advance to an altitude or an arc length ([`TetherMarch::run`], which says why it stopped:
+//! [`SegmentEnd`]), apply a point force ([`TetherMarch::attach`], [`TetherMarch::apply_force`]),
+//! and finish into a [`Solution`]. [`solve_equilibrium`] and the design method
+//! (`design::method`) are both written on it.
 
 use super::balloon::{Balloon, BalloonLoad};
 use super::environment::{Environment, Piece};
@@ -374,12 +380,9 @@ fn validate_inputs(system: &TetherSystem, top_altitude_m: f64, ground_altitude_m
     Ok(())
 }
 
-/// The top balloon's load at the start of the tether, or why there is no tether to integrate.
-pub(crate) fn start_load(
-    top: &Balloon,
-    environment: &Environment<'_>,
-    top_altitude_m: f64,
-) -> Result<BalloonLoad, Failure> {
+/// The top balloon's load at the start of the tether (T(0) = F(top), Eq. 13), or why there is
+/// no tether to integrate (the profile ends below the top, or the balloon does not lift).
+pub fn start_load(top: &Balloon, environment: &Environment<'_>, top_altitude_m: f64) -> Result<BalloonLoad, Failure> {
     let profile_top_m = environment.wind().top_altitude_m();
     let at_top = |reason| Failure { reason, altitude_m: top_altitude_m, arc_length_m: 0.0 };
     if top_altitude_m > profile_top_m * (1.0 + 1e-12) {
@@ -412,9 +415,10 @@ impl OdeSystem<6> for TetherOde<'_> {
     }
 }
 
-/// How a segment of the march ended.
+/// Why [`TetherMarch::run`] stopped (it stops at the first of its two limits; a failure is an
+/// `Err` instead).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum SegmentEnd {
+pub enum SegmentEnd {
     /// On the stop altitude.
     Altitude,
     /// On the stop arc length.
@@ -429,7 +433,41 @@ const KINK_AIM_FACTOR: f64 = 1.02;
 
 /// The integration of the tether from the top down, one segment at a time, so the design method
 /// can stop at the middle balloon's altitude and choose its volume before going on.
-pub(crate) struct TetherMarch<'a> {
+///
+/// The stepping API of the solve: [`new`](Self::new) at the top balloon, [`run`](Self::run) to
+/// an altitude or arc length, [`attach`](Self::attach) a balloon (or
+/// [`apply_force`](Self::apply_force) any point force) where the tether is, and
+/// [`finish`](Self::finish) on the ground. Steps land on every seam of the wind and density
+/// (module docs); the settings' step and length limits apply across segments.
+///
+/// # Example
+/// The T1 solve written out step by step gives exactly what [`solve_equilibrium`] gives.
+/// ```
+/// use stratotether::physics::equilibrium::{start_load, SegmentEnd, TetherMarch};
+/// use stratotether::prelude::*;
+///
+/// let scenario = Scenario::load("scenarios/t1.toml".as_ref())?;
+/// let envelope = read_envelope_path("scenarios/wind/siziwangqi-2019-07-envelope.csv".as_ref())?;
+/// let flight = scenario.require_flight()?;
+/// let (system, top_m, ground_m) = (&flight.system, flight.target_altitude_m, scenario.site.ground_altitude_m);
+/// let environment = Environment::new(envelope.envelope.max_profile(), scenario.density)?;
+///
+/// let top_load = start_load(&system.top, &environment, top_m).map_err(|f| f.to_string())?;
+/// let mut march = TetherMarch::new(&system.tether, &environment, top_m, top_load.force_n, scenario.solver);
+/// let middle = system.middle.as_ref().expect("T1 is a tandem");
+/// // Down to the middle balloon, L₁₂ below the top; the ground is not reached first.
+/// let end = march.run(ground_m, middle.tether_length_below_top_m).map_err(|f| f.to_string())?;
+/// assert_eq!(end, SegmentEnd::ArcLength);
+/// let at_middle = march.attach(&middle.balloon);
+/// let end = march.run(ground_m, f64::INFINITY).map_err(|f| f.to_string())?;
+/// assert_eq!(end, SegmentEnd::Altitude);
+/// let stepped = march.finish(top_load, Some(at_middle));
+///
+/// let solved = solve_equilibrium(system, &environment, top_m, ground_m, &scenario.solver)?;
+/// assert_eq!(solved.solution(), Some(&stepped));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct TetherMarch<'a> {
     ode: TetherOde<'a>,
     stepper: Dopri5,
     settings: SolverSettings,
@@ -445,8 +483,9 @@ pub(crate) struct TetherMarch<'a> {
 }
 
 impl<'a> TetherMarch<'a> {
-    /// Starts at the top balloon at `top_altitude_m` with T(0) = `top_force_n`.
-    pub(crate) fn new(
+    /// Starts at the top balloon at `top_altitude_m` with T(0) = `top_force_n` (Eq. 13), at arc
+    /// length 0 and horizontal position (0, 0).
+    pub fn new(
         tether: &'a Tether,
         environment: &'a Environment<'a>,
         top_altitude_m: f64,
@@ -474,11 +513,13 @@ impl<'a> TetherMarch<'a> {
         march
     }
 
-    pub(crate) fn arc_length_m(&self) -> f64 {
+    /// Tether integrated so far, from the top balloon, m.
+    pub fn arc_length_m(&self) -> f64 {
         self.s
     }
 
-    pub(crate) fn tension_n(&self) -> Vector3<f64> {
+    /// Tension where the march stands, ENU, N (pointing up along the tether).
+    pub fn tension_n(&self) -> Vector3<f64> {
         Vector3::new(self.y[3], self.y[4], self.y[5])
     }
 
@@ -506,9 +547,10 @@ impl<'a> TetherMarch<'a> {
         }
     }
 
-    /// Integrates down to altitude `stop_altitude_m` or arc length `stop_arc_length_m`,
-    /// whichever comes first, or to a failure.
-    pub(crate) fn run(&mut self, stop_altitude_m: f64, stop_arc_length_m: f64) -> Result<SegmentEnd, Failure> {
+    /// Integrates down to altitude `stop_altitude_m` or arc length `stop_arc_length_m`
+    /// (`f64::INFINITY`: none), whichever comes first, and says which; or to a failure (the
+    /// tether horizontal, too long, too many steps), which ends the march.
+    pub fn run(&mut self, stop_altitude_m: f64, stop_arc_length_m: f64) -> Result<SegmentEnd, Failure> {
         loop {
             let remaining = stop_arc_length_m - self.s;
             if stop_arc_length_m.is_finite() && remaining <= 1e-9 * stop_arc_length_m.max(1.0) {
@@ -593,8 +635,9 @@ impl<'a> TetherMarch<'a> {
         self.y[2] = altitude_m;
     }
 
-    /// Adds the pull of `balloon`, evaluated where the tether is now (Eq. 12).
-    pub(crate) fn attach(&mut self, balloon: &Balloon) -> MiddleBalloonState {
+    /// Adds the pull of `balloon`, evaluated where the tether is now (Eq. 12), and returns the
+    /// balloon's state for [`finish`](Self::finish).
+    pub fn attach(&mut self, balloon: &Balloon) -> MiddleBalloonState {
         let environment = self.ode.environment;
         let altitude_m = self.y[2];
         let load = balloon.load(&environment.air(altitude_m), &environment.wind_m_s(altitude_m));
@@ -602,8 +645,8 @@ impl<'a> TetherMarch<'a> {
         MiddleBalloonState { altitude_m, offset_m: Vector2::new(self.y[0], self.y[1]), load }
     }
 
-    /// Adds a point force to the tension here.
-    pub(crate) fn apply_force(&mut self, force_n: Vector3<f64>) {
+    /// Adds a point force (ENU, N) to the tension here.
+    pub fn apply_force(&mut self, force_n: Vector3<f64>) {
         for i in 0..3 {
             self.y[3 + i] += force_n[i];
         }
@@ -616,8 +659,9 @@ impl<'a> TetherMarch<'a> {
         self.record();
     }
 
-    /// The solution, with positions shifted so that the winch is the horizontal origin.
-    pub(crate) fn finish(mut self, top_load: BalloonLoad, middle: Option<MiddleBalloonState>) -> Solution {
+    /// The solution, with positions shifted so that the winch is the horizontal origin: call it
+    /// when [`run`](Self::run) stopped on the ground altitude.
+    pub fn finish(mut self, top_load: BalloonLoad, middle: Option<MiddleBalloonState>) -> Solution {
         let ground = Vector2::new(self.y[0], self.y[1]);
         for node in &mut self.nodes {
             node.position_enu_m.x -= ground.x;
