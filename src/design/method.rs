@@ -197,6 +197,22 @@ fn volume_root(mut excess: impl FnMut(f64) -> f64) -> Option<f64> {
 }
 
 /// Runs the design method for `spec` in the design wind `environment`.
+///
+/// # Example
+/// ```
+/// use stratotether::prelude::*;
+///
+/// let scenario = Scenario::load("scenarios/t1-design.toml".as_ref())?;
+/// let envelope = read_envelope_path("scenarios/wind/siziwangqi-2019-07-envelope.csv".as_ref())?;
+/// let environment = Environment::new(envelope.envelope.max_profile(), scenario.density)?;
+/// let DesignOutcome::Feasible(design) = design_system(scenario.require_design()?, &environment, &scenario.solver)?
+/// else {
+///     panic!("T1 has a design");
+/// };
+/// // The paper's T1 top balloon is 452,062 m³ (Table 2; MODEL.md §10 allows 0.05 %).
+/// assert!((design.system.top.volume_m3 / 452_062.0 - 1.0).abs() < 5e-4);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn design_system(
     spec: &DesignSpec,
     environment: &Environment<'_>,

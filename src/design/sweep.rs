@@ -368,6 +368,29 @@ fn flight_point(
 }
 
 /// Evaluates `parameter` at each of `values`; `progress` is called once per finished point.
+///
+/// # Example
+/// ```
+/// use stratotether::prelude::*;
+///
+/// let scenario = Scenario::load("scenarios/t1.toml".as_ref())?;
+/// let envelope = read_envelope_path("scenarios/wind/siziwangqi-2019-07-envelope.csv".as_ref())?;
+/// let base = SweepBase {
+///     design: scenario.design,
+///     ground_altitude_m: scenario.site.ground_altitude_m,
+///     flight: None,
+///     envelope: &envelope.envelope,
+///     direction: WindDirection::Actual,
+///     density: scenario.density,
+///     solver: scenario.solver,
+///     max_ksf_ground_angle_deg: scenario.max_ksf_ground_angle_deg,
+/// };
+/// let points = sweep(&base, SweepParameter::SafetyFactor, Stage::Design, &[2.5, 3.5], &|| ())?;
+/// // A larger K_SF means a smaller allowed pull, so the ground angle falls (Fig. 15).
+/// let theta_deg: Vec<f64> = points.iter().map(|p| p.theta_ground_deg.unwrap()).collect();
+/// assert!(theta_deg[1] < theta_deg[0]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn sweep(
     base: &SweepBase<'_>,
     parameter: SweepParameter,

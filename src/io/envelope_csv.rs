@@ -81,6 +81,16 @@ pub struct EnvelopeFile {
 }
 
 /// Reads an envelope file from `path`.
+///
+/// # Example
+/// ```
+/// let file = stratotether::io::envelope_csv::read_envelope_path(
+///     "scenarios/wind/siziwangqi-2019-07-envelope.csv".as_ref(),
+/// )?;
+/// assert!(!file.notices.is_empty(), "the bundled envelope says it is reconstructed");
+/// assert!(file.envelope.quantile_scales().iter().any(|q| q.name == "p90"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn read_envelope_path(path: &Path) -> Result<EnvelopeFile, EnvelopeFileError> {
     let source_name = path.display().to_string();
     let file =

@@ -157,6 +157,14 @@ impl Checker<'_> {
 
 impl Scenario {
     /// Reads and validates the scenario file at `path`.
+    ///
+    /// # Example
+    /// ```
+    /// let t1 = stratotether::scenario::load::Scenario::load("scenarios/t1.toml".as_ref())?;
+    /// assert_eq!(t1.name, "T1");
+    /// assert_eq!(t1.require_flight()?.target_altitude_m, 30_000.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
         let text =
             std::fs::read_to_string(path).map_err(|error| ScenarioError::Io { path: path.to_path_buf(), error })?;
