@@ -18,4 +18,5 @@ pub mod physics;
 pub mod prelude;
 pub mod report;
 pub mod scenario;
+pub mod studies;
 pub mod weather;

@@ -1,8 +1,7 @@
 //! `stratotether compare`: the paper's Tables 2 and 3 beside this model.
 //!
-//! The paper's numbers below are quoted from its Tables 2 and 3 as published (reference values,
-//! not results); everything in the "model" columns is computed on the spot from the scenario
-//! files and the envelope.
+//! Loads the scenario files, calls `stratotether::studies::compare` (which holds the paper's
+//! numbers and computes the "model" columns), and prints the tables or the JSON.
 
 use super::args::{CompareArgs, Format, GlobalArgs};
 use super::common::load_scenario;
@@ -11,56 +10,9 @@ use super::solve::flight_system;
 use super::Outcome;
 use anyhow::{bail, Result};
 use serde::Serialize;
-use stratotether::design::method::{design_system, DesignOutcome};
-use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
-use stratotether::physics::environment::Environment;
-use stratotether::physics::equilibrium::{solve_equilibrium, SolveOutcome};
-
-/// Table 3 of the paper: system, max tension kgf, θ(h_gnd) at 70/80/90/100 % wind (None: fails).
-const PAPER_TABLE_3: [(&str, f64, [Option<f64>; 4]); 4] = [
-    ("s1", 5211.5, [Some(56.4), Some(47.5), Some(35.5), None]),
-    ("s2", 5211.6, [Some(64.1), Some(53.9), Some(38.5), None]),
-    ("t1", 5211.6, [Some(71.4), Some(63.7), Some(52.2), Some(28.5)]),
-    ("t2", 4615.9, [Some(66.6), Some(57.3), Some(43.7), Some(13.9)]),
-];
-
-/// Middle balloon of Table 2: V₂ m³, middle mass kg, L₁₂ m.
-type PaperMiddle = Option<(f64, f64, f64)>;
-
-/// Table 2 of the paper: design, V₁ m³, top mass with payload kg, and its middle balloon.
-const PAPER_TABLE_2: [(&str, f64, f64, PaperMiddle); 3] = [
-    ("s1-design", 57_612.0, 933.0, None),
-    ("t1-design", 452_062.0, 2195.0, Some((14_147.0, 172.9, 10_174.0))),
-    ("t2-design", 407_589.0, 2082.0, Some((14_209.0, 173.4, 10_200.0))),
-];
-
-const LEVELS: [&str; 4] = ["p70", "p80", "p90", "max"];
-
-#[derive(Serialize)]
-struct Pair {
-    model: Option<f64>,
-    paper: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct SystemRow {
-    system: String,
-    theta_ground_deg: Vec<(String, Pair)>,
-    max_tension_kgf: Pair,
-    max_wind_failure: Option<String>,
-}
-
-#[derive(Serialize)]
-struct DesignRow {
-    design: String,
-    top_volume_m3: Pair,
-    top_mass_with_payload_kg: Pair,
-    middle_volume_m3: Pair,
-    middle_mass_kg: Pair,
-    middle_tether_length_m: Pair,
-    theta_ground_deg_max_wind: Option<f64>,
-    tether_length_m: Option<f64>,
-}
+use stratotether::studies::compare::{
+    design_row, system_row, CompareError, DesignRow, FlownSystem, Pair, SystemRow, LEVELS, PAPER_TABLE_2, PAPER_TABLE_3,
+};
 
 #[derive(Serialize)]
 struct CompareJson {
@@ -77,36 +29,16 @@ pub fn run(args: &CompareArgs, global: &GlobalArgs) -> Result<Outcome> {
         notices.extend(loaded.envelope.notices.iter().cloned());
         let scenario = &loaded.scenario;
         let (system, top_m) = flight_system(&loaded)?;
-        let mut thetas = Vec::new();
-        let mut max_tension = None;
-        let mut failure = None;
-        for (level, paper) in LEVELS.iter().zip(paper_theta) {
-            let wind = loaded.level(level)?;
-            let environment = Environment::new(&wind.profile, scenario.density)?;
-            let outcome =
-                solve_equilibrium(&system, &environment, top_m, scenario.site.ground_altitude_m, &scenario.solver)?;
-            let model = match &outcome {
-                SolveOutcome::Held(s) => {
-                    if *level == "max" {
-                        max_tension = Some(s.max_tension_n / G);
-                    }
-                    Some(s.ground_angle_deg())
-                }
-                SolveOutcome::CannotHold(f) => {
-                    if *level == "max" {
-                        failure = Some(f.to_string());
-                    }
-                    None
-                }
-            };
-            thetas.push((level.to_string(), Pair { model, paper }));
-        }
-        table_3.push(SystemRow {
-            system: scenario.name.clone(),
-            theta_ground_deg: thetas,
-            max_tension_kgf: Pair { model: max_tension, paper: Some(paper_tension) },
-            max_wind_failure: failure,
-        });
+        let winds = LEVELS.iter().map(|level| Ok(loaded.level(level)?.profile)).collect::<Result<Vec<_>>>()?;
+        let flown = FlownSystem {
+            name: &scenario.name,
+            system: &system,
+            top_altitude_m: top_m,
+            ground_altitude_m: scenario.site.ground_altitude_m,
+            density: scenario.density,
+            solver: &scenario.solver,
+        };
+        table_3.push(system_row(&flown, &winds, paper_tension, paper_theta)?);
     }
 
     let mut table_2 = Vec::new();
@@ -114,21 +46,13 @@ pub fn run(args: &CompareArgs, global: &GlobalArgs) -> Result<Outcome> {
         let loaded = load_scenario(&args.scenario_dir.join(format!("{name}.toml")), args.wind_envelope.as_deref())?;
         let scenario = &loaded.scenario;
         let spec = scenario.require_design()?;
-        let environment = Environment::new(loaded.envelope.envelope.max_profile(), scenario.density)?;
-        let DesignOutcome::Feasible(d) = design_system(spec, &environment, &scenario.solver)? else {
-            bail!("{}: the design is infeasible in this envelope", scenario.path.display());
-        };
-        let m = d.system.middle;
-        table_2.push(DesignRow {
-            design: scenario.name.clone(),
-            top_volume_m3: Pair { model: Some(d.system.top.volume_m3), paper: Some(v1) },
-            top_mass_with_payload_kg: Pair { model: Some(d.system.top.structural_mass_kg()), paper: Some(m1) },
-            middle_volume_m3: Pair { model: m.map(|m| m.balloon.volume_m3), paper: middle.map(|x| x.0) },
-            middle_mass_kg: Pair { model: m.map(|m| m.balloon.envelope_mass_kg), paper: middle.map(|x| x.1) },
-            middle_tether_length_m: Pair { model: m.map(|m| m.tether_length_below_top_m), paper: middle.map(|x| x.2) },
-            theta_ground_deg_max_wind: Some(d.solution.ground_angle_deg()),
-            tether_length_m: Some(d.solution.tether_length_m),
-        });
+        let max_wind = loaded.envelope.envelope.max_profile();
+        match design_row(&scenario.name, spec, max_wind, scenario.density, &scenario.solver, (v1, m1, middle)) {
+            Err(CompareError::Infeasible(_)) => {
+                bail!("{}: the design is infeasible in this envelope", scenario.path.display())
+            }
+            row => table_2.push(row?),
+        }
     }
     notices.sort();
     notices.dedup();
