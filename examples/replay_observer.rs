@@ -46,10 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scenario = Scenario::load(&root.join("scenarios/t1.toml"))?;
     let mission = scenario.mission()?;
-    let (month, notices) = read_wind_series(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"), None)?;
-    for notice in notices {
-        println!("notice: {notice}");
-    }
+    let (month, _provenance) = read_wind_series(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"), None)?;
     // The first week of the month.
     let week = month.between(None, Some(month.start() + chrono::TimeDelta::days(7)))?;
     let mut observer = LowestGroundAngle::default();

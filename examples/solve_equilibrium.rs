@@ -11,8 +11,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scenario = Scenario::load(&root.join("scenarios/t1.toml"))?;
     let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv"))?;
     let flight = scenario.require_flight()?;
-    for level in ["max", "p90"] {
-        let level: EnvelopeLevel = level.parse()?;
+    for name in ["max", "p90"] {
+        let level: EnvelopeLevel = name.parse()?;
         let scale = envelope.envelope.scale_of(&level).ok_or("the envelope has no such level")?;
         let wind = envelope.envelope.profile(scale);
         let environment = Environment::new(&wind, scenario.density)?;
@@ -25,14 +25,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?;
         match outcome {
             SolveOutcome::Held(s) => println!(
-                "{} at {level:?}: tether {:.0} m, max tension {:.0} N, K_SF {:.3}, θ(h_gnd) {:.2}°",
+                "{} at {name}: tether {:.0} m, max tension {:.0} N, K_SF {:.3}, θ(h_gnd) {:.2}°",
                 scenario.name,
                 s.tether_length_m,
                 s.max_tension_n,
                 s.safety_factor(),
                 s.ground_angle_deg()
             ),
-            SolveOutcome::CannotHold(f) => println!("{} at {level:?}: cannot hold: {f}", scenario.name),
+            SolveOutcome::CannotHold(f) => println!("{} at {name}: cannot hold: {f}", scenario.name),
         }
     }
     Ok(())

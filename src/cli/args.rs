@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+use stratotether::design::sweep::SweepParameter;
 
 /// Static-equilibrium simulator for tandem ultra-high-altitude tethered balloons.
 ///
@@ -173,7 +174,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// The parameter: diameter (mm), ksf, cn, cbd, cbl, altitude (m).
-    #[arg(long, value_parser = ["diameter", "ksf", "cn", "cbd", "cbl", "altitude"])]
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SweepParameter::ALL.map(SweepParameter::name)))]
     pub param: String,
     /// Values, comma-separated (default: the paper's range for the parameter).
     #[arg(long, value_name = "A,B,C", conflicts_with = "range", allow_hyphen_values = true)]

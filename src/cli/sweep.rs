@@ -12,15 +12,7 @@ use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, Sweep
 use stratotether::design::table4::{table4 as measure_table4, EffectRow};
 
 fn parameter(name: &str) -> Result<SweepParameter> {
-    Ok(match name {
-        "diameter" => SweepParameter::Diameter,
-        "ksf" => SweepParameter::SafetyFactor,
-        "cn" => SweepParameter::TetherDrag,
-        "cbd" => SweepParameter::BalloonDrag,
-        "cbl" => SweepParameter::BalloonLift,
-        "altitude" => SweepParameter::Altitude,
-        other => bail!("--param {other}: not a sweep parameter"),
-    })
+    SweepParameter::from_name(name).ok_or_else(|| anyhow!("--param {name}: not a sweep parameter"))
 }
 
 fn parse_list(text: &str, flag: &str) -> Result<Vec<f64>> {

@@ -39,7 +39,16 @@ pub enum SweepParameter {
 }
 
 impl SweepParameter {
-    /// Its command-line name.
+    /// Every parameter, in the order of [`name`](Self::name)'s list.
+    pub const ALL: [Self; 6] =
+        [Self::Diameter, Self::SafetyFactor, Self::TetherDrag, Self::BalloonDrag, Self::BalloonLift, Self::Altitude];
+
+    /// The parameter called `name` (one of [`name`](Self::name)'s), if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Its short name (`diameter`, `ksf`, `cn`, `cbd`, `cbl`, `altitude`), as in outputs.
     pub fn name(self) -> &'static str {
         match self {
             Self::Diameter => "diameter",
