@@ -14,8 +14,10 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 
 record() {
-    local bin=$1 out=$2
-    rm -rf "$out" && mkdir -p "$out"
+    local bin=$1 final=$2
+    # Every run writes into the same folder, so that output paths echoed in the JSON agree.
+    local out="${TMPDIR:-/tmp}/check-outputs-unchanged.work"
+    rm -rf "$out" "$final" && mkdir -p "$out"
     local n=0
     # name, then the arguments; stdout → name.json, stderr → name.stderr, exit code → name.rc
     c() {
@@ -64,7 +66,8 @@ record() {
     c err-missing solve scenarios/does-not-exist.toml
     c err-level solve scenarios/t1.toml --envelope p42
     c err-sweep sweep scenarios/t1.toml --param cn --values 1,x
-    echo "recorded $n commands of $bin in $out"
+    mv "$out" "$final"
+    echo "recorded $n commands of $bin in $final"
 }
 
 compare() {
