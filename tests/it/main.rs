@@ -5,6 +5,7 @@ mod common;
 mod invariants;
 mod launch;
 mod limits;
+mod observers;
 mod reference;
 mod replay;
 mod report;

@@ -1,0 +1,129 @@
+//! The replay observers' start / record / finish hooks (issue #15): the order of the calls, a
+//! finish after a stop and after an observer failure, and sinks that complete their files
+//! themselves (the MCAP file readable and the CSV complete without closing them by hand).
+
+use crate::common::scenario;
+use chrono::{TimeDelta, TimeZone, Utc};
+use std::io::Cursor;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use stratotether::io::mcap_log::{McapInfo, McapLog};
+use stratotether::io::replay_csv::ReplayCsv;
+use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::prelude::*;
+
+fn first_day() -> WindSeries {
+    let (month, _) = read_wind_csv_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"),
+    )
+    .unwrap();
+    month.between(None, Some(Utc.with_ymd_and_hms(2019, 7, 1, 18, 0, 0).unwrap())).unwrap()
+}
+
+/// Writes down every hook call; fails on the record `fail_at` if set.
+#[derive(Default)]
+struct Journal {
+    calls: Vec<String>,
+    fail_at: Option<usize>,
+}
+
+impl ReplayObserver for Journal {
+    fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
+        self.calls.push(format!("start {}", series.len()));
+        Ok(())
+    }
+
+    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+        if self.fail_at == Some(record.index) {
+            return Err("disk full".into());
+        }
+        self.calls.push(format!("record {}", record.index));
+        Ok(())
+    }
+
+    fn finish(&mut self, summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        self.calls.push(match summary {
+            Some(s) => format!("finish {} of {}, interrupted {}", s.delivered, s.instants, s.interrupted),
+            None => "finish failed".into(),
+        });
+        Ok(())
+    }
+}
+
+fn mission() -> Mission {
+    scenario("t1").mission().unwrap()
+}
+
+#[test]
+fn hooks_run_start_then_each_record_then_finish() {
+    let series = first_day();
+    assert_eq!(series.len(), 4);
+    let mut journal = Journal::default();
+    replay(&mission(), &series, &ReplaySettings::default(), &mut [&mut journal], &AtomicBool::new(false)).unwrap();
+    let expected = ["start 4", "record 0", "record 1", "record 2", "record 3", "finish 4 of 4, interrupted false"];
+    assert_eq!(journal.calls, expected);
+}
+
+#[test]
+fn a_stopped_replay_still_finishes_its_observers() {
+    let mut journal = Journal::default();
+    let summary =
+        replay(&mission(), &first_day(), &ReplaySettings::default(), &mut [&mut journal], &AtomicBool::new(true))
+            .unwrap();
+    assert!(summary.interrupted);
+    assert_eq!(journal.calls, ["start 4", "finish 0 of 4, interrupted true"]);
+}
+
+#[test]
+fn when_one_observer_fails_every_observer_is_finished_and_the_error_names_the_delivered_count() {
+    let mut failing = Journal { fail_at: Some(2), ..Journal::default() };
+    let mut other = Journal::default();
+    let settings = ReplaySettings { batch_size: 1, ..ReplaySettings::default() };
+    let error = replay(&mission(), &first_day(), &settings, &mut [&mut other, &mut failing], &AtomicBool::new(false))
+        .unwrap_err();
+    assert_eq!(error.to_string(), "after 2 instants: disk full");
+    // `other` saw record 2 before `failing` refused it; both are finished.
+    assert_eq!(other.calls, ["start 4", "record 0", "record 1", "record 2", "finish failed"]);
+    assert_eq!(failing.calls, ["start 4", "record 0", "record 1", "finish failed"]);
+}
+
+#[test]
+fn sinks_complete_their_files_in_the_finish_hook() {
+    let mission = mission();
+    let info = McapInfo {
+        scenario_name: "T1".into(),
+        scenario_path: "scenarios/t1.toml".into(),
+        scenario_toml: String::new(),
+        wind_path: "month.csv".into(),
+        wind_sha256: "00".into(),
+        notices: vec![],
+        system: mission.system,
+        ground_altitude_m: mission.ground_altitude_m,
+        design_safety_factor: Some(3.1),
+        theta_warning_deg: 10.0,
+    };
+    let mut mcap_bytes = Vec::new();
+    let mut csv_bytes = Vec::new();
+    {
+        let mut log = McapLog::new(Cursor::new(&mut mcap_bytes), info).unwrap();
+        let mut csv = ReplayCsv::new(&mut csv_bytes);
+        let series = first_day();
+        let settings = ReplaySettings::default();
+        replay(&mission, &series, &settings, &mut [&mut log, &mut csv], &AtomicBool::new(false)).unwrap();
+        // Neither is closed here, nor even dropped (a drop would finish or flush them too): the
+        // bytes read below are the ones the finish hooks wrote.
+        let written = log.messages();
+        assert!(written >= 4 * 6, "{written} messages");
+        std::mem::forget(log);
+        std::mem::forget(csv);
+    }
+    let summary = mcap::Summary::read(&mcap_bytes).unwrap().expect("a summary section");
+    let stats = summary.stats.expect("statistics");
+    assert_eq!(
+        stats.message_end_time - stats.message_start_time,
+        TimeDelta::hours(18).num_nanoseconds().unwrap() as u64
+    );
+    let text = String::from_utf8(csv_bytes).unwrap();
+    assert_eq!(text.lines().count(), 1 + 4, "header and one row per instant");
+    assert!(text.lines().nth(4).unwrap().starts_with("2019-07-01T18:00:00"), "{text}");
+}
