@@ -2,9 +2,12 @@
 
 use super::args::{ConvertArgs, Format, GlobalArgs, InfoArgs, SiteArgs, SynthArgs, WindCommand};
 use super::common::{parse_span, parse_utc, write_atomically};
+use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
+use super::outputs::OutputPlan;
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
+use chrono::Datelike;
 use serde::Serialize;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::era5::{read_era5_path, Era5Site};
@@ -14,6 +17,9 @@ use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
 use stratotether::weather::synth::{synthesize, SynthSettings};
+
+/// The most profiles `wind synth` writes (a 6-hourly series of 137 years).
+const MAX_SYNTH_COUNT: usize = 200_000;
 
 pub fn run(command: &WindCommand, global: &GlobalArgs) -> Result<Outcome> {
     match command {
@@ -66,9 +72,27 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
 }
 
 fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
+    OutputPlan::new().input("ENVELOPE", &args.envelope).output("-o", &args.output).check()?;
     let envelope_file = read_envelope_path(&args.envelope)?;
     let start = parse_utc(&args.start).context("--start")?;
     let every = parse_span(&args.every).context("--every")?;
+    if !(2..=MAX_SYNTH_COUNT).contains(&args.count) {
+        bail!("--count {}: a synthetic series has from 2 to {} profiles", args.count, num(MAX_SYNTH_COUNT as f64, 0));
+    }
+    let last = i32::try_from(args.count - 1)
+        .ok()
+        .and_then(|n| every.checked_mul(n))
+        .and_then(|span| start.checked_add_signed(span))
+        .filter(|t| t.year() <= 9999)
+        .ok_or_else(|| {
+            anyhow!(
+                "--start {} --count {} --every {}: the last profile would fall after the year 9999",
+                args.start,
+                args.count,
+                args.every
+            )
+        })?;
+    let _ = last;
     let settings = SynthSettings::new(start, args.count, every, args.seed);
     let series = synthesize(&envelope_file.envelope, &settings)?;
     let command = format!(
@@ -166,9 +190,9 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!("{}", report.file);
+            outln!("{}", report.file);
             for n in &report.notices {
-                println!("note: {n}");
+                outln!("note: {n}");
             }
             let [lo, hi] = report.spacing_s;
             let spacing = if lo == hi {
@@ -176,7 +200,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
             } else {
                 format!("every {} to {}", span_text(lo), span_text(hi))
             };
-            println!(
+            outln!(
                 "{}",
                 key_values(&[
                     ("profiles", format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)),
@@ -184,7 +208,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                     ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
                 ])
             );
-            println!();
+            outln!();
             let mut t =
                 Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
             for a in &report.altitudes {
@@ -198,9 +222,9 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                     num(a.mean_direction_deg, 0),
                 ]);
             }
-            println!("{}", t.render());
+            outln!("{}", t.render());
             for w in &report.warnings {
-                println!("warning: {w}");
+                outln!("warning: {w}");
             }
         }
     }
@@ -208,6 +232,12 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
 }
 
 fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = OutputPlan::new();
+    plan.input("INPUT", &args.input);
+    if let Some(scenario) = &args.site.scenario {
+        plan.input("--scenario", scenario);
+    }
+    plan.output("-o", &args.output).check()?;
     let resolved = resolve_site(&args.site, true)?;
     let site = resolved.site.ok_or_else(|| anyhow!("no site"))?;
     let series = read_era5_path(&args.input, &site)?;

@@ -9,5 +9,6 @@ mod observers;
 mod reference;
 mod replay;
 mod report;
+mod safety;
 mod studies;
 mod weather;
