@@ -145,9 +145,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         }
         replay(&mission, &series, &settings, &mut observers, stop)
     };
-    progress.0.finish_and_clear();
-    // A replay that failed with an error leaves the previous files as they were (the temporary
-    // files are dropped); an interrupted one finishes them: every delivered instant stays readable.
+    // The sinks finished themselves (the replay's finish hooks: chunks, summary and footer of the
+    // MCAP, every CSV row) and the progress bar cleared itself. A replay that failed with an error
+    // leaves the previous files as they were (the temporary files are dropped); an interrupted one
+    // commits them: every delivered instant stays readable.
     let summary = result?;
     let messages = mcap.messages();
     let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;

@@ -7,6 +7,7 @@ mod invariants;
 mod launch;
 mod layouts;
 mod limits;
+mod observers;
 mod reference;
 mod replay;
 mod report;
