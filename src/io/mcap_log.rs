@@ -195,7 +195,7 @@ pub const TENSION_COLOUR_STOPS: [(f64, f64, f64, f64); 4] =
 pub fn tension_color(fraction: f64) -> Color {
     let stops = &TENSION_COLOUR_STOPS;
     let (first, last) = (stops[0], stops[stops.len() - 1]);
-    if !(fraction > first.0) {
+    if fraction.is_nan() || fraction <= first.0 {
         return color(first.1, first.2, first.3, 1.0);
     }
     if fraction >= last.0 {
@@ -497,5 +497,42 @@ impl<W: Write + Seek> McapLog<W> {
 impl<W: Write + Seek> ReplayObserver for McapLog<W> {
     fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError> {
         Ok(self.write_instant(record, wind)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tension_colour_scale_has_the_stated_stops() {
+        let rgb = |f: f64| {
+            let c = tension_color(f);
+            (c.r, c.g, c.b)
+        };
+        assert_eq!(rgb(0.2), (0.1, 0.3, 1.0), "blue up to 50 %");
+        assert_eq!(rgb(f64::NAN), (0.1, 0.3, 1.0));
+        assert_eq!(rgb(0.75), (0.1, 0.85, 0.2), "green at 75 %");
+        assert_eq!(rgb(0.9), (1.0, 0.9, 0.1), "yellow at 90 %");
+        assert_eq!(rgb(1.0), (1.0, 0.1, 0.1), "red at 100 %");
+        assert_eq!(rgb(1.4), (1.0, 0.1, 0.1));
+        let (r, g, b) = rgb(0.95);
+        assert!((r - 1.0).abs() < 1e-12 && (g - 0.5).abs() < 1e-12 && (b - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn viewer_schemas_have_single_types_and_json_leaves_absent_values_out() {
+        #[derive(Serialize, JsonSchema)]
+        struct T {
+            a: Option<f64>,
+            b: Option<Vec<f64>>,
+            c: String,
+        }
+        let schema = viewer_schema::<T>();
+        assert_eq!(schema["properties"]["a"]["type"], "number");
+        assert_eq!(schema["properties"]["b"]["type"], "array");
+        assert!(!schema.to_string().contains("null"), "{schema}");
+        let json = to_json(&T { a: None, b: None, c: "x".into() }).unwrap();
+        assert_eq!(std::str::from_utf8(&json).unwrap(), r#"{"c":"x"}"#);
     }
 }
