@@ -72,10 +72,8 @@ pub fn open_writer<W: Write + Seek>(
 /// typed by what it is when present (`["number", "null"]` → `"number"`; it is not `required`),
 /// since absent values are left out of the messages ([`to_json`]).
 pub fn viewer_schema<T: JsonSchema>() -> serde_json::Value {
-    let settings = schemars::generate::SchemaSettings::draft2020_12().with(|s| {
-        s.inline_subschemas = true;
-        s.contract = schemars::generate::Contract::Serialize;
-    });
+    // The deserialize contract: an `Option` field is not `required` (it may be left out).
+    let settings = schemars::generate::SchemaSettings::draft2020_12().with(|s| s.inline_subschemas = true);
     let mut schema = serde_json::Value::from(settings.into_generator().into_root_schema_for::<T>());
     drop_null_types(&mut schema);
     schema

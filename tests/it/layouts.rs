@@ -330,15 +330,17 @@ fn check_layout(file: &str, path: &Path) -> (usize, usize) {
                     assert!(!sliced, "{file}: {y}: a time plot of an array");
                     let messages = decoded(&topic);
                     let held: Vec<bool> = messages.iter().map(|m| m.get("status").is_none_or(|s| s == "ok")).collect();
-                    let expected = if SINCE_PREVIOUS.contains(&fields[0].as_str()) {
-                        held.windows(2).filter(|w| w[0] && w[1]).count()
-                    } else {
-                        held.iter().filter(|h| **h).count()
-                    };
-                    let numeric = messages.iter().filter(|m| field(m, &fields).is_some_and(Value::is_number)).count();
-                    assert!(expected > 0, "{file}: {y}: nothing held");
-                    assert_eq!(numeric, expected, "{file}: {y}: a point at every held instant");
-                    points += numeric;
+                    // Held instants that must have a point (a rate also needs a held predecessor).
+                    let since_previous = SINCE_PREVIOUS.contains(&fields[0].as_str());
+                    let must: Vec<bool> =
+                        (0..held.len()).map(|k| held[k] && (!since_previous || (k > 0 && held[k - 1]))).collect();
+                    let numeric: Vec<bool> =
+                        messages.iter().map(|m| field(m, &fields).is_some_and(Value::is_number)).collect();
+                    assert!(must.iter().any(|m| *m), "{file}: {y}: nothing held");
+                    for (k, (m, n)) in must.iter().zip(&numeric).enumerate() {
+                        assert!(!m || *n, "{file}: {y}: no point at held instant {k}");
+                    }
+                    points += must.iter().filter(|m| **m).count();
                 }
             }
             Panel::Plot { time: false, ys, x, .. } => {
