@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
+use stratotether::io::utc::utc_text;
 use stratotether::mission::replay::{
     replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
@@ -144,9 +145,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         }
         replay(&mission, &series, &settings, &mut observers, stop)
     };
-    progress.0.finish_and_clear();
-    // A replay that failed with an error leaves the previous files as they were (the temporary
-    // files are dropped); an interrupted one finishes them: every delivered instant stays readable.
+    // The sinks finished themselves (the replay's finish hooks: chunks, summary and footer of the
+    // MCAP, every CSV row) and the progress bar cleared itself. A replay that failed with an error
+    // leaves the previous files as they were (the temporary files are dropped); an interrupted one
+    // commits them: every delivered instant stays readable.
     let summary = result?;
     let messages = mcap.messages();
     let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
@@ -171,7 +173,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
             .failed
             .iter()
             .map(|(t, f)| FailedJson {
-                time: t.to_rfc3339(),
+                time: utc_text(*t),
                 reason: f.reason.code(),
                 message: f.to_string(),
                 altitude_m: f.altitude_m,
@@ -205,12 +207,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
 }
 
 fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::WindSeries) -> String {
-    format!(
-        "{} profiles, {} … {}",
-        summary.instants,
-        series.start().format("%Y-%m-%d %H:%MZ"),
-        series.end().format("%Y-%m-%d %H:%MZ")
-    )
+    format!("{} profiles, {} … {}", num(summary.instants as f64, 0), utc_text(series.start()), utc_text(series.end()))
 }
 
 fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {

@@ -2,10 +2,12 @@
 
 mod cli;
 mod common;
+mod fuzz;
 mod invariants;
 mod launch;
 mod layouts;
 mod limits;
+mod observers;
 mod reference;
 mod replay;
 mod report;
