@@ -131,6 +131,13 @@ impl Group {
     }
 }
 
+/// An RFC 3339 time, also to the minute as the program writes it (`2019-07-01T06:00Z`).
+fn parse_time(text: &str) -> Result<DateTime<Utc>, chrono::ParseError> {
+    DateTime::parse_from_rfc3339(text)
+        .map(|t| t.with_timezone(&Utc))
+        .or_else(|e| chrono::NaiveDateTime::parse_from_str(text, "%Y-%m-%dT%H:%MZ").map(|t| t.and_utc()).map_err(|_| e))
+}
+
 /// Reads a wind series CSV file from `path`.
 pub fn read_wind_csv_path(path: &Path) -> Result<(WindSeries, Vec<String>), WindCsvError> {
     let source_name = path.display().to_string();
@@ -179,8 +186,7 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| row_error(format!("`{column}` = `{}` is not a finite number", field(i))))
         };
-        let time = DateTime::parse_from_rfc3339(field(layout.time))
-            .map(|t| t.with_timezone(&Utc))
+        let time = parse_time(field(layout.time))
             .map_err(|e| row_error(format!("`time` = `{}` is not an RFC 3339 time ({e})", field(layout.time))))?;
         let altitude = number(layout.altitude, "altitude_m")?;
         let (a, b) = match layout.wind {
@@ -287,7 +293,14 @@ pub fn write_wind_csv(writer: impl Write, series: &WindSeries, comments: &[Strin
 mod tests {
     use super::*;
 
-    const GOOD: &str = "# a test\ntime,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1.5,-2\n2019-07-01T00:00:00Z,1000,0.1,0.30000000000000004\n2019-07-01T06:00Z,0,3,4\n2019-07-01T06:00:00Z,1000,5,6\n";
+    const GOOD: &str = "# a test\ntime,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1.5,-2\n2019-07-01T00:00:00Z,1000,0.1,0.30000000000000004\n2019-07-01T06:00:00+00:00,0,3,4\n2019-07-01T06:00:00Z,1000,5,6\n";
+
+    #[test]
+    fn times_to_the_minute_read_as_the_program_writes_them() {
+        let text = "time,altitude_m,u_m_s,v_m_s\n2019-07-01T06:00Z,0,1,1\n2019-07-01T06:00Z,10,1,1\n";
+        let (series, _) = read_wind_csv(text.as_bytes(), "w.csv").unwrap();
+        assert_eq!(crate::io::utc::utc_text(series.start()), "2019-07-01T06:00Z");
+    }
 
     #[test]
     fn round_trip_is_exact() {
