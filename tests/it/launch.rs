@@ -142,7 +142,7 @@ fn launch_command_json_contract_csv_mcap_and_detail() {
 fn launch_bad_input() {
     let out = stratotether(&["launch", "scenarios/t1.toml", "--step-m", "0"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("lift-off step 0 m must be positive"), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--step-m 0: must be a positive number of metres"), "{}", stderr(&out));
     let out = stratotether(&["launch", "scenarios/t1.toml", "--detail", "2019-08-01T00:00Z"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("no profile at that valid time"));
