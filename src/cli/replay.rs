@@ -85,8 +85,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output("--csv", csv);
     }
     plan.check()?;
-    if !(args.theta_warning_deg.is_finite() && (0.0..=90.0).contains(&args.theta_warning_deg)) {
-        bail!("--theta-warning-deg {}: must be an angle from 0 to 90°", args.theta_warning_deg);
+    if let Some(theta) = args.theta_warning_deg {
+        if !(theta.is_finite() && (0.0..=90.0).contains(&theta)) {
+            bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
+        }
     }
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
@@ -109,7 +111,13 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor,
-        theta_warning_deg: args.theta_warning_deg,
+        events: {
+            let mut events = scenario.events;
+            if let Some(theta) = args.theta_warning_deg {
+                events.theta_warning_deg = theta;
+            }
+            events
+        },
     };
     let (mcap_file, file) = AtomicFile::create(&output)?;
     let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;
@@ -137,9 +145,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         }
         replay(&mission, &series, &settings, &mut observers, stop)
     };
-    progress.0.finish_and_clear();
-    // A replay that failed with an error leaves the previous files as they were (the temporary
-    // files are dropped); an interrupted one finishes them: every delivered instant stays readable.
+    // The sinks finished themselves (the replay's finish hooks: chunks, summary and footer of the
+    // MCAP, every CSV row) and the progress bar cleared itself. A replay that failed with an error
+    // leaves the previous files as they were (the temporary files are dropped); an interrupted one
+    // commits them: every delivered instant stays readable.
     let summary = result?;
     let messages = mcap.messages();
     let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;

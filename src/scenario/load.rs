@@ -115,6 +115,8 @@ pub struct Scenario {
     pub design: Option<DesignSpec>,
     /// θ(h_gnd) defining max K_SF, degrees.
     pub max_ksf_ground_angle_deg: f64,
+    /// What the replay flags on `/events` (`[events]`).
+    pub events: super::events::EventThresholds,
 }
 
 struct Checker<'a> {
@@ -157,6 +159,14 @@ impl Checker<'_> {
 
 impl Scenario {
     /// Reads and validates the scenario file at `path`.
+    ///
+    /// # Example
+    /// ```
+    /// let t1 = stratotether::scenario::load::Scenario::load("scenarios/t1.toml".as_ref())?;
+    /// assert_eq!(t1.name, "T1");
+    /// assert_eq!(t1.require_flight()?.target_altitude_m, 30_000.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
         let text =
             std::fs::read_to_string(path).map_err(|error| ScenarioError::Io { path: path.to_path_buf(), error })?;
@@ -300,6 +310,11 @@ impl Scenario {
             });
         }
 
+        let events = super::events::EventThresholds::from_section(
+            file.events.as_ref(),
+            flight.as_ref().and_then(|f| f.design_safety_factor),
+            path,
+        )?;
         let base = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             path: path.to_path_buf(),
@@ -321,6 +336,7 @@ impl Scenario {
             flight,
             design,
             max_ksf_ground_angle_deg,
+            events,
         })
     }
 
