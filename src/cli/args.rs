@@ -118,6 +118,34 @@ pub struct FlightArgs {
     /// Last valid time to use, UTC.
     #[arg(long, value_name = "TIME")]
     pub to: Option<String>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
+}
+
+/// How a gridded wind file (ERA5 NetCDF or GRIB) is read at the site.
+#[derive(Debug, Clone, Default, Args)]
+pub struct WindReadArgs {
+    /// Use the nearest grid point instead of bilinear interpolation (a notice gives its distance).
+    #[arg(long)]
+    pub nearest: bool,
+    /// For files without geopotential z: altitudes from the pressure levels (hypsometric with the
+    /// file's temperature, else US-1976), with a notice of the expected error.
+    #[arg(long)]
+    pub altitude_from_pressure: bool,
+    /// Ensemble member (`number`) to read from an ensemble file.
+    #[arg(long, value_name = "N")]
+    pub member: Option<i64>,
+}
+
+impl WindReadArgs {
+    /// The reader's options.
+    pub fn options(&self) -> stratotether::io::era5::Era5Options {
+        stratotether::io::era5::Era5Options {
+            nearest: self.nearest,
+            altitude_from_pressure: self.altitude_from_pressure,
+            member: self.member,
+        }
+    }
 }
 
 /// `replay`.
@@ -238,7 +266,7 @@ pub enum WindCommand {
     /// Summarise a wind series (CSV or ERA5 NetCDF): times, altitude coverage, per-altitude speed
     /// quantiles and mean direction; warns when a profile does not reach a scenario's top.
     Info(InfoArgs),
-    /// Convert an ERA5 pressure-level NetCDF file to the long CSV format at a site
+    /// Convert an ERA5 pressure-level file (NetCDF or GRIB) to the long CSV format at a site
     /// (u_m_s, v_m_s, temperature_k, pressure_pa at geometric altitudes above the ground).
     Convert(ConvertArgs),
 }
@@ -258,6 +286,8 @@ pub struct SiteArgs {
     /// Ground (winch) altitude, m: levels at or below it are dropped.
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub ground_altitude_m: Option<f64>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
 }
 
 /// `wind synth`.
@@ -285,7 +315,7 @@ pub struct SynthArgs {
 /// `wind info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
-    /// Wind series: CSV, or ERA5 NetCDF (.nc, needs a site).
+    /// Wind series: CSV, or ERA5 NetCDF or GRIB (recognised by content; needs a site).
     pub file: PathBuf,
     #[command(flatten)]
     pub site: SiteArgs,
@@ -294,7 +324,7 @@ pub struct InfoArgs {
 /// `wind convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// ERA5 pressure-level NetCDF file (new or legacy CDS layout).
+    /// ERA5 pressure-level file: NetCDF (new or legacy CDS layout, cfgrib) or GRIB edition 1 or 2.
     pub input: PathBuf,
     /// Output CSV file (written whole or not at all).
     #[arg(short, long, value_name = "FILE")]

@@ -8,7 +8,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
-use stratotether::io::wind_file::read_wind_series;
+use stratotether::io::wind_file::read_wind_file;
 use stratotether::mission::replay::Mission;
 use stratotether::physics::envelope::EnvelopeLevel;
 use stratotether::physics::wind::WindProfile;
@@ -143,13 +143,24 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     let wind_path = wind.map(Path::to_path_buf).or(scenario.series_path.clone()).ok_or_else(|| {
         anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", scenario_path.display())
     })?;
-    let (series, comments) = read_wind_series(&wind_path, scenario.era5_site().as_ref()).with_context(|| {
+    let read = read_wind_file(&wind_path, scenario.era5_site().as_ref(), &args.read.options()).with_context(|| {
         if wind.is_some() {
             "--wind".to_string()
         } else {
             format!("{}: `wind.series`", scenario_path.display())
         }
     })?;
+    let (series, comments) = (read.series, read.comments);
+    if scenario.density == stratotether::physics::environment::DensitySource::Profile {
+        if let Some(first) = series.instants().iter().find(|i| i.profile.thermo().is_none()) {
+            bail!(
+                "{}: `[wind] density = \"profile\"` needs temperature and pressure in the wind profiles, but {} has none (first at {}; an ERA5 file without temperature `t`); add `t` to the request or use `density = \"standard\"`",
+                scenario_path.display(),
+                wind_path.display(),
+                first.time.to_rfc3339()
+            );
+        }
+    }
     let from = from.map(parse_utc).transpose().context("--from")?;
     let to = to.map(parse_utc).transpose().context("--to")?;
     let series = series.between(from, to)?;

@@ -67,6 +67,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         wind: args.wind.clone(),
         from: None,
         to: None,
+        read: Default::default(),
     })?;
     let loaded = load_scenario(&args.scenario, None)?;
     let envelope = &loaded.envelope.envelope;

@@ -7,9 +7,9 @@ use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
 use stratotether::io::envelope_csv::read_envelope_path;
-use stratotether::io::era5::{read_era5_path, Era5Site};
+use stratotether::io::era5::{Era5Site, WindFileInfo};
 use stratotether::io::wind_csv::write_wind_csv;
-use stratotether::io::wind_file::{is_netcdf, read_wind_series};
+use stratotether::io::wind_file::{is_gridded, read_wind_file};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
@@ -44,7 +44,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
             .or(scenario.design.as_ref().map(|d| d.target_altitude_m));
         let site = scenario.era5_site();
         if needed && site.is_none() {
-            bail!("{}: [site] needs latitude_deg and longitude_deg to read a NetCDF file", path.display());
+            bail!("{}: [site] needs latitude_deg and longitude_deg to read a NetCDF or GRIB file", path.display());
         }
         return Ok(ResolvedSite { site, top_altitude_m: top });
     }
@@ -59,7 +59,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
         }
         (None, None, None) if !needed => None,
         _ => {
-            bail!("a NetCDF file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m")
+            bail!("a NetCDF or GRIB file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m")
         }
     };
     Ok(ResolvedSite { site, top_altitude_m: None })
@@ -113,6 +113,9 @@ struct InfoJson {
     top_m: [f64; 2],
     altitudes: Vec<AltitudeStats>,
     warnings: Vec<String>,
+    /// What a NetCDF or GRIB file holds (absent for CSV).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grid_file: Option<WindFileInfo>,
 }
 
 fn spacing_s(series: &WindSeries) -> [i64; 2] {
@@ -130,8 +133,9 @@ fn span_text(seconds: i64) -> String {
 }
 
 fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let resolved = resolve_site(&args.site, is_netcdf(&args.file))?;
-    let (series, comments) = read_wind_series(&args.file, resolved.site.as_ref())?;
+    let resolved = resolve_site(&args.site, is_gridded(&args.file))?;
+    let read = read_wind_file(&args.file, resolved.site.as_ref(), &args.site.read.options())?;
+    let (series, comments) = (read.series, read.comments);
     let bottoms: Vec<f64> = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).collect();
     let tops: Vec<f64> = series.instants().iter().map(|i| i.profile.top_altitude_m()).collect();
     let range = |v: &[f64]| {
@@ -162,6 +166,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
         top_m: range(&tops),
         altitudes: altitude_stats(&series, &report_altitudes_m(&series, 1000.0)),
         warnings,
+        grid_file: read.info,
     };
     match global.format {
         Format::Json => print_json(&report)?,
@@ -171,19 +176,52 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                 println!("note: {n}");
             }
             let [lo, hi] = report.spacing_s;
-            let spacing = if lo == hi {
+            let spacing = if report.instants == 1 {
+                "a single profile".to_string()
+            } else if lo == hi {
                 format!("every {}", span_text(lo))
             } else {
                 format!("every {} to {}", span_text(lo), span_text(hi))
             };
-            println!(
-                "{}",
-                key_values(&[
-                    ("profiles", format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)),
+            let profiles = if report.instants == 1 {
+                format!("1, {} ({spacing})", report.first)
+            } else {
+                format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)
+            };
+            let mut rows = Vec::new();
+            if let Some(g) = &report.grid_file {
+                let levels = match (g.levels_hpa.first(), g.levels_hpa.last()) {
+                    (Some(a), Some(b)) => format!("{} ({a} … {b} hPa)", g.levels_hpa.len()),
+                    _ => "none".into(),
+                };
+                let members = match (g.members.len(), g.member) {
+                    (0, _) => "none".to_string(),
+                    (n, Some(m)) => format!("{n} ({}), reading member {m}", g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", ")),
+                    (n, None) => format!("{n}"),
+                };
+                rows.extend([
+                    ("format", g.format.clone()),
+                    ("layout", g.layout.clone()),
+                    ("variables", g.variables.join(", ")),
+                    ("levels", levels),
+                    ("members", members),
+                    (
+                        "grid",
+                        format!(
+                            "latitude {} … {} ({}), longitude {} … {} ({})",
+                            g.latitudes_deg.0, g.latitudes_deg.1, g.latitudes_deg.2, g.longitudes_deg.0, g.longitudes_deg.1, g.longitudes_deg.2
+                        ),
+                    ),
+                    ("site cell", g.cell.clone()),
+                ]);
+            }
+            rows.extend([
+                    ("profiles", profiles),
                     ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
                     ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
-                ])
-            );
+            ]);
+            let rows: Vec<(&str, String)> = rows;
+            println!("{}", key_values(&rows));
             println!();
             let mut t =
                 Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
@@ -210,15 +248,32 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
 fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
     let resolved = resolve_site(&args.site, true)?;
     let site = resolved.site.ok_or_else(|| anyhow!("no site"))?;
-    let series = read_era5_path(&args.input, &site)?;
-    let comments = vec![
-        format!("ERA5 pressure levels from {}, converted by stratotether {}", args.input.display(), env!("CARGO_PKG_VERSION")),
+    if !is_gridded(&args.input) {
+        bail!("{}: not a NetCDF or GRIB file (by its first bytes); `wind convert` reads ERA5 NetCDF or GRIB", args.input.display());
+    }
+    let read = read_wind_file(&args.input, Some(&site), &args.site.read.options())?;
+    let series = read.series;
+    let info = read.info.ok_or_else(|| anyhow!("no grid information"))?;
+    let altitude = if info.variables.iter().any(|v| v == "z") {
+        "altitude = geometric from geopotential (R = 6371 km)"
+    } else {
+        "altitude = from the pressure levels (see the notice)"
+    };
+    let mut comments = vec![
         format!(
-            "at {}° N, {}° E, levels above the ground at {} m; altitude = geometric from geopotential (R = 6371 km)",
-            site.latitude_deg, site.longitude_deg, site.ground_altitude_m
+            "ERA5 pressure levels from {} ({}, {}), converted by stratotether {}",
+            args.input.display(),
+            info.format,
+            info.layout,
+            env!("CARGO_PKG_VERSION")
+        ),
+        format!(
+            "at {}° N, {}° E, levels above the ground at {} m; {altitude}; {}",
+            site.latitude_deg, site.longitude_deg, site.ground_altitude_m, info.cell
         ),
         "Contains modified Copernicus Climate Change Service information; neither the European Commission nor ECMWF is responsible for any use of it.".into(),
     ];
+    comments.extend(read.comments.iter().filter(|c| c.starts_with("notice:")).cloned());
     write_atomically(&args.output, |w| Ok(write_wind_csv(w, &series, &comments)?))?;
     if global.format == Format::Json {
         print_json(&serde_json::json!({ "output": args.output, "instants": series.len() }))?;

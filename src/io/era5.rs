@@ -127,7 +127,7 @@ pub enum Era5Error {
         level_hpa: f64,
     },
     /// No geopotential, and altitudes from pressure were not asked for.
-    #[error("{source_name}: no geopotential (variable `z`, ERA5 short name z, GRIB parameter 129): the levels' altitudes are unknown; add geopotential to the CDS request, or pass --altitude-from-pressure to compute them from the pressure levels (hypsometric with temperature `t` if present, else US-1976; expect tens of metres of error at 30 km)")]
+    #[error("{source_name}: no geopotential (variable `z`, ERA5 short name z, GRIB parameter 129): the levels' altitudes are unknown; add geopotential to the CDS request, or pass --altitude-from-pressure to compute them from the pressure levels (hypsometric with temperature `t` if present, else US-1976; expect errors of about 100 m with `t`, hundreds of metres without)")]
     NoGeopotential {
         /// The file.
         source_name: String,
@@ -329,9 +329,9 @@ pub fn site_weights(
     let cell = if lat_w.len() == 1 && lon_w.len() == 1 {
         let (lat, lon) = (lats[lat_w[0].0], lons[lon_w[0].0]);
         let km = distance_km(site.latitude_deg, site_lon, lat, lon);
-        let why = if options.nearest { "nearest grid point (--nearest)" } else { "the file's only grid point" };
+        let why = if options.nearest { "the nearest grid point (--nearest)" } else { "the file's only grid point" };
         notices.push(format!(
-            "values are those of the {why} {lat}° N, {lon}° E, {} km from the site, not interpolated to it",
+            "values are those of {why} {lat}° N, {lon}° E, {} km from the site, not interpolated to it",
             (km * 10.0).round() / 10.0
         ));
         format!("grid point {lat}° N, {lon}° E ({why}), {:.1} km from the site", km)
@@ -379,9 +379,9 @@ pub fn altitudes_from_pressure_m(levels_hpa: &[f64], temperature_k: Option<&[f64
 }
 
 /// Measured error of altitudes from pressure, as the notice states it (README "ERA5 notices").
-pub const ALTITUDE_FROM_PRESSURE_NOTICE_HYPSOMETRIC: &str = "altitudes computed from the pressure levels (hypsometric equation with the file's temperature, dry air, anchored at the US-1976 altitude of the deepest level), not from geopotential: expect errors of tens of metres up to about 200 m (on the EuRoC files, up to 0.2 km at 30 km), mostly the anchor's surface-pressure error";
+pub const ALTITUDE_FROM_PRESSURE_NOTICE_HYPSOMETRIC: &str = "altitudes computed from the pressure levels (hypsometric equation with the file's temperature, dry air, anchored at the US-1976 altitude of the deepest level), not from geopotential: expect altitude errors of tens of metres to about 150 m (measured on the EuRoC test files: up to 122 m below 30 km), mostly from the anchor's departure from the standard atmosphere";
 /// The same without temperature.
-pub const ALTITUDE_FROM_PRESSURE_NOTICE_STANDARD: &str = "altitudes computed from the pressure levels by the US-1976 standard atmosphere, not from geopotential (the file has neither z nor t): expect errors of hundreds of metres (on the EuRoC files, up to 0.7 km at 30 km)";
+pub const ALTITUDE_FROM_PRESSURE_NOTICE_STANDARD: &str = "altitudes computed from the pressure levels by the US-1976 standard atmosphere, not from geopotential (the file has neither z nor t): expect altitude errors of hundreds of metres (measured on the EuRoC test files: up to 492 m below 30 km)";
 /// Density from the standard atmosphere because the file has no temperature.
 pub const NO_TEMPERATURE_NOTICE: &str = "the file has no temperature `t`: profiles carry no temperature or pressure, so density can only come from the standard atmosphere (`[wind] density = \"standard\"`)";
 
@@ -642,8 +642,10 @@ impl Era5Reader<'_> {
 
         // Ensemble members.
         let members: Vec<i64> = match self.find(&["number"]) {
-            Some(n) => self.array(n, true)?.data.iter().map(|&v| v as i64).collect(),
-            None => Vec::new(),
+            Some(n) if n.dimensions().iter().any(|d| d.name == "number") => {
+                self.array(n, true)?.data.iter().map(|&v| v as i64).collect()
+            }
+            _ => Vec::new(),
         };
         let member_dim = dims.iter().any(|d| d == "number");
         let member_index = if member_dim {

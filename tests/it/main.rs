@@ -1,6 +1,7 @@
 //! The integration tests: one binary, one module per theme.
 
 mod cli;
+mod era5_real;
 mod common;
 mod invariants;
 mod launch;

@@ -1,0 +1,306 @@
+//! ERA5 as users download it, on real CDS data (tests/data/era5, EuRoC site, attribution in its
+//! README): both NetCDF layouts compared with netCDF4-python's values at the site (committed by
+//! tools/era5_site_reference.py), GRIB1/GRIB2 written by ecCodes compared with the NetCDF path on
+//! the same data, and the variants users meet (no `t`, no `z`, 1 × 1, ensemble, cfgrib).
+
+use crate::cli::{json, scratch, stderr, stratotether};
+use std::collections::HashMap;
+use std::path::Path;
+use stratotether::io::era5::{Era5Options, Era5Site};
+use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::io::wind_file::{detect_format, read_wind_file, WindFormat};
+use stratotether::weather::series::WindSeries;
+
+const DIR: &str = "tests/data/era5";
+const SITE: Era5Site = Era5Site { latitude_deg: 39.389, longitude_deg: -8.288, ground_altitude_m: 100.0 };
+
+fn path(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(DIR).join(name)
+}
+
+fn read(name: &str, options: Era5Options) -> stratotether::io::wind_file::WindRead {
+    read_wind_file(&path(name), Some(&SITE), &options).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// (file, time, level hPa) → (altitude, u, v, t) from netCDF4-python.
+fn reference() -> HashMap<(String, String, i64), [f64; 4]> {
+    let text = std::fs::read_to_string(path("euroc-site-reference.csv")).unwrap();
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("file,"))
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let n = |i: usize| f[i].parse::<f64>().unwrap();
+            ((f[0].to_string(), f[1].to_string(), n(2) as i64), [n(3), n(4), n(5), n(6)])
+        })
+        .collect()
+}
+
+fn check_against_reference(file: &str, series: &WindSeries) -> usize {
+    let reference = reference();
+    let mut compared = 0;
+    for instant in series.instants() {
+        let time = instant.time.format("%Y-%m-%dT%H:%M:%SZ").to_string();
+        let p = &instant.profile;
+        let thermo = p.thermo().expect("temperature and pressure");
+        // Every level above the ground is in the profile, and nothing else.
+        let expected = reference
+            .iter()
+            .filter(|((f, t, _), v)| f == file && *t == time && v[0] > SITE.ground_altitude_m)
+            .count();
+        assert_eq!(p.altitudes_m().len(), expected, "{file} {time}");
+        for k in 0..p.altitudes_m().len() {
+            let level = (thermo.pressure_pa[k] / 100.0).round() as i64;
+            let r = reference[&(file.to_string(), time.clone(), level)];
+            // The reference is printed to 4, 6, 6 and 5 decimals.
+            assert!((p.altitudes_m()[k] - r[0]).abs() < 1e-4 + 1e-9, "{file} {time} {level} hPa altitude");
+            assert!((p.u_m_s()[k] - r[1]).abs() < 1e-6 + 1e-9, "{file} {time} {level} hPa u");
+            assert!((p.v_m_s()[k] - r[2]).abs() < 1e-6 + 1e-9, "{file} {time} {level} hPa v");
+            assert!((thermo.temperature_k[k] - r[3]).abs() < 1e-5 + 1e-9, "{file} {time} {level} hPa t");
+            compared += 1;
+        }
+    }
+    compared
+}
+
+#[test]
+fn real_cds_files_match_netcdf4_python_at_the_site() {
+    let new = read("euroc-2022-10-new-cds.nc", Era5Options::default());
+    assert_eq!(new.series.len(), 40);
+    let info = new.info.as_ref().unwrap();
+    assert_eq!((info.format.as_str(), info.layout.as_str()), ("NetCDF-4/HDF5", "new CDS (valid_time, pressure_level)"));
+    assert_eq!(info.levels_hpa.len(), 37);
+    assert_eq!(check_against_reference("euroc-2022-10-new-cds.nc", &new.series), 40 * 37);
+    let legacy = read("euroc-2023-10-legacy-cds.nc", Era5Options::default());
+    assert_eq!(legacy.series.len(), 44);
+    assert_eq!(legacy.info.as_ref().unwrap().format, "NetCDF-3 64-bit offset");
+    // Some legacy 1000 hPa levels are underground at the 100 m site: fewer than 44 × 37.
+    let n = check_against_reference("euroc-2023-10-legacy-cds.nc", &legacy.series);
+    assert!(n > 44 * 36 && n <= 44 * 37, "{n}");
+}
+
+fn max_difference(a: &WindSeries, b: &WindSeries) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let mut worst: f64 = 0.0;
+    for (x, y) in a.instants().iter().zip(b.instants()) {
+        assert_eq!(x.time, y.time);
+        let (p, q) = (&x.profile, &y.profile);
+        assert_eq!(p.altitudes_m().len(), q.altitudes_m().len());
+        let (tp, tq) = (p.thermo().unwrap(), q.thermo().unwrap());
+        for k in 0..p.altitudes_m().len() {
+            assert_eq!(tp.pressure_pa[k], tq.pressure_pa[k]);
+            for (a, b) in [
+                (p.altitudes_m()[k], q.altitudes_m()[k]),
+                (p.u_m_s()[k], q.u_m_s()[k]),
+                (p.v_m_s()[k], q.v_m_s()[k]),
+                (tp.temperature_k[k], tq.temperature_k[k]),
+            ] {
+                worst = worst.max((a - b).abs());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn grib1_and_grib2_give_the_netcdf_paths_series() {
+    for name in ["euroc-sample.grib1", "euroc-sample.grib2"] {
+        assert_eq!(detect_format(&path(name)).unwrap(), WindFormat::Grib);
+    }
+    let nc = read("euroc-sample-decoded.nc", Era5Options::default());
+    let g1 = read("euroc-sample.grib1", Era5Options::default());
+    let g2 = read("euroc-sample.grib2", Era5Options::default());
+    assert_eq!(g1.info.as_ref().unwrap().format, "GRIB edition 1");
+    assert_eq!(g2.info.as_ref().unwrap().format, "GRIB edition 2");
+    assert_eq!(g1.series.len(), 4);
+    // Same decoded values (ecCodes), same interpolation: equal to rounding.
+    assert_eq!(max_difference(&g1.series, &nc.series), 0.0);
+    assert!(max_difference(&g2.series, &nc.series) < 1e-9);
+    // The CDS's float32 values were themselves unpacked from ERA5's 16-bit GRIB (cfgrib), so
+    // re-packing the cell at 16 bits loses nothing: the original file's series, exactly.
+    let original = read("euroc-2022-10-new-cds.nc", Era5Options::default()).series;
+    let first4 = original.between(None, Some(g1.series.end())).unwrap();
+    assert_eq!(max_difference(&g1.series, &first4), 0.0);
+}
+
+#[test]
+fn grib_messages_in_any_order_and_concatenated_files() {
+    let bytes = std::fs::read(path("euroc-sample.grib1")).unwrap();
+    let dir = scratch("grib-concat");
+    // The GRIB2 file appended: twice the fields of each time — refused as duplicates, by name.
+    let mut both = bytes.clone();
+    both.extend(std::fs::read(path("euroc-sample.grib2")).unwrap());
+    let p = dir.join("both.grib");
+    std::fs::write(&p, &both).unwrap();
+    let e = read_wind_file(&p, Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
+    assert!(e.contains("different grids") || e.contains("two GRIB fields"), "{e}");
+    // A truncated file names the message and byte.
+    let p = dir.join("cut.grib");
+    std::fs::write(&p, &bytes[..bytes.len() - 50]).unwrap();
+    let e = read_wind_file(&p, Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
+    assert!(e.contains("GRIB message 593 at byte"), "{e}");
+}
+
+#[test]
+fn files_without_t_or_z() {
+    let full = read("euroc-2022-10-new-cds.nc", Era5Options::default()).series;
+    let wind_only = read("euroc-wind-only.nc", Era5Options::default());
+    assert!(wind_only.comments.iter().any(|c| c.starts_with("notice: the file has no temperature")));
+    let p = &wind_only.series.instants()[0].profile;
+    assert!(p.thermo().is_none());
+    assert_eq!(p.u_m_s(), full.instants()[0].profile.u_m_s());
+    assert_eq!(p.altitudes_m(), full.instants()[0].profile.altitudes_m());
+
+    let e = read_wind_file(&path("euroc-no-z.nc"), Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
+    assert!(e.contains("no geopotential") && e.contains("--altitude-from-pressure"), "{e}");
+    let from_pressure = Era5Options { altitude_from_pressure: true, ..Default::default() };
+    for (name, notice, bound_m) in [("euroc-no-z.nc", "hypsometric", 125.0), ("euroc-uv-only.nc", "US-1976", 500.0)] {
+        let r = read(name, from_pressure);
+        assert!(r.comments.iter().any(|c| c.starts_with("notice: altitudes computed") && c.contains(notice)), "{name}");
+        // The documented error, measured against geopotential below 30 km.
+        let mut worst: f64 = 0.0;
+        for (a, b) in r.series.instants().iter().zip(full.instants()) {
+            for (k, &h) in b.profile.altitudes_m().iter().enumerate().filter(|(_, h)| **h < 30_000.0) {
+                worst = worst.max((a.profile.altitudes_m()[k] - h).abs());
+            }
+        }
+        assert!(worst > 10.0 && worst < bound_m, "{name}: {worst} m");
+    }
+}
+
+#[test]
+fn one_grid_point_nearest_ensemble_and_cfgrib() {
+    let full = read("euroc-2022-10-new-cds.nc", Era5Options::default()).series;
+    let one = read("euroc-1x1.nc", Era5Options::default());
+    assert!(one.comments.iter().any(|c| c.contains("the file's only grid point 39.5° N, -8.25° E, 12.8 km from the site")));
+    // A site more than half a grid step (0.125°) from the point is outside.
+    let far = Era5Site { latitude_deg: 39.3, ..SITE };
+    let e = read_wind_file(&path("euroc-1x1.nc"), Some(&far), &Era5Options::default()).unwrap_err().to_string();
+    assert!(e.contains("outside the file's grid"), "{e}");
+    // --nearest on the full grid takes the same point (39.5 N, -8.25 E is nearest to the site).
+    let nearest = read("euroc-2022-10-new-cds.nc", Era5Options { nearest: true, ..Default::default() });
+    assert_eq!(max_difference(&one.series, &nearest.series.between(None, Some(one.series.end())).unwrap()), 0.0);
+    assert!(max_difference(&one.series, &full.between(None, Some(one.series.end())).unwrap()) > 0.1);
+
+    let e = read_wind_file(&path("euroc-ensemble.nc"), Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
+    assert!(e.ends_with("the file holds 3 ensemble members (`number` 0, 1, 2): choose one with --member N"), "{e}");
+    let m0 = read("euroc-ensemble.nc", Era5Options { member: Some(0), ..Default::default() });
+    let m1 = read("euroc-ensemble.nc", Era5Options { member: Some(1), ..Default::default() });
+    let cut = full.between(None, Some(m0.series.end())).unwrap();
+    assert_eq!(max_difference(&m0.series, &cut), 0.0);
+    let du = m1.series.instants()[0].profile.u_m_s()[5] - m0.series.instants()[0].profile.u_m_s()[5];
+    assert!((du - 1.0).abs() < 1e-5, "{du}");
+    let e = read_wind_file(&path("euroc-ensemble.nc"), Some(&SITE), &Era5Options { member: Some(7), ..Default::default() })
+        .unwrap_err()
+        .to_string();
+    assert!(e.ends_with("no ensemble member 7: the file holds members 0, 1, 2"), "{e}");
+
+    let cf = read("euroc-cfgrib.nc", Era5Options::default());
+    assert!(cf.info.as_ref().unwrap().layout.starts_with("cfgrib"));
+    assert_eq!(max_difference(&cf.series, &full.between(None, Some(cf.series.end())).unwrap()), 0.0);
+}
+
+#[test]
+fn zip_and_extensionless_files_by_content() {
+    let dir = scratch("by-content");
+    // A NetCDF file without an extension.
+    let bare = dir.join("download");
+    std::fs::copy(path("euroc-wind-only.nc"), &bare).unwrap();
+    assert_eq!(read_wind_file(&bare, Some(&SITE), &Era5Options::default()).unwrap().series.len(), 3);
+    // A stored (uncompressed) zip with a NetCDF member, as the CDS sends.
+    let member = b"data_stream-oper_stepType-instant.nc";
+    let mut zip = Vec::new();
+    zip.extend(b"PK\x03\x04");
+    zip.extend([0u8; 22]);
+    zip.extend((member.len() as u16).to_le_bytes());
+    zip.extend([0u8; 2]);
+    zip.extend(member);
+    let central = zip.len() as u32;
+    zip.extend(b"PK\x01\x02");
+    zip.extend([0u8; 20]);
+    zip.extend(1234u32.to_le_bytes());
+    zip.extend((member.len() as u16).to_le_bytes());
+    zip.extend([0u8; 16]);
+    zip.extend(member);
+    zip.extend(b"PK\x05\x06");
+    zip.extend([0u8; 6]);
+    zip.extend(1u16.to_le_bytes());
+    zip.extend([0u8; 4]);
+    zip.extend(central.to_le_bytes());
+    zip.extend([0u8; 2]);
+    let z = dir.join("download.nc");
+    std::fs::write(&z, &zip).unwrap();
+    let e = read_wind_file(&z, Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
+    assert!(e.ends_with("unzip it and read its only member `data_stream-oper_stepType-instant.nc`"), "{e}");
+}
+
+#[test]
+fn convert_info_and_replay_at_the_euroc_site() {
+    let dir = scratch("euroc");
+    for name in ["euroc-2022-10-new-cds.nc", "euroc-2023-10-legacy-cds.nc", "euroc-sample.grib1"] {
+        let csv = dir.join(format!("{name}.csv"));
+        let f = path(name);
+        let run = stratotether(&[
+            "wind",
+            "convert",
+            f.to_str().unwrap(),
+            "-o",
+            csv.to_str().unwrap(),
+            "--scenario",
+            "scenarios/euroc.toml",
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        let (series, comments) = read_wind_csv_path(&csv).unwrap();
+        let direct = read(name, Era5Options::default()).series;
+        assert_eq!(max_difference(&series, &direct), 0.0, "{name}");
+        assert!(comments.iter().any(|c| c.contains("Copernicus")));
+    }
+    let info = stratotether(&["--format", "json", "wind", "info", path("euroc-sample.grib2").to_str().unwrap(), "--scenario", "scenarios/euroc.toml"]);
+    assert_eq!(info.status.code(), Some(0), "{}", stderr(&info));
+    let j = json(&info);
+    assert_eq!(j["grid_file"]["format"], "GRIB edition 2");
+    assert_eq!(j["grid_file"]["variables"], serde_json::json!(["u", "v", "z", "t"]));
+    assert!(j["grid_file"]["cell"].as_str().unwrap().starts_with("bilinear: 39.5° N 351.5° E × 0.085"));
+    // Single profile: no "every 0 s".
+    let one = dir.join("one.csv");
+    let run = stratotether(&[
+        "wind", "convert", path("euroc-1x1.nc").to_str().unwrap(), "-o", one.to_str().unwrap(), "--scenario", "scenarios/euroc.toml",
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let replay_json = |wind: &str, mcap: &str| {
+        let out = dir.join(mcap);
+        let run = stratotether(&[
+            "--format", "json", "replay", "scenarios/euroc.toml", "--wind", wind, "-o", out.to_str().unwrap(),
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        json(&run)
+    };
+    let a = replay_json(path("euroc-sample.grib1").to_str().unwrap(), "g1.mcap");
+    let b = replay_json(path("euroc-sample-decoded.nc").to_str().unwrap(), "nc.mcap");
+    assert_eq!(a["instants"], b["instants"]);
+    assert_eq!(a["summary"]["instants"], 4);
+    assert_eq!(a["summary"]["failed"], 0);
+    // The scenario's own series: the real new-CDS month, every instant solved.
+    let month = replay_json("tests/data/era5/euroc-2022-10-new-cds.nc", "month.mcap");
+    assert_eq!(month["summary"]["instants"], 40);
+    // Without z, the notice reaches the replay's outputs.
+    let out = dir.join("noz.mcap");
+    let run = stratotether(&[
+        "--format", "json", "replay", "scenarios/euroc.toml", "--wind", path("euroc-no-z.nc").to_str().unwrap(),
+        "--altitude-from-pressure", "-o", out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let notices = json(&run)["summary"]["notices"].to_string();
+    assert!(notices.contains("altitudes computed from the pressure levels"), "{notices}");
+
+    // A scenario asking for profile density on a file without temperature: a clear error.
+    let toml = std::fs::read_to_string("scenarios/euroc.toml").unwrap().replace(
+        "series = \"../tests/data/era5/euroc-2022-10-new-cds.nc\"",
+        &format!("series = \"{}\"\ndensity = \"profile\"", path("euroc-wind-only.nc").display()),
+    );
+    let scenario = dir.join("profile-density.toml");
+    std::fs::write(&scenario, toml.replace("envelope = \"wind/", "envelope = \"../../../scenarios/wind/")).unwrap();
+    std::fs::write(&scenario, std::fs::read_to_string(&scenario).unwrap().replace("envelope = \"../../../scenarios/wind/siziwangqi-2019-07-envelope.csv\"\n", "")).unwrap();
+    let run = stratotether(&["replay", scenario.to_str().unwrap(), "-o", dir.join("pd.mcap").to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(stderr(&run).contains("`[wind] density = \"profile\"` needs temperature and pressure"), "{}", stderr(&run));
+}
