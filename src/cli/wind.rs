@@ -196,7 +196,10 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                 };
                 let members = match (g.members.len(), g.member) {
                     (0, _) => "none".to_string(),
-                    (n, Some(m)) => format!("{n} ({}), reading member {m}", g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", ")),
+                    (n, Some(m)) => format!(
+                        "{n} ({}), reading member {m}",
+                        g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", ")
+                    ),
                     (n, None) => format!("{n}"),
                 };
                 rows.extend([
@@ -209,16 +212,21 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
                         "grid",
                         format!(
                             "latitude {} … {} ({}), longitude {} … {} ({})",
-                            g.latitudes_deg.0, g.latitudes_deg.1, g.latitudes_deg.2, g.longitudes_deg.0, g.longitudes_deg.1, g.longitudes_deg.2
+                            g.latitudes_deg.0,
+                            g.latitudes_deg.1,
+                            g.latitudes_deg.2,
+                            g.longitudes_deg.0,
+                            g.longitudes_deg.1,
+                            g.longitudes_deg.2
                         ),
                     ),
                     ("site cell", g.cell.clone()),
                 ]);
             }
             rows.extend([
-                    ("profiles", profiles),
-                    ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
-                    ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
+                ("profiles", profiles),
+                ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
+                ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
             ]);
             let rows: Vec<(&str, String)> = rows;
             println!("{}", key_values(&rows));
@@ -249,7 +257,10 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
     let resolved = resolve_site(&args.site, true)?;
     let site = resolved.site.ok_or_else(|| anyhow!("no site"))?;
     if !is_gridded(&args.input) {
-        bail!("{}: not a NetCDF or GRIB file (by its first bytes); `wind convert` reads ERA5 NetCDF or GRIB", args.input.display());
+        bail!(
+            "{}: not a NetCDF or GRIB file (by its first bytes); `wind convert` reads ERA5 NetCDF or GRIB",
+            args.input.display()
+        );
     }
     let read = read_wind_file(&args.input, Some(&site), &args.site.read.options())?;
     let series = read.series;

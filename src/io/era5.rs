@@ -27,9 +27,7 @@
 //! The site core here ([`SiteColumns`], [`site_weights`], [`build_series`]) is shared with the
 //! GRIB reader (`io/grib.rs`).
 
-use crate::physics::atmosphere::{
-    us1976_altitude_of_pressure_m, DRY_AIR_GAS_CONSTANT_J_KG_K, STANDARD_GRAVITY_M_S2,
-};
+use crate::physics::atmosphere::{us1976_altitude_of_pressure_m, DRY_AIR_GAS_CONSTANT_J_KG_K, STANDARD_GRAVITY_M_S2};
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, NaiveDate, NaiveDateTime, Utc};
@@ -632,7 +630,10 @@ impl Era5Reader<'_> {
         };
         let times: Vec<DateTime<Utc>> = times_ms
             .iter()
-            .map(|&ms| DateTime::<Utc>::from_timestamp_millis(ms as i64).ok_or_else(|| self.invalid(format!("`{time_name}` holds an invalid time"))))
+            .map(|&ms| {
+                DateTime::<Utc>::from_timestamp_millis(ms as i64)
+                    .ok_or_else(|| self.invalid(format!("`{time_name}` holds an invalid time")))
+            })
             .collect::<Result<_, _>>()?;
         // cfgrib's time × step grid need not be in valid-time order.
         let mut order: Vec<usize> = (0..times.len()).collect();
@@ -694,9 +695,19 @@ impl Era5Reader<'_> {
             Some(var) => Some(self.at_site(var, &axes, &TEMPERATURE_UNITS)?),
             None => None,
         };
-        let variables: Vec<String> =
-            [Some("u"), Some("v"), z.as_ref().map(|_| "z"), t.as_ref().map(|_| "t")].into_iter().flatten().map(String::from).collect();
-        let cols = SiteColumns { times: order.iter().map(|&i| times[i]).collect(), levels_hpa: levels_hpa.clone(), u, v, z, t };
+        let variables: Vec<String> = [Some("u"), Some("v"), z.as_ref().map(|_| "z"), t.as_ref().map(|_| "t")]
+            .into_iter()
+            .flatten()
+            .map(String::from)
+            .collect();
+        let cols = SiteColumns {
+            times: order.iter().map(|&i| times[i]).collect(),
+            levels_hpa: levels_hpa.clone(),
+            u,
+            v,
+            z,
+            t,
+        };
         let (series, more) = build_series(&cols, site, options, self.source_name, &time_name)?;
         notices.extend(more);
         let format = match self.file.format() {
@@ -719,8 +730,16 @@ impl Era5Reader<'_> {
             levels_hpa,
             member: member_dim.then(|| members[member_index]),
             members,
-            latitudes_deg: (lats.first().copied().unwrap_or(f64::NAN), lats.last().copied().unwrap_or(f64::NAN), lats.len()),
-            longitudes_deg: (lons.first().copied().unwrap_or(f64::NAN), lons.last().copied().unwrap_or(f64::NAN), lons.len()),
+            latitudes_deg: (
+                lats.first().copied().unwrap_or(f64::NAN),
+                lats.last().copied().unwrap_or(f64::NAN),
+                lats.len(),
+            ),
+            longitudes_deg: (
+                lons.first().copied().unwrap_or(f64::NAN),
+                lons.last().copied().unwrap_or(f64::NAN),
+                lons.len(),
+            ),
             cell,
         };
         Ok(SiteRead { series, notices, info })
@@ -746,9 +765,11 @@ impl Era5Reader<'_> {
         let a = self.array(var, false)?;
         let size = |name: &str| a.dims.iter().position(|d| d == name).map_or(1, |i| a.shape[i]);
         if size(axes.level) != axes.nl {
-            return Err(
-                self.invalid(format!("`{}` has shape {:?}, which does not match its coordinates", var.name(), a.shape))
-            );
+            return Err(self.invalid(format!(
+                "`{}` has shape {:?}, which does not match its coordinates",
+                var.name(),
+                a.shape
+            )));
         }
         let ne = size("expver");
         // Final ERA5 (expver 1) first, then the rest (ERA5T, expver 5).

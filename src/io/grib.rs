@@ -276,8 +276,15 @@ pub fn decode_fields<'a>(bytes: &'a [u8], source_name: &str) -> Result<Vec<GribF
     Ok(fields)
 }
 
-fn section<'a>(message: &'a [u8], at: usize, len_bytes: usize, c: &Cursor<'_>, name: &str) -> Result<&'a [u8], GribError> {
-    let len = message.get(at..at + len_bytes).map(uint).ok_or_else(|| c.malformed(format!("truncated {name}")))? as usize;
+fn section<'a>(
+    message: &'a [u8],
+    at: usize,
+    len_bytes: usize,
+    c: &Cursor<'_>,
+    name: &str,
+) -> Result<&'a [u8], GribError> {
+    let len =
+        message.get(at..at + len_bytes).map(uint).ok_or_else(|| c.malformed(format!("truncated {name}")))? as usize;
     message.get(at..at + len).filter(|s| s.len() > len_bytes).ok_or_else(|| c.malformed(format!("truncated {name}")))
 }
 
@@ -302,9 +309,14 @@ fn decode_grib1<'a>(message: &'a [u8], c: &Cursor<'_>) -> Result<GribField<'a>, 
     let step = match pds[20] {
         0 | 1 => i64::from(pds[18]),
         10 => uint(&pds[18..20]) as i64,
-        r => return Err(c.unsupported(what, format!("time range indicator {r} (only 0, 1 and 10: instantaneous fields)"))),
+        r => {
+            return Err(
+                c.unsupported(what, format!("time range indicator {r} (only 0, 1 and 10: instantaneous fields)"))
+            )
+        }
     };
-    let step = step_ms(1, pds[17], step).ok_or_else(|| c.unsupported(what.clone(), format!("time unit {}", pds[17])))?;
+    let step =
+        step_ms(1, pds[17], step).ok_or_else(|| c.unsupported(what.clone(), format!("time unit {}", pds[17])))?;
     let member = (centre == 98 && pds.len() >= 50 && pds[40] == 1).then(|| i64::from(pds[49]));
     let decimal_scale = signed(&pds[26..28]) as i32;
     let mut at = 8 + pds.len();
@@ -356,7 +368,15 @@ fn decode_grib1<'a>(message: &'a [u8], c: &Cursor<'_>) -> Result<GribField<'a>, 
         data: &bds[11..],
         bitmap,
     };
-    Ok(GribField { edition: 1, parameter, level_hpa, valid_time: reference + TimeDelta::milliseconds(step), member, grid, packing })
+    Ok(GribField {
+        edition: 1,
+        parameter,
+        level_hpa,
+        valid_time: reference + TimeDelta::milliseconds(step),
+        member,
+        grid,
+        packing,
+    })
 }
 
 fn decode_grib2<'a>(message: &'a [u8], c: &Cursor<'_>, fields: &mut Vec<GribField<'a>>) -> Result<(), GribError> {
@@ -390,7 +410,9 @@ fn decode_grib2<'a>(message: &'a [u8], c: &Cursor<'_>, fields: &mut Vec<GribFiel
             }
             7 => {
                 let (Some(reference), Some(g), Some(p), Some(r)) = (reference, grid, product, representation) else {
-                    return Err(c.malformed("data section before the identification, grid, product or representation section"));
+                    return Err(
+                        c.malformed("data section before the identification, grid, product or representation section")
+                    );
                 };
                 fields.push(grib2_field(discipline, reference, g, p, r, bitmap, &s[5..], c)?);
             }
@@ -425,13 +447,18 @@ fn grib2_field<'a>(
     let level_hpa = (p[22] == 100).then(|| uint(&p[24..28]) as f64 * 10f64.powi(-i32::from(p[23] as i8)) / 100.0);
     let what = describe(parameter, level_hpa);
     if template != 0 && template != 1 {
-        return Err(c.unsupported(what, format!("product template 4.{template} (only 4.0 and 4.1: instantaneous fields)")));
+        return Err(
+            c.unsupported(what, format!("product template 4.{template} (only 4.0 and 4.1: instantaneous fields)"))
+        );
     }
     let member = (template == 1 && p.len() >= 36).then(|| i64::from(p[35]));
     let step = step_ms(2, p[17], signed(&p[18..22]))
         .ok_or_else(|| c.unsupported(what.clone(), format!("time unit {}", p[17])))?;
     if g.len() < 72 || uint(&g[12..14]) != 0 {
-        return Err(c.unsupported(what, format!("grid template 3.{} (only 3.0, regular latitude/longitude)", uint(&g[12..14]))));
+        return Err(c.unsupported(
+            what,
+            format!("grid template 3.{} (only 3.0, regular latitude/longitude)", uint(&g[12..14])),
+        ));
     }
     let (ni, nj) = (uint(&g[30..34]) as usize, uint(&g[34..38]) as usize);
     let (basic, subdivisions) = (uint(&g[38..42]), uint(&g[42..46]));
@@ -465,35 +492,53 @@ fn grib2_field<'a>(
         data,
         bitmap,
     };
-    Ok(GribField { edition: 2, parameter, level_hpa, valid_time: reference + TimeDelta::milliseconds(step), member, grid, packing })
+    Ok(GribField {
+        edition: 2,
+        parameter,
+        level_hpa,
+        valid_time: reference + TimeDelta::milliseconds(step),
+        member,
+        grid,
+        packing,
+    })
 }
 
 /// Reads the GRIB file at `path` at `site`.
 pub fn read_grib_path(path: &Path, site: &Era5Site, options: &Era5Options) -> Result<SiteRead, GribError> {
     let source_name = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| GribError::Open { source_name: source_name.clone(), message: e.to_string() })?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| GribError::Open { source_name: source_name.clone(), message: e.to_string() })?;
     read_grib_bytes(&bytes, &source_name, site, options)
 }
 
 /// Reads GRIB contents `bytes` at `site`; `source_name` names them in errors.
-pub fn read_grib_bytes(bytes: &[u8], source_name: &str, site: &Era5Site, options: &Era5Options) -> Result<SiteRead, GribError> {
+pub fn read_grib_bytes(
+    bytes: &[u8],
+    source_name: &str,
+    site: &Era5Site,
+    options: &Era5Options,
+) -> Result<SiteRead, GribError> {
     let all = decode_fields(bytes, source_name)?;
     let invalid = |message: String| Era5Error::Invalid { source_name: source_name.to_string(), message };
-    let mut fields: Vec<&GribField<'_>> =
-        all.iter().filter(|f| f.parameter != 0 && f.level_hpa.is_some()).collect();
+    let mut fields: Vec<&GribField<'_>> = all.iter().filter(|f| f.parameter != 0 && f.level_hpa.is_some()).collect();
     let Some(first) = fields.first() else {
-        return Err(invalid(format!("none of the {} GRIB fields is u, v, z or t on a pressure level", all.len())).into());
+        return Err(
+            invalid(format!("none of the {} GRIB fields is u, v, z or t on a pressure level", all.len())).into()
+        );
     };
     let grid = first.grid.clone();
     if let Some(other) = fields.iter().position(|f| f.grid != grid) {
-        return Err(invalid(format!("GRIB fields on different grids (field {} differs from the first)", other + 1)).into());
+        return Err(
+            invalid(format!("GRIB fields on different grids (field {} differs from the first)", other + 1)).into()
+        );
     }
     // Ensemble members.
     let members: Vec<i64> = fields.iter().filter_map(|f| f.member).collect::<BTreeSet<_>>().into_iter().collect();
     let member = match (options.member, members.len()) {
         (Some(m), _) if members.contains(&m) => Some(m),
-        (Some(m), 0) => return Err(invalid(format!("no ensemble member {m}: the file holds no ensemble members")).into()),
+        (Some(m), 0) => {
+            return Err(invalid(format!("no ensemble member {m}: the file holds no ensemble members")).into())
+        }
         (Some(m), _) => {
             return Err(invalid(format!("no ensemble member {m}: the file holds members {}", join(&members))).into())
         }

@@ -28,7 +28,9 @@ pub enum WindFileError {
     #[error("{0}: a {1} file is read at a site: give the site's latitude and longitude")]
     NoSite(String, &'static str),
     /// A zip archive.
-    #[error("{path}: this is a zip archive (the CDS zips some downloads), not a wind file: unzip it and read {member}")]
+    #[error(
+        "{path}: this is a zip archive (the CDS zips some downloads), not a wind file: unzip it and read {member}"
+    )]
     Zip {
         /// The file.
         path: String,
@@ -128,8 +130,8 @@ pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Option
             return Ok(WindRead { series, comments, info: None });
         }
         WindFormat::Zip => {
-            let bytes = std::fs::read(path)
-                .map_err(|e| WindFileError::Io { path: source.clone(), message: e.to_string() })?;
+            let bytes =
+                std::fs::read(path).map_err(|e| WindFileError::Io { path: source.clone(), message: e.to_string() })?;
             return Err(WindFileError::Zip { path: source.clone(), member: zip_data_member(&bytes) });
         }
         WindFormat::NetCdf3 | WindFormat::NetCdf4 => read_era5_path_with(path, &gridded(site)?, options)?,

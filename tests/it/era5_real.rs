@@ -43,10 +43,8 @@ fn check_against_reference(file: &str, series: &WindSeries) -> usize {
         let p = &instant.profile;
         let thermo = p.thermo().expect("temperature and pressure");
         // Every level above the ground is in the profile, and nothing else.
-        let expected = reference
-            .iter()
-            .filter(|((f, t, _), v)| f == file && *t == time && v[0] > SITE.ground_altitude_m)
-            .count();
+        let expected =
+            reference.iter().filter(|((f, t, _), v)| f == file && *t == time && v[0] > SITE.ground_altitude_m).count();
         assert_eq!(p.altitudes_m().len(), expected, "{file} {time}");
         for k in 0..p.altitudes_m().len() {
             let level = (thermo.pressure_pa[k] / 100.0).round() as i64;
@@ -171,7 +169,10 @@ fn files_without_t_or_z() {
 fn one_grid_point_nearest_ensemble_and_cfgrib() {
     let full = read("euroc-2022-10-new-cds.nc", Era5Options::default()).series;
     let one = read("euroc-1x1.nc", Era5Options::default());
-    assert!(one.comments.iter().any(|c| c.contains("the file's only grid point 39.5° N, -8.25° E, 12.8 km from the site")));
+    assert!(one
+        .comments
+        .iter()
+        .any(|c| c.contains("the file's only grid point 39.5° N, -8.25° E, 12.8 km from the site")));
     // A site more than half a grid step (0.125°) from the point is outside.
     let far = Era5Site { latitude_deg: 39.3, ..SITE };
     let e = read_wind_file(&path("euroc-1x1.nc"), Some(&far), &Era5Options::default()).unwrap_err().to_string();
@@ -189,9 +190,10 @@ fn one_grid_point_nearest_ensemble_and_cfgrib() {
     assert_eq!(max_difference(&m0.series, &cut), 0.0);
     let du = m1.series.instants()[0].profile.u_m_s()[5] - m0.series.instants()[0].profile.u_m_s()[5];
     assert!((du - 1.0).abs() < 1e-5, "{du}");
-    let e = read_wind_file(&path("euroc-ensemble.nc"), Some(&SITE), &Era5Options { member: Some(7), ..Default::default() })
-        .unwrap_err()
-        .to_string();
+    let e =
+        read_wind_file(&path("euroc-ensemble.nc"), Some(&SITE), &Era5Options { member: Some(7), ..Default::default() })
+            .unwrap_err()
+            .to_string();
     assert!(e.ends_with("no ensemble member 7: the file holds members 0, 1, 2"), "{e}");
 
     let cf = read("euroc-cfgrib.nc", Era5Options::default());
@@ -254,7 +256,15 @@ fn convert_info_and_replay_at_the_euroc_site() {
         assert_eq!(max_difference(&series, &direct), 0.0, "{name}");
         assert!(comments.iter().any(|c| c.contains("Copernicus")));
     }
-    let info = stratotether(&["--format", "json", "wind", "info", path("euroc-sample.grib2").to_str().unwrap(), "--scenario", "scenarios/euroc.toml"]);
+    let info = stratotether(&[
+        "--format",
+        "json",
+        "wind",
+        "info",
+        path("euroc-sample.grib2").to_str().unwrap(),
+        "--scenario",
+        "scenarios/euroc.toml",
+    ]);
     assert_eq!(info.status.code(), Some(0), "{}", stderr(&info));
     let j = json(&info);
     assert_eq!(j["grid_file"]["format"], "GRIB edition 2");
@@ -263,13 +273,26 @@ fn convert_info_and_replay_at_the_euroc_site() {
     // Single profile: no "every 0 s".
     let one = dir.join("one.csv");
     let run = stratotether(&[
-        "wind", "convert", path("euroc-1x1.nc").to_str().unwrap(), "-o", one.to_str().unwrap(), "--scenario", "scenarios/euroc.toml",
+        "wind",
+        "convert",
+        path("euroc-1x1.nc").to_str().unwrap(),
+        "-o",
+        one.to_str().unwrap(),
+        "--scenario",
+        "scenarios/euroc.toml",
     ]);
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     let replay_json = |wind: &str, mcap: &str| {
         let out = dir.join(mcap);
         let run = stratotether(&[
-            "--format", "json", "replay", "scenarios/euroc.toml", "--wind", wind, "-o", out.to_str().unwrap(),
+            "--format",
+            "json",
+            "replay",
+            "scenarios/euroc.toml",
+            "--wind",
+            wind,
+            "-o",
+            out.to_str().unwrap(),
         ]);
         assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
         json(&run)
@@ -285,8 +308,15 @@ fn convert_info_and_replay_at_the_euroc_site() {
     // Without z, the notice reaches the replay's outputs.
     let out = dir.join("noz.mcap");
     let run = stratotether(&[
-        "--format", "json", "replay", "scenarios/euroc.toml", "--wind", path("euroc-no-z.nc").to_str().unwrap(),
-        "--altitude-from-pressure", "-o", out.to_str().unwrap(),
+        "--format",
+        "json",
+        "replay",
+        "scenarios/euroc.toml",
+        "--wind",
+        path("euroc-no-z.nc").to_str().unwrap(),
+        "--altitude-from-pressure",
+        "-o",
+        out.to_str().unwrap(),
     ]);
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     let notices = json(&run)["summary"]["notices"].to_string();
@@ -299,7 +329,13 @@ fn convert_info_and_replay_at_the_euroc_site() {
     );
     let scenario = dir.join("profile-density.toml");
     std::fs::write(&scenario, toml.replace("envelope = \"wind/", "envelope = \"../../../scenarios/wind/")).unwrap();
-    std::fs::write(&scenario, std::fs::read_to_string(&scenario).unwrap().replace("envelope = \"../../../scenarios/wind/siziwangqi-2019-07-envelope.csv\"\n", "")).unwrap();
+    std::fs::write(
+        &scenario,
+        std::fs::read_to_string(&scenario)
+            .unwrap()
+            .replace("envelope = \"../../../scenarios/wind/siziwangqi-2019-07-envelope.csv\"\n", ""),
+    )
+    .unwrap();
     let run = stratotether(&["replay", scenario.to_str().unwrap(), "-o", dir.join("pd.mcap").to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     assert!(stderr(&run).contains("`[wind] density = \"profile\"` needs temperature and pressure"), "{}", stderr(&run));

@@ -1,8 +1,8 @@
 //! The integration tests: one binary, one module per theme.
 
 mod cli;
-mod era5_real;
 mod common;
+mod era5_real;
 mod invariants;
 mod launch;
 mod limits;

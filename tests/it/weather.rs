@@ -304,7 +304,7 @@ fn convert_and_info_on_the_command_line() {
     // Errors: a NetCDF file without a site; a bad output path leaves nothing behind.
     let run = stratotether(&["wind", "info", nc.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(stderr(&run).contains("a NetCDF file is read at a site"));
+    assert!(stderr(&run).contains("a NetCDF or GRIB file is read at a site"));
     let missing = dir.join("no/such/dir/out.csv");
     let run = stratotether(&[
         "wind",
