@@ -2,6 +2,7 @@
 
 use super::args::{DesignArgs, Format, GlobalArgs};
 use super::common::Loaded;
+use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
 use anyhow::{bail, Result};
@@ -84,8 +85,8 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = &loaded.scenario;
     let mut spec = *scenario.require_design()?;
     if let Some(k) = args.ksf {
-        if !(k.is_finite() && k > 0.0) {
-            bail!("--ksf {k}: K_SF must be a positive number");
+        if !(k.is_finite() && k > 1.0) {
+            bail!("--ksf {k}: K_SF must be a number above 1 (at or below 1 the tether's working tension reaches its breaking force)");
         }
         spec.safety_factor = k;
     }
@@ -116,18 +117,13 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-            println!(
-                "design wind: envelope {} (×{:.3}) from {}",
-                wind.level,
-                wind.scale,
-                loaded.envelope_path.display()
-            );
+            outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
+            outln!("design wind: envelope {} (×{:.3}) from {}", wind.level, wind.scale, loaded.envelope_path.display());
             for notice in &report.notices {
-                println!("note: {notice}");
+                outln!("note: {notice}");
             }
-            println!();
-            println!("{}", design_table(&report));
+            outln!();
+            outln!("{}", design_table(&report));
         }
     }
     Ok(if design.is_some() { Outcome::Done } else { Outcome::NoGo })

@@ -1,32 +1,30 @@
-//! Output helpers: aligned tables, number formatting, JSON.
+//! Output helpers: aligned tables, number formatting, JSON, and stdout writes that report errors.
+//!
+//! Everything on stdout goes through [`outln!`]: a closed pipe (`| head`) or a full disk
+//! (`> /dev/full`) becomes an `io::Error` that `main` turns into a quiet exit 0 (broken pipe) or
+//! an error exit 2, never a panic.
 
 use serde::Serialize;
 
+/// `println!` on stdout that returns the write error with `?` instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| anyhow::Error::from(e).context("cannot write to stdout"))?
+    }};
+}
+pub(crate) use outln;
+
 /// Prints `value` as one pretty JSON object on stdout.
 pub fn print_json(value: &impl Serialize) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    outln!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
 }
 
 /// `value` with `decimals` decimals and thousands separators: 33502.71 → "33,502.7".
 pub fn num(value: f64, decimals: usize) -> String {
-    if !value.is_finite() {
-        return "—".into();
-    }
-    let text = format!("{:.*}", decimals, value.abs());
-    let (int, frac) = text.split_once('.').map_or((text.as_str(), None), |(i, f)| (i, Some(f)));
-    let mut grouped = String::new();
-    for (i, c) in int.chars().enumerate() {
-        if i > 0 && (int.len() - i) % 3 == 0 {
-            grouped.push(',');
-        }
-        grouped.push(c);
-    }
-    let sign = if value < 0.0 && text.chars().any(|c| c.is_ascii_digit() && c != '0') { "-" } else { "" };
-    match frac {
-        Some(f) => format!("{sign}{grouped}.{f}"),
-        None => format!("{sign}{grouped}"),
-    }
+    stratotether::numerics::text::grouped(value, decimals)
 }
 
 /// A table with a header row; the first column is left-aligned, the others right-aligned.

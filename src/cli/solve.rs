@@ -1,7 +1,8 @@
 //! `stratotether solve`: one equilibrium of a scenario's system under an envelope wind.
 
 use super::args::{Format, GlobalArgs, SolveArgs};
-use super::common::Loaded;
+use super::common::{scenario_plan, write_atomically, Loaded};
+use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
 use anyhow::{bail, Context, Result};
@@ -75,6 +76,11 @@ pub fn flight_system(loaded: &Loaded) -> Result<(TetherSystem, f64)> {
 }
 
 pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = scenario_plan(&args.scenario)?;
+    if let Some(path) = &args.profile_csv {
+        plan.output("--profile-csv", path);
+    }
+    plan.check()?;
     let loaded = Loaded::from_args(&args.scenario)?;
     let wind = loaded.level(&args.envelope)?;
     let scenario = &loaded.scenario;
@@ -84,8 +90,10 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         .with_context(|| format!("{}", scenario.path.display()))?;
     if let SolveOutcome::CannotHold(Failure { reason: FailureReason::ProfileTooLow { profile_top_m }, .. }) = &outcome {
         bail!(
-            "{}: the envelope ends at {profile_top_m} m, below the top balloon's {top_m} m",
-            loaded.envelope_path.display()
+            "{}: the envelope ends at {} m, below the top balloon's {} m",
+            loaded.envelope_path.display(),
+            num(*profile_top_m, 0),
+            num(top_m, 0)
         );
     }
     if let (Some(path), SolveOutcome::Held(solution)) = (&args.profile_csv, &outcome) {
@@ -114,26 +122,38 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         ground_tension_n: solution.map(|s| s.ground_tension_n.into()),
         top_offset_m: solution.map(|s| s.top_offset_m.into()),
         middle_offset_m: solution.and_then(|s| s.middle.map(|m| m.offset_m.into())),
-        notices: loaded.envelope.notices.clone(),
+        notices: {
+            let mut notices = loaded.envelope.notices.clone();
+            if let (Some(m), Some(s)) = (&system.middle, solution) {
+                if s.middle.is_none() {
+                    notices.push(format!(
+                        "the middle balloon is not on the tether: L₁₂ = {} m is longer than the {} m paid out",
+                        num(m.tether_length_below_top_m, 0),
+                        num(s.tether_length_m, 0)
+                    ));
+                }
+            }
+            notices
+        },
     };
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-            println!(
+            outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
+            outln!(
                 "wind: envelope {} (×{:.3} of the maximum) from {}",
                 wind.level,
                 wind.scale,
                 loaded.envelope_path.display()
             );
-            for notice in &loaded.envelope.notices {
-                println!("note: {notice}");
+            for notice in &report.notices {
+                outln!("note: {notice}");
             }
-            println!();
+            outln!();
             match (solution, failure) {
-                (Some(s), _) => println!("{}", solution_table(s)),
+                (Some(s), _) => outln!("{}", solution_table(s)),
                 (None, Some(f)) => {
-                    println!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
+                    outln!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
                 }
                 (None, None) => {}
             }
@@ -170,6 +190,5 @@ pub fn solution_table(s: &Solution) -> String {
 }
 
 fn write_profile_file(path: &Path, solution: &Solution) -> Result<()> {
-    let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
-    write_profile(std::io::BufWriter::new(file), solution).with_context(|| format!("{}: cannot write", path.display()))
+    write_atomically(path, |w| Ok(write_profile(w, solution)?))
 }

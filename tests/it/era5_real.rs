@@ -338,5 +338,9 @@ fn convert_info_and_replay_at_the_euroc_site() {
     .unwrap();
     let run = stratotether(&["replay", scenario.to_str().unwrap(), "-o", dir.join("pd.mcap").to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
-    assert!(stderr(&run).contains("`[wind] density = \"profile\"` needs temperature and pressure"), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("`wind.density = \"profile\"` needs temperature_k and pressure_pa"),
+        "{}",
+        stderr(&run)
+    );
 }
