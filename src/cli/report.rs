@@ -63,7 +63,13 @@ fn theta_cell(outcome: &SolveOutcome, id: String) -> Cell {
 }
 
 pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let flight_args = FlightArgs { scenario: args.scenario.clone(), wind: args.wind.clone(), from: None, to: None };
+    let flight_args = FlightArgs {
+        scenario: args.scenario.clone(),
+        wind: args.wind.clone(),
+        from: None,
+        to: None,
+        read: Default::default(),
+    };
     let mut plan = flight_plan(&flight_args)?;
     plan.output("-o", &args.output);
     if let Some(dir) = &args.svg_dir {
