@@ -74,6 +74,112 @@ pub fn paper_density_in_layer_kg_m3(layer: usize, altitude_m: f64) -> f64 {
     }
 }
 
+/// Terms kept of the local series of one density layer (degree `LOCAL_SERIES_TERMS` − 1).
+const LOCAL_SERIES_TERMS: usize = 21; // odd: the even chain ends on c₀
+/// Largest |x| the local series is used for, whatever its truncation bound says.
+const LOCAL_SERIES_MAX_X: f64 = 0.25;
+
+/// One layer of the paper's density form expanded about a reference altitude h_r, for the
+/// integrator's right-hand side: the same function as [`paper_density_in_layer_kg_m3`] (to within
+/// a few units in the last place), without a `powf` or `exp` per evaluation.
+///
+/// Layers 0 and 2 have the form c·(1 + β·(h − h₀))^k, so ρ(h) = ρ(h_r)·(1 + x)^k with
+/// x = β·(h − h_r)/(1 + β·(h_r − h₀)); layer 1 is c·exp(−(h − 11 km)/H), so ρ(h) = ρ(h_r)·eˣ with
+/// x = −(h − h_r)/H. The factor is the binomial (or exponential) series in x to degree 20,
+/// evaluated in two interleaved Horner chains (even and odd powers). Where |x| exceeds the
+/// radius in which the first omitted term is below 2⁻⁵³ of the sum, or above 32 km, the layer's
+/// formula itself is evaluated. A tether integrator step spans one wind-profile piece (usually
+/// ≲ 5 km, |x| ≲ 0.03), so the formula is evaluated about once per piece.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LayerDensity {
+    layer: usize,
+    reference_m: f64,
+    reference_kg_m3: f64,
+    /// dx/dh, 1/m.
+    x_per_m: f64,
+    /// |x| up to which the series is used.
+    x_max: f64,
+}
+
+/// (base altitude h₀ m, β 1/m, exponent k) of c·(1 + β·(h − h₀))^k for layers 0 and 2; for the
+/// exponential layer 1, k = 0 marks the form c·exp(β·(h − h₀)).
+const LAYER_FORMS: [(f64, f64, f64); 3] =
+    [(0.0, -0.0065 / 288.15, 4.256), (11_000.0, -1.0 / 6341.62, 0.0), (20_000.0, 0.0010 / 216.65, -35.163)];
+
+/// Coefficient `n` of the local series of layer form `(_, _, k)`: the binomial C(k, n), or 1/n!.
+const fn series_coefficients(exponent: f64) -> [f64; LOCAL_SERIES_TERMS + 1] {
+    let mut c = [0.0; LOCAL_SERIES_TERMS + 1];
+    c[0] = 1.0;
+    let mut n = 1;
+    while n <= LOCAL_SERIES_TERMS {
+        c[n] = if exponent == 0.0 { c[n - 1] / n as f64 } else { c[n - 1] * (exponent - (n - 1) as f64) / n as f64 };
+        n += 1;
+    }
+    c
+}
+
+const LOCAL_SERIES_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] = [
+    series_coefficients(LAYER_FORMS[0].2),
+    series_coefficients(LAYER_FORMS[1].2),
+    series_coefficients(LAYER_FORMS[2].2),
+];
+/// The first omitted coefficient of each layer's series (it bounds the truncation error).
+const LOCAL_SERIES_OMITTED: [f64; 3] = [
+    LOCAL_SERIES_ALL[0][LOCAL_SERIES_TERMS],
+    LOCAL_SERIES_ALL[1][LOCAL_SERIES_TERMS],
+    LOCAL_SERIES_ALL[2][LOCAL_SERIES_TERMS],
+];
+
+impl LayerDensity {
+    /// Layer `layer` of the paper's form expanded about `reference_m`, m.
+    pub fn new(layer: usize, reference_m: f64) -> Self {
+        let reference_kg_m3 = paper_density_in_layer_kg_m3(layer, reference_m);
+        let unused = Self { layer, reference_m, reference_kg_m3, x_per_m: 0.0, x_max: -1.0 };
+        let Some(&(base_m, beta_per_m, exponent)) = LAYER_FORMS.get(layer) else {
+            return unused;
+        };
+        let x_per_m =
+            if exponent == 0.0 { beta_per_m } else { beta_per_m / (1.0 + beta_per_m * (reference_m - base_m)) };
+        let omitted = LOCAL_SERIES_OMITTED[layer].abs();
+        let radius = 0.8 * (f64::EPSILON / 2.0 / omitted).powf(1.0 / LOCAL_SERIES_TERMS as f64);
+        // Where 1 + β·(h_r − h₀) is not positive (far outside the layer) use the formula.
+        if !(x_per_m.is_finite() && reference_kg_m3.is_finite() && reference_kg_m3 > 0.0) {
+            return unused;
+        }
+        Self { x_per_m, x_max: radius.min(LOCAL_SERIES_MAX_X), ..unused }
+    }
+
+    /// The layer expanded.
+    pub fn layer(&self) -> usize {
+        self.layer
+    }
+
+    /// Air density of the layer's formula at `altitude_m`, kg/m³.
+    #[inline]
+    pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        let x = (altitude_m - self.reference_m) * self.x_per_m;
+        if !(x.abs() <= self.x_max) {
+            return paper_density_in_layer_kg_m3(self.layer, altitude_m);
+        }
+        let c = &LOCAL_SERIES_ALL[self.layer];
+        let x2 = x * x;
+        // Even powers c₂₀ … c₀ and odd powers c₁₉ … c₁ in x², two independent chains.
+        let mut even = c[LOCAL_SERIES_TERMS - 1];
+        let mut odd = c[LOCAL_SERIES_TERMS - 2];
+        let mut m = LOCAL_SERIES_TERMS - 4;
+        loop {
+            odd = odd * x2 + c[m];
+            even = even * x2 + c[m + 1];
+            if m == 1 {
+                break;
+            }
+            m -= 2;
+        }
+        even = even * x2 + c[0];
+        self.reference_kg_m3 * (even + x * odd)
+    }
+}
+
 /// Geopotential altitude of US-1976, m, for geometric altitude `altitude_m`.
 fn geopotential_altitude_m(altitude_m: f64) -> f64 {
     US1976_EARTH_RADIUS_M * altitude_m / (US1976_EARTH_RADIUS_M + altitude_m)
@@ -164,6 +270,27 @@ mod tests {
         assert_eq!(paper_density_layer(32_000.0), 2);
         assert_eq!(paper_density_layer(32_000.1), 3);
         assert_eq!(paper_density_layer(-100.0), 0);
+    }
+
+    #[test]
+    fn local_series_equals_the_layer_formula() {
+        // Every layer, references across it, points up to several km away and beyond its seams.
+        for (layer, low_m, high_m) in [(0, 0.0, 11_000.0), (1, 11_000.0, 20_000.0), (2, 20_000.0, 32_000.0)] {
+            for reference_m in [low_m, 0.5 * (low_m + high_m), high_m] {
+                let local = LayerDensity::new(layer, reference_m);
+                let mut worst: f64 = 0.0;
+                for k in -120..=120 {
+                    let h = reference_m + 50.0 * k as f64;
+                    let exact = paper_density_in_layer_kg_m3(layer, h);
+                    worst = worst.max((local.density_kg_m3(h) - exact).abs() / exact);
+                }
+                // The formula's own rounding: (1 + β·Δh)^−35.163 multiplies the base's 1e-16 by 35.
+                assert!(worst < 1e-14, "layer {layer} about {reference_m} m: {worst:e} relative");
+            }
+        }
+        // Above 32 km the US-1976 value itself.
+        let top = LayerDensity::new(3, 35_000.0);
+        assert_eq!(top.density_kg_m3(36_000.0), paper_density_in_layer_kg_m3(3, 36_000.0));
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! log-linearly (exact for an isothermal layer); below the lowest sample the temperature is held
 //! and the pressure continues the lowest layer's exponential.
 
-use super::atmosphere::{self, AirState, DRY_AIR_GAS_CONSTANT_J_KG_K};
+use super::atmosphere::{self, AirState, LayerDensity, DRY_AIR_GAS_CONSTANT_J_KG_K};
 use super::wind::WindProfile;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -40,6 +40,69 @@ pub struct Piece {
     pub wind: usize,
     /// Layer of the paper's density form (0 when density comes from the profile).
     pub density_layer: usize,
+}
+
+/// The formulas of one [`Piece`] with their coefficients worked out once, for the right-hand
+/// side of the tether integration: wind u, v = u_b + (h − h_b)·du/dh, and density from a
+/// [`LayerDensity`] series (standard air) or ρ = p/(R_d·T) with p = p_i·exp(f·ln(p_{i+1}/p_i))
+/// (profile air, one `exp` instead of a `powf`). Same values as
+/// [`Environment::wind_and_density_in`] to within rounding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PieceLaw {
+    piece: Piece,
+    wind_base_m: f64,
+    wind_base_m_s: [f64; 2],
+    wind_slope_per_s: [f64; 2],
+    density: DensityLaw,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum DensityLaw {
+    Standard(LayerDensity),
+    Profile {
+        base_m: f64,
+        per_m: f64,
+        /// Below/above these the temperature is held (the profile's ends).
+        first_m: f64,
+        last_m: f64,
+        temperature_k: [f64; 2],
+        held_k: [f64; 2],
+        base_pa: f64,
+        log_ratio: f64,
+    },
+}
+
+impl PieceLaw {
+    /// The piece these formulas belong to.
+    pub fn piece(&self) -> Piece {
+        self.piece
+    }
+
+    /// Wind velocity (ENU, m/s) and air density (kg/m³) at `altitude_m`, extended beyond the piece.
+    #[inline]
+    pub fn wind_and_density(&self, altitude_m: f64) -> (Vector3<f64>, f64) {
+        let dh = altitude_m - self.wind_base_m;
+        let wind = Vector3::new(
+            self.wind_base_m_s[0] + dh * self.wind_slope_per_s[0],
+            self.wind_base_m_s[1] + dh * self.wind_slope_per_s[1],
+            0.0,
+        );
+        let density = match &self.density {
+            DensityLaw::Standard(layer) => layer.density_kg_m3(altitude_m),
+            DensityLaw::Profile { base_m, per_m, first_m, last_m, temperature_k, held_k, base_pa, log_ratio } => {
+                let fraction = (altitude_m - base_m) * per_m;
+                let t = if altitude_m <= *first_m {
+                    held_k[0]
+                } else if altitude_m >= *last_m {
+                    held_k[1]
+                } else {
+                    temperature_k[0] + fraction * (temperature_k[1] - temperature_k[0])
+                };
+                base_pa * (fraction * log_ratio).exp() / (DRY_AIR_GAS_CONSTANT_J_KG_K * t)
+            }
+        };
+        (wind, density)
+    }
 }
 
 /// Wind and air at every altitude.
@@ -119,6 +182,41 @@ impl<'a> Environment<'a> {
         (self.wind.wind_in_piece(piece.wind, altitude_m), density)
     }
 
+    /// The formulas of `piece` with their coefficients, the density series expanded about
+    /// `reference_m` (where the integration enters the piece).
+    pub fn piece_law(&self, piece: Piece, reference_m: f64) -> PieceLaw {
+        let h = self.wind.altitudes_m();
+        let (u, v) = (self.wind.u_m_s(), self.wind.v_m_s());
+        let n = h.len();
+        let (wind_base_m, wind_base_m_s, wind_slope_per_s) = match piece.wind {
+            0 => (h[0], [u[0], v[0]], [0.0, 0.0]),
+            p if p >= n => (h[n - 1], [u[n - 1], v[n - 1]], [0.0, 0.0]),
+            p => {
+                let i = p - 1;
+                let dh = h[i + 1] - h[i];
+                (h[i], [u[i], v[i]], [(u[i + 1] - u[i]) / dh, (v[i + 1] - v[i]) / dh])
+            }
+        };
+        let density = match (self.density, self.wind.thermo()) {
+            (DensitySource::Profile, Some(thermo)) => {
+                let i = piece.wind.clamp(1, n - 1) - 1;
+                let (t, p) = (&thermo.temperature_k, &thermo.pressure_pa);
+                DensityLaw::Profile {
+                    base_m: h[i],
+                    per_m: 1.0 / (h[i + 1] - h[i]),
+                    first_m: h[0],
+                    last_m: h[n - 1],
+                    temperature_k: [t[i], t[i + 1]],
+                    held_k: [t[0], t[n - 1]],
+                    base_pa: p[i],
+                    log_ratio: (p[i + 1] / p[i]).ln(),
+                }
+            }
+            _ => DensityLaw::Standard(LayerDensity::new(piece.density_layer, reference_m)),
+        };
+        PieceLaw { piece, wind_base_m, wind_base_m_s, wind_slope_per_s, density }
+    }
+
     fn profile_air(&self, altitude_m: f64) -> AirState {
         self.profile_air_at(altitude_m, self.wind.locate(altitude_m).0)
     }
@@ -176,6 +274,34 @@ mod tests {
         assert_relative_eq!(mid.density_kg_m3, mid.pressure_pa / (287.05 * 280.0), max_relative = 1e-12);
         // Below the profile the lowest layer's exponential continues.
         assert_relative_eq!(env.air(0.0).pressure_pa, 90_000.0 * (9.0f64 / 8.0), max_relative = 1e-12);
+    }
+
+    #[test]
+    fn piece_laws_equal_the_piecewise_formulas() {
+        let p = WindProfile::new(
+            vec![500.0, 9_000.0, 15_000.0, 26_000.0],
+            vec![3.0, 40.0, -5.0, 12.0],
+            vec![-1.0, 20.0, 7.0, -9.0],
+        )
+        .unwrap()
+        .with_thermo(vec![290.0, 230.0, 215.0, 225.0], vec![95_000.0, 31_000.0, 12_000.0, 2_100.0])
+        .unwrap();
+        for source in [DensitySource::Standard, DensitySource::Profile] {
+            let env = Environment::new(&p, source).unwrap();
+            for top in [30_000.0, 26_000.0, 21_000.0, 15_000.0, 10_500.0, 9_000.0, 4_000.0, 500.0, 100.0] {
+                let piece = env.piece_at(top);
+                let law = env.piece_law(piece, top);
+                assert_eq!(law.piece(), piece);
+                // Inside the piece and a little beyond its ends, as an overshooting step sees it.
+                for dh in [0.0, -1.0, -350.0, -3_000.0, 200.0] {
+                    let h = top + dh;
+                    let (wind, rho) = law.wind_and_density(h);
+                    let (wind0, rho0) = env.wind_and_density_in(piece, h);
+                    assert!((wind - wind0).norm() <= 1e-12 * (1.0 + wind0.norm()), "{source:?} {h} m");
+                    assert_relative_eq!(rho, rho0, max_relative = 1e-14);
+                }
+            }
+        }
     }
 
     #[test]

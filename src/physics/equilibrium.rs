@@ -16,7 +16,7 @@
 //! tension maximum is at the top balloon or just below the middle one.
 
 use super::balloon::{Balloon, BalloonLoad};
-use super::environment::{Environment, Piece};
+use super::environment::{Environment, Piece, PieceLaw};
 use super::tether::Tether;
 use crate::numerics::ode::{Dopri5, OdeError, OdeSystem, Step, Tolerances};
 use crate::numerics::roots::brent;
@@ -398,6 +398,8 @@ struct TetherOde<'a> {
     environment: &'a Environment<'a>,
     /// The smooth piece the current step evaluates (set before each step).
     piece: Cell<Piece>,
+    /// Its formulas with precomputed coefficients, refreshed when the piece changes.
+    law: Cell<PieceLaw>,
 }
 
 impl OdeSystem<6> for TetherOde<'_> {
@@ -406,7 +408,14 @@ impl OdeSystem<6> for TetherOde<'_> {
         let tension = Vector3::new(y[3], y[4], y[5]);
         let magnitude = tension.norm();
         let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
-        let (wind, density) = self.environment.wind_and_density_in(self.piece.get(), y[2]);
+        let piece = self.piece.get();
+        let mut law = self.law.get();
+        if law.piece() != piece {
+            // The first evaluation in a new piece is at its top: expand the density there.
+            law = self.environment.piece_law(piece, y[2]);
+            self.law.set(law);
+        }
+        let (wind, density) = law.wind_and_density(y[2]);
         let load = self.tether.load_per_length_n_m(&tangent, &wind, density);
         [-tangent.x, -tangent.y, -tangent.z, load.x, load.y, load.z]
     }
@@ -453,7 +462,9 @@ impl<'a> TetherMarch<'a> {
         top_force_n: Vector3<f64>,
         settings: SolverSettings,
     ) -> Self {
-        let ode = TetherOde { tether, environment, piece: Cell::new(environment.piece_at(top_altitude_m)) };
+        let piece = environment.piece_at(top_altitude_m);
+        let law = Cell::new(environment.piece_law(piece, top_altitude_m));
+        let ode = TetherOde { tether, environment, piece: Cell::new(piece), law };
         let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
         let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
