@@ -144,8 +144,10 @@ pub struct ReplayArgs {
 pub struct LaunchArgs {
     #[command(flatten)]
     pub flight: FlightArgs,
-    /// Altitude step of the ascent, m.
-    #[arg(long, default_value_t = 100.0, value_name = "M")]
+    /// Altitude step of the coarse scan of the ascent, m (at most 1000). The peak tension is then
+    /// located between the steps (on the wind and density seams, at the middle balloon's join,
+    /// and by golden section to 0.05 m of top altitude), so the classes do not depend on it.
+    #[arg(long, default_value_t = 500.0, value_name = "M")]
     pub step_m: f64,
     /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
     #[arg(long, value_name = "K")]

@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::fs::File;
 use std::io::BufWriter;
 use stratotether::io::mcap_launch::LaunchLog;
-use stratotether::launch::liftoff::{lift_off, LiftoffSettings};
+use stratotether::launch::liftoff::{lift_off, AscentStep, LiftoffSettings};
 use stratotether::launch::screen::{launch_windows, screen_launches, LaunchWindow, ScreenedLaunch, Thresholds};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
@@ -214,8 +214,12 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) {
     println!("ascent through the profile of {} ({}):", launch.time.to_rfc3339(), launch.class.name());
     let peak_altitude = launch.ascent.peak().map(|p| p.top_altitude_m);
     let mut t = Table::new(&["top altitude m", "tether m", "max tension kgf", "× allowable", "middle on tether"]);
-    // One row per kilometre of ascent, plus the first, the peak and the last step.
-    let steps = &launch.ascent.steps;
+    // One row per kilometre of ascent, plus the first, the peak and the last step; the located
+    // peak (between the coarse steps) in its place.
+    let mut steps: Vec<&AscentStep> = launch.ascent.steps.iter().collect();
+    if let Some(p) = launch.ascent.peak().filter(|p| !steps.iter().any(|s| s.top_altitude_m == p.top_altitude_m)) {
+        steps.insert(steps.partition_point(|s| s.top_altitude_m < p.top_altitude_m), p);
+    }
     for (k, step) in steps.iter().enumerate() {
         let new_kilometre =
             k > 0 && (step.top_altitude_m / 1000.0).floor() > (steps[k - 1].top_altitude_m / 1000.0).floor();

@@ -398,8 +398,8 @@ struct TetherOde<'a> {
     environment: &'a Environment<'a>,
     /// The smooth piece the current step evaluates (set before each step).
     piece: Cell<Piece>,
-    /// Its formulas with precomputed coefficients, refreshed when the piece changes.
-    law: Cell<PieceLaw>,
+    /// Its formulas with precomputed coefficients, set with the piece.
+    law: PieceLaw,
 }
 
 impl OdeSystem<6> for TetherOde<'_> {
@@ -408,14 +408,7 @@ impl OdeSystem<6> for TetherOde<'_> {
         let tension = Vector3::new(y[3], y[4], y[5]);
         let magnitude = tension.norm();
         let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
-        let piece = self.piece.get();
-        let mut law = self.law.get();
-        if law.piece() != piece {
-            // The first evaluation in a new piece is at its top: expand the density there.
-            law = self.environment.piece_law(piece, y[2]);
-            self.law.set(law);
-        }
-        let (wind, density) = law.wind_and_density(y[2]);
+        let (wind, density) = self.law.wind_and_density(y[2]);
         let load = self.tether.load_per_length_n_m(&tangent, &wind, density);
         [-tangent.x, -tangent.y, -tangent.z, load.x, load.y, load.z]
     }
@@ -463,21 +456,24 @@ impl<'a> TetherMarch<'a> {
         settings: SolverSettings,
     ) -> Self {
         let piece = environment.piece_at(top_altitude_m);
-        let law = Cell::new(environment.piece_law(piece, top_altitude_m));
+        let law = environment.piece_law(piece, top_altitude_m);
         let ode = TetherOde { tether, environment, piece: Cell::new(piece), law };
         let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
         let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
+        let kinks_m = environment.breakpoints_m();
+        // About two steps per smooth piece: no reallocation while recording.
+        let nodes = if settings.record_profile { Vec::with_capacity(2 * kinks_m.len() + 32) } else { Vec::new() };
         let mut march = Self {
             ode,
             stepper: Dopri5::new(tolerances, settings.initial_step_m),
             settings,
-            kinks_m: environment.breakpoints_m(),
+            kinks_m,
             s: 0.0,
             y,
             dy,
             steps: 0,
-            nodes: Vec::new(),
+            nodes,
             max_tension_n: top_force_n.norm(),
             max_tension_at: (0.0, top_altitude_m),
         };
@@ -542,6 +538,8 @@ impl<'a> TetherMarch<'a> {
             let piece = self.ode.environment.piece_at(self.y[2]);
             if piece != self.ode.piece.get() {
                 self.ode.piece.set(piece);
+                // Expanded about where the integration enters the piece (its top).
+                self.ode.law = self.ode.environment.piece_law(piece, self.y[2]);
                 self.dy = self.ode.derivative(self.s, &self.y);
             }
             let (target_m, is_stop) = self.next_target_m(stop_altitude_m);
@@ -570,8 +568,7 @@ impl<'a> TetherMarch<'a> {
                 return Err(self.failure(FailureReason::TetherHorizontal, at[2], step.s0 + theta_slack * step.h));
             }
             if crosses_target {
-                let landing = Dopri5::exact_step(&self.ode, step.s0, &step.y0, &self.dy, theta_target * step.h);
-                self.accept(&landing);
+                self.land(&step, theta_target);
                 if is_stop {
                     self.snap_to_altitude(stop_altitude_m);
                     self.record();
@@ -582,6 +579,15 @@ impl<'a> TetherMarch<'a> {
             }
             self.record();
         }
+    }
+
+    /// Ends the march on the dense output at fraction `theta` of the accepted `step`: the
+    /// continuous extension is accurate to the step's tolerance, so the landing costs one
+    /// derivative evaluation instead of a repeated step.
+    fn land(&mut self, step: &Step<6>, theta: f64) {
+        self.s = step.s0 + theta * step.h;
+        self.y = step.dense(theta);
+        self.dy = self.ode.derivative(self.s, &self.y);
     }
 
     fn accept(&mut self, step: &Step<6>) {

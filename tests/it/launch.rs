@@ -34,7 +34,8 @@ fn a_calm_launch_is_safe_and_the_middle_balloon_joins_at_l12() {
     // In calm air the tether is vertical: the middle balloon joins once the top is L₁₂ up.
     let l12 = t1().system.middle.unwrap().tether_length_below_top_m;
     let join = a.middle_join_altitude_m().unwrap();
-    assert!(join > 1440.0 + l12 && join - 100.0 <= 1440.0 + l12, "joins at {join} m");
+    // Located by bisection to 0.05 m: the first altitude found with it on the tether.
+    assert!(join > 1440.0 + l12 && join - 0.05 <= 1440.0 + l12, "joins at {join} m");
     assert!(a.steps.iter().all(|s| s.middle_attached == (s.tether_length_m > l12)));
 }
 
@@ -121,7 +122,8 @@ fn launch_command_json_contract_csv_mcap_and_detail() {
     let bytes = std::fs::read(&mcap).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     let steps = summary.stats.unwrap().channel_message_counts.values().copied().max().unwrap();
-    assert!(steps >= 9 * 200, "every step of every ascent logged: {steps}");
+    // The default coarse scan of 500 m: 58 steps per ascent.
+    assert!(steps >= 9 * 58, "every step of every ascent logged: {steps}");
 
     let out = stratotether(&[
         "launch",
@@ -152,4 +154,46 @@ fn launch_bad_input() {
     let out = stratotether(&["launch", "scenarios/t1.toml", "--marginal-factor", "0.5"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--marginal-factor 0.5 is below --safe-factor 1"));
+}
+
+/// The classes of the bundled month's hardest profiles (those whose class changed with the step
+/// before the peak was located: near a threshold, or peaking on a wind seam between steps) at a
+/// coarse step of 100 m and of 1000 m equal those of a plain 10 m scan.
+#[test]
+fn launch_classes_do_not_depend_on_the_step() {
+    let month = stratotether::io::wind_csv::read_wind_csv_path(std::path::Path::new(
+        "scenarios/wind/siziwangqi-2019-07-synthetic.csv",
+    ))
+    .unwrap()
+    .0;
+    let hard = ["2019-07-01T18:00:00Z", "2019-07-06T00:00:00Z", "2019-07-07T06:00:00Z", "2019-07-09T12:00:00Z"];
+    let mut classes_seen = Vec::new();
+    for time in hard {
+        let instant =
+            month.instants().iter().find(|i| i.time.to_rfc3339_opts(chrono::SecondsFormat::Secs, true) == time);
+        let environment = Environment::standard(&instant.unwrap().profile);
+        let at =
+            |step_m| lift_off(&t1(), &environment, &LiftoffSettings { step_m, ..LiftoffSettings::default() }).unwrap();
+        // The reference: the largest of the 10 m steps alone, without the located peak.
+        let fine = at(10.0);
+        let scan = Ascent { located_peak: None, ..fine.clone() };
+        let reference = thresholds().classify(&scan);
+        let scan_peak = scan.peak().unwrap().max_tension_n;
+        for step_m in [100.0, 1000.0] {
+            let coarse = at(step_m);
+            assert_eq!(thresholds().classify(&coarse), reference, "{time} at {step_m} m");
+            // The located peak is at least the 10 m scan's and within 0.1 % of it.
+            let peak = coarse.peak().unwrap().max_tension_n;
+            assert!(
+                peak >= scan_peak * (1.0 - 1e-9) && peak <= scan_peak * (1.0 + 1e-3),
+                "{time}: {peak} vs {scan_peak}"
+            );
+            assert!(coarse.solves < fine.solves / 5, "{} solves", coarse.solves);
+        }
+        classes_seen.push(reference);
+    }
+    // The battery covers all three classes.
+    for class in [LaunchClass::Safe, LaunchClass::Marginal, LaunchClass::Dangerous] {
+        assert!(classes_seen.contains(&class), "{class:?} missing from {classes_seen:?}");
+    }
 }
