@@ -2,10 +2,12 @@
 
 pub mod envelope_csv;
 pub mod era5;
+pub mod grib;
 pub mod mcap_launch;
 pub mod mcap_log;
 pub mod mission_state;
 pub mod profile_csv;
 pub mod replay_csv;
+pub mod utc;
 pub mod wind_csv;
 pub mod wind_file;

@@ -115,6 +115,8 @@ pub struct Scenario {
     pub design: Option<DesignSpec>,
     /// θ(h_gnd) defining max K_SF, degrees.
     pub max_ksf_ground_angle_deg: f64,
+    /// What the replay flags on `/events` (`[events]`).
+    pub events: super::events::EventThresholds,
 }
 
 struct Checker<'a> {
@@ -157,6 +159,14 @@ impl Checker<'_> {
 
 impl Scenario {
     /// Reads and validates the scenario file at `path`.
+    ///
+    /// # Example
+    /// ```
+    /// let t1 = stratotether::scenario::load::Scenario::load("scenarios/t1.toml".as_ref())?;
+    /// assert_eq!(t1.name, "T1");
+    /// assert_eq!(t1.require_flight()?.target_altitude_m, 30_000.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
         let text =
             std::fs::read_to_string(path).map_err(|error| ScenarioError::Io { path: path.to_path_buf(), error })?;
@@ -167,7 +177,7 @@ impl Scenario {
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, ScenarioError> {
         let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
+            message: shorten_lines(e.to_string().trim_end()),
         })?;
         let c = Checker { path };
         let ground_m = c.altitude("site.ground_altitude_m", file.site.ground_altitude_m)?;
@@ -212,6 +222,15 @@ impl Scenario {
                         let fill_m = c.above_ground("middle_balloon.fill_altitude_m", m.fill_altitude_m, ground_m)?;
                         let l12 =
                             c.positive("middle_balloon.tether_length_below_top_m", m.tether_length_below_top_m)?;
+                        // L₁₂ beyond the longest tether the solver pays out puts the middle
+                        // balloon nowhere on the tether.
+                        let longest_m = solver.max_tether_length_m;
+                        c.check(
+                            "middle_balloon.tether_length_below_top_m",
+                            l12,
+                            "must be shorter than the longest tether (solver limit 500,000 m)",
+                            |v| v < longest_m,
+                        )?;
                         let leak = leak_rate(
                             &c,
                             "middle_balloon",
@@ -291,6 +310,11 @@ impl Scenario {
             });
         }
 
+        let events = super::events::EventThresholds::from_section(
+            file.events.as_ref(),
+            flight.as_ref().and_then(|f| f.design_safety_factor),
+            path,
+        )?;
         let base = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             path: path.to_path_buf(),
@@ -312,6 +336,7 @@ impl Scenario {
             flight,
             design,
             max_ksf_ground_angle_deg,
+            events,
         })
     }
 
@@ -426,6 +451,19 @@ fn top_balloon(
     Ok(filled_balloon(volume, mass, payload, fill_m, cbd, cbl))
 }
 
+/// `text` with every line cut to 160 characters, so that an error on a huge line (a 200 MB
+/// one-line file) does not echo the line.
+fn shorten_lines(text: &str) -> String {
+    const LIMIT: usize = 160;
+    text.lines()
+        .map(|line| match line.char_indices().nth(LIMIT) {
+            Some((cut, _)) => format!("{} … ({} more characters)", &line[..cut], line[cut..].chars().count()),
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (MODEL.md §10).
 fn filled_balloon(
     volume_m3: f64,
@@ -530,5 +568,14 @@ fill_altitude_m = 20000.0
         assert!(e.to_string().contains("`mission.target_altitude_m` = NaN"), "{e}");
         let e = load(&T1.replace("[mission]\ntarget_altitude_m = 30000.0", "")).unwrap_err();
         assert!(e.to_string().contains("needs both [mission] and [top_balloon]"), "{e}");
+    }
+
+    #[test]
+    fn a_syntax_error_on_a_huge_line_does_not_echo_it() {
+        let text = format!("name = \"T1\"\ndescription = {}", "x".repeat(100_000));
+        let message = Scenario::from_toml(&text, Path::new("big.toml")).unwrap_err().to_string();
+        assert!(message.starts_with("big.toml"), "{message}");
+        assert!(message.len() < 2_000, "{} characters", message.len());
+        assert!(message.contains("more characters"), "{message}");
     }
 }

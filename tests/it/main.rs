@@ -2,11 +2,15 @@
 
 mod cli;
 mod common;
+mod fuzz;
 mod invariants;
 mod launch;
+mod layouts;
 mod limits;
+mod observers;
 mod reference;
 mod replay;
 mod report;
+mod safety;
 mod studies;
 mod weather;
