@@ -158,7 +158,7 @@ impl LayerDensity {
     #[inline]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
         let x = (altitude_m - self.reference_m) * self.x_per_m;
-        if !(x.abs() <= self.x_max) {
+        if x.is_nan() || x.abs() > self.x_max {
             return paper_density_in_layer_kg_m3(self.layer, altitude_m);
         }
         let c = &LOCAL_SERIES_ALL[self.layer];
