@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 pub mod design;
+pub mod dynamics;
 pub mod io;
 pub mod launch;
 pub mod mission;

@@ -325,6 +325,9 @@ pub struct SolveArgs {
     /// Also write the tether profile (arc length, position, tension at each node) as CSV.
     #[arg(long, value_name = "FILE")]
     pub profile_csv: Option<PathBuf>,
+    /// Stretch the tether by |T|/EA (as `[tether] elastic = true`; EA from `axial_stiffness_n`).
+    #[arg(long)]
+    pub elastic: bool,
 }
 
 /// `design`.

@@ -53,6 +53,7 @@ struct SummaryJson {
     ksf: Option<Range>,
     theta_ground_deg: Option<Range>,
     tether_length_m: Option<Range>,
+    stretched_tether_length_m: Option<Range>,
     middle_altitude_m: Option<Range>,
     max_payout_rate_m_per_h: Option<f64>,
     top_helium_lost_kg: f64,
@@ -154,6 +155,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         ksf: summary.ksf.get(),
         theta_ground_deg: summary.theta_ground_deg.get(),
         tether_length_m: summary.tether_length_m.get(),
+        stretched_tether_length_m: summary.stretched_tether_length_m.get(),
         middle_altitude_m: summary.middle_altitude_m.get(),
         max_payout_rate_m_per_h: summary.max_payout_rate_m_per_h,
         top_helium_lost_kg: summary.helium_lost_kg.0,
@@ -198,6 +200,9 @@ fn print_summary(r: &SummaryJson, span: &str) {
     row("K_SF", r.ksf, 3);
     row("θ(h_gnd), °", r.theta_ground_deg, 2);
     row("tether length, m", r.tether_length_m, 0);
+    if r.stretched_tether_length_m != r.tether_length_m {
+        row("stretched tether length, m", r.stretched_tether_length_m, 0);
+    }
     row("middle balloon altitude, m", r.middle_altitude_m, 0);
     println!("{}", t.render());
     println!();

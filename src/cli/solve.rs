@@ -12,7 +12,7 @@ use stratotether::io::profile_csv::write_profile;
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{
-    solve_equilibrium, Failure, FailureReason, Solution, SolveOutcome, TetherSystem,
+    solve_equilibrium, Failure, FailureReason, Solution, SolveOutcome, SolverSettings, TetherSystem,
 };
 
 /// The JSON form of a failure.
@@ -45,6 +45,8 @@ pub struct SolveJson {
     pub status: &'static str,
     pub failure: Option<FailureJson>,
     pub tether_length_m: Option<f64>,
+    pub elastic_tether: bool,
+    pub stretched_tether_length_m: Option<f64>,
     pub max_tension_kgf: Option<f64>,
     pub max_tension_n: Option<f64>,
     pub max_tension_altitude_m: Option<f64>,
@@ -80,7 +82,8 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = &loaded.scenario;
     let (system, top_m) = flight_system(&loaded)?;
     let environment = Environment::new(&wind.profile, scenario.density)?;
-    let outcome = solve_equilibrium(&system, &environment, top_m, scenario.site.ground_altitude_m, &scenario.solver)
+    let settings = SolverSettings { elastic_tether: scenario.solver.elastic_tether || args.elastic, ..scenario.solver };
+    let outcome = solve_equilibrium(&system, &environment, top_m, scenario.site.ground_altitude_m, &settings)
         .with_context(|| format!("{}", scenario.path.display()))?;
     if let SolveOutcome::CannotHold(Failure { reason: FailureReason::ProfileTooLow { profile_top_m }, .. }) = &outcome {
         bail!(
@@ -105,6 +108,8 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         status: if solution.is_some() { "ok" } else { "failed" },
         failure: failure.map(FailureJson::from),
         tether_length_m: solution.map(|s| s.tether_length_m),
+        elastic_tether: settings.elastic_tether,
+        stretched_tether_length_m: solution.map(|s| s.stretched_tether_length_m),
         max_tension_kgf: solution.map(|s| s.max_tension_n / G),
         max_tension_n: solution.map(|s| s.max_tension_n),
         max_tension_altitude_m: solution.map(|s| s.max_tension_altitude_m),
@@ -148,6 +153,14 @@ pub fn solution_table(s: &Solution) -> String {
     let mut pairs = vec![
         ("status", "held".to_string()),
         ("tether length", format!("{} m", num(s.tether_length_m, 1))),
+    ];
+    if s.stretched_tether_length_m != s.tether_length_m {
+        let stretch = s.stretched_tether_length_m - s.tether_length_m;
+        let percent = 100.0 * stretch / s.tether_length_m;
+        let text = format!("{} m (+{} m, {percent:.2} %)", num(s.stretched_tether_length_m, 1), num(stretch, 1));
+        pairs.push(("stretched length", text));
+    }
+    pairs.extend([
         (
             "max tension",
             format!(
@@ -161,7 +174,7 @@ pub fn solution_table(s: &Solution) -> String {
         ("θ(h_gnd)", format!("{:.2}°", s.ground_angle_deg())),
         ("ground tension E, N, U", format!("{}, {}, {} kgf", num(t.x / G, 1), num(t.y / G, 1), num(t.z / G, 1))),
         ("top balloon offset E, N", format!("{}, {} m", num(s.top_offset_m.x, 0), num(s.top_offset_m.y, 0))),
-    ];
+    ]);
     if let Some(m) = &s.middle {
         pairs.push(("middle balloon altitude", format!("{} m", num(m.altitude_m, 1))));
         pairs.push(("middle balloon offset E, N", format!("{}, {} m", num(m.offset_m.x, 0), num(m.offset_m.y, 0))));

@@ -166,6 +166,9 @@ pub struct ReplaySummary {
     pub theta_ground_deg: Range,
     /// Tether length, m.
     pub tether_length_m: Range,
+    /// Tether length under tension, m (equal to the unstretched length unless the solver's
+    /// `elastic_tether` is on).
+    pub stretched_tether_length_m: Range,
     /// Middle balloon altitude, m.
     pub middle_altitude_m: Range,
     /// Largest winch speed, m/h (absolute).
@@ -200,6 +203,7 @@ pub fn replay(
         ksf: Range::empty(),
         theta_ground_deg: Range::empty(),
         tether_length_m: Range::empty(),
+        stretched_tether_length_m: Range::empty(),
         middle_altitude_m: Range::empty(),
         max_payout_rate_m_per_h: None,
         helium_lost_kg: (0.0, 0.0),
@@ -284,6 +288,7 @@ fn summarise(summary: &mut ReplaySummary, mission: &Mission, record: &InstantRec
             summary.ksf.add(s.safety_factor());
             summary.theta_ground_deg.add(s.ground_angle_deg());
             summary.tether_length_m.add(s.tether_length_m);
+            summary.stretched_tether_length_m.add(s.stretched_tether_length_m);
             if let Some(m) = &s.middle {
                 summary.middle_altitude_m.add(m.altitude_m);
             }

@@ -43,6 +43,9 @@ pub struct SolverSettings {
     pub max_steps: usize,
     /// Keep the tether profile nodes (default true; root searches of the design switch it off).
     pub record_profile: bool,
+    /// Stretch the tether by |T|/EA per unit unstretched length (default false: the paper's
+    /// inextensible tether, MODEL.md §10). Arc lengths stay unstretched; positions stretch.
+    pub elastic_tether: bool,
 }
 
 impl Default for SolverSettings {
@@ -55,6 +58,7 @@ impl Default for SolverSettings {
             max_step_m: f64::INFINITY,
             max_steps: 100_000,
             record_profile: true,
+            elastic_tether: false,
         }
     }
 }
@@ -224,8 +228,11 @@ pub struct Solution {
     /// The tether profile from the top balloon to the ground (the middle balloon's node appears
     /// twice: above and below its pull). Empty unless [`SolverSettings::record_profile`].
     pub nodes: Vec<TetherNode>,
-    /// Tether length paid out, m.
+    /// Tether length paid out, m (unstretched: the length of cable off the winch).
     pub tether_length_m: f64,
+    /// Tether length under its tension, m: ∫(1 + |T|/EA) ds with the elastic option, else equal
+    /// to [`Solution::tether_length_m`].
+    pub stretched_tether_length_m: f64,
     /// Altitude of the top balloon, m.
     pub top_altitude_m: f64,
     /// Top balloon position east and north of the winch, m.
@@ -398,6 +405,8 @@ struct TetherOde<'a> {
     environment: &'a Environment<'a>,
     /// The smooth piece the current step evaluates (set before each step).
     piece: Cell<Piece>,
+    /// 1/EA with the elastic option, else 0, 1/N: dr/ds = −t·(1 + |T|/EA).
+    compliance_per_n: f64,
 }
 
 impl OdeSystem<6> for TetherOde<'_> {
@@ -408,7 +417,8 @@ impl OdeSystem<6> for TetherOde<'_> {
         let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
         let (wind, density) = self.environment.wind_and_density_in(self.piece.get(), y[2]);
         let load = self.tether.load_per_length_n_m(&tangent, &wind, density);
-        [-tangent.x, -tangent.y, -tangent.z, load.x, load.y, load.z]
+        let stretch = 1.0 + magnitude * self.compliance_per_n;
+        [-tangent.x * stretch, -tangent.y * stretch, -tangent.z * stretch, load.x, load.y, load.z]
     }
 }
 
@@ -442,6 +452,8 @@ pub(crate) struct TetherMarch<'a> {
     nodes: Vec<TetherNode>,
     max_tension_n: f64,
     max_tension_at: (f64, f64),
+    /// ∫|T|/EA ds so far with the elastic option (Simpson's rule on each step), m.
+    stretch_m: f64,
 }
 
 impl<'a> TetherMarch<'a> {
@@ -453,7 +465,9 @@ impl<'a> TetherMarch<'a> {
         top_force_n: Vector3<f64>,
         settings: SolverSettings,
     ) -> Self {
-        let ode = TetherOde { tether, environment, piece: Cell::new(environment.piece_at(top_altitude_m)) };
+        let compliance_per_n = if settings.elastic_tether { 1.0 / tether.axial_stiffness_n } else { 0.0 };
+        let ode =
+            TetherOde { tether, environment, piece: Cell::new(environment.piece_at(top_altitude_m)), compliance_per_n };
         let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
         let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
@@ -469,6 +483,7 @@ impl<'a> TetherMarch<'a> {
             nodes: Vec::new(),
             max_tension_n: top_force_n.norm(),
             max_tension_at: (0.0, top_altitude_m),
+            stretch_m: 0.0,
         };
         march.record();
         march
@@ -574,6 +589,11 @@ impl<'a> TetherMarch<'a> {
     }
 
     fn accept(&mut self, step: &Step<6>) {
+        if self.ode.compliance_per_n > 0.0 {
+            let norm = |y: &[f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
+            let simpson = norm(&step.y0) + 4.0 * norm(&step.dense(0.5)) + norm(&step.y1);
+            self.stretch_m += step.h / 6.0 * simpson * self.ode.compliance_per_n;
+        }
         self.s = step.s0 + step.h;
         self.y = step.y1;
         self.dy = step.dy1;
@@ -586,6 +606,7 @@ impl<'a> TetherMarch<'a> {
         if tangent_z > 0.0 {
             let ds = (self.y[2] - altitude_m) / tangent_z;
             self.s += ds;
+            self.stretch_m += ds * self.tension_n().norm() * self.ode.compliance_per_n;
             for i in 0..6 {
                 self.y[i] += self.dy[i] * ds;
             }
@@ -627,6 +648,7 @@ impl<'a> TetherMarch<'a> {
         Solution {
             nodes: self.nodes,
             tether_length_m: self.s,
+            stretched_tether_length_m: self.s + self.stretch_m,
             top_altitude_m,
             top_offset_m: -ground,
             top_load,

@@ -5,6 +5,11 @@
 //! tether's tangent t (the tangential part is neglected). With T(s) the force the part above s
 //! exerts on the part below, dT/ds = ½·C_n·ρ·d·|w_n|·w_n − λ·g·k (MODEL.md §4). Table 1 gives the
 //! UHMWPE DM20 cables.
+//!
+//! Axial elasticity (issue #14): the cable stretches by |T|/EA per unit unstretched length. The
+//! paper's tether is inextensible; EA matters to the elastic option of the static solve and to the
+//! dynamic model (`crate::dynamics`). Its default for the DM20 braid is
+//! [`DM20_EFFECTIVE_MODULUS_PA`] over the fibre cross-section λ/ρ_fibre (see there for the source).
 
 use super::atmosphere::STANDARD_GRAVITY_M_S2;
 use nalgebra::Vector3;
@@ -16,6 +21,25 @@ pub const DEFAULT_NORMAL_DRAG_COEFFICIENT: f64 = 1.17;
 /// Table 1 of the paper, UHMWPE DM20 cables: (diameter mm, linear density g/m, breaking force kgf).
 pub const DM20_CATALOGUE: [(f64, f64, f64); 5] =
     [(6.0, 22.3, 4107.0), (8.0, 44.5, 8030.0), (10.0, 63.0, 11_309.0), (12.0, 90.0, 16_157.0), (15.0, 134.0, 23_736.0)];
+
+/// Tensile modulus of Dyneema SK75/SK78 fibre, Pa: DSM's fact sheets give 109–132 GPa (and 3–4 %
+/// elongation at break); this is the middle of that range.
+pub const DYNEEMA_FIBRE_MODULUS_PA: f64 = 120e9;
+/// Density of UHMWPE (Dyneema) fibre, kg/m³ (DSM: 0.97–0.98 g/cm³).
+pub const DYNEEMA_FIBRE_DENSITY_KG_M3: f64 = 970.0;
+/// Effective modulus of a braided Dyneema cable over its fibre cross-section, Pa: half the fibre's
+/// [`DYNEEMA_FIBRE_MODULUS_PA`]. A braid is softer than its fibre: the strands lie at a helix angle
+/// and bed in under load. Half is the same efficiency as the DM20 strengths show (the 12 mm
+/// cable's 16,157 kgf is 0.49 of 90 g/m of fibre at 3.5 GPa), and it gives the cable 2.8 %
+/// elongation at its breaking force, within the 3–4 % of the fibre, as braided Dyneema ropes are
+/// rated. An estimate, not a measurement: give `[tether] axial_stiffness_n` for a real cable.
+pub const DM20_EFFECTIVE_MODULUS_PA: f64 = 0.5 * DYNEEMA_FIBRE_MODULUS_PA;
+
+/// Axial stiffness EA, N, of a DM20 braid of linear density `linear_density_kg_m`:
+/// [`DM20_EFFECTIVE_MODULUS_PA`] · λ / [`DYNEEMA_FIBRE_DENSITY_KG_M3`] (5.57 MN for the 12 mm cable).
+pub fn dm20_axial_stiffness_n(linear_density_kg_m: f64) -> f64 {
+    DM20_EFFECTIVE_MODULUS_PA * linear_density_kg_m / DYNEEMA_FIBRE_DENSITY_KG_M3
+}
 
 /// A tether diameter that is not in the catalogue.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -36,6 +60,9 @@ pub struct Tether {
     pub breaking_force_n: f64,
     /// Normal drag coefficient C_n, dimensionless (default 1.17).
     pub normal_drag_coefficient: f64,
+    /// Axial stiffness EA, N: |T|/EA is the strain (default [`dm20_axial_stiffness_n`]). The
+    /// static solve uses it only with `SolverSettings::elastic_tether`.
+    pub axial_stiffness_n: f64,
 }
 
 impl Tether {
@@ -49,6 +76,7 @@ impl Tether {
                 linear_density_kg_m: g_per_m * 1e-3,
                 breaking_force_n: kgf * STANDARD_GRAVITY_M_S2,
                 normal_drag_coefficient,
+                axial_stiffness_n: dm20_axial_stiffness_n(g_per_m * 1e-3),
             })
             .ok_or(UnknownCable { diameter_mm })
     }
@@ -90,6 +118,15 @@ mod tests {
             assert_relative_eq!(length_km, km, max_relative = 2e-3);
         }
         assert_eq!(Tether::from_catalogue(11.0, 1.17), Err(UnknownCable { diameter_mm: 11.0 }));
+    }
+
+    #[test]
+    fn dm20_stiffness_estimate() {
+        let t = Tether::from_catalogue(12.0, 1.17).unwrap();
+        // 60 GPa over 0.090/970 m² of fibre.
+        assert_relative_eq!(t.axial_stiffness_n, 5.567e6, max_relative = 1e-3);
+        // Elongation at the breaking force: 2.8 %, below the fibre's 3–4 %.
+        assert_relative_eq!(t.breaking_force_n / t.axial_stiffness_n, 0.0285, max_relative = 0.01);
     }
 
     #[test]

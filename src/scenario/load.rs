@@ -177,7 +177,10 @@ impl Scenario {
         if let Some(lon) = file.site.longitude_deg {
             c.check("site.longitude_deg", lon, "must be within [-180, 360]", |v| (-180.0..=360.0).contains(&v))?;
         }
-        let tether = tether(&c, &file.tether)?;
+        let mut tether = tether(&c, &file.tether)?;
+        if let Some(ea) = file.tether.axial_stiffness_n {
+            tether.axial_stiffness_n = c.positive("tether.axial_stiffness_n", ea)?;
+        }
         let cbd =
             c.non_negative("aerodynamics.balloon_drag_coefficient", file.aerodynamics.balloon_drag_coefficient)?;
         let cbl = c.check(
@@ -195,6 +198,7 @@ impl Scenario {
             solver.absolute_tolerance =
                 c.check("solver.absolute_tolerance", a, "must be in [1e-12, 1]", |v| (1e-12..=1.0).contains(&v))?;
         }
+        solver.elastic_tether = file.tether.elastic;
 
         let flight = match (&file.mission, &file.top_balloon) {
             (Some(mission), Some(top)) => {
@@ -391,6 +395,7 @@ fn tether(c: &Checker<'_>, t: &TetherSection) -> Result<Tether, ScenarioError> {
             linear_density_kg_m: c.positive("tether.linear_density_g_per_m", g)? * 1e-3,
             breaking_force_n: c.positive("tether.breaking_force_kgf", kgf)? * STANDARD_GRAVITY_M_S2,
             normal_drag_coefficient: cn,
+            axial_stiffness_n: crate::physics::tether::dm20_axial_stiffness_n(g * 1e-3),
         }),
         (None, None) => Tether::from_catalogue(diameter_mm, cn).map_err(|e| ScenarioError::Invalid {
             path: c.path.to_path_buf(),

@@ -87,6 +87,14 @@ pub struct TetherSection {
     /// Breaking force override, kgf.
     #[serde(default)]
     pub breaking_force_kgf: Option<f64>,
+    /// Axial stiffness EA, N (default: the DM20 braid estimate, 60 GPa over the fibre
+    /// cross-section λ/970 kg/m³, 5.57 MN for 12 mm; see `physics::tether`).
+    #[serde(default)]
+    pub axial_stiffness_n: Option<f64>,
+    /// The static solve stretches the tether by |T|/EA (default false: the paper's inextensible
+    /// tether). The dynamic model is always elastic.
+    #[serde(default)]
+    pub elastic: bool,
 }
 
 fn default_cn() -> f64 {

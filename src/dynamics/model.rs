@@ -1,0 +1,204 @@
+//! The assembled dynamic system — tether nodes, balloons, winch — and its state, built from a
+//! static solution or from given positions.
+//!
+//! Nodes are numbered from the top: node 0 carries the top balloon (or is held fixed, for tests of
+//! a taut segment), node N is held by the winch where it is, and segment j joins nodes j and j+1.
+//! With a middle balloon at L₁₂ below the top, the n₁ segments above it have the fixed length
+//! L₁₂/n₁, so the balloon sits on node n₁ at its arc length; the n₂ = N − n₁ segments below share
+//! L − L₁₂, which is what the winch changes (the cable nearest the winch stretches or shortens in
+//! its material coordinate instead of running over a drum: exact for a winch that holds its length,
+//! an approximation while it pays out). Without a middle balloon all N segments share L.
+
+use super::bodies::BalloonBody;
+use super::line::LineProperties;
+use super::winch::{Winch, WinchState};
+use crate::physics::equilibrium::{Solution, TetherSystem};
+use nalgebra::Vector3;
+use thiserror::Error;
+
+/// What the top node is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TopEnd {
+    /// The top balloon.
+    Balloon(BalloonBody),
+    /// Held fixed where it starts (a taut segment between two fixed points, for verification).
+    Fixed,
+}
+
+/// The middle balloon on its node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MiddleBody {
+    /// The balloon.
+    pub body: BalloonBody,
+    /// Its node, counted from the top (n₁).
+    pub node: usize,
+    /// Unstretched arc length below the top, L₁₂, m.
+    pub arc_length_m: f64,
+}
+
+/// A tether system as the dynamic model sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicSystem {
+    /// The cable and its internal damping.
+    pub line: LineProperties,
+    /// The top node.
+    pub top: TopEnd,
+    /// The middle balloon, if any.
+    pub middle: Option<MiddleBody>,
+    /// The winch's limits.
+    pub winch: Winch,
+    /// Number of segments N.
+    pub segments: usize,
+}
+
+/// The state at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicState {
+    /// Time since the start, s.
+    pub time_s: f64,
+    /// Node positions, m, ENU (x east and y north of the winch, z geometric altitude), top first.
+    pub positions_m: Vec<Vector3<f64>>,
+    /// Node velocities, m/s, ENU.
+    pub velocities_m_s: Vec<Vector3<f64>>,
+    /// The winch: paid-out length and speed.
+    pub winch: WinchState,
+}
+
+/// A dynamic system that cannot be built or run.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum DynamicsError {
+    /// Too few segments for the system.
+    #[error("{segments} tether segments are too few: at least {minimum} are needed")]
+    TooFewSegments {
+        /// Segments asked for.
+        segments: usize,
+        /// The least that works (2, or 4 with a middle balloon).
+        minimum: usize,
+    },
+    /// The static solution has no tether profile to start from.
+    #[error("the static solution has no tether profile (solve with record_profile)")]
+    NoProfile,
+    /// The middle balloon is not on the paid-out tether.
+    #[error("the middle balloon at {arc_length_m:.0} m below the top is not on a tether of {tether_length_m:.0} m")]
+    MiddleOffTether {
+        /// L₁₂, m.
+        arc_length_m: f64,
+        /// Paid-out length, m.
+        tether_length_m: f64,
+    },
+    /// A parameter is NaN, infinite or out of range.
+    #[error("`{name}` = {value} is not valid ({expected})")]
+    InvalidParameter {
+        /// The parameter with its unit.
+        name: &'static str,
+        /// The value.
+        value: f64,
+        /// What is expected.
+        expected: &'static str,
+    },
+    /// The state became non-finite: the time step is too long for the system.
+    #[error("the motion diverged at t = {time_s:.3} s (time step {time_step_s} s too long?)")]
+    Diverged {
+        /// When, s.
+        time_s: f64,
+        /// The step, s.
+        time_step_s: f64,
+    },
+}
+
+pub(crate) fn check(name: &'static str, value: f64, expected: &'static str, ok: bool) -> Result<(), DynamicsError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(DynamicsError::InvalidParameter { name, value, expected })
+    }
+}
+
+impl DynamicSystem {
+    /// The system of `system` on `segments` segments, with the middle balloon's node placed for a
+    /// paid-out length `tether_length_m` (n₁ = round(N·L₁₂/L), at least 1 and at most N − 1).
+    pub fn from_tether_system(
+        system: &TetherSystem,
+        segments: usize,
+        tether_length_m: f64,
+        winch: Winch,
+    ) -> Result<Self, DynamicsError> {
+        let minimum = if system.middle.is_some() { 4 } else { 2 };
+        if segments < minimum {
+            return Err(DynamicsError::TooFewSegments { segments, minimum });
+        }
+        check("tether_length_m", tether_length_m, "> 0", tether_length_m > 0.0)?;
+        let ea = system.tether.axial_stiffness_n;
+        check("axial_stiffness_n", ea, "> 0", ea > 0.0)?;
+        let middle = match &system.middle {
+            None => None,
+            Some(m) => {
+                let l12 = m.tether_length_below_top_m;
+                if l12 >= tether_length_m {
+                    return Err(DynamicsError::MiddleOffTether { arc_length_m: l12, tether_length_m });
+                }
+                let node = ((segments as f64 * l12 / tether_length_m).round() as usize).clamp(1, segments - 1);
+                Some(MiddleBody { body: BalloonBody::new(m.balloon), node, arc_length_m: l12 })
+            }
+        };
+        Ok(Self {
+            line: LineProperties::new(system.tether),
+            top: TopEnd::Balloon(BalloonBody::new(system.top)),
+            middle,
+            winch,
+            segments,
+        })
+    }
+
+    /// Unstretched length of segment `j`, m, when `tether_length_m` is paid out.
+    #[inline]
+    pub fn segment_length_m(&self, j: usize, tether_length_m: f64) -> f64 {
+        match &self.middle {
+            Some(m) if j < m.node => m.arc_length_m / m.node as f64,
+            Some(m) => (tether_length_m - m.arc_length_m) / (self.segments - m.node) as f64,
+            None => tether_length_m / self.segments as f64,
+        }
+    }
+
+    /// Unstretched arc length of node `i` below the top, m.
+    pub fn node_arc_length_m(&self, i: usize, tether_length_m: f64) -> f64 {
+        match &self.middle {
+            Some(m) if i <= m.node => m.arc_length_m * i as f64 / m.node as f64,
+            Some(m) => m.arc_length_m + (i - m.node) as f64 * self.segment_length_m(i - 1, tether_length_m),
+            None => tether_length_m * i as f64 / self.segments as f64,
+        }
+    }
+
+    /// The state at rest on the static solution `solution` (elastic, for an equilibrium start):
+    /// each node where the static tether is at the node's unstretched arc length (linear
+    /// interpolation between the solution's profile nodes; solve with a short `max_step_m`).
+    pub fn state_from_static(&self, solution: &Solution) -> Result<DynamicState, DynamicsError> {
+        let profile = &solution.nodes;
+        if profile.len() < 2 {
+            return Err(DynamicsError::NoProfile);
+        }
+        let length = solution.tether_length_m;
+        let mut k = 0;
+        let positions_m = (0..=self.segments)
+            .map(|i| {
+                let s = self.node_arc_length_m(i, length).min(length);
+                while k + 2 < profile.len() && profile[k + 1].arc_length_m < s {
+                    k += 1;
+                }
+                let (a, b) = (&profile[k], &profile[k + 1]);
+                let span = b.arc_length_m - a.arc_length_m;
+                let f = if span > 0.0 { ((s - a.arc_length_m) / span).clamp(0.0, 1.0) } else { 1.0 };
+                a.position_enu_m + (b.position_enu_m - a.position_enu_m) * f
+            })
+            .collect();
+        Ok(DynamicState::at_rest(positions_m, length))
+    }
+}
+
+impl DynamicState {
+    /// Nodes at rest at `positions_m` (top first) with `tether_length_m` paid out and held.
+    pub fn at_rest(positions_m: Vec<Vector3<f64>>, tether_length_m: f64) -> Self {
+        let velocities_m_s = vec![Vector3::zeros(); positions_m.len()];
+        Self { time_s: 0.0, positions_m, velocities_m_s, winch: WinchState::holding(tether_length_m) }
+    }
+}
