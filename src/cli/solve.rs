@@ -150,10 +150,7 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
 /// The readable summary of a solution.
 pub fn solution_table(s: &Solution) -> String {
     let t = &s.ground_tension_n;
-    let mut pairs = vec![
-        ("status", "held".to_string()),
-        ("tether length", format!("{} m", num(s.tether_length_m, 1))),
-    ];
+    let mut pairs = vec![("status", "held".to_string()), ("tether length", format!("{} m", num(s.tether_length_m, 1)))];
     if s.stretched_tether_length_m != s.tether_length_m {
         let stretch = s.stretched_tether_length_m - s.tether_length_m;
         let percent = 100.0 * stretch / s.tether_length_m;

@@ -36,7 +36,9 @@ impl BalloonBody {
     /// Mass that the net force accelerates, kg: envelope, payload, helium and C_a·ρ·V.
     pub fn inertial_mass_kg(&self, air: &AirState) -> f64 {
         let b = &self.balloon;
-        b.structural_mass_kg() + b.helium_mass_kg + self.added_mass_coefficient * air.density_kg_m3 * b.gas_volume_m3(air)
+        b.structural_mass_kg()
+            + b.helium_mass_kg
+            + self.added_mass_coefficient * air.density_kg_m3 * b.gas_volume_m3(air)
     }
 
     /// Force on the body, N, ENU, in air `air` and wind `wind_m_s` that changes at
@@ -97,6 +99,10 @@ mod tests {
         let force = b.force_n(&air, &Vector3::zeros(), &a_wind, &Vector3::zeros());
         let displaced = air.density_kg_m3 * b.balloon.volume_m3;
         assert_relative_eq!(force.x, 1.5 * displaced * 0.5, max_relative = 1e-12);
-        assert_relative_eq!(b.inertial_mass_kg(&air) - b.balloon.structural_mass_kg() - b.balloon.helium_mass_kg, 0.5 * displaced, max_relative = 1e-12);
+        assert_relative_eq!(
+            b.inertial_mass_kg(&air) - b.balloon.structural_mass_kg() - b.balloon.helium_mass_kg,
+            0.5 * displaced,
+            max_relative = 1e-12
+        );
     }
 }

@@ -109,7 +109,12 @@ impl<'w, W: WindField> Simulation<'w, W> {
                 expected: "segments + 1 positions and velocities",
             });
         }
-        check("courant_number", settings.courant_number, "in (0, 1]", settings.courant_number > 0.0 && settings.courant_number <= 1.0)?;
+        check(
+            "courant_number",
+            settings.courant_number,
+            "in (0, 1]",
+            settings.courant_number > 0.0 && settings.courant_number <= 1.0,
+        )?;
         check("damping_ratio", system.line.damping_ratio, ">= 0", system.line.damping_ratio >= 0.0)?;
         let length = state.winch.length_m;
         let shortest = (0..n).map(|j| system.segment_length_m(j, length)).fold(f64::INFINITY, f64::min);
@@ -222,8 +227,8 @@ impl<'w, W: WindField> Simulation<'w, W> {
         let length = self.state.winch.length_m;
         for (j, seg) in self.segments.iter().enumerate() {
             if seg.tension_n > self.peak.tension_n {
-                let arc = 0.5
-                    * (self.system.node_arc_length_m(j, length) + self.system.node_arc_length_m(j + 1, length));
+                let arc =
+                    0.5 * (self.system.node_arc_length_m(j, length) + self.system.node_arc_length_m(j + 1, length));
                 self.peak = TensionPeak { tension_n: seg.tension_n, time_s: self.state.time_s, arc_length_m: arc };
             }
         }
@@ -234,24 +239,25 @@ impl<'w, W: WindField> Simulation<'w, W> {
         let dt = self.time_step_s;
         let n = self.system.segments;
         let first = if matches!(self.system.top, TopEnd::Fixed) { 1 } else { 0 };
+        let mut finite = true;
         for i in first..n {
             let a = self.forces_n[i] / self.masses_kg[i];
             self.state.velocities_m_s[i] += a * dt;
             let v = self.state.velocities_m_s[i];
             self.state.positions_m[i] += v * dt;
+            let r = &self.state.positions_m[i];
+            // A runaway (a step too long for the axial mode) grows without bound before it
+            // turns NaN; stop at the first absurd position.
+            finite &= r.x.abs() < 1e9 && r.y.abs() < 1e9 && r.z.abs() < 1e9;
         }
         self.state.winch.advance(&self.system.winch, dt);
         self.state.time_s += dt;
         self.steps += 1;
-        let top = self.state.positions_m[0];
-        if !(top.x.is_finite() && top.y.is_finite() && top.z.is_finite()) || !self.state.winch.length_m.is_finite() {
+        if !finite || !self.state.winch.length_m.is_finite() {
             return Err(DynamicsError::Diverged { time_s: self.state.time_s, time_step_s: dt });
         }
         self.evaluate();
         self.track_peak();
-        if self.steps % 256 == 0 && !self.forces_n.iter().all(|f| f.x.is_finite() && f.z.is_finite()) {
-            return Err(DynamicsError::Diverged { time_s: self.state.time_s, time_step_s: dt });
-        }
         Ok(())
     }
 
@@ -299,8 +305,7 @@ impl<'w, W: WindField> Simulation<'w, W> {
     /// stretched segments. Conserved without drag, damping and balloons (the verification test).
     pub fn tether_energy_j(&self) -> f64 {
         let s = &self.state;
-        let kinetic: f64 =
-            self.masses_kg.iter().zip(&s.velocities_m_s).map(|(m, v)| 0.5 * m * v.norm_squared()).sum();
+        let kinetic: f64 = self.masses_kg.iter().zip(&s.velocities_m_s).map(|(m, v)| 0.5 * m * v.norm_squared()).sum();
         let tether = &self.system.line.tether;
         let mut potential = 0.0;
         for j in 0..self.system.segments {

@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod dynamics;
 mod invariants;
 mod launch;
 mod limits;

@@ -1,0 +1,256 @@
+//! Issue #14: the elastic static solve and the lumped-mass dynamic model, checked against the
+//! elastic static solution, closed forms and their own convergence.
+
+use crate::common::{envelope, held, scenario, G};
+use approx::assert_relative_eq;
+use nalgebra::Vector3;
+use stratotether::dynamics::field::{SteadyWind, WindField};
+use stratotether::dynamics::integrator::{IntegrationSettings, Simulation};
+use stratotether::dynamics::line::LineProperties;
+use stratotether::dynamics::model::{DynamicState, DynamicSystem, TopEnd};
+use stratotether::dynamics::winch::Winch;
+use stratotether::physics::atmosphere::standard_air;
+use stratotether::physics::balloon::Balloon;
+use stratotether::physics::environment::Environment;
+use stratotether::physics::equilibrium::{solve_equilibrium, Solution, SolverSettings, TetherSystem};
+use stratotether::physics::tether::Tether;
+use stratotether::physics::wind::WindProfile;
+
+fn elastic() -> SolverSettings {
+    SolverSettings { elastic_tether: true, max_step_m: 50.0, ..SolverSettings::default() }
+}
+
+fn t1_system() -> TetherSystem {
+    scenario("t1").flight.unwrap().system
+}
+
+fn solve(system: &TetherSystem, profile: &WindProfile, settings: &SolverSettings) -> Solution {
+    held(solve_equilibrium(system, &Environment::standard(profile), 30_000.0, 1440.0, settings).unwrap())
+}
+
+#[test]
+fn elastic_vertical_tether_matches_the_closed_form() {
+    // Calm air, one balloon: |T| = T₀ − λ·g·s and dz/ds = 1 + |T|/EA, so the height H and the
+    // unstretched length L obey H = L + (T₀·L − λ·g·L²/2)/EA.
+    let calm = WindProfile::new(vec![0.0, 31_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
+    let mut system = t1_system();
+    system.middle = None;
+    let ea = system.tether.axial_stiffness_n;
+    let s = solve(&system, &calm, &elastic());
+    let (t0, w) = (s.top_load.force_n.z, system.tether.weight_per_length_n_m());
+    let h = 30_000.0 - 1440.0;
+    // w/2·L² − (EA + T₀)·L + EA·H = 0, smaller root.
+    let (a, b, c) = (0.5 * w, -(ea + t0), ea * h);
+    let l = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+    assert_relative_eq!(s.tether_length_m, l, max_relative = 1e-9);
+    assert_relative_eq!(s.stretched_tether_length_m, h, max_relative = 1e-9);
+    // The inextensible solve: both lengths equal the height.
+    let rigid = solve(&system, &calm, &SolverSettings::default());
+    assert_eq!(rigid.stretched_tether_length_m, rigid.tether_length_m);
+    assert_relative_eq!(rigid.tether_length_m, h, max_relative = 1e-12);
+}
+
+#[test]
+fn t1_stretches_by_about_one_percent_at_the_maximum_wind() {
+    let system = t1_system();
+    let max = envelope().max_profile().clone();
+    let rigid = solve(&system, &max, &SolverSettings::default());
+    let s = solve(&system, &max, &elastic());
+    let stretch = s.stretched_tether_length_m / s.tether_length_m - 1.0;
+    // Mean |T| ≈ 4,200 kgf over EA = 5.57 MN: 0.74 %.
+    assert!((0.006..0.009).contains(&stretch), "stretch {stretch}");
+    // Less cable for nearly the same geometry and tensions.
+    assert!(s.tether_length_m < rigid.tether_length_m);
+    assert_relative_eq!(s.stretched_tether_length_m, rigid.tether_length_m, max_relative = 0.01);
+    assert_relative_eq!(s.max_tension_n, rigid.max_tension_n, max_relative = 0.01);
+    // The stretched tether stands 1.1° steeper at the winch (28.7° rigid, 29.8° elastic).
+    let steeper = s.ground_angle_deg() - rigid.ground_angle_deg();
+    assert!((0.5..1.5).contains(&steeper), "θ changes by {steeper}°");
+    assert!(s.max_tension_n / G > 5_200.0 && s.max_tension_n / G < 5_230.0);
+}
+
+/// |T| of the static solution at unstretched arc length `s_m` (linear between profile nodes).
+fn static_at(solution: &Solution, s_m: f64) -> (Vector3<f64>, f64) {
+    let nodes = &solution.nodes;
+    let k = nodes.partition_point(|n| n.arc_length_m < s_m).clamp(1, nodes.len() - 1);
+    let (a, b) = (&nodes[k - 1], &nodes[k]);
+    let span = b.arc_length_m - a.arc_length_m;
+    let f = if span > 0.0 { (s_m - a.arc_length_m) / span } else { 1.0 };
+    let r = a.position_enu_m + (b.position_enu_m - a.position_enu_m) * f;
+    let t = a.tension_n.norm() + (b.tension_n.norm() - a.tension_n.norm()) * f;
+    (r, t)
+}
+
+/// Largest relative differences (positions over distance from the winch, tensions) between the
+/// simulation and a static solution.
+fn static_errors<W: WindField>(sim: &Simulation<'_, W>, solution: &Solution) -> (f64, f64) {
+    let system = sim.system();
+    let state = sim.state();
+    let length = state.winch.length_m;
+    let mut position: f64 = 0.0;
+    for (i, r) in state.positions_m.iter().enumerate().take(system.segments) {
+        let (expected, _) = static_at(solution, system.node_arc_length_m(i, length));
+        position = position.max((r - expected).norm() / expected.coords_dist());
+    }
+    let mut tension: f64 = 0.0;
+    for (j, seg) in sim.segment_states().iter().enumerate() {
+        let mid = 0.5 * (system.node_arc_length_m(j, length) + system.node_arc_length_m(j + 1, length));
+        let (_, expected) = static_at(solution, mid);
+        tension = tension.max((seg.tension_n - expected).abs() / expected);
+    }
+    (position, tension)
+}
+
+trait Distance {
+    fn coords_dist(&self) -> f64;
+}
+impl Distance for Vector3<f64> {
+    /// Distance from the winch at (0, 0, 1440 m).
+    fn coords_dist(&self) -> f64 {
+        (self - Vector3::new(0.0, 0.0, 1440.0)).norm()
+    }
+}
+
+#[test]
+fn t1_settles_to_the_elastic_static_solution_after_a_wind_change() {
+    // Start at rest on the static solution at the 80 % wind; the wind becomes the maximum and the
+    // winch pays out to the static length of the maximum wind; the motion settles on it.
+    let system = t1_system();
+    let max = envelope().max_profile().clone();
+    let start = solve(&system, &max.scaled(0.610), &elastic());
+    let target = solve(&system, &max, &elastic());
+    let winch = Winch { max_rate_m_s: 5.0, max_acceleration_m_s2: 0.2 };
+    let model = DynamicSystem::from_tether_system(&system, 50, start.tether_length_m, winch).unwrap();
+    let state = model.state_from_static(&start).unwrap();
+    let environment = Environment::standard(&max);
+    let wind = SteadyWind { environment: &environment };
+    let mut sim = Simulation::new(model, state, &wind, &IntegrationSettings::default()).unwrap();
+    sim.set_winch_target_m(target.tether_length_m);
+    // The slowest mode, the whole tether creeping against its drag, decays over ~1,000 s.
+    sim.run_until(6000.0, 1e9, |_| {}).unwrap();
+    let (position, tension) = static_errors(&sim, &target);
+    assert!(position < 0.005, "node positions differ by {:.3} %", 100.0 * position);
+    assert!(tension < 0.005, "tensions differ by {:.3} %", 100.0 * tension);
+}
+
+#[test]
+fn t1_at_rest_on_its_static_solution_stays_there() {
+    // The discrete equilibrium: released on the elastic static solution at the 90 % wind.
+    let system = t1_system();
+    let profile = envelope().max_profile().scaled(0.745);
+    let start = solve(&system, &profile, &elastic());
+    for segments in [50, 100] {
+        let model =
+            DynamicSystem::from_tether_system(&system, segments, start.tether_length_m, Winch::default()).unwrap();
+        let state = model.state_from_static(&start).unwrap();
+        let environment = Environment::standard(&profile);
+        let wind = SteadyWind { environment: &environment };
+        let mut sim = Simulation::new(model, state, &wind, &IntegrationSettings::default()).unwrap();
+        let (p0, t0) = static_errors(&sim, &start);
+        sim.run_until(600.0, 1e9, |_| {}).unwrap();
+        let (p, t) = static_errors(&sim, &start);
+        // The interpolated start is off by up to 1.8 % in tension (N = 50); the motion removes it.
+        assert!(p0 < 0.001 && t0 < 0.02, "N {segments}: start {p0}, {t0}");
+        assert!(sim.snapshot().max_node_speed_m_s < 0.05);
+        assert!(p < 0.005 && t < 0.005, "N {segments}: positions {p}, tensions {t}");
+    }
+}
+
+/// A fixed-fixed segment of the 12 mm cable from the winch at 1440 m to `top`, on `segments`
+/// segments of total unstretched length `length_m`, no drag, no internal damping, in calm air.
+fn taut_segment(top: Vector3<f64>, length_m: f64, segments: usize, bump_m: f64) -> (DynamicSystem, DynamicState) {
+    let mut tether = Tether::from_catalogue(12.0, 0.0).unwrap();
+    tether.normal_drag_coefficient = 0.0;
+    let system = DynamicSystem {
+        line: LineProperties { tether, damping_ratio: 0.0 },
+        top: TopEnd::Fixed,
+        middle: None,
+        winch: Winch::default(),
+        segments,
+    };
+    let bottom = Vector3::new(0.0, 0.0, 1440.0);
+    let chord = top - bottom;
+    // A transverse bump, the fundamental mode's shape, normal to the chord (along y).
+    let positions = (0..=segments)
+        .map(|i| {
+            let f = 1.0 - i as f64 / segments as f64;
+            bottom + chord * f + Vector3::y() * (bump_m * (std::f64::consts::PI * f).sin())
+        })
+        .collect();
+    (system, DynamicState::at_rest(positions, length_m))
+}
+
+fn calm() -> WindProfile {
+    WindProfile::new(vec![0.0, 31_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap()
+}
+
+#[test]
+fn transverse_waves_on_a_taut_segment_travel_at_the_square_root_of_t_over_lambda() {
+    // The fundamental of a string fixed at both ends has period 2·L/c, c = √(T/λ') with λ' = λ/(1+ε)
+    // the stretched line density; gravity varies T along 1 km by λ·g·L = 0.9 kN of 50 kN.
+    let tether = Tether::from_catalogue(12.0, 1.17).unwrap();
+    let strain = 50_000.0 / tether.axial_stiffness_n;
+    let (system, state) = taut_segment(Vector3::new(0.0, 0.0, 2440.0), 1000.0 / (1.0 + strain), 40, 1.0);
+    let profile = calm();
+    let environment = Environment::standard(&profile);
+    let wind = SteadyWind { environment: &environment };
+    let mut sim = Simulation::new(system, state, &wind, &IntegrationSettings::default()).unwrap();
+    let mut crossings = Vec::new();
+    let mut previous = (0.0, sim.state().positions_m[20].y);
+    while sim.state().time_s < 12.0 {
+        sim.step().unwrap();
+        let now = (sim.state().time_s, sim.state().positions_m[20].y);
+        if previous.1 < 0.0 && now.1 >= 0.0 {
+            crossings.push(previous.0 + (now.0 - previous.0) * previous.1 / (previous.1 - now.1));
+        }
+        previous = now;
+    }
+    let periods = crossings.len() - 1;
+    let period = (crossings[periods] - crossings[0]) / periods as f64;
+    let c = (50_000.0 * (1.0 + strain) / tether.linear_density_kg_m).sqrt();
+    assert!(periods >= 3);
+    assert_relative_eq!(period, 2.0 * 1000.0 / c, max_relative = 2e-3);
+}
+
+/// Largest |E(t) − E(0)| over `duration_s`, relative to the initial elastic energy.
+fn energy_drift(time_step_s: f64, duration_s: f64) -> f64 {
+    let tether = Tether::from_catalogue(12.0, 1.17).unwrap();
+    // A 1 km chord slanting 37° off the vertical, 0.5 % stretched, plucked sideways by 5 m.
+    let (system, state) = taut_segment(Vector3::new(600.0, 0.0, 2240.0), 1000.0 / 1.005, 40, 5.0);
+    let profile = calm();
+    let environment = Environment::standard(&profile);
+    let wind = SteadyWind { environment: &environment };
+    let settings = IntegrationSettings { time_step_s: Some(time_step_s), ..IntegrationSettings::default() };
+    let mut sim = Simulation::new(system, state, &wind, &settings).unwrap();
+    let elastic = 0.5 * tether.axial_stiffness_n * 1000.0 * 0.005f64.powi(2);
+    let e0 = sim.tether_energy_j();
+    let mut drift: f64 = 0.0;
+    while sim.state().time_s < duration_s {
+        sim.step().unwrap();
+        drift = drift.max((sim.tether_energy_j() - e0).abs());
+    }
+    drift / elastic
+}
+
+#[test]
+fn without_drag_or_damping_energy_is_conserved_to_first_order() {
+    // Symplectic Euler: the energy error stays bounded and halves with the step.
+    // (The Courant limit of these 25 m segments is 0.0032 s.)
+    let coarse = energy_drift(0.002, 10.0);
+    let fine = energy_drift(0.001, 10.0);
+    assert!(coarse < 0.05, "energy error {coarse}");
+    let order = (coarse / fine).log2();
+    assert!((0.8..1.3).contains(&order), "order {order}: {coarse} then {fine}");
+}
+
+#[test]
+fn a_step_beyond_the_courant_limit_is_a_named_divergence_not_a_panic() {
+    let (system, state) = taut_segment(Vector3::new(600.0, 0.0, 2240.0), 1000.0 / 1.005, 40, 5.0);
+    let profile = calm();
+    let environment = Environment::standard(&profile);
+    let wind = SteadyWind { environment: &environment };
+    let settings = IntegrationSettings { time_step_s: Some(0.01), ..IntegrationSettings::default() };
+    let mut sim = Simulation::new(system, state, &wind, &settings).unwrap();
+    let error = sim.run_until(100.0, 1e9, |_| {}).unwrap_err();
+    assert!(matches!(error, stratotether::dynamics::model::DynamicsError::Diverged { .. }), "{error}");
+}
