@@ -102,6 +102,61 @@ pub enum Command {
     /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
     #[command(subcommand)]
     Wind(WindCommand),
+    /// Tether dynamics in time: the system released from its elastic static solution.
+    ///
+    /// A lumped-mass model (N tether nodes with normal drag on the relative wind, axial
+    /// elasticity and damping; the balloons as point bodies with added mass; the winch under rate
+    /// and acceleration limits) integrated in time while the wind changes to another envelope
+    /// level (--to-envelope) or a 1-cosine gust passes (--gust). Prints the state at the end
+    /// (settled or not) and the peaks over the run, beside the quasi-static solutions.
+    Simulate(SimulateArgs),
+}
+
+/// `simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Envelope level the system starts in, at rest on its static solution (max, p90, 0.85).
+    #[arg(long, default_value = "max", value_name = "LEVEL")]
+    pub envelope: String,
+    /// Envelope level the wind changes to at --change-at-s, over --change-over-s.
+    #[arg(long, value_name = "LEVEL")]
+    pub to_envelope: Option<String>,
+    /// When the wind change begins, s.
+    #[arg(long, default_value_t = 10.0, value_name = "S")]
+    pub change_at_s: f64,
+    /// How long the wind change takes (a half-cosine ramp), s; 0 is a step.
+    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    pub change_over_s: f64,
+    /// A 1-cosine gust: AMPLITUDE_M_S,DURATION_S,BOTTOM_M,TOP_M[,START_S[,FROM_DEG]] (default
+    /// start 10 s, direction that of the wind at the band's middle).
+    #[arg(long, value_name = "SPEC")]
+    pub gust: Option<String>,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 600.0, value_name = "S")]
+    pub duration_s: f64,
+    /// Tether segments N.
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub segments: usize,
+    /// Time step, s (default: half the axial wave's Courant limit).
+    #[arg(long, value_name = "S")]
+    pub time_step_s: Option<f64>,
+    /// Pay out (positive) or haul in (negative) this much tether during the run, m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "M")]
+    pub payout_m: f64,
+    /// Winch speed limit, m/s.
+    #[arg(long, default_value_t = 2.0, value_name = "M_S")]
+    pub winch_rate_m_s: f64,
+    /// Winch acceleration limit, m/s².
+    #[arg(long, default_value_t = 0.1, value_name = "M_S2")]
+    pub winch_acceleration_m_s2: f64,
+    /// Also write the motion as CSV, one row every --every-s.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Interval of the CSV rows, s.
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    pub every_s: f64,
 }
 
 /// A scenario's flight system and the stretch of its wind series to use.

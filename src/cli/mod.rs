@@ -9,6 +9,7 @@ mod output;
 mod progress;
 mod replay;
 mod report;
+mod simulate;
 mod solve;
 mod sweep;
 mod wind;
@@ -41,5 +42,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Sweep(args) => sweep::run(&args, &global),
         Command::Table4(args) => sweep::table4(&args, &global),
         Command::Report(args) => report::run(&args, &global),
+        Command::Simulate(args) => simulate::run(&args, &global),
     }
 }

@@ -31,6 +31,21 @@ pub trait WindField {
     }
 }
 
+impl<W: WindField + ?Sized> WindField for &W {
+    fn wind_m_s(&self, altitude_m: f64, time_s: f64) -> Vector3<f64> {
+        (**self).wind_m_s(altitude_m, time_s)
+    }
+    fn air(&self, altitude_m: f64) -> AirState {
+        (**self).air(altitude_m)
+    }
+    fn air_density_kg_m3(&self, altitude_m: f64) -> f64 {
+        (**self).air_density_kg_m3(altitude_m)
+    }
+    fn wind_acceleration_m_s2(&self, altitude_m: f64, time_s: f64) -> Vector3<f64> {
+        (**self).wind_acceleration_m_s2(altitude_m, time_s)
+    }
+}
+
 /// One profile, unchanging.
 #[derive(Debug, Clone, Copy)]
 pub struct SteadyWind<'a> {

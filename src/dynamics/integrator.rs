@@ -80,7 +80,7 @@ impl Snapshot {
 }
 
 /// A running simulation of `system` in the wind field `W`.
-pub struct Simulation<'w, W: WindField> {
+pub struct Simulation<'w, W: WindField + ?Sized> {
     system: DynamicSystem,
     state: DynamicState,
     wind: &'w W,
@@ -92,7 +92,7 @@ pub struct Simulation<'w, W: WindField> {
     steps: u64,
 }
 
-impl<'w, W: WindField> Simulation<'w, W> {
+impl<'w, W: WindField + ?Sized> Simulation<'w, W> {
     /// A simulation from `state` (its node count must be the system's N + 1).
     pub fn new(
         system: DynamicSystem,

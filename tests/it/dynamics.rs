@@ -9,8 +9,6 @@ use stratotether::dynamics::integrator::{IntegrationSettings, Simulation};
 use stratotether::dynamics::line::LineProperties;
 use stratotether::dynamics::model::{DynamicState, DynamicSystem, TopEnd};
 use stratotether::dynamics::winch::Winch;
-use stratotether::physics::atmosphere::standard_air;
-use stratotether::physics::balloon::Balloon;
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{solve_equilibrium, Solution, SolverSettings, TetherSystem};
 use stratotether::physics::tether::Tether;
