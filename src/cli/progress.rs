@@ -2,7 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use stratotether::physics::wind::WindProfile;
 
 /// A bar over `total` items labelled `what`.
@@ -11,7 +11,7 @@ pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
-    let style = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+    let style = ProgressStyle::with_template("{msg} [{bar:40}] {human_pos}/{human_len} eta {eta}")
         .unwrap_or_else(|_| ProgressStyle::default_bar());
     bar.set_style(style.progress_chars("=> "));
     bar.set_message(what.to_string());
@@ -24,6 +24,11 @@ pub struct ProgressObserver(pub ProgressBar);
 impl ReplayObserver for ProgressObserver {
     fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
         self.0.inc(1);
+        Ok(())
+    }
+
+    fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        self.0.finish_and_clear();
         Ok(())
     }
 }

@@ -1,14 +1,15 @@
 //! `stratotether report`: the figures and tables of a study in one self-contained HTML file.
 
-use super::args::{FlightArgs, GlobalArgs, ReportArgs};
-use super::common::{load_flight_series, load_scenario, parse_utc, write_atomically, FlightSeries};
-use super::output::num;
+use super::args::{FlightArgs, Format, GlobalArgs, ReportArgs};
+use super::common::{flight_plan, load_flight_series, load_scenario, parse_utc, write_atomically, FlightSeries};
+use super::output::{num, print_json};
 use super::progress::bar;
 use super::Outcome;
 use anyhow::{anyhow, Context, Result};
 use std::io::Write;
 use std::sync::atomic::AtomicBool;
 use stratotether::design::method::{design_system, DesignOutcome};
+use stratotether::io::utc::utc_text;
 use stratotether::launch::liftoff::{lift_off, LiftoffSettings};
 use stratotether::launch::screen::{launch_windows, screen_launches, LaunchClass, Thresholds};
 use stratotether::mission::replay::{replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings};
@@ -62,12 +63,17 @@ fn theta_cell(outcome: &SolveOutcome, id: String) -> Cell {
 }
 
 pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let f = load_flight_series(&FlightArgs {
-        scenario: args.scenario.clone(),
-        wind: args.wind.clone(),
-        from: None,
-        to: None,
-    })?;
+    let flight_args = FlightArgs { scenario: args.scenario.clone(), wind: args.wind.clone(), from: None, to: None };
+    let mut plan = flight_plan(&flight_args)?;
+    plan.output("-o", &args.output);
+    if let Some(dir) = &args.svg_dir {
+        plan.output_folder("--svg-dir", dir);
+    }
+    if let Some(dir) = &args.png_dir {
+        plan.output_folder("--png-dir", dir);
+    }
+    plan.check()?;
+    let f = load_flight_series(&flight_args)?;
     let loaded = load_scenario(&args.scenario, None)?;
     let envelope = &loaded.envelope.envelope;
     let system = f.mission.system;
@@ -173,7 +179,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
             &format!("{title} at each profile of the series."),
             line_chart(
                 title,
-                &format!("days since {}", start.format("%Y-%m-%d %H:%M UTC")),
+                &format!("days since {}", utc_text(start)),
                 unit,
                 &[Series::new(title, points, k)],
                 false,
@@ -271,7 +277,8 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
     })?;
     let allowable_n = system.tether.breaking_force_n / design_ksf;
     let thresholds = Thresholds { allowable_tension_n: allowable_n, safe_factor: 1.0, marginal_factor: 1.2 };
-    let liftoff = LiftoffSettings::default();
+    // The scenario's [solver] section, as every other stage of the report.
+    let liftoff = LiftoffSettings { solver: f.scenario.solver, ..LiftoffSettings::default() };
     let launches = screen_launches(&f.mission, &f.series, f.scenario.density, &liftoff, &thresholds, &|| {})?;
     let bars: Vec<Bar> = launches
         .iter()
@@ -300,7 +307,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         "Maximum lift-off tension at each profile, with the allowable and marginal limits.",
         bar_chart(
             "Maximum tension during lift-off",
-            &format!("days since {}", start.format("%Y-%m-%d %H:%M UTC")),
+            &format!("days since {}", utc_text(start)),
             "tension (kgf)",
             &bars,
             spacing * 0.8,
@@ -335,7 +342,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         "fig-ascent",
         &format!(
             "Maximum tension during the lift-off through the profile of {} ({}).",
-            chosen.time.to_rfc3339(),
+            utc_text(chosen.time),
             chosen.class.name()
         ),
         line_chart(
@@ -368,13 +375,8 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
     if let Some(w) = windows.first() {
         launch_table.rows.push(vec![
             Cell::text("longest window"),
-            Cell::text(format!(
-                "{} → {} ({} profiles)",
-                w.start.format("%Y-%m-%d %H:%MZ"),
-                w.end.format("%Y-%m-%d %H:%MZ"),
-                w.instants
-            ))
-            .with_id("launch-window"),
+            Cell::text(format!("{} → {} ({} profiles)", utc_text(w.start), utc_text(w.end), w.instants))
+                .with_id("launch-window"),
         ]);
     }
     launch.tables.push(launch_table);
@@ -495,7 +497,12 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
             ("wind envelope".into(), loaded.envelope_path.display().to_string()),
             (
                 "profiles".into(),
-                format!("{} … {} ({})", f.series.start().to_rfc3339(), f.series.end().to_rfc3339(), f.series.len()),
+                format!(
+                    "{} … {} ({})",
+                    utc_text(f.series.start()),
+                    utc_text(f.series.end()),
+                    num(f.series.len() as f64, 0)
+                ),
             ),
         ],
     };
@@ -505,6 +512,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let path = dir.join(format!("{}.svg", figure.id));
+            plan.check_inside("--svg-dir", &path)?;
             write_atomically(&path, |w| Ok(w.write_all(figure.svg.as_bytes())?))?;
         }
     }
@@ -517,10 +525,13 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let png = renderer.png(&figure.id, &figure.svg)?;
             let path = dir.join(format!("{}.png", figure.id));
+            plan.check_inside("--png-dir", &path)?;
             write_atomically(&path, |w| Ok(w.write_all(&png)?))?;
         }
     }
-    if !global.quiet {
+    if global.format == Format::Json {
+        print_json(&report_json(&report, args))?;
+    } else if !global.quiet {
         eprintln!(
             "wrote {} ({} figures)",
             args.output.display(),
@@ -528,4 +539,38 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         );
     }
     Ok(Outcome::Done)
+}
+
+/// `report --format json`: every number of the report's tables (each cell's text, value and id),
+/// the figures' captions and the files written.
+fn report_json(report: &Report, args: &ReportArgs) -> serde_json::Value {
+    use serde_json::json;
+    let sections: Vec<_> = report
+        .sections
+        .iter()
+        .map(|section| {
+            json!({
+                "heading": section.heading,
+                "paragraphs": section.paragraphs,
+                "figures": section.figures.iter().map(|f| json!({ "id": f.id, "caption": f.caption })).collect::<Vec<_>>(),
+                "tables": section.tables.iter().map(|t| json!({
+                    "id": t.id,
+                    "caption": t.caption,
+                    "header": t.header,
+                    "rows": t.rows.iter().map(|row| row.iter().map(|c| json!({
+                        "text": c.text, "value": c.value, "id": c.id,
+                    })).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "title": report.title,
+        "output": args.output,
+        "svg_dir": args.svg_dir,
+        "png_dir": args.png_dir,
+        "notices": report.notices,
+        "sections": sections,
+        "provenance": report.provenance.iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
+    })
 }

@@ -1,7 +1,8 @@
 //! `stratotether sweep` and `stratotether table4`: the paper's sensitivity studies.
 
 use super::args::{Format, GlobalArgs, SweepArgs, Table4Args};
-use super::common::{load_scenario, Loaded};
+use super::common::{load_scenario, scenario_plan, write_atomically, Loaded};
+use super::output::outln;
 use super::output::{num, print_json, Table};
 use super::progress::bar;
 use super::Outcome;
@@ -9,18 +10,10 @@ use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
 use serde_json::Value;
 use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, SweepPoint, WindDirection};
-use stratotether::design::table4::{table4 as measure_table4, EffectRow};
+use stratotether::design::table4::{table4 as measure_table4, table4_points, EffectRow};
 
 fn parameter(name: &str) -> Result<SweepParameter> {
-    Ok(match name {
-        "diameter" => SweepParameter::Diameter,
-        "ksf" => SweepParameter::SafetyFactor,
-        "cn" => SweepParameter::TetherDrag,
-        "cbd" => SweepParameter::BalloonDrag,
-        "cbl" => SweepParameter::BalloonLift,
-        "altitude" => SweepParameter::Altitude,
-        other => bail!("--param {other}: not a sweep parameter"),
-    })
+    SweepParameter::from_name(name).ok_or_else(|| anyhow!("--param {name}: not a sweep parameter"))
 }
 
 fn parse_list(text: &str, flag: &str) -> Result<Vec<f64>> {
@@ -45,11 +38,38 @@ fn parse_range(text: &str) -> Result<Vec<f64>> {
     Ok((0..=n).map(|k| lo + k as f64 * step).collect())
 }
 
+/// Refuses sweep values outside the physical range of the parameter, with the range.
+fn check_values(parameter: SweepParameter, values: &[f64]) -> Result<()> {
+    let (lo, hi, unit) = match parameter {
+        SweepParameter::Diameter => (0.5, 100.0, " mm"),
+        SweepParameter::SafetyFactor => (1.0, 100.0, ""),
+        SweepParameter::TetherDrag => (0.0, 10.0, ""),
+        SweepParameter::BalloonDrag => (0.0, 10.0, ""),
+        SweepParameter::BalloonLift => (0.0, 10.0, ""),
+        SweepParameter::Altitude => (1_000.0, 50_000.0, " m"),
+    };
+    for &v in values {
+        let inside = if parameter == SweepParameter::SafetyFactor { v > lo && v <= hi } else { v >= lo && v <= hi };
+        if !inside {
+            bail!(
+                "--param {}: the value {v} is outside {}{lo} … {hi}{unit}",
+                parameter.column(),
+                if parameter == SweepParameter::SafetyFactor { "(excluded) " } else { "" }
+            );
+        }
+    }
+    Ok(())
+}
+
 fn direction(text: &str) -> Result<WindDirection> {
     match text.strip_prefix("constant:") {
         None if text == "actual" => Ok(WindDirection::Actual),
         Some(deg) => {
-            let d: f64 = deg.parse().map_err(|_| anyhow!("--direction {text}: `{deg}` is not a number of degrees"))?;
+            let d: f64 = deg
+                .parse()
+                .ok()
+                .filter(|d: &f64| d.is_finite())
+                .ok_or_else(|| anyhow!("--direction {text}: `{deg}` is not a number of degrees"))?;
             Ok(WindDirection::Constant(d))
         }
         None => bail!("--direction {text}: use `actual` or `constant:DEG`"),
@@ -82,6 +102,11 @@ struct SweepJson<'a> {
 }
 
 pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = scenario_plan(&args.scenario)?;
+    if let Some(path) = &args.csv {
+        plan.output("--csv", path);
+    }
+    plan.check()?;
     let loaded = Loaded::from_args(&args.scenario)?;
     let parameter = parameter(&args.param)?;
     let stage = if args.stage == "flight" { Stage::Flight } else { Stage::Design };
@@ -90,6 +115,7 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
         (None, Some(r)) => parse_range(r)?,
         (None, None) => parameter.default_values(),
     };
+    check_values(parameter, &values)?;
     let direction = direction(&args.direction)?;
     let diameters = match &args.diameters {
         Some(list) if parameter == SweepParameter::SafetyFactor => parse_list(list, "--diameters")?,
@@ -129,14 +155,18 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
     };
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => print_points(&report, parameter, stage),
+        Format::Table => print_points(&report, parameter, stage)?,
     }
     Ok(Outcome::Done)
 }
 
 /// The scalar fields of the points (profiles are JSON only), the swept value first.
 fn write_csv(path: &std::path::Path, parameter: SweepParameter, points: &[SweepPoint]) -> Result<()> {
-    let mut csv = csv::Writer::from_path(path).with_context(|| format!("{}: cannot create", path.display()))?;
+    write_atomically(path, |w| write_csv_to(w, parameter, points))
+}
+
+fn write_csv_to(w: impl std::io::Write, parameter: SweepParameter, points: &[SweepPoint]) -> Result<()> {
+    let mut csv = csv::Writer::from_writer(w);
     let rows: Vec<serde_json::Map<String, Value>> = points
         .iter()
         .map(|p| match serde_json::to_value(p) {
@@ -169,12 +199,12 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map_or("—".into(), |x| num(x, decimals))
 }
 
-fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
-    println!("{} — sweep of {} ({} stage, wind direction {})", r.scenario, r.value_column, r.stage, r.direction);
+fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) -> Result<()> {
+    outln!("{} — sweep of {} ({} stage, wind direction {})", r.scenario, r.value_column, r.stage, r.direction);
     for n in &r.notices {
-        println!("note: {n}");
+        outln!("note: {n}");
     }
-    println!();
+    outln!();
     let decimals = match parameter {
         SweepParameter::Altitude => 0,
         SweepParameter::Diameter => 0,
@@ -240,12 +270,13 @@ fn print_points(r: &SweepJson<'_>, parameter: SweepParameter, stage: Stage) {
             t
         }
     };
-    println!("{}", table.render());
+    outln!("{}", table.render());
     for p in &r.points {
         if let Some(reason) = &p.reason {
-            println!("infeasible: {} = {}: {reason}", r.value_column, num(p.value, decimals));
+            outln!("infeasible: {} = {}: {reason}", r.value_column, num(p.value, decimals));
         }
     }
+    Ok(())
 }
 
 #[derive(Serialize)]
@@ -260,21 +291,18 @@ pub fn table4(args: &Table4Args, global: &GlobalArgs) -> Result<Outcome> {
     if loaded.scenario.flight.is_none() || loaded.scenario.design.is_none() {
         bail!("{}: table4 needs both a flight system and a [design] section", args.scenario.display());
     }
-    let progress = bar(0, "sweeps", global.quiet);
+    let progress = bar(table4_points() as u64, "sweeps", global.quiet);
     let rows = measure_table4(&base(&loaded, WindDirection::Actual), &|| progress.inc(1))?;
     progress.finish_and_clear();
     let report = Table4Json { scenario: loaded.scenario.name.clone(), notices: loaded.envelope.notices.clone(), rows };
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
-            println!(
-                "Table 4 and Fig. 13 — the direction of each effect, measured on {} by the sweeps",
-                report.scenario
-            );
+            outln!("Table 4 and Fig. 13 — the direction of each effect, measured on {} by the sweeps", report.scenario);
             for n in &report.notices {
-                println!("note: {n}");
+                outln!("note: {n}");
             }
-            println!();
+            outln!();
             let mut t = Table::new(&["where", "parameter", "output", "this model", "paper", "agrees"]).left(6);
             for row in &report.rows {
                 t.row(vec![
@@ -286,10 +314,10 @@ pub fn table4(args: &Table4Args, global: &GlobalArgs) -> Result<Outcome> {
                     if row.agrees { "yes" } else { "NO" }.into(),
                 ]);
             }
-            println!("{}", t.render());
-            println!();
+            outln!("{}", t.render());
+            outln!();
             for row in &report.rows {
-                println!("- {} / {} / {}: the paper: \"{}\"", row.source, row.parameter, row.output, row.paper);
+                outln!("- {} / {} / {}: the paper: \"{}\"", row.source, row.parameter, row.output, row.paper);
             }
         }
     }

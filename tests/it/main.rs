@@ -3,11 +3,15 @@
 mod cli;
 mod common;
 mod dynamics;
+mod fuzz;
 mod invariants;
 mod launch;
+mod layouts;
 mod limits;
+mod observers;
 mod reference;
 mod replay;
 mod report;
+mod safety;
 mod studies;
 mod weather;
