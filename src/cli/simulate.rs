@@ -81,7 +81,8 @@ fn parse_gust(spec: &str, base: &dyn WindField) -> Result<Gust> {
         bail!("--gust wants AMPLITUDE_M_S,DURATION_S,BOTTOM_M,TOP_M[,START_S[,FROM_DEG]], got `{spec}`");
     }
     let (amplitude, duration, bottom, top) = (parts[0], parts[1], parts[2], parts[3]);
-    if !amplitude.is_finite() || !(duration.is_finite() && duration > 0.0) || !(bottom < top) || !top.is_finite() {
+    let valid = amplitude.is_finite() && duration.is_finite() && duration > 0.0 && bottom < top && top.is_finite();
+    if !valid {
         bail!("--gust `{spec}`: the amplitude must be finite, the duration > 0 and the band's bottom below its top");
     }
     let start_s = parts.get(4).copied().unwrap_or(10.0);
@@ -156,7 +157,8 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
     check_positive("--winch-rate-m-s", args.winch_rate_m_s)?;
     check_positive("--winch-acceleration-m-s2", args.winch_acceleration_m_s2)?;
     check_positive("--change-at-s", args.change_at_s + 1.0)?;
-    if !(args.change_over_s.is_finite() && args.change_over_s >= 0.0) || !args.payout_m.is_finite() {
+    let valid = args.change_over_s.is_finite() && args.change_over_s >= 0.0 && args.payout_m.is_finite();
+    if !valid {
         bail!("--change-over-s must be >= 0 and --payout-m finite");
     }
     let loaded = Loaded::from_args(&args.scenario)?;

@@ -195,7 +195,7 @@ pub const TENSION_COLOUR_STOPS: [(f64, f64, f64, f64); 4] =
 pub fn tension_color(fraction: f64) -> Color {
     let stops = &TENSION_COLOUR_STOPS;
     let (first, last) = (stops[0], stops[stops.len() - 1]);
-    if !(fraction > first.0) {
+    if fraction.partial_cmp(&first.0) != Some(std::cmp::Ordering::Greater) {
         return color(first.1, first.2, first.3, 1.0);
     }
     if fraction >= last.0 {

@@ -86,7 +86,7 @@ fn bundled(path: &str) -> Vec<u8> {
 
 #[test]
 fn mutated_files_never_panic_a_reader() {
-    let mut rng = Rng(0x5AFE_10);
+    let mut rng = Rng(0x005A_FE10);
     let toml = bundled("scenarios/t1.toml");
     let envelope = bundled("scenarios/wind/siziwangqi-2019-07-envelope.csv");
     // The first three days of the month: a short series keeps each read fast.
