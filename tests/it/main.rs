@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod dynamics;
 mod era5_real;
 mod fuzz;
 mod invariants;
