@@ -113,7 +113,7 @@ fn sinks_complete_their_files_in_the_finish_hook() {
         // Neither is closed here, nor even dropped (a drop would finish or flush them too): the
         // bytes read below are the ones the finish hooks wrote.
         let written = log.messages();
-        assert!(written >= 4 * 6, "{written} messages");
+        assert!(written >= 4 * 5, "{written} messages"); // five channels per instant; /events only when flagged
         std::mem::forget(log);
         std::mem::forget(csv);
     }
