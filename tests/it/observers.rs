@@ -104,6 +104,7 @@ fn sinks_complete_their_files_in_the_finish_hook() {
     };
     let mut mcap_bytes = Vec::new();
     let mut csv_bytes = Vec::new();
+    let written;
     {
         let mut log = McapLog::new(Cursor::new(&mut mcap_bytes), info).unwrap();
         let mut csv = ReplayCsv::new(&mut csv_bytes);
@@ -112,13 +113,13 @@ fn sinks_complete_their_files_in_the_finish_hook() {
         replay(&mission, &series, &settings, &mut [&mut log, &mut csv], &AtomicBool::new(false)).unwrap();
         // Neither is closed here, nor even dropped (a drop would finish or flush them too): the
         // bytes read below are the ones the finish hooks wrote.
-        let written = log.messages();
-        assert!(written >= 4 * 6, "{written} messages");
+        written = log.messages();
         std::mem::forget(log);
         std::mem::forget(csv);
     }
     let summary = mcap::Summary::read(&mcap_bytes).unwrap().expect("a summary section");
     let stats = summary.stats.expect("statistics");
+    assert_eq!(stats.message_count, written, "the summary counts every message written");
     assert_eq!(
         stats.message_end_time - stats.message_start_time,
         TimeDelta::hours(18).num_nanoseconds().unwrap() as u64
