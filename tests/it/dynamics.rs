@@ -252,3 +252,37 @@ fn a_step_beyond_the_courant_limit_is_a_named_divergence_not_a_panic() {
     let error = sim.run_until(100.0, 1e9, |_| {}).unwrap_err();
     assert!(matches!(error, stratotether::dynamics::model::DynamicsError::Diverged { .. }), "{error}");
 }
+
+#[test]
+fn simulate_json_contract_and_bad_gust() {
+    use crate::cli::{json, stderr, stratotether};
+    let out = stratotether(&[
+        "simulate",
+        "scenarios/t1.toml",
+        "--duration-s",
+        "60",
+        "--segments",
+        "40",
+        "--gust",
+        "5,20,8000,14000",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    let end = &v["end"];
+    for key in ["max_tension_kgf", "theta_ground_deg", "top_altitude_m", "middle_altitude_m", "tether_length_m"] {
+        assert!(end[key].as_f64().unwrap().is_finite(), "{key}");
+    }
+    assert!(end["settled"].is_boolean());
+    let quasi = v["quasi_static"][0]["max_tension_kgf"].as_f64().unwrap();
+    assert!((quasi - 5216.1).abs() < 0.5, "quasi-static {quasi}");
+    // The gust raises the peak above the steady static tension.
+    let peak = v["peaks"]["max_tension_kgf"].as_f64().unwrap();
+    assert!(peak > quasi && peak < 1.5 * quasi, "peak {peak}");
+    assert!((v["tether_length_m"].is_null()) && (end["tether_length_m"].as_f64().unwrap() - 33_028.6).abs() < 0.5);
+
+    let bad = stratotether(&["simulate", "scenarios/t1.toml", "--gust", "5,0,8000,14000"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("--gust"), "{}", stderr(&bad));
+}
