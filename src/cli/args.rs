@@ -174,6 +174,34 @@ pub struct FlightArgs {
     /// Last valid time to use, UTC.
     #[arg(long, value_name = "TIME")]
     pub to: Option<String>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
+}
+
+/// How a gridded wind file (ERA5 NetCDF or GRIB) is read at the site.
+#[derive(Debug, Clone, Default, Args)]
+pub struct WindReadArgs {
+    /// Use the nearest grid point instead of bilinear interpolation (a notice gives its distance).
+    #[arg(long)]
+    pub nearest: bool,
+    /// For files without geopotential z: altitudes from the pressure levels (hypsometric with the
+    /// file's temperature, else US-1976), with a notice of the expected error.
+    #[arg(long)]
+    pub altitude_from_pressure: bool,
+    /// Ensemble member (`number`) to read from an ensemble file.
+    #[arg(long, value_name = "N")]
+    pub member: Option<i64>,
+}
+
+impl WindReadArgs {
+    /// The reader's options.
+    pub fn options(&self) -> stratotether::io::era5::Era5Options {
+        stratotether::io::era5::Era5Options {
+            nearest: self.nearest,
+            altitude_from_pressure: self.altitude_from_pressure,
+            member: self.member,
+        }
+    }
 }
 
 /// `replay`.
@@ -201,8 +229,10 @@ pub struct ReplayArgs {
 pub struct LaunchArgs {
     #[command(flatten)]
     pub flight: FlightArgs,
-    /// Altitude step of the ascent, m.
-    #[arg(long, default_value_t = 100.0, value_name = "M")]
+    /// Altitude step of the coarse scan of the ascent, m (at most 1000). The peak tension is then
+    /// located between the steps (on the wind and density seams, at the middle balloon's join,
+    /// and by golden section to 0.05 m of top altitude), so the classes do not depend on it.
+    #[arg(long, default_value_t = 500.0, value_name = "M")]
     pub step_m: f64,
     /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
     #[arg(long, value_name = "K")]
@@ -295,7 +325,7 @@ pub enum WindCommand {
     /// Summarise a wind series (CSV or ERA5 NetCDF): times, altitude coverage, per-altitude speed
     /// quantiles and mean direction; warns when a profile does not reach a scenario's top.
     Info(InfoArgs),
-    /// Convert an ERA5 pressure-level NetCDF file to the long CSV format at a site
+    /// Convert an ERA5 pressure-level file (NetCDF or GRIB) to the long CSV format at a site
     /// (u_m_s, v_m_s, temperature_k, pressure_pa at geometric altitudes above the ground).
     Convert(ConvertArgs),
 }
@@ -315,6 +345,8 @@ pub struct SiteArgs {
     /// Ground (winch) altitude, m: levels at or below it are dropped.
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub ground_altitude_m: Option<f64>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
 }
 
 /// `wind synth`.
@@ -342,7 +374,7 @@ pub struct SynthArgs {
 /// `wind info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
-    /// Wind series: CSV, or ERA5 NetCDF (.nc, needs a site).
+    /// Wind series: CSV, or ERA5 NetCDF or GRIB (recognised by content; needs a site).
     pub file: PathBuf,
     #[command(flatten)]
     pub site: SiteArgs,
@@ -351,7 +383,7 @@ pub struct InfoArgs {
 /// `wind convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// ERA5 pressure-level NetCDF file (new or legacy CDS layout).
+    /// ERA5 pressure-level file: NetCDF (new or legacy CDS layout, cfgrib) or GRIB edition 1 or 2.
     pub input: PathBuf,
     /// Output CSV file (written whole or not at all).
     #[arg(short, long, value_name = "FILE")]

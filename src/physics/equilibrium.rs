@@ -22,7 +22,7 @@
 //! (`design::method`) are both written on it.
 
 use super::balloon::{Balloon, BalloonLoad};
-use super::environment::{Environment, Piece};
+use super::environment::{Environment, Piece, PieceLaw};
 use super::tether::Tether;
 use crate::numerics::ode::{Dopri5, OdeError, OdeSystem, Step, Tolerances};
 use crate::numerics::roots::brent;
@@ -415,6 +415,8 @@ struct TetherOde<'a> {
     environment: &'a Environment<'a>,
     /// The smooth piece the current step evaluates (set before each step).
     piece: Cell<Piece>,
+    /// Its formulas with precomputed coefficients, set with the piece.
+    law: PieceLaw,
     /// 1/EA with the elastic option, else 0, 1/N: dr/ds = −t·(1 + |T|/EA).
     compliance_per_n: f64,
 }
@@ -425,7 +427,7 @@ impl OdeSystem<6> for TetherOde<'_> {
         let tension = Vector3::new(y[3], y[4], y[5]);
         let magnitude = tension.norm();
         let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
-        let (wind, density) = self.environment.wind_and_density_in(self.piece.get(), y[2]);
+        let (wind, density) = self.law.wind_and_density(y[2]);
         let load = self.tether.load_per_length_n_m(&tangent, &wind, density);
         let stretch = 1.0 + magnitude * self.compliance_per_n;
         [-tangent.x * stretch, -tangent.y * stretch, -tangent.z * stretch, load.x, load.y, load.z]
@@ -513,22 +515,26 @@ impl<'a> TetherMarch<'a> {
         top_force_n: Vector3<f64>,
         settings: SolverSettings,
     ) -> Self {
+        let piece = environment.piece_at(top_altitude_m);
+        let law = environment.piece_law(piece, top_altitude_m);
         let compliance_per_n = if settings.elastic_tether { 1.0 / tether.axial_stiffness_n } else { 0.0 };
-        let ode =
-            TetherOde { tether, environment, piece: Cell::new(environment.piece_at(top_altitude_m)), compliance_per_n };
+        let ode = TetherOde { tether, environment, piece: Cell::new(piece), law, compliance_per_n };
         let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
         let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
+        let kinks_m = environment.breakpoints_m();
+        // About two steps per smooth piece: no reallocation while recording.
+        let nodes = if settings.record_profile { Vec::with_capacity(2 * kinks_m.len() + 32) } else { Vec::new() };
         let mut march = Self {
             ode,
             stepper: Dopri5::new(tolerances, settings.initial_step_m),
             settings,
-            kinks_m: environment.breakpoints_m(),
+            kinks_m,
             s: 0.0,
             y,
             dy,
             steps: 0,
-            nodes: Vec::new(),
+            nodes,
             max_tension_n: top_force_n.norm(),
             max_tension_at: (0.0, top_altitude_m),
             stretch_m: 0.0,
@@ -598,6 +604,8 @@ impl<'a> TetherMarch<'a> {
             let piece = self.ode.environment.piece_at(self.y[2]);
             if piece != self.ode.piece.get() {
                 self.ode.piece.set(piece);
+                // Expanded about where the integration enters the piece (its top).
+                self.ode.law = self.ode.environment.piece_law(piece, self.y[2]);
                 self.dy = self.ode.derivative(self.s, &self.y);
             }
             let (target_m, is_stop) = self.next_target_m(stop_altitude_m);
@@ -629,8 +637,7 @@ impl<'a> TetherMarch<'a> {
                 return Err(self.failure(FailureReason::TetherHorizontal, at[2], step.s0 + theta_slack * step.h));
             }
             if crosses_target {
-                let landing = Dopri5::exact_step(&self.ode, step.s0, &step.y0, &self.dy, theta_target * step.h);
-                self.accept(&landing);
+                self.land(&step, theta_target);
                 if is_stop {
                     self.snap_to_altitude(stop_altitude_m);
                     self.record();
@@ -641,6 +648,20 @@ impl<'a> TetherMarch<'a> {
             }
             self.record();
         }
+    }
+
+    /// Ends the march on the dense output at fraction `theta` of the accepted `step`: the
+    /// continuous extension is accurate to the step's tolerance, so the landing costs one
+    /// derivative evaluation instead of a repeated step.
+    fn land(&mut self, step: &Step<6>, theta: f64) {
+        if self.ode.compliance_per_n > 0.0 {
+            let norm = |y: &[f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
+            let simpson = norm(&step.y0) + 4.0 * norm(&step.dense(0.5 * theta)) + norm(&step.dense(theta));
+            self.stretch_m += theta * step.h / 6.0 * simpson * self.ode.compliance_per_n;
+        }
+        self.s = step.s0 + theta * step.h;
+        self.y = step.dense(theta);
+        self.dy = self.ode.derivative(self.s, &self.y);
     }
 
     fn accept(&mut self, step: &Step<6>) {

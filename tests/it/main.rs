@@ -3,6 +3,7 @@
 mod cli;
 mod common;
 mod dynamics;
+mod era5_real;
 mod fuzz;
 mod invariants;
 mod launch;
