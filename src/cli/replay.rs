@@ -39,6 +39,13 @@ struct FailedJson {
 }
 
 #[derive(Serialize)]
+struct OverRatingJson {
+    time: String,
+    balloon: &'static str,
+    superpressure_pa: f64,
+}
+
+#[derive(Serialize)]
 struct SummaryJson {
     scenario: String,
     wind: String,
@@ -59,6 +66,14 @@ struct SummaryJson {
     middle_helium_lost_kg: f64,
     top_net_lift_first_kgf: f64,
     top_net_lift_last_kgf: f64,
+    top_gas: &'static str,
+    middle_gas: Option<&'static str>,
+    top_helium_vented_kg: f64,
+    middle_helium_vented_kg: f64,
+    top_superpressure_pa: Option<Range>,
+    middle_superpressure_pa: Option<Range>,
+    over_rating_instants: Vec<OverRatingJson>,
+    solves: usize,
     mcap: String,
     mcap_messages: u64,
     csv: Option<String>,
@@ -160,6 +175,18 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         middle_helium_lost_kg: summary.helium_lost_kg.1,
         top_net_lift_first_kgf: summary.top_net_lift_n.0 / 9.80665,
         top_net_lift_last_kgf: summary.top_net_lift_n.1 / 9.80665,
+        top_gas: mission.system.top.gas.name(),
+        middle_gas: mission.system.middle.map(|m| m.balloon.gas.name()),
+        top_helium_vented_kg: summary.helium_vented_kg.0,
+        middle_helium_vented_kg: summary.helium_vented_kg.1,
+        top_superpressure_pa: summary.top_superpressure_pa.get(),
+        middle_superpressure_pa: summary.middle_superpressure_pa.get(),
+        over_rating_instants: summary
+            .over_rating
+            .iter()
+            .map(|(t, balloon, dp)| OverRatingJson { time: t.to_rfc3339(), balloon, superpressure_pa: *dp })
+            .collect(),
+        solves: summary.solves,
         mcap: output.display().to_string(),
         mcap_messages: messages,
         csv: args.csv.as_ref().map(|p| p.display().to_string()),
@@ -199,6 +226,8 @@ fn print_summary(r: &SummaryJson, span: &str) {
     row("θ(h_gnd), °", r.theta_ground_deg, 2);
     row("tether length, m", r.tether_length_m, 0);
     row("middle balloon altitude, m", r.middle_altitude_m, 0);
+    row("top overpressure, Pa", r.top_superpressure_pa, 1);
+    row("middle overpressure, Pa", r.middle_superpressure_pa, 1);
     println!("{}", t.render());
     println!();
     let failed = if r.failed == 0 {
@@ -218,6 +247,25 @@ fn print_summary(r: &SummaryJson, span: &str) {
                 "helium lost",
                 format!("top {} kg, middle {} kg", num(r.top_helium_lost_kg, 2), num(r.middle_helium_lost_kg, 2))
             ),
+            ("gas model", format!("top {}, middle {}", r.top_gas, r.middle_gas.unwrap_or("—"))),
+            (
+                "helium vented",
+                format!("top {} kg, middle {} kg", num(r.top_helium_vented_kg, 3), num(r.middle_helium_vented_kg, 3))
+            ),
+            (
+                "over the overpressure rating",
+                if r.over_rating_instants.is_empty() {
+                    "none".to_string()
+                } else {
+                    format!(
+                        "{} instants (burst risk), first {} ({} balloon)",
+                        r.over_rating_instants.len(),
+                        r.over_rating_instants[0].time,
+                        r.over_rating_instants[0].balloon
+                    )
+                }
+            ),
+            ("equilibrium solves", format!("{} for {} instants", r.solves, r.delivered)),
             (
                 "top net lift at target",
                 format!(

@@ -169,6 +169,7 @@ impl DesignSpec {
             drag_coefficient: self.drag_coefficient,
             lift_coefficient: self.lift_coefficient,
             gas_temperature_excess_k: 0.0,
+            gas: crate::physics::gas::GasModel::default(),
         }
     }
 

@@ -342,6 +342,26 @@ impl<W: Write + Seek> McapLog<W> {
         if let Some(f) = record.failure() {
             events.push((log::Level::Error, format!("{time}: cannot hold: {f}")));
         }
+        for (name, gas) in [("top", Some(&record.top_gas)), ("middle", record.middle_gas.as_ref())] {
+            let Some(gas) = gas else { continue };
+            if let Some(state) = gas.state.filter(|s| s.is_over_rating()) {
+                let message = format!(
+                    "{time}: {name} balloon overpressure {:.0} Pa above its rating by {:.0} Pa (burst risk)",
+                    state.superpressure_pa,
+                    -state.superpressure_margin_pa.unwrap_or(0.0)
+                );
+                events.push((log::Level::Warning, message));
+            }
+            if gas.vented_now_kg > 0.0 {
+                let message = format!(
+                    "{time}: {name} balloon vented {:.3} kg of helium at {:.0} m ({:.3} kg in all)",
+                    gas.vented_now_kg,
+                    gas.altitude_m.unwrap_or(f64::NAN),
+                    gas.vented_kg
+                );
+                events.push((log::Level::Info, message));
+            }
+        }
         if let Some(s) = record.solution() {
             if let Some(design) = self.info.design_safety_factor {
                 if s.safety_factor() < design {

@@ -68,6 +68,62 @@ pub struct MissionState {
     pub top_net_lift_n: f64,
     /// Middle balloon net static lift where it flies, N.
     pub middle_net_lift_n: Option<f64>,
+    /// Solar elevation at the site, degrees (null without the site's position).
+    pub sun_elevation_deg: Option<f64>,
+    /// The top balloon's helium account and gas state.
+    pub top_balloon: BalloonGasState,
+    /// The middle balloon's helium account and gas state (null for a single balloon).
+    pub middle_balloon: Option<BalloonGasState>,
+}
+
+/// One balloon's helium and gas at one instant (issue #13): filled = helium + leaked + vented.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct BalloonGasState {
+    /// Gas model, `superpressure` or `zero-pressure`.
+    pub gas: String,
+    /// Altitude, m (null: the middle balloon of an instant that cannot hold).
+    pub altitude_m: Option<f64>,
+    /// Helium inside, kg.
+    pub helium_kg: f64,
+    /// Helium leaked since the first instant, kg.
+    pub leaked_kg: f64,
+    /// Helium vented since the first instant, kg.
+    pub vented_kg: f64,
+    /// Helium vented at this instant, kg.
+    pub vented_now_kg: f64,
+    /// Gas volume over design volume.
+    pub fill_fraction: Option<f64>,
+    /// Overpressure of the gas over the air, Pa.
+    pub superpressure_pa: Option<f64>,
+    /// Rated overpressure less the overpressure, Pa (null for zero-pressure; negative: burst risk).
+    pub superpressure_margin_pa: Option<f64>,
+    /// The overpressure exceeds the rating.
+    pub over_rating: bool,
+    /// Gas temperature, K.
+    pub gas_temperature_k: Option<f64>,
+    /// Air temperature, K.
+    pub air_temperature_k: Option<f64>,
+}
+
+impl BalloonGasState {
+    /// The JSON view of `gas`.
+    pub fn new(gas: &crate::mission::replay::BalloonGas) -> Self {
+        let s = gas.state;
+        Self {
+            gas: gas.model.name().into(),
+            altitude_m: gas.altitude_m,
+            helium_kg: gas.helium_kg,
+            leaked_kg: gas.leaked_kg,
+            vented_kg: gas.vented_kg,
+            vented_now_kg: gas.vented_now_kg,
+            fill_fraction: s.map(|s| s.fill_fraction),
+            superpressure_pa: s.map(|s| s.superpressure_pa),
+            superpressure_margin_pa: s.and_then(|s| s.superpressure_margin_pa),
+            over_rating: s.is_some_and(|s| s.is_over_rating()),
+            gas_temperature_k: s.map(|s| s.gas_temperature_k),
+            air_temperature_k: s.map(|s| s.air_temperature_k),
+        }
+    }
 }
 
 impl MissionState {
@@ -105,6 +161,9 @@ impl MissionState {
             middle_helium_kg: record.middle_helium_kg,
             top_net_lift_n: record.top_net_lift_n,
             middle_net_lift_n: middle.map(|m| m.load.net_lift_n),
+            sun_elevation_deg: record.sun_elevation_deg,
+            top_balloon: BalloonGasState::new(&record.top_gas),
+            middle_balloon: record.middle_gas.as_ref().map(BalloonGasState::new),
         }
     }
 }

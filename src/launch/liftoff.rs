@@ -101,17 +101,26 @@ pub fn lift_off(
     let solver = SolverSettings { record_profile: settings.keep_solutions, ..settings.solver };
     let count = (span / step).ceil() as usize;
     let mut steps = Vec::with_capacity(count);
+    // The gas model of the flight (issue #13): helium a zero-pressure balloon vents on the way up
+    // is gone for the rest of the ascent.
+    let mut system = mission.system;
     for k in 1..=count {
         let top_m = (mission.ground_altitude_m + k as f64 * step).min(mission.target_altitude_m);
-        match solve_equilibrium(&mission.system, environment, top_m, mission.ground_altitude_m, &solver)? {
-            SolveOutcome::Held(s) => steps.push(AscentStep {
-                top_altitude_m: top_m,
-                tether_length_m: s.tether_length_m,
-                max_tension_n: s.max_tension_n,
-                max_tension_arc_length_m: s.max_tension_arc_length_m,
-                middle_attached: s.middle.is_some(),
-                solution: settings.keep_solutions.then_some(s),
-            }),
+        match solve_equilibrium(&system, environment, top_m, mission.ground_altitude_m, &solver)? {
+            SolveOutcome::Held(s) => {
+                system.top = system.top.vented(&environment.air(top_m)).0;
+                if let (Some(m), Some(at)) = (system.middle.as_mut(), s.middle) {
+                    m.balloon = m.balloon.vented(&environment.air(at.altitude_m)).0;
+                }
+                steps.push(AscentStep {
+                    top_altitude_m: top_m,
+                    tether_length_m: s.tether_length_m,
+                    max_tension_n: s.max_tension_n,
+                    max_tension_arc_length_m: s.max_tension_arc_length_m,
+                    middle_attached: s.middle.is_some(),
+                    solution: settings.keep_solutions.then_some(s),
+                })
+            }
             SolveOutcome::CannotHold(f) => return Ok(Ascent { steps, failure: Some((top_m, f)) }),
         }
     }

@@ -9,12 +9,27 @@
 //! order, identical whatever the thread count. A failed instant is a record too, and the replay
 //! goes on. The driver knows no observer: the MCAP and CSV writers and the progress bar sit
 //! outside, and a stop flag ends the run between batches with every finished record delivered.
+//!
+//! The gas state is carried through time (issue #13): each balloon's helium is
+//! filled − leaked − vented. The gas temperature is the air's plus a superheat that follows the
+//! sun at the site ([`crate::physics::solar`]). A zero-pressure balloon holds at most what fills
+//! its design volume at the altitude where the equilibrium puts it; the excess vents for good.
+//! Because the balloon's load already counts only the helium it can hold
+//! ([`crate::physics::gas`]), the solve with the helium before venting *is* the fixed point: venting
+//! to the capacity at the equilibrium altitude and solving again gives the same equilibrium (a
+//! test checks it), so one solve per instant suffices. Venting changes every later instant, so a
+//! batch is solved in parallel assuming no new venting; at the first instant that vents the
+//! records after it are dropped and solved again from the new helium, in a window of a few
+//! instants that doubles back to the batch size while nothing vents (the replay's `solves`
+//! counts the work).
 
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::physics::equilibrium::{
     solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings, TetherSystem,
 };
+use crate::physics::gas::{GasState, Superheat};
+use crate::physics::solar::{sun_position, GeoPosition};
 use crate::physics::wind::WindProfile;
 use crate::weather::series::WindSeries;
 use chrono::{DateTime, Utc};
@@ -35,6 +50,12 @@ pub struct Mission {
     pub top_leak_kg_per_day: f64,
     /// Middle balloon helium leak, kg/day.
     pub middle_leak_kg_per_day: f64,
+    /// Top balloon gas superheat by day and night (default none).
+    pub top_superheat: Superheat,
+    /// Middle balloon gas superheat by day and night (default none).
+    pub middle_superheat: Superheat,
+    /// Where the sun is reckoned from (needed only with a superheat).
+    pub site: Option<GeoPosition>,
 }
 
 /// Settings of a replay.
@@ -72,6 +93,12 @@ pub struct InstantRecord {
     pub middle_helium_kg: Option<f64>,
     /// Top balloon net static lift at the target altitude, N.
     pub top_net_lift_n: f64,
+    /// The top balloon's gas at this instant (after any venting).
+    pub top_gas: BalloonGas,
+    /// The middle balloon's gas at this instant (after any venting).
+    pub middle_gas: Option<BalloonGas>,
+    /// Solar elevation at the site, degrees (`None` without a site position).
+    pub sun_elevation_deg: Option<f64>,
     /// The equilibrium, or why the system cannot hold.
     pub outcome: SolveOutcome,
     /// Tether paid out since the previous instant, m (negative: reeled in); `None` after a
@@ -94,6 +121,27 @@ impl InstantRecord {
             SolveOutcome::Held(_) => None,
         }
     }
+}
+
+/// One balloon's helium account and gas state at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalloonGas {
+    /// How the envelope holds its gas.
+    pub model: crate::physics::gas::GasModel,
+    /// Where the balloon is, m (`None`: the middle balloon of an instant that cannot hold).
+    pub altitude_m: Option<f64>,
+    /// Helium filled at launch, kg.
+    pub filled_kg: f64,
+    /// Helium inside now, kg: filled − leaked − vented.
+    pub helium_kg: f64,
+    /// Helium leaked since the first instant, kg (cumulative).
+    pub leaked_kg: f64,
+    /// Helium vented since the first instant, kg (cumulative; zero-pressure only).
+    pub vented_kg: f64,
+    /// Helium vented at this instant, kg.
+    pub vented_now_kg: f64,
+    /// The gas at the balloon's altitude after venting (`None` where the altitude is unknown).
+    pub state: Option<GasState>,
 }
 
 /// An observer's error, boxed: the driver only passes it on.
@@ -174,6 +222,17 @@ pub struct ReplaySummary {
     pub helium_lost_kg: (f64, f64),
     /// Net static lift of the top balloon at the target altitude: first and last instant, N.
     pub top_net_lift_n: (f64, f64),
+    /// Helium vented by the last delivered instant: top, middle, kg.
+    pub helium_vented_kg: (f64, f64),
+    /// Overpressure of the top balloon over the delivered instants, Pa.
+    pub top_superpressure_pa: Range,
+    /// Overpressure of the middle balloon over the held instants, Pa.
+    pub middle_superpressure_pa: Range,
+    /// Instants whose overpressure exceeds a balloon's rating (burst risk): time, balloon
+    /// (`top` or `middle`), overpressure Pa.
+    pub over_rating: Vec<(DateTime<Utc>, &'static str, f64)>,
+    /// Equilibrium solves done, counting those dropped after a venting instant (≥ `delivered`).
+    pub solves: usize,
     /// The stop flag ended the run early.
     pub interrupted: bool,
 }
@@ -204,68 +263,182 @@ pub fn replay(
         max_payout_rate_m_per_h: None,
         helium_lost_kg: (0.0, 0.0),
         top_net_lift_n: (f64::NAN, f64::NAN),
+        helium_vented_kg: (0.0, 0.0),
+        top_superpressure_pa: Range::empty(),
+        middle_superpressure_pa: Range::empty(),
+        over_rating: Vec::new(),
+        solves: 0,
         interrupted: false,
     };
     let mut previous: Option<(DateTime<Utc>, f64)> = None;
     let batch = settings.batch_size.max(1);
+    let after_vent_window = (2 * rayon::current_num_threads()).clamp(1, batch);
+    let mut vented = Vented::default();
     for (batch_index, chunk) in instants.chunks(batch).enumerate() {
         if stop.load(Ordering::SeqCst) {
             summary.interrupted = true;
             break;
         }
-        let solved: Vec<Result<InstantRecord, ReplayError>> = chunk
-            .par_iter()
-            .enumerate()
-            .map(|(k, instant)| {
-                let index = batch_index * batch + k;
-                let elapsed_days = (instant.time - start).num_milliseconds() as f64 / 86_400_000.0;
-                let leak_days = if settings.leakage { elapsed_days } else { 0.0 };
-                let mut system = mission.system;
-                system.top = system.top.leaked(mission.top_leak_kg_per_day, leak_days);
-                if let Some(m) = system.middle.as_mut() {
-                    m.balloon = m.balloon.leaked(mission.middle_leak_kg_per_day, leak_days);
+        let mut done = 0;
+        let mut window = chunk.len();
+        while done < chunk.len() {
+            let end = (done + window).min(chunk.len());
+            let first = batch_index * batch + done;
+            let solved: Vec<Result<InstantRecord, ReplayError>> = chunk[done..end]
+                .par_iter()
+                .enumerate()
+                .map(|(k, instant)| solve_instant(mission, settings, start, first + k, instant, vented))
+                .collect();
+            summary.solves += solved.len();
+            let mut new_venting = false;
+            for (record, instant) in solved.into_iter().zip(&chunk[done..end]) {
+                let mut record = record?;
+                done += 1;
+                let length = record.solution().map(|s| s.tether_length_m);
+                if let (Some(length), Some((time, before))) = (length, previous) {
+                    let hours = (record.time - time).num_milliseconds() as f64 / 3.6e6;
+                    record.payout_m = Some(length - before);
+                    record.payout_rate_m_per_h = (hours > 0.0).then(|| (length - before) / hours);
                 }
-                let environment = Environment::new(&instant.profile, settings.density)?;
-                let air = environment.air(mission.target_altitude_m);
-                let top_net_lift_n = system.top.load(&air, &environment.wind_m_s(mission.target_altitude_m)).net_lift_n;
-                let outcome = solve_equilibrium(
-                    &system,
-                    &environment,
-                    mission.target_altitude_m,
-                    mission.ground_altitude_m,
-                    &settings.solver,
-                )?;
-                Ok(InstantRecord {
-                    index,
-                    time: instant.time,
-                    elapsed_days,
-                    top_helium_kg: system.top.helium_mass_kg,
-                    middle_helium_kg: system.middle.map(|m| m.balloon.helium_mass_kg),
-                    top_net_lift_n,
-                    outcome,
-                    payout_m: None,
-                    payout_rate_m_per_h: None,
-                })
-            })
-            .collect();
-        for (record, instant) in solved.into_iter().zip(chunk) {
-            let mut record = record?;
-            let length = record.solution().map(|s| s.tether_length_m);
-            if let (Some(length), Some((time, before))) = (length, previous) {
-                let hours = (record.time - time).num_milliseconds() as f64 / 3.6e6;
-                record.payout_m = Some(length - before);
-                record.payout_rate_m_per_h = (hours > 0.0).then(|| (length - before) / hours);
+                previous = length.map(|l| (record.time, l));
+                for observer in observers.iter_mut() {
+                    observer
+                        .record(&record, &instant.profile)
+                        .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
+                }
+                summarise(&mut summary, mission, &record);
+                let middle_now = record.middle_gas.map_or(0.0, |g| g.vented_now_kg);
+                if record.top_gas.vented_now_kg > 0.0 || middle_now > 0.0 {
+                    vented = Vented {
+                        top_kg: record.top_gas.vented_kg,
+                        middle_kg: record.middle_gas.map_or(0.0, |g| g.vented_kg),
+                    };
+                    new_venting = true;
+                    break;
+                }
             }
-            previous = length.map(|l| (record.time, l));
-            for observer in observers.iter_mut() {
-                observer
-                    .record(&record, &instant.profile)
-                    .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
-            }
-            summarise(&mut summary, mission, &record);
+            window = if new_venting { after_vent_window } else { (2 * window).min(chunk.len()) };
         }
     }
     Ok(summary)
+}
+
+/// Helium vented so far, kg.
+#[derive(Debug, Clone, Copy, Default)]
+struct Vented {
+    top_kg: f64,
+    middle_kg: f64,
+}
+
+/// The balloon after `leak_days` of leaking at `rate_kg_per_day` and `vented_kg` vented, with the
+/// gas `excess_k` warmer than the air, and the helium leaked, kg.
+fn balloon_now(
+    balloon: &crate::physics::balloon::Balloon,
+    rate_kg_per_day: f64,
+    leak_days: f64,
+    vented_kg: f64,
+    excess_k: f64,
+) -> (crate::physics::balloon::Balloon, f64) {
+    let after_venting = (balloon.helium_mass_kg - vented_kg).max(0.0);
+    let leaked_kg = (rate_kg_per_day * leak_days).clamp(0.0, after_venting);
+    let now = crate::physics::balloon::Balloon {
+        helium_mass_kg: after_venting - leaked_kg,
+        gas_temperature_excess_k: balloon.gas_temperature_excess_k + excess_k,
+        ..*balloon
+    };
+    (now, leaked_kg)
+}
+
+/// The account of a balloon `now` at `altitude_m` in air `air` (if known): what it vents there.
+fn account(
+    filled_kg: f64,
+    now: &crate::physics::balloon::Balloon,
+    leaked_kg: f64,
+    vented_before_kg: f64,
+    at: Option<(f64, crate::physics::atmosphere::AirState)>,
+) -> BalloonGas {
+    let (vented_now_kg, state, altitude_m) = match at {
+        Some((altitude_m, air)) => {
+            let (after, vented_now) = now.vented(&air);
+            (vented_now, Some(after.gas_state(&air)), Some(altitude_m))
+        }
+        None => (0.0, None, None),
+    };
+    BalloonGas {
+        model: now.gas,
+        altitude_m,
+        filled_kg,
+        helium_kg: now.helium_mass_kg - vented_now_kg,
+        leaked_kg,
+        vented_kg: vented_before_kg + vented_now_kg,
+        vented_now_kg,
+        state,
+    }
+}
+
+/// Solves instant `index` of the replay with the helium vented before it.
+fn solve_instant(
+    mission: &Mission,
+    settings: &ReplaySettings,
+    start: DateTime<Utc>,
+    index: usize,
+    instant: &crate::weather::series::WindInstant,
+    vented: Vented,
+) -> Result<InstantRecord, ReplayError> {
+    let elapsed_days = (instant.time - start).num_milliseconds() as f64 / 86_400_000.0;
+    let leak_days = if settings.leakage { elapsed_days } else { 0.0 };
+    let sun_elevation_deg =
+        mission.site.map(|p| sun_position(&instant.time, p.latitude_deg, p.longitude_deg).elevation_deg);
+    let sun = sun_elevation_deg.unwrap_or(0.0);
+    let mut system = mission.system;
+    let top_excess = mission.top_superheat.excess_k(sun, mission.target_altitude_m);
+    let (top, top_leaked) = balloon_now(&system.top, mission.top_leak_kg_per_day, leak_days, vented.top_kg, top_excess);
+    system.top = top;
+    let mut middle_leaked = 0.0;
+    if let Some(m) = system.middle.as_mut() {
+        // The middle balloon's horizon, reckoned at the altitude the upper tether reaches hanging
+        // straight down (its dip changes by 0.1° per km).
+        let altitude = mission.target_altitude_m - m.tether_length_below_top_m;
+        let excess = mission.middle_superheat.excess_k(sun, altitude);
+        let (b, leaked) = balloon_now(&m.balloon, mission.middle_leak_kg_per_day, leak_days, vented.middle_kg, excess);
+        m.balloon = b;
+        middle_leaked = leaked;
+    }
+    let environment = Environment::new(&instant.profile, settings.density)?;
+    let air = environment.air(mission.target_altitude_m);
+    let top_net_lift_n = system.top.load(&air, &environment.wind_m_s(mission.target_altitude_m)).net_lift_n;
+    let outcome = solve_equilibrium(
+        &system,
+        &environment,
+        mission.target_altitude_m,
+        mission.ground_altitude_m,
+        &settings.solver,
+    )?;
+    let top_gas = account(
+        mission.system.top.helium_mass_kg,
+        &system.top,
+        top_leaked,
+        vented.top_kg,
+        Some((mission.target_altitude_m, air)),
+    );
+    let middle_gas = system.middle.zip(mission.system.middle).map(|(now, filled)| {
+        let at = outcome.solution().and_then(|s| s.middle).map(|m| (m.altitude_m, environment.air(m.altitude_m)));
+        account(filled.balloon.helium_mass_kg, &now.balloon, middle_leaked, vented.middle_kg, at)
+    });
+    Ok(InstantRecord {
+        index,
+        time: instant.time,
+        elapsed_days,
+        top_helium_kg: top_gas.helium_kg,
+        middle_helium_kg: middle_gas.map(|g| g.helium_kg),
+        top_net_lift_n,
+        top_gas,
+        middle_gas,
+        sun_elevation_deg,
+        outcome,
+        payout_m: None,
+        payout_rate_m_per_h: None,
+    })
 }
 
 fn summarise(summary: &mut ReplaySummary, mission: &Mission, record: &InstantRecord) {
@@ -274,6 +447,18 @@ fn summarise(summary: &mut ReplaySummary, mission: &Mission, record: &InstantRec
         summary.top_net_lift_n.0 = record.top_net_lift_n;
     }
     summary.top_net_lift_n.1 = record.top_net_lift_n;
+    summary.helium_vented_kg = (record.top_gas.vented_kg, record.middle_gas.map_or(0.0, |g| g.vented_kg));
+    for (name, gas, range) in [
+        ("top", Some(record.top_gas), &mut summary.top_superpressure_pa),
+        ("middle", record.middle_gas, &mut summary.middle_superpressure_pa),
+    ] {
+        if let Some(state) = gas.and_then(|g| g.state) {
+            range.add(state.superpressure_pa);
+            if state.is_over_rating() {
+                summary.over_rating.push((record.time, name, state.superpressure_pa));
+            }
+        }
+    }
     summary.helium_lost_kg = (
         mission.system.top.helium_mass_kg - record.top_helium_kg,
         mission.system.middle.map_or(0.0, |m| m.balloon.helium_mass_kg) - record.middle_helium_kg.unwrap_or(0.0),

@@ -6,9 +6,13 @@
 //! and weight W_b = (m_env + payload)·g·k. MODEL.md §3 fixes the shape law fitted to Table 2
 //! (V = 0.354·D³, height 0.6·D, m_env = 0.14356·D² + 5 kg) and the gas state: a balloon holds a
 //! helium mass, is slack (zero pressure, V = m_he/ρ_he) below the altitude where it fills and full
-//! (V = V_design) at and above it. Helium leaks at a constant mass rate (§5.3).
+//! (V = V_design) at and above it. Helium leaks at a constant mass rate (§5.3). Above the fill
+//! altitude the gas model decides (revised §3, [`super::gas`]): a superpressure balloon keeps all
+//! its helium at an overpressure, a zero-pressure one holds only what fills V_design at ambient
+//! pressure, so B = (ρ_air·V − m_held)·g and its lift never rises as helium is lost.
 
 use super::atmosphere::{helium_density_kg_m3, AirState, STANDARD_GRAVITY_M_S2};
+use super::gas::{gas_state, GasModel, GasState};
 use nalgebra::Vector3;
 
 /// Shape-law constant: V = 0.354·D³.
@@ -68,6 +72,8 @@ pub struct Balloon {
     pub lift_coefficient: f64,
     /// Gas temperature minus air temperature, K (default 0: the gas at ambient temperature).
     pub gas_temperature_excess_k: f64,
+    /// How the envelope holds its gas (default: superpressure at 180 Pa rating).
+    pub gas: GasModel,
 }
 
 /// The balloon's state at one point: its gas volume and its pull on the tether.
@@ -103,15 +109,28 @@ impl Balloon {
     /// Gas volume, m³, in air `air`: the zero-pressure volume of the helium, capped by the design
     /// volume (MODEL.md §3 gas state).
     pub fn gas_volume_m3(&self, air: &AirState) -> f64 {
-        let free = helium_density_kg_m3(air, 0.0, air.temperature_k + self.gas_temperature_excess_k);
-        (self.helium_mass_kg / free).min(self.volume_m3)
+        self.gas_state(air).volume_m3
+    }
+
+    /// The state of the gas in air `air` (volume, overpressure, what a zero-pressure envelope
+    /// vents): [`super::gas::gas_state`].
+    pub fn gas_state(&self, air: &AirState) -> GasState {
+        gas_state(self.gas, self.volume_m3, self.helium_mass_kg, air, self.gas_temperature_excess_k)
+    }
+
+    /// The same balloon after a zero-pressure envelope vented, in air `air`, the helium that does
+    /// not fit (unchanged for superpressure or below the capacity), and the mass vented, kg.
+    pub fn vented(&self, air: &AirState) -> (Self, f64) {
+        let s = self.gas_state(air);
+        (Self { helium_mass_kg: self.helium_mass_kg - s.excess_kg, ..*self }, s.excess_kg)
     }
 
     /// The balloon's pull on the tether in air `air` and wind `wind_m_s` (ENU, m/s), Eq. 1.
     pub fn load(&self, air: &AirState, wind_m_s: &Vector3<f64>) -> BalloonLoad {
         let g = STANDARD_GRAVITY_M_S2;
-        let volume = self.gas_volume_m3(air);
-        let buoyancy_n = (air.density_kg_m3 * volume - self.helium_mass_kg) * g;
+        let gas = self.gas_state(air);
+        let volume = gas.volume_m3;
+        let buoyancy_n = (air.density_kg_m3 * volume - gas.helium_held_kg) * g;
         let weight_n = self.structural_mass_kg() * g;
         let speed = wind_m_s.norm();
         let q_area = 0.5 * air.density_kg_m3 * speed * speed * volume.powf(2.0 / 3.0);
@@ -172,6 +191,7 @@ mod tests {
             drag_coefficient: 0.53,
             lift_coefficient: 0.10,
             gas_temperature_excess_k: 0.0,
+            gas: GasModel::default(),
         }
     }
 

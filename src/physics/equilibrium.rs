@@ -289,7 +289,8 @@ impl SolveOutcome {
 /// let calm = WindProfile::new(vec![0.0, 31_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
 /// let top = Balloon { volume_m3: 452_062.0, envelope_mass_kg: 1695.0, payload_mass_kg: 500.0,
 ///     helium_mass_kg: Balloon::fill_mass_kg(452_062.0, &standard_air(30_000.0), 0.0, 0.0),
-///     drag_coefficient: 0.53, lift_coefficient: 0.1, gas_temperature_excess_k: 0.0 };
+///     drag_coefficient: 0.53, lift_coefficient: 0.1, gas_temperature_excess_k: 0.0,
+///     gas: Default::default() };
 /// let system = TetherSystem { top, middle: None, tether: Tether::from_catalogue(12.0, 1.17).unwrap() };
 /// let outcome = solve_equilibrium(&system, &Environment::standard(&calm), 20_000.0, 1440.0,
 ///     &SolverSettings::default()).unwrap();

@@ -5,5 +5,7 @@ pub mod balloon;
 pub mod envelope;
 pub mod environment;
 pub mod equilibrium;
+pub mod gas;
+pub mod solar;
 pub mod tether;
 pub mod wind;

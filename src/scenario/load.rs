@@ -5,12 +5,14 @@
 //! method (`[design]`), or both. Every number is checked here, and an error names the file, the
 //! key and the value; paths inside the file are relative to the file.
 
-use super::schema::{ScenarioFile, TetherSection, TopBalloonSection};
+use super::schema::{ScenarioFile, SiteSection, TetherSection, TopBalloonSection};
 use crate::design::method::DesignSpec;
 use crate::physics::atmosphere::{standard_air, STANDARD_GRAVITY_M_S2};
 use crate::physics::balloon::{envelope_mass_kg, Balloon};
 use crate::physics::environment::DensitySource;
 use crate::physics::equilibrium::{MiddleBalloon, SolverSettings, TetherSystem};
+use crate::physics::gas::{GasKind, GasModel, Superheat, DEFAULT_MAX_SUPERPRESSURE_PA};
+use crate::physics::solar::GeoPosition;
 use crate::physics::tether::Tether;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -82,6 +84,10 @@ pub struct Flight {
     pub top_leak_kg_per_day: f64,
     /// Helium leak of the middle balloon, kg/day.
     pub middle_leak_kg_per_day: f64,
+    /// Gas superheat of the top balloon by day and night.
+    pub top_superheat: Superheat,
+    /// Gas superheat of the middle balloon by day and night.
+    pub middle_superheat: Superheat,
 }
 
 /// A validated scenario.
@@ -201,8 +207,16 @@ impl Scenario {
                 let target_m = c.above_ground("mission.target_altitude_m", mission.target_altitude_m, ground_m)?;
                 let design_safety_factor =
                     mission.design_safety_factor.map(|k| c.positive("mission.design_safety_factor", k)).transpose()?;
-                let top_balloon = top_balloon(&c, top, target_m, ground_m, cbd, cbl)?;
-                let (middle, middle_leak) = match &file.middle_balloon {
+                let mut top_balloon = top_balloon(&c, top, target_m, ground_m, cbd, cbl)?;
+                let gas = GasKeys {
+                    kind: top.gas,
+                    max_superpressure_pa: top.max_superpressure_pa,
+                    superheat_day_k: top.superheat_day_k,
+                    superheat_night_k: top.superheat_night_k,
+                };
+                let (top_model, top_superheat) = gas_model(&c, "top_balloon", &gas, &file.site)?;
+                top_balloon.gas = top_model;
+                let (middle, middle_leak, middle_superheat) = match &file.middle_balloon {
                     Some(m) => {
                         let volume = c.positive("middle_balloon.volume_m3", m.volume_m3)?;
                         let mass = match m.envelope_mass_kg {
@@ -220,10 +234,18 @@ impl Scenario {
                             m.helium_leak_l_per_m2_day,
                             m.leak_helium_density_kg_m3,
                         )?;
-                        let balloon = filled_balloon(volume, mass, 0.0, fill_m, cbd, cbl);
-                        (Some(MiddleBalloon { balloon, tether_length_below_top_m: l12 }), leak)
+                        let mut balloon = filled_balloon(volume, mass, 0.0, fill_m, cbd, cbl);
+                        let gas = GasKeys {
+                            kind: m.gas,
+                            max_superpressure_pa: m.max_superpressure_pa,
+                            superheat_day_k: m.superheat_day_k,
+                            superheat_night_k: m.superheat_night_k,
+                        };
+                        let (model, superheat) = gas_model(&c, "middle_balloon", &gas, &file.site)?;
+                        balloon.gas = model;
+                        (Some(MiddleBalloon { balloon, tether_length_below_top_m: l12 }), leak, superheat)
                     }
-                    None => (None, 0.0),
+                    None => (None, 0.0, Superheat::default()),
                 };
                 let top_leak = leak_rate(
                     &c,
@@ -239,6 +261,8 @@ impl Scenario {
                     system: TetherSystem { top: top_balloon, middle, tether },
                     top_leak_kg_per_day: top_leak,
                     middle_leak_kg_per_day: middle_leak,
+                    top_superheat,
+                    middle_superheat,
                 })
             }
             (None, None) if file.middle_balloon.is_none() => None,
@@ -333,6 +357,12 @@ impl Scenario {
             ground_altitude_m: self.site.ground_altitude_m,
             top_leak_kg_per_day: flight.top_leak_kg_per_day,
             middle_leak_kg_per_day: flight.middle_leak_kg_per_day,
+            top_superheat: flight.top_superheat,
+            middle_superheat: flight.middle_superheat,
+            site: match (self.site.latitude_deg, self.site.longitude_deg) {
+                (Some(latitude_deg), Some(longitude_deg)) => Some(GeoPosition { latitude_deg, longitude_deg }),
+                _ => None,
+            },
         })
     }
 
@@ -426,6 +456,58 @@ fn top_balloon(
     Ok(filled_balloon(volume, mass, payload, fill_m, cbd, cbl))
 }
 
+/// The gas keys of a balloon section.
+struct GasKeys {
+    kind: GasKind,
+    max_superpressure_pa: Option<f64>,
+    superheat_day_k: Option<f64>,
+    superheat_night_k: Option<f64>,
+}
+
+/// The gas model and superheat of `[section]`: the rating only for superpressure, superheat
+/// within ±100 K and only with the site's latitude and longitude (the sun needs them).
+fn gas_model(
+    c: &Checker<'_>,
+    section: &str,
+    keys: &GasKeys,
+    site: &SiteSection,
+) -> Result<(GasModel, Superheat), ScenarioError> {
+    let model = match (keys.kind, keys.max_superpressure_pa) {
+        (GasKind::Superpressure, rating) => GasModel::Superpressure {
+            max_superpressure_pa: match rating {
+                Some(r) => c.positive(&format!("{section}.max_superpressure_pa"), r)?,
+                None => DEFAULT_MAX_SUPERPRESSURE_PA,
+            },
+        },
+        (GasKind::ZeroPressure, None) => GasModel::ZeroPressure,
+        (GasKind::ZeroPressure, Some(r)) => {
+            return Err(ScenarioError::Invalid {
+                path: c.path.to_path_buf(),
+                key: format!("{section}.max_superpressure_pa"),
+                value: r,
+                expected: "only with gas = \"superpressure\" (a zero-pressure envelope holds no overpressure)".into(),
+            })
+        }
+    };
+    let mut superheat = Superheat::default();
+    for (key, value, slot) in [
+        ("superheat_day_k", keys.superheat_day_k, &mut superheat.day_k),
+        ("superheat_night_k", keys.superheat_night_k, &mut superheat.night_k),
+    ] {
+        if let Some(v) = value {
+            let key = format!("{section}.{key}");
+            *slot = c.check(&key, v, "must be within [-100, 100] K", |v| (-100.0..=100.0).contains(&v))?;
+            if v != 0.0 && (site.latitude_deg.is_none() || site.longitude_deg.is_none()) {
+                return Err(ScenarioError::Missing {
+                    path: c.path.to_path_buf(),
+                    message: format!("{key} follows the sun: [site] needs latitude_deg and longitude_deg"),
+                });
+            }
+        }
+    }
+    Ok((model, superheat))
+}
+
 /// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (MODEL.md §10).
 fn filled_balloon(
     volume_m3: f64,
@@ -443,6 +525,7 @@ fn filled_balloon(
         drag_coefficient: cbd,
         lift_coefficient: cbl,
         gas_temperature_excess_k: 0.0,
+        gas: GasModel::default(),
     }
 }
 

@@ -165,6 +165,18 @@ pub struct TopBalloonSection {
     /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
     #[serde(default)]
     pub leak_helium_density_kg_m3: Option<f64>,
+    /// Gas model: `superpressure` (default) or `zero-pressure` (MODEL.md §3, issue #13).
+    #[serde(default)]
+    pub gas: crate::physics::gas::GasKind,
+    /// Rated overpressure of a superpressure envelope, Pa (default 180).
+    #[serde(default)]
+    pub max_superpressure_pa: Option<f64>,
+    /// Gas minus air temperature with the sun up, K (default 0).
+    #[serde(default)]
+    pub superheat_day_k: Option<f64>,
+    /// Gas minus air temperature with the sun down, K (default 0).
+    #[serde(default)]
+    pub superheat_night_k: Option<f64>,
 }
 
 /// `[middle_balloon]`.
@@ -189,6 +201,18 @@ pub struct MiddleBalloonSection {
     /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
     #[serde(default)]
     pub leak_helium_density_kg_m3: Option<f64>,
+    /// Gas model: `superpressure` (default) or `zero-pressure` (MODEL.md §3, issue #13).
+    #[serde(default)]
+    pub gas: crate::physics::gas::GasKind,
+    /// Rated overpressure of a superpressure envelope, Pa (default 180).
+    #[serde(default)]
+    pub max_superpressure_pa: Option<f64>,
+    /// Gas minus air temperature with the sun up, K (default 0).
+    #[serde(default)]
+    pub superheat_day_k: Option<f64>,
+    /// Gas minus air temperature with the sun down, K (default 0).
+    #[serde(default)]
+    pub superheat_night_k: Option<f64>,
 }
 
 /// `[design]`.
