@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod gas;
 mod invariants;
 mod launch;
 mod limits;
