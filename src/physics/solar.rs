@@ -55,8 +55,8 @@ pub fn julian_day(time: &DateTime<Utc>) -> f64 {
 /// `longitude_deg` (east), NOAA's equations.
 pub fn sun_position(time: &DateTime<Utc>, latitude_deg: f64, longitude_deg: f64) -> SunPosition {
     let t = (julian_day(time) - 2_451_545.0) / 36_525.0;
-    let l0 = (280.46646 + t * (36_000.76983 + t * 0.000_303_2)).rem_euclid(360.0);
-    let m = 357.52911 + t * (35_999.05029 - 0.000_153_7 * t);
+    let l0 = (280.46646 + t * (36000.76983 + t * 0.000_303_2)).rem_euclid(360.0);
+    let m = 357.52911 + t * (35999.05029 - 0.000_153_7 * t);
     let e = 0.016_708_634 - t * (0.000_042_037 + 0.000_000_126_7 * t);
     let mr = m.to_radians();
     let centre = mr.sin() * (1.914_602 - t * (0.004_817 + 0.000_014 * t))
