@@ -2,12 +2,13 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+use stratotether::design::sweep::SweepParameter;
 
 /// Static-equilibrium simulator for tandem ultra-high-altitude tethered balloons.
 ///
 /// A top balloon held near 30 km by a ground winch through a 30-40 km tether, with a small middle
 /// balloon in the weak-wind layer near 20 km. stratotether solves the 3-D static equilibrium of
-/// the tether under a wind profile (Zhang et al., MODEL.md), designs balloons by the constant
+/// the tether under a wind profile (Zhang et al.; the model: docs/model.md), designs balloons by the constant
 /// tether safety factor (K_SF) method, and compares with the paper's tables.
 ///
 /// Exit status: 0 done; 1 the system cannot hold its altitude or no design exists; 2 bad input.
@@ -134,9 +135,10 @@ pub struct ReplayArgs {
     /// No helium leakage.
     #[arg(long)]
     pub no_leak: bool,
-    /// Log θ(h_gnd) below this as an event, degrees.
-    #[arg(long, default_value_t = 10.0, value_name = "DEG")]
-    pub theta_warning_deg: f64,
+    /// Log θ(h_gnd) below this as an event, degrees (default: the scenario's
+    /// `events.theta_warning_deg`, else 10).
+    #[arg(long, value_name = "DEG")]
+    pub theta_warning_deg: Option<f64>,
 }
 
 /// `launch`.
@@ -173,7 +175,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// The parameter: diameter (mm), ksf, cn, cbd, cbl, altitude (m).
-    #[arg(long, value_parser = ["diameter", "ksf", "cn", "cbd", "cbl", "altitude"])]
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SweepParameter::ALL.map(SweepParameter::name)))]
     pub param: String,
     /// Values, comma-separated (default: the paper's range for the parameter).
     #[arg(long, value_name = "A,B,C", conflicts_with = "range", allow_hyphen_values = true)]

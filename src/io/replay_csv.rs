@@ -1,9 +1,10 @@
 //! The replay as CSV: one row per instant with every scalar of `/mission/state` (empty cells
 //! where a value does not exist), for spreadsheets. The per-balloon gas objects of the state are
-//! flattened into columns `top_balloon_<field>` and `middle_balloon_<field>`.
+//! flattened into columns `top_balloon_<field>` and `middle_balloon_<field>`. As a replay observer
+//! it flushes itself when the replay finishes.
 
 use super::mission_state::MissionState;
-use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver};
+use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::wind::WindProfile;
 use std::io::Write;
 
@@ -23,6 +24,11 @@ impl<W: Write> ReplayCsv<W> {
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.writer.flush()
     }
+
+    /// Flushes and returns the underlying writer (to sync and rename the file it writes).
+    pub fn into_inner(self) -> std::io::Result<W> {
+        self.writer.into_inner().map_err(|e| std::io::Error::other(e.error().to_string()))
+    }
 }
 
 impl<W: Write> ReplayObserver for ReplayCsv<W> {
@@ -35,6 +41,11 @@ impl<W: Write> ReplayObserver for ReplayCsv<W> {
         }
         self.writer.write_record(columns.iter().map(|(_, v)| v.as_str()))?;
         Ok(())
+    }
+
+    /// Flushes every row, whether the replay completed, was stopped or failed.
+    fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        Ok(self.writer.flush()?)
     }
 }
 

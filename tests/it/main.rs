@@ -2,12 +2,16 @@
 
 mod cli;
 mod common;
+mod fuzz;
 mod gas;
 mod invariants;
 mod launch;
+mod layouts;
 mod limits;
+mod observers;
 mod reference;
 mod replay;
 mod report;
+mod safety;
 mod studies;
 mod weather;
