@@ -103,6 +103,61 @@ pub enum Command {
     /// Wind data: generate a synthetic month, inspect a series, convert ERA5 NetCDF to CSV.
     #[command(subcommand)]
     Wind(WindCommand),
+    /// Tether dynamics in time: the system released from its elastic static solution.
+    ///
+    /// A lumped-mass model (N tether nodes with normal drag on the relative wind, axial
+    /// elasticity and damping; the balloons as point bodies with added mass; the winch under rate
+    /// and acceleration limits) integrated in time while the wind changes to another envelope
+    /// level (--to-envelope) or a 1-cosine gust passes (--gust). Prints the state at the end
+    /// (settled or not) and the peaks over the run, beside the quasi-static solutions.
+    Simulate(SimulateArgs),
+}
+
+/// `simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Envelope level the system starts in, at rest on its static solution (max, p90, 0.85).
+    #[arg(long, default_value = "max", value_name = "LEVEL")]
+    pub envelope: String,
+    /// Envelope level the wind changes to at --change-at-s, over --change-over-s.
+    #[arg(long, value_name = "LEVEL")]
+    pub to_envelope: Option<String>,
+    /// When the wind change begins, s.
+    #[arg(long, default_value_t = 10.0, value_name = "S")]
+    pub change_at_s: f64,
+    /// How long the wind change takes (a half-cosine ramp), s; 0 is a step.
+    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    pub change_over_s: f64,
+    /// A 1-cosine gust: AMPLITUDE_M_S,DURATION_S,BOTTOM_M,TOP_M[,START_S[,FROM_DEG]] (default
+    /// start 10 s, direction that of the wind at the band's middle).
+    #[arg(long, value_name = "SPEC")]
+    pub gust: Option<String>,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 600.0, value_name = "S")]
+    pub duration_s: f64,
+    /// Tether segments N.
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub segments: usize,
+    /// Time step, s (default: half the axial wave's Courant limit).
+    #[arg(long, value_name = "S")]
+    pub time_step_s: Option<f64>,
+    /// Pay out (positive) or haul in (negative) this much tether during the run, m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "M")]
+    pub payout_m: f64,
+    /// Winch speed limit, m/s.
+    #[arg(long, default_value_t = 2.0, value_name = "M_S")]
+    pub winch_rate_m_s: f64,
+    /// Winch acceleration limit, m/s².
+    #[arg(long, default_value_t = 0.1, value_name = "M_S2")]
+    pub winch_acceleration_m_s2: f64,
+    /// Also write the motion as CSV, one row every --every-s.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Interval of the CSV rows, s.
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    pub every_s: f64,
 }
 
 /// A scenario's flight system and the stretch of its wind series to use.
@@ -119,6 +174,34 @@ pub struct FlightArgs {
     /// Last valid time to use, UTC.
     #[arg(long, value_name = "TIME")]
     pub to: Option<String>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
+}
+
+/// How a gridded wind file (ERA5 NetCDF or GRIB) is read at the site.
+#[derive(Debug, Clone, Default, Args)]
+pub struct WindReadArgs {
+    /// Use the nearest grid point instead of bilinear interpolation (a notice gives its distance).
+    #[arg(long)]
+    pub nearest: bool,
+    /// For files without geopotential z: altitudes from the pressure levels (hypsometric with the
+    /// file's temperature, else US-1976), with a notice of the expected error.
+    #[arg(long)]
+    pub altitude_from_pressure: bool,
+    /// Ensemble member (`number`) to read from an ensemble file.
+    #[arg(long, value_name = "N")]
+    pub member: Option<i64>,
+}
+
+impl WindReadArgs {
+    /// The reader's options.
+    pub fn options(&self) -> stratotether::io::era5::Era5Options {
+        stratotether::io::era5::Era5Options {
+            nearest: self.nearest,
+            altitude_from_pressure: self.altitude_from_pressure,
+            member: self.member,
+        }
+    }
 }
 
 /// `replay`.
@@ -146,8 +229,10 @@ pub struct ReplayArgs {
 pub struct LaunchArgs {
     #[command(flatten)]
     pub flight: FlightArgs,
-    /// Altitude step of the ascent, m.
-    #[arg(long, default_value_t = 100.0, value_name = "M")]
+    /// Altitude step of the coarse scan of the ascent, m (at most 1000). The peak tension is then
+    /// located between the steps (on the wind and density seams, at the middle balloon's join,
+    /// and by golden section to 0.05 m of top altitude), so the classes do not depend on it.
+    #[arg(long, default_value_t = 500.0, value_name = "M")]
     pub step_m: f64,
     /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
     #[arg(long, value_name = "K")]
@@ -240,7 +325,7 @@ pub enum WindCommand {
     /// Summarise a wind series (CSV or ERA5 NetCDF): times, altitude coverage, per-altitude speed
     /// quantiles and mean direction; warns when a profile does not reach a scenario's top.
     Info(InfoArgs),
-    /// Convert an ERA5 pressure-level NetCDF file to the long CSV format at a site
+    /// Convert an ERA5 pressure-level file (NetCDF or GRIB) to the long CSV format at a site
     /// (u_m_s, v_m_s, temperature_k, pressure_pa at geometric altitudes above the ground).
     Convert(ConvertArgs),
 }
@@ -260,6 +345,8 @@ pub struct SiteArgs {
     /// Ground (winch) altitude, m: levels at or below it are dropped.
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub ground_altitude_m: Option<f64>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
 }
 
 /// `wind synth`.
@@ -287,7 +374,7 @@ pub struct SynthArgs {
 /// `wind info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
-    /// Wind series: CSV, or ERA5 NetCDF (.nc, needs a site).
+    /// Wind series: CSV, or ERA5 NetCDF or GRIB (recognised by content; needs a site).
     pub file: PathBuf,
     #[command(flatten)]
     pub site: SiteArgs,
@@ -296,7 +383,7 @@ pub struct InfoArgs {
 /// `wind convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// ERA5 pressure-level NetCDF file (new or legacy CDS layout).
+    /// ERA5 pressure-level file: NetCDF (new or legacy CDS layout, cfgrib) or GRIB edition 1 or 2.
     pub input: PathBuf,
     /// Output CSV file (written whole or not at all).
     #[arg(short, long, value_name = "FILE")]
@@ -327,6 +414,9 @@ pub struct SolveArgs {
     /// Also write the tether profile (arc length, position, tension at each node) as CSV.
     #[arg(long, value_name = "FILE")]
     pub profile_csv: Option<PathBuf>,
+    /// Stretch the tether by |T|/EA (as `[tether] elastic = true`; EA from `axial_stiffness_n`).
+    #[arg(long)]
+    pub elastic: bool,
 }
 
 /// `design`.

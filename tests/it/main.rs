@@ -2,6 +2,8 @@
 
 mod cli;
 mod common;
+mod dynamics;
+mod era5_real;
 mod fuzz;
 mod gas;
 mod invariants;
