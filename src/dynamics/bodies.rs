@@ -72,6 +72,7 @@ mod tests {
             drag_coefficient: 0.53,
             lift_coefficient: 0.10,
             gas_temperature_excess_k: 0.0,
+            gas: Default::default(),
         })
     }
 

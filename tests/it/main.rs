@@ -5,6 +5,7 @@ mod common;
 mod dynamics;
 mod era5_real;
 mod fuzz;
+mod gas;
 mod invariants;
 mod launch;
 mod layouts;
