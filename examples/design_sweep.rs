@@ -1,4 +1,4 @@
-//! Design a system and sweep a parameter (MODEL.md §6, Eqs. 18–19; the paper's Figs. 15–16):
+//! Design a system and sweep a parameter (docs/model.md §6, Eqs. 18–19; the paper's Figs. 15–16):
 //! the constant-K_SF design of T1 at the envelope's maximum wind, then the design re-run at
 //! several safety factors.
 //!

@@ -1,4 +1,4 @@
-//! Replay a wind series with a custom observer (MODEL.md §7): the observer is started before the
+//! Replay a wind series with a custom observer (docs/model.md §7): the observer is started before the
 //! first instant, sees every record in time order, and is finished at the end — the seam the
 //! MCAP and CSV writers use. This one keeps the instant with the lowest ground angle θ(h_gnd).
 //!

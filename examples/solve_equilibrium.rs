@@ -1,5 +1,5 @@
 //! Solve one static equilibrium from code: the paper's T1 at the envelope's maximum wind and at
-//! its 90 % curve (MODEL.md §5, Eqs. 12–17), without the command line.
+//! its 90 % curve (docs/model.md §5, Eqs. 12–17), without the command line.
 //!
 //! `cargo run --release --example solve_equilibrium`
 

@@ -3,7 +3,7 @@
 //! A top balloon is held at about 30 km by a ground winch through a 30–40 km tether; a small
 //! middle balloon on the same tether sits in the weak-wind layer near 20 km. The crate follows
 //! Zhang et al., *Tandem, long-duration, ultra-high-altitude tethered balloon and its system
-//! characteristics*, as specified in `MODEL.md`: [`physics`] is the pure model (atmosphere,
+//! characteristics*, as specified in `docs/model.md`: [`physics`] is the pure model (atmosphere,
 //! wind, balloons, tether, static solve), [`design`] the constant-K_SF design method, and the
 //! scenario and file formats sit at the edges. [`prelude`] re-exports the common types and entry
 //! points; `examples/` shows them at work.

@@ -1,4 +1,4 @@
-//! The constant-K_SF design method (§4, Fig. 14; MODEL.md §6) and max K_SF (§3.2, Fig. 13).
+//! The constant-K_SF design method (§4, Fig. 14; docs/model.md §6) and max K_SF (§3.2, Fig. 13).
 //!
 //! Given the design wind, the target altitude, the middle balloon's altitude h_mid, the payload,
 //! the tether and K_SF: T_max = F_break/K_SF (Eq. 16); the top volume V₁ solves
@@ -210,7 +210,7 @@ fn volume_root(mut excess: impl FnMut(f64) -> f64) -> Option<f64> {
 /// else {
 ///     panic!("T1 has a design");
 /// };
-/// // The paper's T1 top balloon is 452,062 m³ (Table 2; MODEL.md §10 allows 0.05 %).
+/// // The paper's T1 top balloon is 452,062 m³ (Table 2; docs/model.md §10 allows 0.05 %).
 /// assert!((design.system.top.volume_m3 / 452_062.0 - 1.0).abs() < 5e-4);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -8,7 +8,7 @@
 //! oblate balloon of height 0.6·D moving sideways has a smaller one, moving vertically a larger).
 //! The (1 + C_a)·ρ·V·∂w/∂t term is the pressure gradient that accelerates the air (Froude–Krylov)
 //! plus the added-mass part: without it a balloon would lag behind a gust that carries the air
-//! around it. The gas volume follows the gas state of MODEL.md §3 (slack below its fill altitude),
+//! around it. The gas volume follows the gas state of docs/model.md §3 (slack below its fill altitude),
 //! so m_a changes with altitude; its rate of change is neglected (quasi-steady added mass).
 
 use crate::physics::atmosphere::AirState;

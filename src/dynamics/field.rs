@@ -1,7 +1,7 @@
 //! The wind and air in time, as the dynamic model sees them: a steady profile, or a change from
 //! one profile to another.
 //!
-//! The wind still depends on altitude only at each instant (MODEL.md §1: u and v interpolated
+//! The wind still depends on altitude only at each instant (docs/model.md §1: u and v interpolated
 //! linearly in altitude); the air's density, temperature and pressure come from the first profile's
 //! [`Environment`] (a change of profile changes the wind, not the atmosphere). The wind's time
 //! derivative ∂w/∂t, which the balloons' fluid inertia needs, is a central difference over

@@ -2,7 +2,7 @@
 //! internal damping) and the distributed loads on a segment.
 //!
 //! A segment of unstretched length l between nodes r_a (above) and r_b (below) has stretched
-//! length ℓ = |r_a − r_b|, unit tangent t = (r_a − r_b)/ℓ (up along the tether, as in MODEL.md §4),
+//! length ℓ = |r_a − r_b|, unit tangent t = (r_a − r_b)/ℓ (up along the tether, as in docs/model.md §4),
 //! strain ε = ℓ/l − 1 and strain rate ε̇ = t·(v_a − v_b)/l. Its tension is
 //! T = max(0, EA·ε + BA·ε̇) when ε > 0 and 0 when slack (a cable does not push).
 //! BA = ζ·l·√(2·EA·λ) makes the segment's own axial mode (its spring EA/l against half its mass

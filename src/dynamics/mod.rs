@@ -8,7 +8,7 @@
 //! slack. The top balloon sits on the first node, the middle balloon on the node at its arc length
 //! L₁₂, the winch holds the last node at the ground and pays out or hauls in under rate and
 //! acceleration limits. The equations, the time scheme and their verification are in
-//! `docs/model-dynamics.md`.
+//! `docs/model.md`.
 //!
 //! Files: [`line`] (segments, tension, drag), [`bodies`] (balloons as point bodies with added mass),
 //! [`winch`] (the payout controller), [`field`] (wind in time: steady, a change between profiles),

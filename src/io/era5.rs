@@ -18,7 +18,7 @@
 //! interpolated bilinearly to the site (or taken at the nearest grid point with `nearest`, or at
 //! the only point of a 1 × 1 / 1 × n grid within half a grid step); levels at or below the site's
 //! ground altitude are dropped (ERA5 extrapolates them underground); the rest, sorted by altitude,
-//! keep their temperature and pressure so that density can come from the data (MODEL.md §2).
+//! keep their temperature and pressure so that density can come from the data (docs/model.md §2).
 //!
 //! Without temperature `t` the profiles carry no thermodynamics (density then comes from the
 //! standard atmosphere). Without geopotential `z` the reader refuses, unless asked to take

@@ -1,8 +1,8 @@
 //! The quasi-static lift-off of a tethered system through one wind profile (§5.3, Figs. 33–34;
-//! MODEL.md §8).
+//! docs/model.md §8).
 //!
 //! The top balloon's altitude rises from ground + Δh to the target in steps of Δh (100 m by
-//! default); at each step the static solve of MODEL.md §5 holds it there. Below their fill
+//! default); at each step the static solve of docs/model.md §5 holds it there. Below their fill
 //! altitudes the balloons are slack — their gas volume, and so their drag area, is the helium's
 //! zero-pressure volume — and the middle balloon is on the tether only once the paid-out length
 //! exceeds L₁₂ (before that it still lies at the winch). The result is the largest tension over

@@ -1,5 +1,5 @@
 //! Launch-window screening: the lift-off of every profile of a wind series, each classified by
-//! its peak tension against the allowable tension F_break/K_SF_design (MODEL.md §8): safe (at or
+//! its peak tension against the allowable tension F_break/K_SF_design (docs/model.md §8): safe (at or
 //! below it), marginal (at most `marginal_factor` × it, 1.2 by default), dangerous (above, or the
 //! ascent fails). Runs of consecutive safe instants are the launch windows. Profiles are screened
 //! in parallel (rayon); results keep the series' time order.

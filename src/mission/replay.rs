@@ -1,8 +1,8 @@
-//! Long-duration replay of a fixed system over a wind time series (§5.3; MODEL.md §7).
+//! Long-duration replay of a fixed system over a wind time series (§5.3; docs/model.md §7).
 //!
 //! At each instant: the helium masses after the time elapsed since the first instant (constant
 //! leak rates, §5.3), the static solve with the winch holding the top balloon at the target
-//! altitude (MODEL.md §5), and a record of what a mission log needs — tether length and the
+//! altitude (docs/model.md §5), and a record of what a mission log needs — tether length and the
 //! winch's pay-out since the previous instant, the tension maximum and where it is, K_SF,
 //! θ(h_gnd), ground tension, balloon altitudes and offsets, helium and net lifts, the profile.
 //! Instants are solved in parallel (rayon) a batch at a time; records reach the observers in time

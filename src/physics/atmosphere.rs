@@ -1,16 +1,16 @@
 //! The standard atmosphere: air density, temperature and pressure against geometric altitude.
 //!
 //! Density below 32 km follows the paper's piecewise form of the US Standard Atmosphere 1976
-//! (§3.1, the formula after Eq. 14; MODEL.md §2). That form is what the paper's designs were
+//! (§3.1, the formula after Eq. 14; docs/model.md §2). That form is what the paper's designs were
 //! computed with, so it is kept as printed, including its ≈0.9 % step at 11 km. Temperature and
 //! pressure follow the full US-1976 model (geopotential layers up to 84.852 km); they are needed
 //! for helium density when the gas is not at ambient temperature, and above 32 km density is
 //! taken from them as p/(R·T). A wind profile that carries its own temperature and pressure may
 //! replace this model (see [`crate::physics::environment`]).
 
-/// Standard gravity, m/s² (MODEL.md §1).
+/// Standard gravity, m/s² (docs/model.md §1).
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
-/// Specific gas constant of dry air, J/(kg·K) (MODEL.md §2).
+/// Specific gas constant of dry air, J/(kg·K) (docs/model.md §2).
 pub const DRY_AIR_GAS_CONSTANT_J_KG_K: f64 = 287.05;
 /// Ratio of the molar masses of helium and air, dimensionless (4.002602 / 28.9644).
 pub const HELIUM_TO_AIR_MOLAR_MASS_RATIO: f64 = 4.002602 / 28.9644;
@@ -48,7 +48,7 @@ pub struct AirState {
     pub pressure_pa: f64,
 }
 
-/// Air density of the paper's form (MODEL.md §2), kg/m³, at geometric altitude `altitude_m`.
+/// Air density of the paper's form (docs/model.md §2), kg/m³, at geometric altitude `altitude_m`.
 ///
 /// Above 32 km, where the paper's form ends, the US-1976 value p/(R·T) is returned.
 pub fn paper_density_kg_m3(altitude_m: f64) -> f64 {
@@ -230,7 +230,7 @@ pub fn standard_air(altitude_m: f64) -> AirState {
 }
 
 /// Helium density, kg/m³, in air of state `air` with gas superpressure `superpressure_pa` and gas
-/// temperature `gas_temperature_k` (MODEL.md §2): ρ_he = (M_he/M_air)·ρ_air·(1 + Δp/p)·(T_air/T_gas).
+/// temperature `gas_temperature_k` (docs/model.md §2): ρ_he = (M_he/M_air)·ρ_air·(1 + Δp/p)·(T_air/T_gas).
 pub fn helium_density_kg_m3(air: &AirState, superpressure_pa: f64, gas_temperature_k: f64) -> f64 {
     HELIUM_TO_AIR_MOLAR_MASS_RATIO
         * air.density_kg_m3
@@ -243,7 +243,7 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    /// (altitude m, paper density kg/m³ evaluated by hand from MODEL.md §2).
+    /// (altitude m, paper density kg/m³ evaluated by hand from docs/model.md §2).
     const PAPER_DENSITY: [(f64, f64); 5] =
         [(0.0, 1.225), (11_000.0, 0.363_905), (11_000.000_001, 0.3672), (20_000.0, 0.088_829), (30_000.0, 0.018_189)];
 

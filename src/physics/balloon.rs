@@ -3,7 +3,7 @@
 //! Eq. 1 of the paper: F = B + D_bl + D_bd − W_b at the attachment point, with buoyancy
 //! B = (ρ_air·V − m_he)·g·k, dynamic pressure q = ½·ρ_air·|w|² (Eq. 5), reference area
 //! s_b = V^(2/3), aerodynamic lift D_bl = q·s_b·C_bl·k, drag D_bd = q·s_b·C_bd·ŵ along the wind
-//! and weight W_b = (m_env + payload)·g·k. MODEL.md §3 fixes the shape law fitted to Table 2
+//! and weight W_b = (m_env + payload)·g·k. docs/model.md §3 fixes the shape law fitted to Table 2
 //! (V = 0.354·D³, height 0.6·D, m_env = 0.14356·D² + 5 kg) and the gas state: a balloon holds a
 //! helium mass, is slack (zero pressure, V = m_he/ρ_he) below the altitude where it fills and full
 //! (V = V_design) at and above it. Helium leaks at a constant mass rate (§5.3). Above the fill
@@ -50,7 +50,7 @@ pub fn envelope_area_m2(volume_m3: f64) -> f64 {
 
 /// Mass leak rate, kg/day, of a volumetric leak `litres_per_m2_day` (L/(m²·day)) through the
 /// envelope of a balloon of design volume `volume_m3`, for helium of density
-/// `helium_density_kg_m3` (MODEL.md §3).
+/// `helium_density_kg_m3` (docs/model.md §3).
 pub fn leak_rate_kg_per_day(litres_per_m2_day: f64, volume_m3: f64, helium_density_kg_m3: f64) -> f64 {
     litres_per_m2_day * 1e-3 * envelope_area_m2(volume_m3) * helium_density_kg_m3
 }
@@ -107,7 +107,7 @@ impl Balloon {
     }
 
     /// Gas volume, m³, in air `air`: the zero-pressure volume of the helium, capped by the design
-    /// volume (MODEL.md §3 gas state).
+    /// volume (docs/model.md §3 gas state).
     pub fn gas_volume_m3(&self, air: &AirState) -> f64 {
         self.gas_state(air).volume_m3
     }

@@ -2,7 +2,7 @@
 //! season, with the scale factors that turn the maximum curve into the quantile curves.
 //!
 //! The paper designs for the maximum curve of its month with the mean direction (§2.1, Fig. 4)
-//! and checks the 70/80/90 % curves (Table 3). MODEL.md §9 gives the envelope reconstructed for
+//! and checks the 70/80/90 % curves (Table 3). docs/model.md §9 gives the envelope reconstructed for
 //! the paper's site and the quantile curves as the maximum curve scaled by 0.508, 0.610 and
 //! 0.745. A level of the envelope is the maximum curve scaled by one factor.
 
@@ -44,7 +44,7 @@ pub enum EnvelopeError {
     },
 }
 
-/// A wind envelope (MODEL.md §9).
+/// A wind envelope (docs/model.md §9).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindEnvelope {
     altitude_m: Vec<f64>,

@@ -1,6 +1,6 @@
 //! The air the system flies in: one wind profile plus the source of air density.
 //!
-//! MODEL.md §2: density comes from the paper's standard-atmosphere form unless the user asks for
+//! docs/model.md §2: density comes from the paper's standard-atmosphere form unless the user asks for
 //! the profile's own temperature and pressure (ρ = p/(R_d·T)); that choice is explicit, never
 //! silent. Between a profile's samples temperature is interpolated linearly and pressure
 //! log-linearly (exact for an isothermal layer); below the lowest sample the temperature is held

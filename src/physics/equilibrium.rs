@@ -1,6 +1,6 @@
 //! The static equilibrium of a tethered balloon system under one wind profile.
 //!
-//! The top balloon is held at the target altitude by the winch (MODEL.md §5). Since the wind
+//! The top balloon is held at the target altitude by the winch (docs/model.md §5). Since the wind
 //! depends on altitude only, the top position fixes everything: the tether is integrated from the
 //! top balloon (arc length s = 0, T(0) = F(top), Eq. 13) downward with dT/ds from Eqs. 6–7 and
 //! dr/ds = −t (Eq. 14); at arc length L₁₂ the tension jumps by the middle balloon's pull evaluated
@@ -51,7 +51,7 @@ pub struct SolverSettings {
     /// Keep the tether profile nodes (default true; root searches of the design switch it off).
     pub record_profile: bool,
     /// Stretch the tether by |T|/EA per unit unstretched length (default false: the paper's
-    /// inextensible tether, MODEL.md §10). Arc lengths stay unstretched; positions stretch.
+    /// inextensible tether, docs/model.md §10). Arc lengths stay unstretched; positions stretch.
     pub elastic_tether: bool,
 }
 

@@ -1,7 +1,7 @@
 //! The helium inside a balloon: zero-pressure or superpressure, its volume, overpressure and
-//! what it must vent (MODEL.md §2–3, revised §3; issue #13).
+//! what it must vent (docs/model.md §2–3, revised §3; issue #13).
 //!
-//! The gas is ideal, in the form of MODEL.md §2: the helium density at ambient pressure and gas
+//! The gas is ideal, in the form of docs/model.md §2: the helium density at ambient pressure and gas
 //! temperature T_gas is ρ_he = (M_he/M_air)·ρ_air·T_air/T_gas, which is p_air/(R_he·T_gas) when the
 //! air obeys p = ρ·R_d·T (R_he = R_d·M_air/M_he = 2077.2 J/(kg·K)). The helium that fills the design
 //! volume at ambient pressure is the *capacity* m_cap = ρ_he·V_design.
@@ -9,7 +9,7 @@
 //!   overpressure, V = m_he/ρ_he; once m_he ≥ m_cap it is full, V = V_design, and the gas is
 //!   compressed to Δp = p_air·(m_he/m_cap − 1) — the §2 law solved for Δp, equal to
 //!   m_he·R_he·T_gas/V_design − p_air for ideal-gas air. The forces are those of the model as the
-//!   paper computed them (B = (ρ_air·V − m_he)·g, Eq. 1), so MODEL.md §10 stands under it. Δp is
+//!   paper computed them (B = (ρ_air·V − m_he)·g, Eq. 1), so docs/model.md §10 stands under it. Δp is
 //!   compared with the envelope's rating `max_superpressure_pa`.
 //! - **Zero-pressure**: the envelope is open to the air through its ducts; the helium beyond m_cap
 //!   leaves, irreversibly, so the balloon holds min(m_he, m_cap) and never any overpressure.
@@ -129,7 +129,7 @@ impl GasState {
 }
 
 /// Helium density at ambient pressure, kg/m³, for gas at `gas_temperature_k` in air `air`
-/// (MODEL.md §2 with Δp = 0).
+/// (docs/model.md §2 with Δp = 0).
 pub fn ambient_helium_density_kg_m3(air: &AirState, gas_temperature_k: f64) -> f64 {
     HELIUM_TO_AIR_MOLAR_MASS_RATIO * air.density_kg_m3 * air.temperature_k / gas_temperature_k
 }

@@ -1,4 +1,4 @@
-//! The pure physics core: no file or terminal I/O, SI units, ENU frame (MODEL.md §1–5).
+//! The pure physics core: no file or terminal I/O, SI units, ENU frame (docs/model.md §1–5).
 
 pub mod atmosphere;
 pub mod balloon;

@@ -3,7 +3,7 @@
 //! Eqs. 6–7 of the paper: an element of length ds carries its weight λ·g·ds and the normal
 //! aerodynamic force ½·C_n·ρ_air·d·|w_n|·w_n·ds, where w_n = w − (w·t)·t is the wind normal to the
 //! tether's tangent t (the tangential part is neglected). With T(s) the force the part above s
-//! exerts on the part below, dT/ds = ½·C_n·ρ·d·|w_n|·w_n − λ·g·k (MODEL.md §4). Table 1 gives the
+//! exerts on the part below, dT/ds = ½·C_n·ρ·d·|w_n|·w_n − λ·g·k (docs/model.md §4). Table 1 gives the
 //! UHMWPE DM20 cables.
 //!
 //! Axial elasticity (issue #14): the cable stretches by |T|/EA per unit unstretched length. The

@@ -1,7 +1,7 @@
 //! One vertical wind profile: horizontal wind against geometric altitude.
 //!
 //! The paper's model takes the wind as a function of altitude only (§3.1: the dynamic pressures of
-//! Eqs. 5 and 7 use the wind at the altitude of the balloon or tether element). MODEL.md §1 fixes
+//! Eqs. 5 and 7 use the wind at the altitude of the balloon or tether element). docs/model.md §1 fixes
 //! the interpolation: the components u (toward east) and v (toward north) are interpolated
 //! linearly in geometric altitude, never speed and direction; below the lowest sample the lowest
 //! sample's wind holds; above the highest sample there is no wind data, and a solve whose top
@@ -69,7 +69,7 @@ pub struct ProfileThermo {
     pub pressure_pa: Vec<f64>,
 }
 
-/// A validated wind profile (MODEL.md §1).
+/// A validated wind profile (docs/model.md §1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindProfile {
     altitude_m: Vec<f64>,

@@ -1,4 +1,4 @@
-//! `[events]`: what a replay flags on its `/events` channel for the operator (MODEL.md §5 outputs).
+//! `[events]`: what a replay flags on its `/events` channel for the operator (docs/model.md §5 outputs).
 //!
 //! A failed instant is always an error event. The warnings compare the instant's outputs with
 //! thresholds an operator sets in the scenario: K_SF under `ksf_warning` (default: the mission's

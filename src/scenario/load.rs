@@ -414,7 +414,7 @@ impl Scenario {
 }
 
 /// The leak rate, kg/day, given directly or as L/(m²·day) through the envelope area at a stated
-/// helium density (MODEL.md §3).
+/// helium density (docs/model.md §3).
 fn leak_rate(
     c: &Checker<'_>,
     section: &str,
@@ -551,7 +551,7 @@ fn shorten_lines(text: &str) -> String {
         .join("\n")
 }
 
-/// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (MODEL.md §10).
+/// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (docs/model.md §10).
 fn filled_balloon(
     volume_m3: f64,
     envelope_mass_kg: f64,

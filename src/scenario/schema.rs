@@ -176,7 +176,7 @@ pub struct TopBalloonSection {
     /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
     #[serde(default)]
     pub leak_helium_density_kg_m3: Option<f64>,
-    /// Gas model: `superpressure` (default) or `zero-pressure` (MODEL.md §3, issue #13).
+    /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3, issue #13).
     #[serde(default)]
     pub gas: crate::physics::gas::GasKind,
     /// Rated overpressure of a superpressure envelope, Pa (default 180).
@@ -212,7 +212,7 @@ pub struct MiddleBalloonSection {
     /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
     #[serde(default)]
     pub leak_helium_density_kg_m3: Option<f64>,
-    /// Gas model: `superpressure` (default) or `zero-pressure` (MODEL.md §3, issue #13).
+    /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3, issue #13).
     #[serde(default)]
     pub gas: crate::physics::gas::GasKind,
     /// Rated overpressure of a superpressure envelope, Pa (default 180).

@@ -1,4 +1,4 @@
-//! The paper's Tables 2 and 3 beside this model (Zhang et al., §4; MODEL.md §10).
+//! The paper's Tables 2 and 3 beside this model (Zhang et al., §4; docs/model.md §10).
 //!
 //! Table 3: each system solved at the envelope's 70, 80, 90 and 100 % winds, its ground angle
 //! θ(h_gnd) (Eq. 17) and its maximum tension at the maximum wind. Table 2: each design input

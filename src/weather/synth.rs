@@ -99,7 +99,7 @@ fn quantile_nodes(envelope: &WindEnvelope) -> Vec<(f64, f64)> {
         .filter(|(p, _)| *p > 0.0 && *p < 1.0)
         .collect();
     nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
-    // Without quantiles in the file, the paper's site's shape (MODEL.md §9).
+    // Without quantiles in the file, the paper's site's shape (docs/model.md §9).
     if nodes.is_empty() {
         nodes = vec![(0.7, 0.508), (0.8, 0.610), (0.9, 0.745)];
     }

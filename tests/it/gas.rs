@@ -204,7 +204,7 @@ fn zero_pressure_lift_never_rises_as_helium_is_lost() {
 
 #[test]
 fn max_wind_t1_under_zero_pressure() {
-    // MODEL.md §10's T1 at the maximum wind: the middle balloon sits at 20,113 m, above its
+    // docs/model.md §10's T1 at the maximum wind: the middle balloon sits at 20,113 m, above its
     // 20 km fill; as zero-pressure it holds only what fits there, and settles lower.
     let profile = envelope().max_profile().clone();
     let env = Environment::standard(&profile);

@@ -164,6 +164,7 @@ fn every_embedded_json_schema_parses_in_lichtblick_and_messages_omit_absent_valu
                         Value::String(_) => "string",
                         Value::Bool(_) => "boolean",
                         Value::Array(_) => "array",
+                        Value::Object(_) => "object",
                         _ => "other",
                     };
                     assert_eq!(declared, Some(actual), "{name}.{key}");

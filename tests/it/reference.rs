@@ -1,4 +1,4 @@
-//! MODEL.md §10: what this model gives on the paper's cases, row by row
+//! docs/model.md §10: what this model gives on the paper's cases, row by row
 //! (θ within 0.1°, volumes within 0.05 %, lengths within 5 m, tensions within 1 kgf).
 
 use crate::common::{envelope, held, scenario, G};
