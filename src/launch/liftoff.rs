@@ -17,10 +17,27 @@
 //! search solves on those seams, finds the join by bisection, and runs a golden-section maximum
 //! search on each smooth interval next to the best sample, to [`PEAK_ALTITUDE_TOLERANCE_M`] in
 //! top altitude. The classes on the bundled month then equal those of a 10 m scan for any step.
+//!
+//! The gas is that of the replay ([`crate::physics::gas`], issue #13): a balloon is slack until it
+//! fills; a superpressure balloon that overshoots is reported with its overpressure
+//! ([`AscentStep::top_gas`]); a zero-pressure balloon vents what does not fit, for good. The vented
+//! helium is carried up the ascent although the peak search solves out of order: the helium a
+//! zero-pressure balloon holds at top altitude h is min(m_filled, the smallest capacity it met on
+//! the way up to h), and that smallest capacity is kept as a running minimum over the coarse scan
+//! (which is solved in order). A solve at any h — scan or search — starts from the running minimum
+//! of the last coarse step below h; its own altitude's capacity is then applied by the balloon's
+//! load (the helium it cannot hold gives no lift), so the result is exact provided each balloon's
+//! capacity between two coarse steps is smallest at one of the two ends (its altitude monotone
+//! within a step where it can vent; the top balloon's altitude *is* the top altitude, so for it
+//! this always holds). The middle balloon's altitude is not monotone everywhere (on the bundled
+//! month it sinks by about a metre near 7 km, slack there); the test
+//! `middle_balloon_altitude_rises_with_the_top` checks that it is wherever it can vent.
 
 use crate::mission::replay::Mission;
+use crate::physics::balloon::Balloon;
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};
+use crate::physics::gas::{GasModel, GasState};
 use thiserror::Error;
 
 /// Longest coarse step of the ascent, m: the scan must see every hump of the tension curve.
@@ -65,6 +82,11 @@ pub struct AscentStep {
     pub max_tension_arc_length_m: f64,
     /// Whether the middle balloon is on the tether.
     pub middle_attached: bool,
+    /// The top balloon's gas at the top altitude after any venting on the way up (helium held,
+    /// fill fraction, overpressure of a superpressure balloon that overshoots its fill altitude).
+    pub top_gas: GasState,
+    /// The middle balloon's gas at its altitude, when it is on the tether.
+    pub middle_gas: Option<GasState>,
     /// The equilibrium, if kept.
     pub solution: Option<Solution>,
 }
@@ -125,14 +147,17 @@ pub fn lift_off(
         return Err(LiftoffError::Step { step_m: step });
     }
     let solver = SolverSettings { record_profile: settings.keep_solutions, ..settings.solver };
-    let mut at = Solver { mission, environment, solver, solves: 0 };
+    let mut at = Solver { mission, environment, solver, solves: 0, floors: Vec::new() };
     let count = (span / step).ceil() as usize;
     let mut steps = Vec::with_capacity(count);
     let mut failure = None;
     for k in 1..=count {
         let top_m = (mission.ground_altitude_m + k as f64 * step).min(mission.target_altitude_m);
         match at.solve(top_m)? {
-            Ok(s) => steps.push(s),
+            Ok(s) => {
+                at.reached(&s);
+                steps.push(s);
+            }
             Err(f) => {
                 failure = Some((top_m, f));
                 break;
@@ -143,27 +168,78 @@ pub fn lift_off(
     Ok(Ascent { steps, failure, located_peak, located_join_m, solves: at.solves })
 }
 
+/// The smallest helium capacity each balloon has met up to a coarse step (zero-pressure venting).
+#[derive(Debug, Clone, Copy)]
+struct Floor {
+    /// Top altitude of the coarse step, m.
+    top_altitude_m: f64,
+    /// Smallest capacity of the top balloon so far, kg.
+    top_kg: f64,
+    /// Smallest capacity of the middle balloon so far, kg (∞ before it joins).
+    middle_kg: f64,
+}
+
 /// Static solves of one ascent at given top altitudes, counted.
 struct Solver<'a, 'e> {
     mission: &'a Mission,
     environment: &'a Environment<'e>,
     solver: SolverSettings,
     solves: usize,
+    /// Running minimum of the capacities after every held coarse step, in order of altitude.
+    floors: Vec<Floor>,
+}
+
+/// `balloon` holding at most `floor_kg` if it vents (zero-pressure); unchanged otherwise.
+fn vented_to(balloon: Balloon, floor_kg: f64) -> Balloon {
+    match balloon.gas {
+        GasModel::ZeroPressure => Balloon { helium_mass_kg: balloon.helium_mass_kg.min(floor_kg), ..balloon },
+        GasModel::Superpressure { .. } => balloon,
+    }
 }
 
 impl Solver<'_, '_> {
+    /// Records the capacities met at the coarse step `s` (solved in order of altitude).
+    fn reached(&mut self, s: &AscentStep) {
+        let last = self.floors.last().copied();
+        self.floors.push(Floor {
+            top_altitude_m: s.top_altitude_m,
+            top_kg: last.map_or(f64::INFINITY, |f| f.top_kg).min(s.top_gas.capacity_kg),
+            middle_kg: last
+                .map_or(f64::INFINITY, |f| f.middle_kg)
+                .min(s.middle_gas.map_or(f64::INFINITY, |g| g.capacity_kg)),
+        });
+    }
+
     fn solve(&mut self, top_m: f64) -> Result<Result<AscentStep, Failure>, SolveError> {
         self.solves += 1;
         let m = self.mission;
-        Ok(match solve_equilibrium(&m.system, self.environment, top_m, m.ground_altitude_m, &self.solver)? {
-            SolveOutcome::Held(s) => Ok(AscentStep {
-                top_altitude_m: top_m,
-                tether_length_m: s.tether_length_m,
-                max_tension_n: s.max_tension_n,
-                max_tension_arc_length_m: s.max_tension_arc_length_m,
-                middle_attached: s.middle.is_some(),
-                solution: self.solver.record_profile.then_some(s),
-            }),
+        // The helium left after the venting below `top_m` (the last coarse step strictly below).
+        let below = self.floors.partition_point(|f| f.top_altitude_m < top_m);
+        let mut system = m.system;
+        if let Some(f) = below.checked_sub(1).map(|k| self.floors[k]) {
+            system.top = vented_to(system.top, f.top_kg);
+            if let Some(mid) = system.middle.as_mut() {
+                mid.balloon = vented_to(mid.balloon, f.middle_kg);
+            }
+        }
+        Ok(match solve_equilibrium(&system, self.environment, top_m, m.ground_altitude_m, &self.solver)? {
+            SolveOutcome::Held(s) => {
+                let top_gas = system.top.vented(&self.environment.air(top_m)).0.gas_state(&self.environment.air(top_m));
+                let middle_gas = s.middle.zip(system.middle).map(|(state, mid)| {
+                    let air = self.environment.air(state.altitude_m);
+                    mid.balloon.vented(&air).0.gas_state(&air)
+                });
+                Ok(AscentStep {
+                    top_altitude_m: top_m,
+                    tether_length_m: s.tether_length_m,
+                    max_tension_n: s.max_tension_n,
+                    max_tension_arc_length_m: s.max_tension_arc_length_m,
+                    middle_attached: s.middle.is_some(),
+                    top_gas,
+                    middle_gas,
+                    solution: self.solver.record_profile.then_some(s),
+                })
+            }
             SolveOutcome::CannotHold(f) => Err(f),
         })
     }

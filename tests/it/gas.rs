@@ -8,6 +8,7 @@ use chrono::{TimeDelta, TimeZone, Utc};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
 use stratotether::mission::replay::{
     replay, InstantRecord, Mission, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
 };
@@ -318,4 +319,120 @@ fn scenario_gas_keys_are_checked() {
     );
     let e = Scenario::from_toml(&no_site, &path).unwrap_err();
     assert!(e.to_string().contains("latitude_deg"), "{e}");
+}
+
+/// The lift-off of `mission` through `profile`, every step's tether kept.
+fn ascent(mission: &Mission, profile: &WindProfile) -> Ascent {
+    let settings = LiftoffSettings { keep_solutions: true, ..LiftoffSettings::default() };
+    lift_off(mission, &Environment::new(profile, ReplaySettings::default().density).unwrap(), &settings).unwrap()
+}
+
+#[test]
+fn zero_pressure_ascent_past_its_fill_altitude_vents_to_the_capacity_at_the_top() {
+    // T1 as zero-pressure raised to 30.5 km: the top balloon (full at 30 km) passes its fill
+    // altitude and holds only what fits at 30.5 km; the middle one (full at 20 km) climbs past
+    // 20 km and holds what fits at the highest altitude it reached on the way up.
+    let mut mission = scenario("t1-zero-pressure").mission().unwrap();
+    mission.target_altitude_m = 30_500.0;
+    let top = mission.system.top;
+    let mid = mission.system.middle.unwrap().balloon;
+    let a = ascent(&mission, envelope().max_profile());
+    assert!(a.failure.is_none(), "{:?}", a.failure);
+    let last = a.steps.last().unwrap();
+    assert_eq!(last.top_altitude_m, 30_500.0);
+    let top_cap = capacity_kg(top.volume_m3, 30_500.0, 0.0);
+    assert!(top.helium_mass_kg - top_cap > 0.01 * top.helium_mass_kg, "{} vs {top_cap}", top.helium_mass_kg);
+    assert!(
+        (last.top_gas.helium_held_kg - top_cap).abs() < 1e-4 * top_cap,
+        "{} vs {top_cap}",
+        last.top_gas.helium_held_kg
+    );
+    assert_eq!(last.top_gas.superpressure_pa, 0.0);
+    // Below 30 km nothing of the top balloon has vented yet.
+    let below = a.steps.iter().find(|s| s.top_altitude_m == 29_840.0).unwrap();
+    assert_eq!(below.top_gas.helium_held_kg, top.helium_mass_kg);
+    // The middle balloon: min(filled, capacity at the highest altitude it reached).
+    let highest_m =
+        a.steps.iter().filter_map(|s| s.solution.as_ref()?.middle.map(|m| m.altitude_m)).fold(0.0, f64::max);
+    assert!(highest_m > 20_100.0, "{highest_m}");
+    let mid_expected = mid.helium_mass_kg.min(capacity_kg(mid.volume_m3, highest_m, 0.0));
+    assert!(mid_expected < mid.helium_mass_kg - 1.0);
+    let mid_held = last.middle_gas.unwrap().helium_held_kg;
+    assert!((mid_held - mid_expected).abs() < 1e-4 * mid_expected, "{mid_held} vs {mid_expected}");
+    // As superpressure the same ascent keeps all its helium and reports the overpressure at the
+    // top: Δp = p·(m/m_cap − 1) by the ideal-gas law.
+    let mut sp = scenario("t1").mission().unwrap();
+    sp.target_altitude_m = 30_500.0;
+    let last = ascent(&sp, envelope().max_profile()).steps.pop().unwrap();
+    let dp = us1976_pressure_pa(30_500.0) * (top.helium_mass_kg / top_cap - 1.0);
+    assert_eq!(last.top_gas.helium_held_kg, top.helium_mass_kg);
+    assert!((last.top_gas.superpressure_pa - dp).abs() < 1e-3 * dp, "{} vs {dp}", last.top_gas.superpressure_pa);
+    assert_eq!(last.top_gas.superpressure_margin_pa, Some(180.0 - last.top_gas.superpressure_pa));
+}
+
+#[test]
+fn middle_balloon_altitude_rises_with_the_top() {
+    // The assumption under which the lift-off carries venting exactly (src/launch/liftoff.rs):
+    // over every coarse step of every ascent of the bundled month, wherever the middle balloon is
+    // high enough to vent (its capacity below its fill) it only climbs as the top balloon climbs.
+    // (Lower down it is not monotone: it sinks by about a metre near 7 km on 1 July, harmless
+    // there because it is slack and vents nothing.)
+    // At T1's 30 km target it can vent on only a few steps of the month; raised to 30.5 km, on
+    // many more.
+    let mut mission = scenario("t1-zero-pressure").mission().unwrap();
+    let filled = mission.system.middle.unwrap().balloon.helium_mass_kg;
+    let mut venting_steps = 0;
+    let series = month();
+    for (target_m, instant) in
+        [30_000.0, 30_500.0].into_iter().flat_map(|t| series.instants().iter().map(move |i| (t, i)))
+    {
+        mission.target_altitude_m = target_m;
+        let a = ascent(&mission, &instant.profile);
+        let heights: Vec<(f64, f64)> = a
+            .steps
+            .iter()
+            .filter_map(|s| Some((s.solution.as_ref()?.middle?.altitude_m, s.middle_gas?.capacity_kg)))
+            .collect();
+        assert!(heights.len() > 50, "{}", instant.time);
+        for w in heights.windows(2) {
+            if w[1].1 < filled {
+                venting_steps += 1;
+                assert!(w[1].0 >= w[0].0, "{}: middle balloon {} → {} m", instant.time, w[0].0, w[1].0);
+            }
+        }
+    }
+    println!("{venting_steps} coarse steps where the middle balloon can vent");
+    assert!(venting_steps > 124, "{venting_steps}");
+}
+
+#[test]
+fn launch_screen_and_replay_agree_at_the_target() {
+    // The same profile, fresh balloons: the ascent's step at the target altitude and the replay's
+    // first instant hold the same helium and the same tension, zero-pressure and superpressure.
+    let series = month();
+    for name in ["t1-zero-pressure", "t1"] {
+        let mission = scenario(name).mission().unwrap();
+        for instant in &series.instants()[..8] {
+            let last = ascent(&mission, &instant.profile).steps.pop().unwrap();
+            assert_eq!(last.top_altitude_m, mission.target_altitude_m);
+            let one = WindSeries::new(vec![instant.clone()]).unwrap();
+            let r = run(&mission, &one, 1).1.pop().unwrap();
+            let (top, mid) = (r.top_gas.state.unwrap(), r.middle_gas.unwrap().state.unwrap());
+            assert!((last.top_gas.helium_held_kg - top.helium_held_kg).abs() < 1e-9 * top.helium_held_kg);
+            let m = last.middle_gas.unwrap();
+            assert!(
+                (m.helium_held_kg - mid.helium_held_kg).abs() < 1e-6 * mid.helium_held_kg,
+                "{name} {}",
+                instant.time
+            );
+            assert_eq!(m.superpressure_pa == 0.0, mid.superpressure_pa == 0.0);
+            let t = r.outcome.solution().unwrap().max_tension_n;
+            assert!(
+                (last.max_tension_n - t).abs() < 1e-6 * t,
+                "{name} {}: {} vs {t} N",
+                instant.time,
+                last.max_tension_n
+            );
+        }
+    }
 }
