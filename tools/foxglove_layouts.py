@@ -77,9 +77,16 @@ REPLAY_PANELS = {
     ),
     "middle": time_plot("middle balloon altitude", [series(f"{S}.middle_altitude_m", "middle altitude (m)")], "m"),
     "helium": time_plot(
-        "helium remaining",
-        [series(f"{S}.top_helium_kg", "top balloon (kg)"), series(f"{S}.middle_helium_kg", "middle balloon (kg)")],
+        "helium held (filled − leaked − vented)",
+        [series(f"{S}.top_balloon.helium_kg", "top balloon (kg)"),
+         series(f"{S}.middle_balloon.helium_kg", "middle balloon (kg)")],
         "kg",
+    ),
+    "superpressure": time_plot(
+        "gas overpressure (superpressure envelopes; 0 when slack or zero-pressure)",
+        [series(f"{S}.top_balloon.superpressure_pa", "top balloon (Pa)"),
+         series(f"{S}.middle_balloon.superpressure_pa", "middle balloon (Pa)", "#4fb3bf")],
+        "Pa",
     ),
     "profile_east": xy_plot(
         "tether now: altitude vs east", f"{P}.east_m[:]", [series(f"{P}.altitude_m[:]", "altitude (m)")], "east (m)", "altitude (m)"
@@ -99,7 +106,7 @@ REPLAY_PANELS = {
 REPLAY_TREE = ("row", [
     (58, ("column", [(62, "scene"), (38, ("row", [(1, "profile_east"), (1, "profile_north"), (1, "profile_tension")]))])),
     (42, ("column", [
-        (1, "tension"), (1, "ksf"), (1, "theta"), (1, "length"), (1, "winch"), (1, "middle"), (1, "helium"),
+        (1, "tension"), (1, "ksf"), (1, "theta"), (1, "length"), (1, "winch"), (1, "middle"), (1, "helium"), (1, "superpressure"),
         (1.4, ("row", [(1, "events"), (1, "state")])),
     ])),
 ])

@@ -390,8 +390,9 @@ fn every_panel_of_every_layout_reads_fields_the_logs_write() {
     let l = logs();
     for file in ["foxglove-layout.json", "foxglove-layout.current.json"] {
         let (plots, points) = check_layout(file, &l.t1);
-        assert_eq!(plots, 10, "{file}: 7 time plots and 3 tether profiles");
-        // 124 instants: 11 series at every instant, 2 from the second one on, and every node of
+        assert_eq!(plots, 11, "{file}: 8 time plots and 3 tether profiles");
+        // 124 instants: 13 series at every instant (among them both balloons' helium and
+        // overpressure, nested in `top_balloon` / `middle_balloon`), 2 from the second one on, and every node of
         // every instant's tether in each of the 3 profile plots.
         let nodes: usize = read_log(&l.t1)["/tether/profile"]
             .messages
@@ -399,7 +400,7 @@ fn every_panel_of_every_layout_reads_fields_the_logs_write() {
             .map(|(_, d)| serde_json::from_slice::<Value>(d).unwrap()["altitude_m"].as_array().unwrap().len())
             .sum();
         assert!(nodes > 124 * 20, "{nodes} nodes");
-        assert_eq!(points, 11 * 124 + 2 * 123 + 3 * nodes, "{file}");
+        assert_eq!(points, 13 * 124 + 2 * 123 + 3 * nodes, "{file}");
         check_layout(file, &l.undersized);
     }
     for file in ["foxglove-launch-layout.json", "foxglove-launch-layout.current.json"] {
