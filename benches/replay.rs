@@ -1,5 +1,5 @@
 //! Speed of the main job: the T1 replay of the bundled month with MCAP output (in memory), and
-//! of a synthetic year of hourly profiles.
+//! of a synthetic year of hourly profiles; the month again with zero-pressure balloons (venting).
 
 use chrono::{TimeDelta, TimeZone, Utc};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -43,9 +43,14 @@ fn bench_replay(c: &mut Criterion) {
     let start = Utc.with_ymd_and_hms(2019, 1, 1, 0, 0, 0).unwrap();
     let year = synthesize(&envelope, &SynthSettings::new(start, 8_760, TimeDelta::hours(1), 1)).unwrap();
 
+    // The same month with zero-pressure balloons: every new highest altitude vents, and the batch
+    // after a venting instant is solved again (the gas state's cost, issue #13).
+    let zero_pressure = Scenario::load(&root.join("scenarios/t1-zero-pressure.toml")).unwrap().mission().unwrap();
+
     let mut group = c.benchmark_group("replay");
     group.sample_size(10);
     group.bench_function("t1_month_124_with_mcap", |b| b.iter(|| run(&mission, &month, &info)));
+    group.bench_function("t1_zero_pressure_month_124_with_mcap", |b| b.iter(|| run(&zero_pressure, &month, &info)));
     group.bench_function("t1_year_8760_hourly_with_mcap", |b| b.iter(|| run(&mission, &year, &info)));
     group.finish();
 }
