@@ -200,6 +200,7 @@ impl WindReadArgs {
             nearest: self.nearest,
             altitude_from_pressure: self.altitude_from_pressure,
             member: self.member,
+            first_member: false,
         }
     }
 }
@@ -222,6 +223,9 @@ pub struct ReplayArgs {
     /// `events.theta_warning_deg`, else 10).
     #[arg(long, value_name = "DEG")]
     pub theta_warning_deg: Option<f64>,
+    /// `all`: replay every ensemble member and report the per-instant spread (min/median/max).
+    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with = "member")]
+    pub members: Option<String>,
 }
 
 /// `launch`.

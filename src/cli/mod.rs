@@ -4,6 +4,7 @@ mod args;
 mod common;
 mod compare;
 mod design;
+mod ensemble;
 mod launch;
 mod output;
 mod outputs;

@@ -93,6 +93,9 @@ fn default_output(scenario: &Path) -> PathBuf {
 }
 
 pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
+    if args.members.is_some() {
+        return super::ensemble::replay_members(args, global);
+    }
     // Every output checked before any work and before any file is touched.
     let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
     let mut plan = flight_plan(&args.flight)?;

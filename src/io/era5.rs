@@ -149,6 +149,9 @@ pub struct Era5Options {
     pub altitude_from_pressure: bool,
     /// The ensemble member (`number`) to read; needed when a file holds several.
     pub member: Option<i64>,
+    /// Without `member`, read the first of several members instead of refusing (to list the
+    /// members, see [`crate::io::wind_file::ensemble_members`]).
+    pub first_member: bool,
 }
 
 /// What a wind file holds, as `wind info` reports it.
@@ -654,7 +657,7 @@ impl Era5Reader<'_> {
                 Some(m) => members.iter().position(|&x| x == m).ok_or_else(|| {
                     self.invalid(format!("no ensemble member {m}: the file holds members {}", list(&members)))
                 })?,
-                None if members.len() == 1 => 0,
+                None if members.len() == 1 || options.first_member => 0,
                 None => {
                     return Err(self.invalid(format!(
                         "the file holds {} ensemble members (`number` {}): choose one with --member N",

@@ -543,6 +543,7 @@ pub fn read_grib_bytes(
             return Err(invalid(format!("no ensemble member {m}: the file holds members {}", join(&members))).into())
         }
         (None, 0 | 1) => members.first().copied(),
+        (None, _) if options.first_member => members.first().copied(),
         (None, n) => {
             return Err(invalid(format!(
                 "the file holds {n} ensemble members ({}): choose one with --member N",

@@ -142,6 +142,16 @@ pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Option
     Ok(WindRead { series: read.series, comments, info: Some(read.info) })
 }
 
+/// The ensemble members of `path` (empty for CSV and files without members).
+pub fn ensemble_members(
+    path: &Path,
+    site: Option<&Era5Site>,
+    options: &Era5Options,
+) -> Result<Vec<i64>, WindFileError> {
+    let options = Era5Options { member: None, first_member: true, ..*options };
+    Ok(read_wind_file(path, site, &options)?.info.map(|i| i.members).unwrap_or_default())
+}
+
 /// Reads the series in `path` (CSV, NetCDF or GRIB at `site`), with the comment lines.
 pub fn read_wind_series(path: &Path, site: Option<&Era5Site>) -> Result<(WindSeries, Vec<String>), WindFileError> {
     let read = read_wind_file(path, site, &Era5Options::default())?;

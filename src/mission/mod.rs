@@ -1,3 +1,4 @@
 //! Missions over time: the long-duration replay of a fixed system over a wind series.
 
+pub mod ensemble;
 pub mod replay;

@@ -1,0 +1,173 @@
+//! `replay --members all`: every ensemble member replayed, the per-instant spread reported
+//! (table, `--format json`, `--csv`); the work is [`stratotether::mission::ensemble`].
+
+use super::args::{Format, GlobalArgs, ReplayArgs};
+use super::common::{flight_plan, load_flight_series, write_atomically};
+use super::output::{num, outln, print_json, Table};
+use super::outputs::stop_gracefully;
+use super::Outcome;
+use anyhow::{anyhow, bail, Context, Result};
+use serde::Serialize;
+use std::io::Write;
+use stratotether::io::utc::utc_text;
+use stratotether::io::wind_file::ensemble_members;
+use stratotether::mission::ensemble::{replay_ensemble, InstantSpread, Spread};
+use stratotether::mission::replay::ReplaySettings;
+use stratotether::scenario::load::Scenario;
+
+#[derive(Serialize)]
+struct MemberJson {
+    member: i64,
+    delivered: usize,
+    held: usize,
+}
+
+#[derive(Serialize)]
+struct EnsembleJson {
+    members: Vec<i64>,
+    per_member: Vec<MemberJson>,
+    interrupted: bool,
+    spread: Vec<InstantSpread>,
+}
+
+#[derive(Serialize)]
+struct ReportJson {
+    scenario: String,
+    wind: String,
+    notices: Vec<String>,
+    ensemble: EnsembleJson,
+    csv: Option<String>,
+}
+
+pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let mut plan = flight_plan(&args.flight)?;
+    if let Some(csv) = &args.csv {
+        plan.output("--csv", csv);
+    }
+    plan.check()?;
+    let scenario = Scenario::load(&args.flight.scenario)?;
+    let wind_path = args.flight.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
+        anyhow!(
+            "{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE",
+            args.flight.scenario.display()
+        )
+    })?;
+    let members = ensemble_members(&wind_path, scenario.era5_site().as_ref(), &args.flight.read.options())
+        .with_context(|| format!("--members all: {}", wind_path.display()))?;
+    if members.is_empty() {
+        bail!("--members all: {} holds no ensemble members (no `number` dimension)", wind_path.display());
+    }
+    let stop = stop_gracefully();
+    let mut per_member = Vec::new();
+    let mut first = None;
+    for &m in &members {
+        let mut flight = args.flight.clone();
+        flight.read.member = Some(m);
+        let loaded = load_flight_series(&flight).with_context(|| format!("ensemble member {m}"))?;
+        per_member.push((m, loaded.series.clone()));
+        first.get_or_insert(loaded);
+    }
+    let loaded = first.expect("at least one member");
+    let settings = ReplaySettings {
+        leakage: !args.no_leak,
+        density: loaded.scenario.density,
+        solver: loaded.scenario.solver,
+        ..ReplaySettings::default()
+    };
+    let ensemble = replay_ensemble(&loaded.mission, &per_member, &settings, stop)?;
+    if let Some(path) = &args.csv {
+        write_atomically(path, |w| write_csv(w, &ensemble.spread))?;
+    }
+    let held_any = ensemble.spread.iter().any(|s| s.held > 0);
+    let report = ReportJson {
+        scenario: loaded.scenario.name.clone(),
+        wind: wind_path.display().to_string(),
+        notices: loaded.notices.clone(),
+        ensemble: EnsembleJson {
+            members: ensemble.members.clone(),
+            per_member: ensemble
+                .members
+                .iter()
+                .zip(&ensemble.summaries)
+                .map(|(&member, s)| MemberJson { member, delivered: s.delivered, held: s.delivered - s.failed.len() })
+                .collect(),
+            interrupted: ensemble.interrupted,
+            spread: ensemble.spread,
+        },
+        csv: args.csv.as_ref().map(|p| p.display().to_string()),
+    };
+    match global.format {
+        Format::Json => print_json(&report)?,
+        Format::Table => print_table(&report)?,
+    }
+    Ok(if report.ensemble.interrupted {
+        Outcome::Interrupted
+    } else if !held_any {
+        Outcome::NoGo
+    } else {
+        Outcome::Done
+    })
+}
+
+fn cell(s: Option<Spread>, decimals: usize) -> String {
+    s.map_or("—".into(), |s| {
+        format!("{} / {} / {}", num(s.min, decimals), num(s.median, decimals), num(s.max, decimals))
+    })
+}
+
+fn print_table(r: &ReportJson) -> Result<()> {
+    let e = &r.ensemble;
+    outln!(
+        "{} replayed over {} members ({}) of {}",
+        r.scenario,
+        e.members.len(),
+        e.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", "),
+        r.wind
+    );
+    for n in &r.notices {
+        outln!("note: {n}");
+    }
+    if e.interrupted {
+        outln!("INTERRUPTED: the spread covers the instants every member reached");
+    }
+    outln!("per instant: min / median / max over the members that held");
+    outln!();
+    let mut t = Table::new(&["time", "held", "max tension, kgf", "K_SF", "θ(h_gnd), °", "middle altitude, m"]);
+    for s in &e.spread {
+        t.row(vec![
+            utc_text(s.time),
+            format!("{} of {}", s.held, s.members),
+            cell(s.max_tension_kgf, 1),
+            cell(s.ksf, 3),
+            cell(s.theta_ground_deg, 2),
+            cell(s.middle_altitude_m, 0),
+        ]);
+    }
+    outln!("{}", t.render());
+    outln!();
+    for m in &e.per_member {
+        outln!("member {}: held {} of {} instants", m.member, m.held, m.delivered);
+    }
+    outln!("CSV: {}", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into()));
+    Ok(())
+}
+
+fn write_csv(w: &mut impl Write, spread: &[InstantSpread]) -> Result<()> {
+    let names = ["max_tension_kgf", "ksf", "theta_ground_deg", "middle_altitude_m"];
+    let mut header = vec!["time_utc".to_string(), "members".into(), "held".into()];
+    for n in names {
+        header.extend(["min", "median", "max"].map(|k| format!("{n}_{k}")));
+    }
+    writeln!(w, "{}", header.join(","))?;
+    for s in spread {
+        let mut row = vec![utc_text(s.time), s.members.to_string(), s.held.to_string()];
+        for q in [s.max_tension_kgf, s.ksf, s.theta_ground_deg, s.middle_altitude_m] {
+            match q {
+                Some(q) => row.extend([q.min, q.median, q.max].map(|v| format!("{v}"))),
+                None => row.extend(["", "", ""].map(String::from)),
+            }
+        }
+        writeln!(w, "{}", row.join(","))?;
+    }
+    Ok(())
+}
