@@ -3,6 +3,7 @@
 mod cli;
 mod common;
 mod dynamics;
+mod ensemble;
 mod era5_real;
 mod fuzz;
 mod gas;

@@ -1,0 +1,100 @@
+//! Ensemble replays on the ensemble fixture (tests/data/era5/euroc-ensemble.nc: member 0 is real
+//! ERA5 data, members 1 and 2 synthetic u ± 1 m/s): `replay --members all`'s per-instant spread
+//! equals the min/median/max computed here from three separate `replay --member N` runs.
+
+use crate::cli::{json, scratch, stderr, stratotether};
+use serde_json::Value;
+
+const WIND: &str = "tests/data/era5/euroc-ensemble.nc";
+const QUANTITIES: [&str; 4] = ["max_tension_kgf", "ksf", "theta_ground_deg", "middle_altitude_m"];
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+fn min_median_max(mut v: Vec<f64>) -> [f64; 3] {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
+    [v[0], median, v[n - 1]]
+}
+
+#[test]
+fn replay_members_all_spread_equals_separate_member_replays() {
+    let dir = scratch("ensemble-replay");
+    let csv = dir.join("spread.csv");
+    let run = stratotether(&[
+        "--format",
+        "json",
+        "replay",
+        "scenarios/euroc.toml",
+        "--wind",
+        WIND,
+        "--members",
+        "all",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let all = json(&run);
+    let ensemble = &all["ensemble"];
+    assert_eq!(ensemble["members"], serde_json::json!([0, 1, 2]));
+    let spread = ensemble["spread"].as_array().unwrap();
+    assert_eq!(spread.len(), 3);
+
+    // Three separate replays, one per member.
+    let members: Vec<Vec<Value>> = (0..3)
+        .map(|m| {
+            let out = dir.join(format!("m{m}.mcap"));
+            let run = stratotether(&[
+                "--format",
+                "json",
+                "replay",
+                "scenarios/euroc.toml",
+                "--wind",
+                WIND,
+                "--member",
+                &m.to_string(),
+                "-o",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+            json(&run)["instants"].as_array().unwrap().clone()
+        })
+        .collect();
+    let csv_text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = csv_text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    for (k, instant) in spread.iter().enumerate() {
+        assert_eq!(instant["held"], 3);
+        assert_eq!(instant["members"], 3);
+        for q in QUANTITIES {
+            let values: Vec<f64> = members.iter().map(|m| m[k][q].as_f64().unwrap()).collect();
+            let expected = min_median_max(values.clone());
+            // The members truly differ: a spread that took one member's value would fail.
+            assert!(expected[2] > expected[0], "{q} at {k}: {values:?}");
+            for (i, stat) in ["min", "median", "max"].iter().enumerate() {
+                let got = instant[q][stat].as_f64().unwrap();
+                assert!(close(got, expected[i]), "{q} {stat} at instant {k}: {got} vs {expected:?}");
+                let column = header.iter().position(|h| *h == format!("{q}_{stat}")).unwrap();
+                let in_csv: f64 = rows[k][column].parse().unwrap();
+                assert!(close(in_csv, expected[i]), "CSV {q}_{stat} at {k}: {in_csv} vs {expected:?}");
+            }
+        }
+    }
+    // A file without members is refused clearly.
+    let run = stratotether(&[
+        "replay",
+        "scenarios/euroc.toml",
+        "--wind",
+        "tests/data/era5/euroc-sample-decoded.nc",
+        "--members",
+        "all",
+        "-o",
+        dir.join("none.mcap").to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(stderr(&run).contains("holds no ensemble members"), "{}", stderr(&run));
+}
