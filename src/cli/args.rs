@@ -256,6 +256,9 @@ pub struct LaunchArgs {
     /// Print the tension-versus-altitude table of the ascent at this valid time.
     #[arg(long, value_name = "TIME")]
     pub detail: Option<String>,
+    /// `all`: screen every ensemble member and report per profile the fraction classed safe.
+    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "csv", "mcap", "detail"])]
+    pub members: Option<String>,
 }
 
 /// `sweep`.

@@ -1,19 +1,23 @@
 //! `replay --members all`: every ensemble member replayed, the per-instant spread reported
 //! (table, `--format json`, `--csv`); the work is [`stratotether::mission::ensemble`].
 
-use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::{flight_plan, load_flight_series, write_atomically};
+use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
+use super::common::{flight_plan, load_flight_series, write_atomically, FlightSeries};
 use super::output::{num, outln, print_json, Table};
 use super::outputs::stop_gracefully;
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
 use std::io::Write;
+use std::path::PathBuf;
 use stratotether::io::utc::utc_text;
 use stratotether::io::wind_file::ensemble_members;
-use stratotether::mission::ensemble::{replay_ensemble, InstantSpread, Spread};
+use stratotether::launch::liftoff::LiftoffSettings;
+use stratotether::launch::screen::{screen_launches, Thresholds};
+use stratotether::mission::ensemble::{launch_fractions, replay_ensemble, InstantSpread, LaunchFraction, Spread};
 use stratotether::mission::replay::ReplaySettings;
 use stratotether::scenario::load::Scenario;
+use stratotether::weather::series::WindSeries;
 
 #[derive(Serialize)]
 struct MemberJson {
@@ -39,35 +43,38 @@ struct ReportJson {
     csv: Option<String>,
 }
 
+/// The wind file's members, each loaded as `--member N` would be: the first member's flight
+/// series (scenario, mission, notices) and every member's series.
+fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, Vec<(i64, WindSeries)>)> {
+    let scenario = Scenario::load(&flight.scenario)?;
+    let wind_path = flight.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
+        anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", flight.scenario.display())
+    })?;
+    let members = ensemble_members(&wind_path, scenario.era5_site().as_ref(), &flight.read.options())
+        .with_context(|| format!("--members all: {}", wind_path.display()))?;
+    if members.is_empty() {
+        bail!("--members all: {} holds no ensemble members (no `number` dimension)", wind_path.display());
+    }
+    let mut per_member = Vec::new();
+    let mut first = None;
+    for &m in &members {
+        let mut flight = flight.clone();
+        flight.read.member = Some(m);
+        let loaded = load_flight_series(&flight).with_context(|| format!("ensemble member {m}"))?;
+        per_member.push((m, loaded.series.clone()));
+        first.get_or_insert(loaded);
+    }
+    Ok((wind_path, first.expect("at least one member"), per_member))
+}
+
 pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let mut plan = flight_plan(&args.flight)?;
     if let Some(csv) = &args.csv {
         plan.output("--csv", csv);
     }
     plan.check()?;
-    let scenario = Scenario::load(&args.flight.scenario)?;
-    let wind_path = args.flight.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
-        anyhow!(
-            "{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE",
-            args.flight.scenario.display()
-        )
-    })?;
-    let members = ensemble_members(&wind_path, scenario.era5_site().as_ref(), &args.flight.read.options())
-        .with_context(|| format!("--members all: {}", wind_path.display()))?;
-    if members.is_empty() {
-        bail!("--members all: {} holds no ensemble members (no `number` dimension)", wind_path.display());
-    }
     let stop = stop_gracefully();
-    let mut per_member = Vec::new();
-    let mut first = None;
-    for &m in &members {
-        let mut flight = args.flight.clone();
-        flight.read.member = Some(m);
-        let loaded = load_flight_series(&flight).with_context(|| format!("ensemble member {m}"))?;
-        per_member.push((m, loaded.series.clone()));
-        first.get_or_insert(loaded);
-    }
-    let loaded = first.expect("at least one member");
+    let (wind_path, loaded, per_member) = load_members(&args.flight)?;
     let settings = ReplaySettings {
         leakage: !args.no_leak,
         density: loaded.scenario.density,
@@ -170,4 +177,90 @@ fn write_csv(w: &mut impl Write, spread: &[InstantSpread]) -> Result<()> {
         writeln!(w, "{}", row.join(","))?;
     }
     Ok(())
+}
+
+#[derive(Serialize)]
+struct LaunchReportJson {
+    scenario: String,
+    wind: String,
+    notices: Vec<String>,
+    members: Vec<i64>,
+    design_ksf: f64,
+    allowable_tension_kgf: f64,
+    profiles: Vec<LaunchFraction>,
+}
+
+/// `launch --members all`: every member screened; per profile the fraction classed safe.
+pub fn launch_members(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let (wind_path, f, per_member) = load_members(&args.flight)?;
+    let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
+        anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
+    })?;
+    if !(args.step_m.is_finite() && args.step_m > 0.0) {
+        bail!("--step-m {}: must be a positive number of metres", args.step_m);
+    }
+    for (name, value) in
+        [("--design-ksf", design_ksf), ("--safe-factor", args.safe_factor), ("--marginal-factor", args.marginal_factor)]
+    {
+        if !(value.is_finite() && value > 0.0) {
+            bail!("{name} {value}: must be a positive number");
+        }
+    }
+    if args.marginal_factor < args.safe_factor {
+        bail!("--marginal-factor {} is below --safe-factor {}", args.marginal_factor, args.safe_factor);
+    }
+    let allowable_n = f.mission.system.tether.breaking_force_n / design_ksf;
+    let thresholds = Thresholds {
+        allowable_tension_n: allowable_n,
+        safe_factor: args.safe_factor,
+        marginal_factor: args.marginal_factor,
+    };
+    let settings = LiftoffSettings { step_m: args.step_m, solver: f.scenario.solver, keep_solutions: false };
+    let screened = per_member
+        .iter()
+        .map(|(m, series)| {
+            let launches = screen_launches(&f.mission, series, f.scenario.density, &settings, &thresholds, &|| {})
+                .with_context(|| format!("ensemble member {m}"))?;
+            Ok((*m, launches))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let profiles = launch_fractions(&screened)?;
+    let report = LaunchReportJson {
+        scenario: f.scenario.name.clone(),
+        wind: wind_path.display().to_string(),
+        notices: f.notices.clone(),
+        members: screened.iter().map(|(m, _)| *m).collect(),
+        design_ksf,
+        allowable_tension_kgf: allowable_n / stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2,
+        profiles,
+    };
+    match global.format {
+        Format::Json => print_json(&report)?,
+        Format::Table => {
+            outln!(
+                "{} launch screen over {} members ({}) of {}",
+                report.scenario,
+                report.members.len(),
+                report.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", "),
+                report.wind
+            );
+            for n in &report.notices {
+                outln!("note: {n}");
+            }
+            outln!("allowable tension {} kgf (K_SF_design {})", num(report.allowable_tension_kgf, 1), design_ksf);
+            outln!();
+            let mut t = Table::new(&["time", "safe", "marginal", "dangerous", "safe fraction"]);
+            for p in &report.profiles {
+                t.row(vec![
+                    utc_text(p.time),
+                    p.safe.to_string(),
+                    p.marginal.to_string(),
+                    p.dangerous.to_string(),
+                    format!("{} of {} ({}%)", p.safe, p.members, num(100.0 * p.safe_fraction, 0)),
+                ]);
+            }
+            outln!("{}", t.render());
+        }
+    }
+    Ok(Outcome::Done)
 }

@@ -76,6 +76,9 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output("--mcap", path);
     }
     plan.check()?;
+    if args.members.is_some() {
+        return super::ensemble::launch_members(args, global);
+    }
     let f = load_flight_series(&args.flight)?;
     let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
         anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())

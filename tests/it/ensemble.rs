@@ -98,3 +98,43 @@ fn replay_members_all_spread_equals_separate_member_replays() {
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     assert!(stderr(&run).contains("holds no ensemble members"), "{}", stderr(&run));
 }
+
+#[test]
+fn launch_members_all_safe_fraction_equals_separate_member_launches() {
+    // Factors between the members' peak ratios (about 1.76 … 2.19 of the allowable), so the
+    // members disagree at some profiles.
+    let factors = ["--safe-factor", "1.97", "--marginal-factor", "2.15"];
+    let launch = |extra: &[&str]| {
+        let mut a = vec!["--format", "json", "launch", "scenarios/euroc.toml", "--wind", WIND];
+        a.extend_from_slice(&factors);
+        a.extend_from_slice(extra);
+        let run = stratotether(&a);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        json(&run)
+    };
+    let all = launch(&["--members", "all"]);
+    let classes: Vec<Vec<String>> = (0..3)
+        .map(|m| {
+            launch(&["--member", &m.to_string()])["instants"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|i| i["class"].as_str().unwrap().to_string())
+                .collect()
+        })
+        .collect();
+    let profiles = all["profiles"].as_array().unwrap();
+    assert_eq!(profiles.len(), 3);
+    let mut split = false;
+    for (k, p) in profiles.iter().enumerate() {
+        let count = |c: &str| classes.iter().filter(|m| m[k] == c).count() as u64;
+        assert_eq!(p["members"], 3);
+        assert_eq!(p["safe"].as_u64().unwrap(), count("safe"), "profile {k}");
+        assert_eq!(p["marginal"].as_u64().unwrap(), count("marginal"), "profile {k}");
+        assert_eq!(p["dangerous"].as_u64().unwrap(), count("dangerous"), "profile {k}");
+        let fraction = p["safe_fraction"].as_f64().unwrap();
+        assert!(close(fraction, count("safe") as f64 / 3.0), "profile {k}: {fraction}");
+        split |= fraction > 0.0 && fraction < 1.0;
+    }
+    assert!(split, "the members should disagree at some profile: {profiles:?}");
+}
