@@ -43,9 +43,12 @@ struct ReportJson {
     csv: Option<String>,
 }
 
+/// Each member's wind series.
+type MemberSeries = Vec<(i64, WindSeries)>;
+
 /// The wind file's members, each loaded as `--member N` would be: the first member's flight
 /// series (scenario, mission, notices) and every member's series.
-fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, Vec<(i64, WindSeries)>)> {
+fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSeries)> {
     let scenario = Scenario::load(&flight.scenario)?;
     let wind_path = flight.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
         anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", flight.scenario.display())
