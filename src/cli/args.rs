@@ -223,8 +223,9 @@ pub struct ReplayArgs {
     /// `events.theta_warning_deg`, else 10).
     #[arg(long, value_name = "DEG")]
     pub theta_warning_deg: Option<f64>,
-    /// `all`: replay every ensemble member and report the per-instant spread (min/median/max).
-    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with = "member")]
+    /// `all`: replay every ensemble member and report the per-instant spread (min/median/max) as
+    /// a table, JSON or `--csv`; it writes no MCAP, so `-o` is refused with it.
+    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "output"])]
     pub members: Option<String>,
 }
 
