@@ -27,6 +27,7 @@
 //! The site core here ([`SiteColumns`], [`site_weights`], [`build_series`]) is shared with the
 //! GRIB reader (`io/grib.rs`).
 
+use crate::numerics::text::grouped;
 use crate::physics::atmosphere::{us1976_altitude_of_pressure_m, DRY_AIR_GAS_CONSTANT_J_KG_K, STANDARD_GRAVITY_M_S2};
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
@@ -59,6 +60,16 @@ pub enum Era5Error {
         source_name: String,
         /// The reader's message.
         message: String,
+    },
+    /// Shorter than its HDF5 superblock says: an interrupted download or copy.
+    #[error("{source_name}: the file is truncated: it holds {length} bytes but its HDF5 superblock says {expected} bytes (an interrupted download or copy?)", length = grouped(*length_bytes as f64, 0), expected = grouped(*expected_bytes as f64, 0))]
+    Truncated {
+        /// The file.
+        source_name: String,
+        /// Its length, bytes.
+        length_bytes: u64,
+        /// The end-of-file address its superblock records, bytes.
+        expected_bytes: u64,
     },
     /// A variable or coordinate is missing.
     #[error("{source_name}: missing variable `{variable}` ({hint})")]
@@ -198,6 +209,10 @@ pub fn read_era5_bytes(bytes: &[u8], source_name: &str, site: &Era5Site) -> Resu
 /// Reads the NetCDF file at `path` at `site` with `options`.
 pub fn read_era5_path_with(path: &Path, site: &Era5Site, options: &Era5Options) -> Result<SiteRead, Era5Error> {
     let source_name = path.display().to_string();
+    if let Ok(bytes) = read_head(path) {
+        let length_bytes = std::fs::metadata(path).map_or(0, |m| m.len());
+        check_hdf5_length(&bytes, length_bytes, &source_name)?;
+    }
     let file =
         NcFile::open(path).map_err(|e| Era5Error::Open { source_name: source_name.clone(), message: e.to_string() })?;
     Era5Reader { file: &file, source_name: &source_name }.read(site, options)
@@ -210,9 +225,75 @@ pub fn read_era5_bytes_with(
     site: &Era5Site,
     options: &Era5Options,
 ) -> Result<SiteRead, Era5Error> {
+    check_hdf5_length(bytes, bytes.len() as u64, source_name)?;
     let file = NcFile::from_bytes(bytes)
         .map_err(|e| Era5Error::Open { source_name: source_name.to_string(), message: e.to_string() })?;
     Era5Reader { file: &file, source_name }.read(site, options)
+}
+
+/// The first bytes of the file at `path`, enough for an HDF5 superblock behind a user block.
+fn read_head(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let mut head = Vec::with_capacity(HDF5_HEAD_BYTES);
+    std::fs::File::open(path)?.take(HDF5_HEAD_BYTES as u64).read_to_end(&mut head)?;
+    Ok(head)
+}
+
+/// How far into a file an HDF5 superblock is looked for (offsets 0, 512, 1024, …).
+const HDF5_HEAD_BYTES: usize = 64 * 1024;
+
+/// The end-of-file address, bytes, of the HDF5 superblock in `head` (NetCDF-4 files are HDF5):
+/// the superblock sits at offset 0, 512, 1024, 2048, …; its layout depends on its version
+/// (0/1: end-of-file address after base and free-space addresses; 2/3: after base and extension
+/// addresses). `None` when `head` holds no recognisable superblock (e.g. NetCDF-3).
+pub fn hdf5_end_of_file_bytes(head: &[u8]) -> Option<u64> {
+    const SIGNATURE: &[u8; 8] = b"\x89HDF\r\n\x1a\n";
+    let mut at = 0usize;
+    while at + 8 <= head.len() {
+        if &head[at..at + 8] == SIGNATURE {
+            let sb = &head[at..];
+            let address = |offset: usize, size: usize| -> Option<u64> {
+                let raw = sb.get(offset..offset + size)?;
+                Some(raw.iter().rev().fold(0u64, |a, &b| (a << 8) | u64::from(b)))
+            };
+            let (size, base_at, eof_at) = match *sb.get(8)? {
+                0 => {
+                    let o = usize::from(*sb.get(13)?);
+                    (o, 24, 24 + 2 * o)
+                }
+                1 => {
+                    let o = usize::from(*sb.get(13)?);
+                    (o, 28, 28 + 2 * o)
+                }
+                2 | 3 => {
+                    let o = usize::from(*sb.get(9)?);
+                    (o, 12, 12 + 2 * o)
+                }
+                _ => return None,
+            };
+            if !(1..=8).contains(&size) {
+                return None;
+            }
+            let base = address(base_at, size)?;
+            let eof = address(eof_at, size)?;
+            // An undefined base (all ones) is not written by HDF5; treat base as the superblock's offset.
+            let base = if base == u64::MAX >> (64 - 8 * size as u32) { at as u64 } else { base };
+            return base.checked_add(eof);
+        }
+        at = if at == 0 { 512 } else { at * 2 };
+    }
+    None
+}
+
+/// Refuses an HDF5 (NetCDF-4) file shorter than its superblock says, before the reader reports
+/// the missing data as missing variables.
+fn check_hdf5_length(head: &[u8], length_bytes: u64, source_name: &str) -> Result<(), Era5Error> {
+    match hdf5_end_of_file_bytes(head) {
+        Some(expected_bytes) if length_bytes < expected_bytes => {
+            Err(Era5Error::Truncated { source_name: source_name.to_string(), length_bytes, expected_bytes })
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Geometric altitude, m, of geopotential `z_m2_s2` (m²/s²).
@@ -555,11 +636,14 @@ impl Era5Reader<'_> {
         };
         let mut array = self.array(var, true)?;
         for v in &mut array.data {
-            let ms = *v * step;
-            if !ms.is_finite() || ms.abs() > 1e16 {
-                return Err(self.invalid(format!("`{}` holds an invalid time value {v}", var.name())));
-            }
-            *v = epoch_ms + ms.round();
+            *v = cf_time_ms(*v, step, epoch_ms).ok_or_else(|| {
+                self.invalid(format!(
+                    "`{}` holds the time value {v} (`{units}`), outside the years {}…{} this reader accepts",
+                    var.name(),
+                    TIME_YEARS.start(),
+                    TIME_YEARS.end()
+                ))
+            })?;
         }
         Ok(array)
     }
@@ -631,8 +715,13 @@ impl Era5Reader<'_> {
         let times: Vec<DateTime<Utc>> = times_ms
             .iter()
             .map(|&ms| {
-                DateTime::<Utc>::from_timestamp_millis(ms as i64)
-                    .ok_or_else(|| self.invalid(format!("`{time_name}` holds an invalid time")))
+                cf_time_ms(ms, 1.0, 0.0).and_then(|ms| DateTime::<Utc>::from_timestamp_millis(ms as i64)).ok_or_else(|| {
+                    self.invalid(format!(
+                        "`{time_name}` gives the time {ms} ms since 1970-01-01, outside the years {}…{} this reader accepts",
+                        TIME_YEARS.start(),
+                        TIME_YEARS.end()
+                    ))
+                })
             })
             .collect::<Result<_, _>>()?;
         // cfgrib's time × step grid need not be in valid-time order.
@@ -860,6 +949,23 @@ fn normalise_longitude(longitude_deg: f64, grid: &[f64]) -> f64 {
     }
 }
 
+/// The years of the valid times accepted: ERA5 starts in 1940, and RFC 3339 (the series files
+/// written from it) has four-digit years.
+pub const TIME_YEARS: std::ops::RangeInclusive<i32> = 1900..=9999;
+
+/// The time, ms since 1970, of CF time value `value` in units of `step_ms` since `epoch_ms`;
+/// `None` when not finite, beyond chrono's range, or outside [`TIME_YEARS`].
+pub fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64> {
+    use chrono::Datelike;
+    let ms = epoch_ms + (value * step_ms).round();
+    // |ms| < 2^53 keeps the conversion exact; chrono's own range is narrower still.
+    if !ms.is_finite() || ms.abs() > 9.0e15 {
+        return None;
+    }
+    let time = DateTime::<Utc>::from_timestamp_millis(ms as i64)?;
+    TIME_YEARS.contains(&time.year()).then_some(ms)
+}
+
 /// Parses CF time units `<unit> since <date>[ <time>]`: (milliseconds per unit, epoch).
 fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
     let (unit, reference) = units.trim().split_once(" since ")?;
@@ -892,6 +998,30 @@ mod tests {
         assert_eq!((ms, epoch.timestamp()), (1e3, 0));
         assert!(parse_time_units("fortnights since 1970-01-01").is_none());
         assert!(parse_time_units("seconds").is_none());
+    }
+
+    #[test]
+    fn time_values_outside_chrono_or_the_years_are_refused() {
+        let hour_ms = 3.6e6;
+        let (_, epoch) = parse_time_units("hours since 1900-01-01 00:00:00.0").unwrap();
+        let epoch_ms = epoch.timestamp_millis() as f64;
+        // 2023-10-12T08:00Z, as the legacy CDS file stores it.
+        let ms = cf_time_ms(1_085_024.0, hour_ms, epoch_ms).unwrap();
+        assert_eq!(
+            DateTime::<Utc>::from_timestamp_millis(ms as i64).unwrap().to_rfc3339(),
+            "2023-10-12T08:00:00+00:00"
+        );
+        // The first and last hours accepted, and one beyond each.
+        assert!(cf_time_ms(0.0, hour_ms, epoch_ms).is_some());
+        assert!(cf_time_ms(-1.0, hour_ms, epoch_ms).is_none());
+        let last = (DateTime::parse_from_rfc3339("9999-12-31T23:00:00Z").unwrap().timestamp_millis() as f64 - epoch_ms)
+            / hour_ms;
+        assert!(cf_time_ms(last, hour_ms, epoch_ms).is_some());
+        assert!(cf_time_ms(last + 1.0, hour_ms, epoch_ms).is_none());
+        // Beyond chrono's range (±262,143 years), beyond f64's integers, not finite.
+        for v in [i32::MAX as f64, 8.0e12, 1e20, -1e20, f64::MAX, f64::NAN, f64::INFINITY] {
+            assert!(cf_time_ms(v, hour_ms, epoch_ms).is_none(), "{v}");
+        }
     }
 
     #[test]

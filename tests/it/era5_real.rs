@@ -9,6 +9,7 @@ use std::path::Path;
 use stratotether::io::era5::{Era5Options, Era5Site};
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::io::wind_file::{detect_format, read_wind_file, WindFormat};
+use stratotether::numerics::text::grouped;
 use stratotether::weather::series::WindSeries;
 
 const DIR: &str = "tests/data/era5";
@@ -343,4 +344,52 @@ fn convert_info_and_replay_at_the_euroc_site() {
         "{}",
         stderr(&run)
     );
+}
+
+#[test]
+fn a_truncated_netcdf4_file_says_so() {
+    let bytes = std::fs::read(path("euroc-2022-10-new-cds.nc")).unwrap();
+    let dir = scratch("era5-truncated");
+    for fraction in [0.1, 0.5, 0.9, 0.99] {
+        let cut = (bytes.len() as f64 * fraction) as usize;
+        let file = dir.join(format!("cut-{cut}.nc"));
+        std::fs::write(&file, &bytes[..cut]).unwrap();
+        let e = read_wind_file(&file, Some(&SITE), &Era5Options::default()).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains(&format!("cut-{cut}.nc")), "{cut}: {e}");
+        assert!(e.contains("truncated"), "{cut}: {e}");
+        assert!(e.contains(&format!("holds {} bytes", grouped(cut as f64, 0))), "{cut}: {e}");
+        assert!(e.contains("superblock says 370,371 bytes"), "{cut}: {e}");
+        assert!(!e.contains("missing variable"), "{cut}: {e}");
+    }
+}
+
+#[test]
+fn hdf5_superblock_end_of_file_address() {
+    use stratotether::io::era5::hdf5_end_of_file_bytes;
+    let bytes = std::fs::read(path("euroc-2022-10-new-cds.nc")).unwrap();
+    assert_eq!(hdf5_end_of_file_bytes(&bytes[..64]), Some(370_371));
+    // Behind a 512-byte user block.
+    let mut shifted = vec![0u8; 512];
+    shifted.extend_from_slice(&bytes[..64]);
+    assert_eq!(hdf5_end_of_file_bytes(&shifted), Some(370_371));
+    // NetCDF-3 has no superblock; the complete file reads.
+    let classic = std::fs::read(path("euroc-2023-10-legacy-cds.nc")).unwrap();
+    assert_eq!(hdf5_end_of_file_bytes(&classic[..64]), None);
+    assert!(read_wind_file(&path("euroc-2022-10-new-cds.nc"), Some(&SITE), &Era5Options::default()).is_ok());
+}
+
+#[test]
+fn a_time_beyond_year_9999_names_file_variable_and_value() {
+    // The legacy file's `time` (int32 hours since 1900) starts at byte 2316 of its data.
+    let mut bytes = std::fs::read(path("euroc-2023-10-legacy-cds.nc")).unwrap();
+    assert_eq!(bytes[2316..2320], 1_085_024i32.to_be_bytes());
+    let file = scratch("era5-year").join("far-future.nc");
+    for hours in [i32::MAX, i32::MIN, 80_000_000, -1] {
+        bytes[2316..2320].copy_from_slice(&hours.to_be_bytes());
+        std::fs::write(&file, &bytes).unwrap();
+        let e = read_wind_file(&file, Some(&SITE), &Era5Options::default()).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains("far-future.nc"), "{e}");
+        assert!(e.contains(&format!("`time` holds the time value {hours} (`hours since 1900-01-01")), "{e}");
+        assert!(e.contains("outside the years 1900…9999"), "{e}");
+    }
 }
