@@ -138,6 +138,18 @@ fn parse_time(text: &str) -> Result<DateTime<Utc>, chrono::ParseError> {
         .or_else(|e| chrono::NaiveDateTime::parse_from_str(text, "%Y-%m-%dT%H:%MZ").map(|t| t.and_utc()).map_err(|_| e))
 }
 
+/// A row the csv reader refuses, with its line.
+fn record_error(e: csv::Error, source_name: &str) -> WindCsvError {
+    let line = e.position().map_or(0, |p| p.line());
+    let message = match e.kind() {
+        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
+            format!("expected {expected_len} fields, found {len}")
+        }
+        _ => e.to_string(),
+    };
+    WindCsvError::Row { source_name: source_name.to_string(), line, message }
+}
+
 /// Reads a wind series CSV file from `path`.
 pub fn read_wind_csv_path(path: &Path) -> Result<(WindSeries, Vec<String>), WindCsvError> {
     let source_name = path.display().to_string();
@@ -165,17 +177,15 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
 
     let mut instants: Vec<WindInstant> = Vec::new();
     let mut group = Group::default();
-    for record in csv.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            let message = match e.kind() {
-                csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
-                    format!("expected {expected_len} fields, found {len}")
-                }
-                _ => e.to_string(),
-            };
-            WindCsvError::Row { source_name: name(), line, message }
-        })?;
+    let (mut cached_text, mut cached_time) = (String::new(), None::<DateTime<Utc>>);
+    let mut record = csv::StringRecord::new();
+    loop {
+        match csv.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(record_error(e, source_name)),
+        }
+        let record = &record;
         let line = record.position().map_or(0, |p| p.line());
         let row_error = |message: String| WindCsvError::Row { source_name: name(), line, message };
         let field = |i: usize| record.get(i).unwrap_or("");
@@ -186,8 +196,19 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| row_error(format!("`{column}` = `{}` is not a finite number", field(i))))
         };
-        let time = parse_time(field(layout.time))
-            .map_err(|e| row_error(format!("`time` = `{}` is not an RFC 3339 time ({e})", field(layout.time))))?;
+        // The rows of one time repeat its text: parse it once per profile, not once per row.
+        let time_text = field(layout.time);
+        let time = match cached_time {
+            Some(t) if cached_text == time_text => t,
+            _ => {
+                let t = parse_time(time_text)
+                    .map_err(|e| row_error(format!("`time` = `{time_text}` is not an RFC 3339 time ({e})")))?;
+                cached_text.clear();
+                cached_text.push_str(time_text);
+                cached_time = Some(t);
+                t
+            }
+        };
         let altitude = number(layout.altitude, "altitude_m")?;
         let (a, b) = match layout.wind {
             WindColumns::Components { u, v } => (number(u, "u_m_s")?, number(v, "v_m_s")?),
