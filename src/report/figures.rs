@@ -113,10 +113,74 @@ fn tick_text(value: f64) -> String {
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The legend box of the labelled series.
-fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> Result<(), Box<dyn std::error::Error>> {
+/// The corner of the plot area with the fewest of `points` (data coordinates, in the ranges `x`
+/// and `y`) inside a legend-sized box: `labels` entries ≈ 24 px each on a ≈ 330 px high and
+/// 620 px wide plot area, labels ≈ 9 px a character. Ties go to upper right, upper left, lower
+/// right, lower left, in that order.
+pub fn least_occupied_corner(
+    points: &[(f64, f64)],
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    labels: usize,
+    longest_label_chars: usize,
+) -> SeriesLabelPosition {
+    let height = ((labels as f64 * 24.0 + 20.0) / 330.0).min(1.0);
+    let width = ((longest_label_chars as f64 * 9.0 + 50.0) / 620.0).min(1.0);
+    let (xs, ys) = (x.end - x.start, y.end - y.start);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let count = |right: bool, upper: bool| {
+        points
+            .iter()
+            .filter(|(px, py)| {
+                let fx = (px - x.start) / xs;
+                let fy = (py - y.start) / ys;
+                let in_x = if right { fx >= 1.0 - width } else { fx <= width };
+                let in_y = if upper { fy >= 1.0 - height } else { fy <= height };
+                in_x && in_y
+            })
+            .count()
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (position, right, upper) in corners {
+        let n = count(right, upper);
+        if n < best.0 {
+            best = (n, position);
+        }
+    }
+    best.1
+}
+
+/// The points of line `points` with each segment sampled every 1/100 of the axes' spans, so
+/// that a long straight segment through a corner counts as data there.
+fn sampled(points: &[(f64, f64)], x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(points.len());
+    for w in points.windows(2) {
+        let ((ax, ay), (bx, by)) = (w[0], w[1]);
+        let steps = ((((bx - ax) / (x.end - x.start)).abs().max(((by - ay) / (y.end - y.start)).abs())) * 100.0)
+            .ceil()
+            .clamp(1.0, 1000.0) as usize;
+        out.extend((0..steps).map(|k| {
+            let f = k as f64 / steps as f64;
+            (ax + f * (bx - ax), ay + f * (by - ay))
+        }));
+    }
+    out.extend(points.last().copied());
+    out
+}
+
+/// The legend box of the labelled series, in the corner `position`.
+fn legend<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    position: SeriesLabelPosition,
+) -> Result<(), Box<dyn std::error::Error>> {
     chart
         .configure_series_labels()
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
         .label_font(("sans-serif", 16))
@@ -187,7 +251,10 @@ fn draw_lines(
         }
     }
     if labelled {
-        legend(&mut chart)?;
+        let data: Vec<(f64, f64)> = series.iter().flat_map(|s| sampled(&s.points, &(x0..x1), &(y0..y1))).collect();
+        let labels: Vec<&Series> = series.iter().filter(|s| !s.label.is_empty()).collect();
+        let longest = labels.iter().map(|s| s.label.chars().count()).max().unwrap_or(0);
+        legend(&mut chart, least_occupied_corner(&data, x0..x1, y0..y1, labels.len(), longest))?;
     }
     Ok(())
 }
@@ -227,7 +294,8 @@ fn draw_bars(
     root.fill(&WHITE)?;
     let (x0, x1) = padded(bars.iter().flat_map(|b| [b.x - width, b.x + width]));
     let top = bars.iter().map(|b| b.y).chain(thresholds.iter().map(|t| t.1)).fold(0.0, f64::max) * 1.08;
-    let mut chart = axes(root, title, x_label, y_label, x0..x1, 0.0..top.max(1.0))?;
+    let y_top = top.max(1.0);
+    let mut chart = axes(root, title, x_label, y_label, x0..x1, 0.0..y_top)?;
     chart.draw_series(bars.iter().map(|b| {
         Rectangle::new([(b.x - width / 2.0, 0.0), (b.x + width / 2.0, b.y)], colour(Some(b.color)).filled())
     }))?;
@@ -238,7 +306,14 @@ fn draw_bars(
             .label(label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
     }
-    legend(&mut chart)?;
+    // Bars fill from 0 to their height; threshold lines cross the whole width.
+    let mut data: Vec<(f64, f64)> =
+        bars.iter().flat_map(|b| (0..=20).map(move |k| (b.x, b.y * k as f64 / 20.0))).collect();
+    for (_, y, _) in thresholds {
+        data.extend(sampled(&[(x0, *y), (x1, *y)], &(x0..x1), &(0.0..y_top)));
+    }
+    let longest = thresholds.iter().map(|t| t.0.chars().count()).max().unwrap_or(0);
+    legend(&mut chart, least_occupied_corner(&data, x0..x1, 0.0..y_top, thresholds.len(), longest))?;
     Ok(())
 }
 
@@ -292,6 +367,27 @@ mod tests {
         assert_eq!(tick_text(-2.0), "-2");
         assert_eq!(tick_text(2.5), "2.5");
         assert_eq!(tick_text(0.125), "0.125");
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_corner_with_least_data() {
+        let (x, y) = (0.0..10.0, 0.0..10.0);
+        let rising: Vec<(f64, f64)> = sampled(&[(0.0, 0.0), (10.0, 10.0)], &x, &y);
+        // A rising diagonal crosses the lower-left and upper-right corners.
+        assert_eq!(least_occupied_corner(&rising, x.clone(), y.clone(), 2, 10), SeriesLabelPosition::UpperLeft);
+        let falling: Vec<(f64, f64)> = sampled(&[(0.0, 10.0), (10.0, 0.0)], &x, &y);
+        assert_eq!(least_occupied_corner(&falling, x.clone(), y.clone(), 2, 10), SeriesLabelPosition::UpperRight);
+        // Data along the top: a lower corner.
+        let top: Vec<(f64, f64)> = sampled(&[(0.0, 9.5), (10.0, 9.5)], &x, &y);
+        assert_eq!(least_occupied_corner(&top, x.clone(), y.clone(), 2, 10), SeriesLabelPosition::LowerRight);
+        // A segment whose ends lie outside the upper-left corner but which crosses it, and one
+        // point in each other corner: the ends alone would leave upper left empty.
+        let others = [(9.5, 9.5), (9.5, 0.5), (0.5, 0.5)];
+        let ends: Vec<(f64, f64)> = [(0.0, 6.0), (4.0, 10.0)].into_iter().chain(others).collect();
+        assert_eq!(least_occupied_corner(&ends, x.clone(), y.clone(), 2, 10), SeriesLabelPosition::UpperLeft);
+        let mut crossing = sampled(&[(0.0, 6.0), (4.0, 10.0)], &x, &y);
+        crossing.extend(others);
+        assert_eq!(least_occupied_corner(&crossing, x.clone(), y.clone(), 2, 10), SeriesLabelPosition::UpperRight);
     }
 
     #[test]
