@@ -113,8 +113,8 @@ fn tick_text(value: f64) -> String {
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The corner of the plot area with the fewest of `points` (data coordinates, in the ranges `x`
-/// and `y`) inside a legend-sized box: `labels` entries ≈ 24 px each on a ≈ 330 px high and
+/// The corner of the plot area whose legend-sized box holds the fewest cells of a 50 × 50 grid
+/// that `points` (data coordinates, in the ranges `x` and `y`) pass through: `labels` entries ≈ 24 px each on a ≈ 330 px high and
 /// 620 px wide plot area, labels ≈ 9 px a character. Ties go to upper right, upper left, lower
 /// right, lower left, in that order.
 pub fn least_occupied_corner(
@@ -133,12 +133,16 @@ pub fn least_occupied_corner(
         (SeriesLabelPosition::LowerRight, true, false),
         (SeriesLabelPosition::LowerLeft, false, false),
     ];
+    // Cells of a 50 × 50 grid that data passes through: a dense line counts no more than a sparse one.
+    let cells: std::collections::HashSet<(i64, i64)> = points
+        .iter()
+        .map(|(px, py)| (((px - x.start) / xs * 50.0).floor() as i64, ((py - y.start) / ys * 50.0).floor() as i64))
+        .collect();
     let count = |right: bool, upper: bool| {
-        points
+        cells
             .iter()
-            .filter(|(px, py)| {
-                let fx = (px - x.start) / xs;
-                let fy = (py - y.start) / ys;
+            .filter(|&&(cx, cy)| {
+                let (fx, fy) = ((cx as f64 + 0.5) / 50.0, (cy as f64 + 0.5) / 50.0);
                 let in_x = if right { fx >= 1.0 - width } else { fx <= width };
                 let in_y = if upper { fy >= 1.0 - height } else { fy <= height };
                 in_x && in_y
