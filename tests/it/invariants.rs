@@ -131,7 +131,12 @@ fn assert_converged(system: &TetherSystem, profile: &WindProfile, limit: f64) {
         }
     };
     for ((name, x), (_, y)) in outputs(&a).into_iter().zip(outputs(&b)) {
-        assert!(relative_change(x, y) <= limit, "{name} changed by {} relative: {x} → {y}", relative_change(x, y));
+        // θ is judged over at least 10°: near the margin (θ of a few degrees) a purely relative
+        // measure magnifies a change of 1e-5° (100× below the 0.001° accuracy contract) past
+        // 1e-6. The seed that found it (θ = 4.5°, 8e-6° apart) stays in proptest-regressions.
+        let change =
+            if name == "theta" { (x - y).abs() / x.abs().max(y.abs()).max(10.0) } else { relative_change(x, y) };
+        assert!(change <= limit, "{name} changed by {change} relative: {x} → {y}");
     }
 }
 
