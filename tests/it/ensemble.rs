@@ -92,11 +92,25 @@ fn replay_members_all_spread_equals_separate_member_replays() {
         "tests/data/era5/euroc-sample-decoded.nc",
         "--members",
         "all",
-        "-o",
-        dir.join("none.mcap").to_str().unwrap(),
+        "--csv",
+        dir.join("none.csv").to_str().unwrap(),
     ]);
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     assert!(stderr(&run).contains("holds no ensemble members"), "{}", stderr(&run));
+    assert!(!dir.join("none.csv").exists(), "no CSV from a refused run");
+    // It writes no MCAP, so an MCAP output is refused rather than ignored.
+    let run = stratotether(&[
+        "replay",
+        "scenarios/euroc.toml",
+        "--wind",
+        "tests/data/era5/euroc-ensemble.nc",
+        "--members",
+        "all",
+        "-o",
+        dir.join("spread.mcap").to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(stderr(&run).contains("cannot be used with"), "{}", stderr(&run));
 }
 
 #[test]
