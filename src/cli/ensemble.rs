@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use stratotether::io::utc::utc_text;
 use stratotether::io::wind_file::ensemble_members;
 use stratotether::launch::liftoff::LiftoffSettings;
-use stratotether::launch::screen::{screen_launches, Thresholds};
+use stratotether::launch::screen::screen_launches;
 use stratotether::mission::ensemble::{launch_fractions, replay_ensemble, InstantSpread, LaunchFraction, Spread};
 use stratotether::mission::replay::ReplaySettings;
 use stratotether::scenario::load::Scenario;
@@ -196,28 +196,8 @@ struct LaunchReportJson {
 /// `launch --members all`: every member screened; per profile the fraction classed safe.
 pub fn launch_members(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let (wind_path, f, per_member) = load_members(&args.flight)?;
-    let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
-        anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
-    })?;
-    if !(args.step_m.is_finite() && args.step_m > 0.0) {
-        bail!("--step-m {}: must be a positive number of metres", args.step_m);
-    }
-    for (name, value) in
-        [("--design-ksf", design_ksf), ("--safe-factor", args.safe_factor), ("--marginal-factor", args.marginal_factor)]
-    {
-        if !(value.is_finite() && value > 0.0) {
-            bail!("{name} {value}: must be a positive number");
-        }
-    }
-    if args.marginal_factor < args.safe_factor {
-        bail!("--marginal-factor {} is below --safe-factor {}", args.marginal_factor, args.safe_factor);
-    }
-    let allowable_n = f.mission.system.tether.breaking_force_n / design_ksf;
-    let thresholds = Thresholds {
-        allowable_tension_n: allowable_n,
-        safe_factor: args.safe_factor,
-        marginal_factor: args.marginal_factor,
-    };
+    let (design_ksf, thresholds) = super::launch::thresholds(args, &f)?;
+    let allowable_n = thresholds.allowable_tension_n;
     let settings = LiftoffSettings { step_m: args.step_m, solver: f.scenario.solver, keep_solutions: false };
     let screened = per_member
         .iter()

@@ -80,29 +80,9 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         return super::ensemble::launch_members(args, global);
     }
     let f = load_flight_series(&args.flight)?;
-    let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
-        anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
-    })?;
-    if !(args.step_m.is_finite() && args.step_m > 0.0) {
-        bail!("--step-m {}: must be a positive number of metres", args.step_m);
-    }
-    for (name, value) in
-        [("--design-ksf", design_ksf), ("--safe-factor", args.safe_factor), ("--marginal-factor", args.marginal_factor)]
-    {
-        if !(value.is_finite() && value > 0.0) {
-            bail!("{name} {value}: must be a positive number");
-        }
-    }
-    if args.marginal_factor < args.safe_factor {
-        bail!("--marginal-factor {} is below --safe-factor {}", args.marginal_factor, args.safe_factor);
-    }
+    let (design_ksf, thresholds) = thresholds(args, &f)?;
+    let allowable_n = thresholds.allowable_tension_n;
     let detail_time = args.detail.as_deref().map(parse_utc).transpose().context("--detail")?;
-    let allowable_n = f.mission.system.tether.breaking_force_n / design_ksf;
-    let thresholds = Thresholds {
-        allowable_tension_n: allowable_n,
-        safe_factor: args.safe_factor,
-        marginal_factor: args.marginal_factor,
-    };
     // The scenario's [solver] section (lift_off records the profile only with keep_solutions).
     let settings = LiftoffSettings { step_m: args.step_m, solver: f.scenario.solver, keep_solutions: false };
     let density = f.scenario.density;
@@ -257,4 +237,30 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) -> Result<()> {
         outln!("the ascent stops at a top altitude of {} m: {f}", num(*h, 0));
     }
     Ok(())
+}
+
+/// The design K_SF (flag, else the scenario's) and the classification thresholds, checked.
+pub(super) fn thresholds(args: &LaunchArgs, f: &super::common::FlightSeries) -> Result<(f64, Thresholds)> {
+    let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
+        anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
+    })?;
+    if !(args.step_m.is_finite() && args.step_m > 0.0) {
+        bail!("--step-m {}: must be a positive number of metres", args.step_m);
+    }
+    for (name, value) in
+        [("--design-ksf", design_ksf), ("--safe-factor", args.safe_factor), ("--marginal-factor", args.marginal_factor)]
+    {
+        if !(value.is_finite() && value > 0.0) {
+            bail!("{name} {value}: must be a positive number");
+        }
+    }
+    if args.marginal_factor < args.safe_factor {
+        bail!("--marginal-factor {} is below --safe-factor {}", args.marginal_factor, args.safe_factor);
+    }
+    let thresholds = Thresholds {
+        allowable_tension_n: f.mission.system.tether.breaking_force_n / design_ksf,
+        safe_factor: args.safe_factor,
+        marginal_factor: args.marginal_factor,
+    };
+    Ok((design_ksf, thresholds))
 }
