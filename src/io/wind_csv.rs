@@ -165,7 +165,8 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
     reader.read_to_string(&mut text).map_err(|error| WindCsvError::Io { source_name: name(), error })?;
     let comments: Vec<String> =
         text.lines().filter_map(|l| l.trim_start().strip_prefix('#')).map(|c| c.trim().to_string()).collect();
-    let mut csv = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
+    // Fields are trimmed where they are read: the reader's own trimming reallocates every record.
+    let mut csv = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(text.as_bytes());
     // The header's own line, after the comment lines (the csv crate does not count those).
     let header_line =
         text.lines().position(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#')).map_or(1, |k| k as u64 + 1);
@@ -173,6 +174,8 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
         .headers()
         .map_err(|e| WindCsvError::Row { source_name: name(), line: header_line, message: e.to_string() })?
         .clone();
+    let mut header = header;
+    header.trim();
     let layout = layout(&header, source_name, header_line)?;
 
     let mut instants: Vec<WindInstant> = Vec::new();
@@ -188,7 +191,7 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
         let record = &record;
         let line = record.position().map_or(0, |p| p.line());
         let row_error = |message: String| WindCsvError::Row { source_name: name(), line, message };
-        let field = |i: usize| record.get(i).unwrap_or("");
+        let field = |i: usize| record.get(i).unwrap_or("").trim();
         let number = |i: usize, column: &str| {
             field(i)
                 .parse::<f64>()
