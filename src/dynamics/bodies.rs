@@ -63,17 +63,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn top() -> BalloonBody {
-        let air = standard_air(30_000.0);
-        BalloonBody::new(Balloon {
-            volume_m3: 452_062.0,
-            envelope_mass_kg: 1695.0,
-            payload_mass_kg: 500.0,
-            helium_mass_kg: Balloon::fill_mass_kg(452_062.0, &air, 0.0, 0.0),
-            drag_coefficient: 0.53,
-            lift_coefficient: 0.10,
-            gas_temperature_excess_k: 0.0,
-            gas: Default::default(),
-        })
+        BalloonBody::new(crate::physics::balloon::tests::t1_top())
     }
 
     #[test]

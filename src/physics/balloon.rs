@@ -148,7 +148,7 @@ impl Balloon {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::physics::atmosphere::standard_air;
     use approx::assert_relative_eq;
@@ -181,7 +181,8 @@ mod tests {
         assert_relative_eq!(leak_rate_kg_per_day(5.0, 14_147.0, helium_kg_m3), 0.046, max_relative = 0.01);
     }
 
-    fn t1_top() -> Balloon {
+    /// The paper's T1 top balloon, just full at 30 km (also the dynamics tests' fixture).
+    pub(crate) fn t1_top() -> Balloon {
         let air = standard_air(30_000.0);
         Balloon {
             volume_m3: 452_062.0,

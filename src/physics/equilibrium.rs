@@ -655,22 +655,24 @@ impl<'a> TetherMarch<'a> {
     /// continuous extension is accurate to the step's tolerance, so the landing costs one
     /// derivative evaluation instead of a repeated step.
     fn land(&mut self, step: &Step<6>, theta: f64) {
-        if self.ode.compliance_per_n > 0.0 {
-            let norm = |y: &[f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
-            let simpson = norm(&step.y0) + 4.0 * norm(&step.dense(0.5 * theta)) + norm(&step.dense(theta));
-            self.stretch_m += theta * step.h / 6.0 * simpson * self.ode.compliance_per_n;
-        }
+        self.add_stretch(step, theta, &step.dense(theta));
         self.s = step.s0 + theta * step.h;
         self.y = step.dense(theta);
         self.dy = self.ode.derivative(self.s, &self.y);
     }
 
-    fn accept(&mut self, step: &Step<6>) {
+    /// With the elastic option, adds ∫|T|/EA ds over the first fraction `theta` of `step`
+    /// (Simpson's rule on the dense output), `end` being the state there.
+    fn add_stretch(&mut self, step: &Step<6>, theta: f64, end: &[f64; 6]) {
         if self.ode.compliance_per_n > 0.0 {
             let norm = |y: &[f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
-            let simpson = norm(&step.y0) + 4.0 * norm(&step.dense(0.5)) + norm(&step.y1);
-            self.stretch_m += step.h / 6.0 * simpson * self.ode.compliance_per_n;
+            let simpson = norm(&step.y0) + 4.0 * norm(&step.dense(0.5 * theta)) + norm(end);
+            self.stretch_m += theta * step.h / 6.0 * simpson * self.ode.compliance_per_n;
         }
+    }
+
+    fn accept(&mut self, step: &Step<6>) {
+        self.add_stretch(step, 1.0, &step.y1);
         self.s = step.s0 + step.h;
         self.y = step.y1;
         self.dy = step.dy1;

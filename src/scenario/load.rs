@@ -246,7 +246,10 @@ impl Scenario {
                         c.check(
                             "middle_balloon.tether_length_below_top_m",
                             l12,
-                            "must be shorter than the longest tether (solver limit 500,000 m)",
+                            &format!(
+                                "must be shorter than the longest tether (solver limit {} m)",
+                                crate::numerics::text::grouped(longest_m, 0)
+                            ),
                             |v| v < longest_m,
                         )?;
                         let leak = leak_rate(
