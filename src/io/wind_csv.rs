@@ -16,7 +16,7 @@ use super::utc::utc_text;
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, SecondsFormat, Utc};
-use std::io::{Read, Write};
+use std::io::{BufRead, Read, Write};
 use std::path::Path;
 use thiserror::Error;
 
@@ -113,6 +113,18 @@ struct Group {
 }
 
 impl Group {
+    fn with_capacity(n: usize, thermo: bool) -> Self {
+        let t = if thermo { n } else { 0 };
+        Self {
+            altitude: Vec::with_capacity(n),
+            a: Vec::with_capacity(n),
+            b: Vec::with_capacity(n),
+            temperature: Vec::with_capacity(t),
+            pressure: Vec::with_capacity(t),
+            ..Self::default()
+        }
+    }
+
     fn finish(self, layout: &Layout, source_name: &str) -> Result<WindInstant, WindCsvError> {
         let err = |e: crate::physics::wind::WindProfileError| WindCsvError::Row {
             source_name: source_name.to_string(),
@@ -138,85 +150,329 @@ fn parse_time(text: &str) -> Result<DateTime<Utc>, chrono::ParseError> {
         .or_else(|e| chrono::NaiveDateTime::parse_from_str(text, "%Y-%m-%dT%H:%MZ").map(|t| t.and_utc()).map_err(|_| e))
 }
 
-/// A row the csv reader refuses, with its line.
-fn record_error(e: csv::Error, source_name: &str) -> WindCsvError {
-    let line = e.position().map_or(0, |p| p.line());
-    let message = match e.kind() {
-        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
-            format!("expected {expected_len} fields, found {len}")
-        }
-        _ => e.to_string(),
-    };
-    WindCsvError::Row { source_name: source_name.to_string(), line, message }
-}
-
 /// Reads a wind series CSV file from `path`.
 pub fn read_wind_csv_path(path: &Path) -> Result<(WindSeries, Vec<String>), WindCsvError> {
     let source_name = path.display().to_string();
     let file =
         std::fs::File::open(path).map_err(|error| WindCsvError::Io { source_name: source_name.clone(), error })?;
-    read_wind_csv(std::io::BufReader::new(file), &source_name)
+    read_wind_csv(std::io::BufReader::with_capacity(1 << 16, file), &source_name)
 }
 
 /// Reads a wind series from `reader`; returns it with the file's `#` comment lines.
-pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSeries, Vec<String>), WindCsvError> {
-    let name = || source_name.to_string();
-    let mut text = String::new();
-    reader.read_to_string(&mut text).map_err(|error| WindCsvError::Io { source_name: name(), error })?;
-    let comments: Vec<String> =
-        text.lines().filter_map(|l| l.trim_start().strip_prefix('#')).map(|c| c.trim().to_string()).collect();
-    // Fields are trimmed where they are read: the reader's own trimming reallocates every record.
-    let mut csv = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(text.as_bytes());
-    // The header's own line, after the comment lines (the csv crate does not count those).
-    let header_line =
-        text.lines().position(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#')).map_or(1, |k| k as u64 + 1);
-    let header = csv
-        .headers()
-        .map_err(|e| WindCsvError::Row { source_name: name(), line: header_line, message: e.to_string() })?
-        .clone();
-    let mut header = header;
-    header.trim();
-    let layout = layout(&header, source_name, header_line)?;
+pub fn read_wind_csv(reader: impl Read, source_name: &str) -> Result<(WindSeries, Vec<String>), WindCsvError> {
+    let mut rows = WindCsvReader::new(std::io::BufReader::new(reader), source_name)?;
+    let instants = rows.by_ref().collect::<Result<Vec<WindInstant>, WindCsvError>>()?;
+    if instants.is_empty() {
+        return Err(WindCsvError::Empty { source_name: source_name.to_string() });
+    }
+    let series = WindSeries::new(instants).map_err(|e| WindCsvError::Row {
+        source_name: source_name.to_string(),
+        line: 0,
+        message: e.to_string(),
+    })?;
+    Ok((series, rows.into_comments()))
+}
 
-    let mut instants: Vec<WindInstant> = Vec::new();
-    let mut group = Group::default();
-    let (mut cached_text, mut cached_time) = (String::new(), None::<DateTime<Utc>>);
-    let mut record = csv::StringRecord::new();
-    loop {
-        match csv.read_record(&mut record) {
-            Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => return Err(record_error(e, source_name)),
-        }
-        let record = &record;
-        let line = record.position().map_or(0, |p| p.line());
-        let row_error = |message: String| WindCsvError::Row { source_name: name(), line, message };
-        let field = |i: usize| record.get(i).unwrap_or("").trim();
-        let number = |i: usize, column: &str| {
-            field(i)
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| row_error(format!("`{column}` = `{}` is not a finite number", field(i))))
-        };
-        // The rows of one time repeat its text: parse it once per profile, not once per row.
-        let time_text = field(layout.time);
-        let time = match cached_time {
-            Some(t) if cached_text == time_text => t,
-            _ => {
-                let t = parse_time(time_text)
-                    .map_err(|e| row_error(format!("`time` = `{time_text}` is not an RFC 3339 time ({e})")))?;
-                cached_text.clear();
-                cached_text.push_str(time_text);
-                cached_time = Some(t);
-                t
+/// The fields of one line: byte ranges into `text`, trimmed of ASCII blanks.
+#[derive(Default)]
+struct Fields {
+    /// The line, or for a quoted line the csv reader's unquoted fields back to back.
+    text: Vec<u8>,
+    ranges: Vec<(usize, usize)>,
+}
+
+impl Fields {
+    fn get(&self, i: usize) -> &[u8] {
+        self.ranges.get(i).map_or(&[][..], |&(a, b)| self.text[a..b].trim_ascii())
+    }
+
+    /// Splits `self.text` at commas; a line with a `"` goes through the csv reader (quoting rules).
+    fn split(&mut self) -> Result<(), csv::Error> {
+        self.ranges.clear();
+        let mut start = 0;
+        for (k, &b) in self.text.iter().enumerate() {
+            if b == b',' {
+                self.ranges.push((start, k));
+                start = k + 1;
+            } else if b == b'"' {
+                return self.split_quoted();
             }
+        }
+        self.ranges.push((start, self.text.len()));
+        Ok(())
+    }
+
+    fn split_quoted(&mut self) -> Result<(), csv::Error> {
+        self.ranges.clear();
+        let mut reader = csv::ReaderBuilder::new().has_headers(false).from_reader(&self.text[..]);
+        let mut record = csv::ByteRecord::new();
+        reader.read_byte_record(&mut record)?;
+        self.ranges.extend((0..record.len()).filter_map(|i| record.range(i)).map(|r| (r.start, r.end)));
+        self.text = record.as_slice().to_vec();
+        Ok(())
+    }
+}
+
+/// `BufRead::read_until(b'\n')` with a SIMD search for the line end; false at the end of input.
+fn read_line(reader: &mut impl BufRead, line: &mut Vec<u8>) -> std::io::Result<bool> {
+    let mut any = false;
+    loop {
+        let available = match reader.fill_buf() {
+            Ok(bytes) => bytes,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
         };
-        let altitude = number(layout.altitude, "altitude_m")?;
-        let (a, b) = match layout.wind {
+        if available.is_empty() {
+            return Ok(any);
+        }
+        any = true;
+        if let Some(k) = memchr::memchr(b'\n', available) {
+            line.extend_from_slice(&available[..=k]);
+            reader.consume(k + 1);
+            return Ok(true);
+        }
+        let n = available.len();
+        line.extend_from_slice(available);
+        reader.consume(n);
+    }
+}
+
+/// Text of a field for a message (bytes that are not UTF-8 replaced).
+fn shown(bytes: &[u8]) -> std::borrow::Cow<'_, str> {
+    String::from_utf8_lossy(bytes)
+}
+
+/// Parses a finite number (the syntax of `str::parse::<f64>`, straight from the bytes).
+fn finite(bytes: &[u8]) -> Option<f64> {
+    fast_float2::parse::<f64, _>(bytes).ok().filter(|v| v.is_finite())
+}
+
+/// A wind CSV read as a stream: the header first ([`WindCsvReader::new`]), then one
+/// [`WindInstant`] at a time, so that a caller can hold a bounded window of a long series. The
+/// rules and the messages are those of [`read_wind_csv`]; the comment lines are collected as they
+/// pass ([`WindCsvReader::comments`]).
+///
+/// The lines are split at commas by hand: the csv crate's general record machine and its UTF-8
+/// check of every record took a third of the reading time (issue #16). A line holding a `"` goes
+/// through the csv crate, so quoted fields read as before.
+pub struct WindCsvReader<R: BufRead> {
+    reader: R,
+    source_name: String,
+    /// Number of the line last read (from 1).
+    line: u64,
+    layout: Layout,
+    header_len: usize,
+    comments: Vec<String>,
+    fields: Fields,
+    group: Group,
+    /// The valid times of the finished profiles, increasing (for the "appears again" message).
+    times: Vec<DateTime<Utc>>,
+    cached: Option<(Vec<u8>, DateTime<Utc>)>,
+    done: bool,
+}
+
+impl<R: BufRead> WindCsvReader<R> {
+    /// Reads the comment lines before the header, and the header.
+    pub fn new(reader: R, source_name: &str) -> Result<Self, WindCsvError> {
+        let mut this = Self {
+            reader,
+            source_name: source_name.to_string(),
+            line: 0,
+            layout: Layout { time: 0, altitude: 0, wind: WindColumns::Components { u: 0, v: 0 }, thermo: None },
+            header_len: 0,
+            comments: Vec::new(),
+            fields: Fields::default(),
+            group: Group::default(),
+            times: Vec::new(),
+            cached: None,
+            done: false,
+        };
+        let found = this.next_line()?;
+        let header_line = if found { this.line } else { 1 };
+        let mut header = csv::StringRecord::new();
+        if found {
+            let text = String::from_utf8(this.fields.text.clone()).map_err(|e| WindCsvError::Row {
+                source_name: this.source_name.clone(),
+                line: header_line,
+                message: format!("the header is not UTF-8 ({e})"),
+            })?;
+            let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+            let mut csv = csv::ReaderBuilder::new().has_headers(false).from_reader(text.as_bytes());
+            csv.read_record(&mut header).map_err(|e| WindCsvError::Row {
+                source_name: this.source_name.clone(),
+                line: header_line,
+                message: e.to_string(),
+            })?;
+            header.trim();
+        }
+        this.layout = layout(&header, source_name, header_line)?;
+        this.header_len = header.len();
+        Ok(this)
+    }
+
+    /// The `#` comment lines read so far (all of them once the stream has ended).
+    pub fn comments(&self) -> &[String] {
+        &self.comments
+    }
+
+    /// The comment lines, taking them.
+    pub fn into_comments(self) -> Vec<String> {
+        self.comments
+    }
+
+    fn io_error(&self, error: std::io::Error) -> WindCsvError {
+        WindCsvError::Io { source_name: self.source_name.clone(), error }
+    }
+
+    fn row_error(&self, line: u64, message: String) -> WindCsvError {
+        WindCsvError::Row { source_name: self.source_name.clone(), line, message }
+    }
+
+    /// The next line that is neither empty nor a comment into `self.fields.text`; false at the
+    /// end. Comment lines (`#` first) are kept, as are lines that are only blanks before a `#`.
+    fn next_line(&mut self) -> Result<bool, WindCsvError> {
+        loop {
+            self.fields.text.clear();
+            if !read_line(&mut self.reader, &mut self.fields.text).map_err(|e| self.io_error(e))? {
+                return Ok(false);
+            }
+            self.line += 1;
+            let text = &mut self.fields.text;
+            while matches!(text.last(), Some(b'\n' | b'\r')) {
+                text.pop();
+            }
+            if text.is_empty() {
+                continue;
+            }
+            if let Some(comment) = text.trim_ascii_start().strip_prefix(b"#") {
+                self.comments.push(String::from_utf8_lossy(comment).trim().to_string());
+                if text[0] == b'#' {
+                    continue;
+                }
+            }
+            return Ok(true);
+        }
+    }
+
+    /// The time of the current row, parsed once per profile (the rows of one time repeat it).
+    fn row_time(&mut self, line: u64, (start, end): (usize, usize)) -> Result<DateTime<Utc>, WindCsvError> {
+        let text = self.fields.text[start..end].trim_ascii();
+        if let Some((cached, time)) = &self.cached {
+            if cached.as_slice() == text {
+                return Ok(*time);
+            }
+        }
+        let parsed =
+            std::str::from_utf8(text).map_err(|e| e.to_string()).and_then(|t| parse_time(t).map_err(|e| e.to_string()));
+        let time = parsed
+            .map_err(|e| self.row_error(line, format!("`time` = `{}` is not an RFC 3339 time ({e})", shown(text))))?;
+        self.cached = Some((text.to_vec(), time));
+        Ok(time)
+    }
+
+    /// The row's values when every field is clean (finite numbers, no quotes, as many fields as
+    /// the header): one pass over the line, parsing as it splits. `None` sends the row through
+    /// [`Self::checked_values`], which gives the message of whatever is wrong.
+    fn fast_values(&self) -> Option<((usize, usize), [f64; 8])> {
+        let text = &self.fields.text;
+        let blank = |b: u8| b == b' ' || b == b'\t';
+        let mut values = [0.0; 8];
+        let mut time = (0, 0);
+        let mut pos = 0;
+        let n = self.header_len;
+        for i in 0..n {
+            while pos < text.len() && blank(text[pos]) {
+                pos += 1;
+            }
+            if i == self.layout.time {
+                // Mostly the time of the row before: compare with it before searching for the comma.
+                let same = self.cached.as_ref().map(|(t, _)| t.len()).filter(|&len| {
+                    let rest = &text[pos..];
+                    rest.starts_with(&self.cached.as_ref().map_or(&[][..], |c| &c.0)[..])
+                        && matches!(rest.get(len), None | Some(b','))
+                });
+                let end = match same {
+                    Some(len) => pos + len,
+                    None => memchr::memchr(b',', &text[pos..]).map_or(text.len(), |k| pos + k),
+                };
+                time = (pos, end);
+                pos = end;
+            } else {
+                let (value, used) = fast_float2::parse_partial::<f64, _>(&text[pos..]).ok()?;
+                if !value.is_finite() {
+                    return None;
+                }
+                *values.get_mut(i)? = value;
+                pos += used;
+                while pos < text.len() && blank(text[pos]) {
+                    pos += 1;
+                }
+            }
+            if i + 1 < n {
+                if text.get(pos) != Some(&b',') {
+                    return None;
+                }
+                pos += 1;
+            }
+        }
+        let time_text = &text[time.0..time.1];
+        (pos == text.len() && !time_text.contains(&b'"')).then_some((time, values))
+    }
+
+    /// The row's time and values through the general split, with the message of the first field
+    /// that is wrong.
+    fn checked_values(&mut self, line: u64) -> Result<(DateTime<Utc>, [f64; 4], Option<(f64, f64)>), WindCsvError> {
+        if let Err(e) = self.fields.split() {
+            return Err(self.row_error(line, e.to_string()));
+        }
+        if self.fields.ranges.len() != self.header_len {
+            let message = format!("expected {} fields, found {}", self.header_len, self.fields.ranges.len());
+            return Err(self.row_error(line, message));
+        }
+        let time_range = self.fields.ranges[self.layout.time];
+        let time = self.row_time(line, time_range)?;
+        let fields = &self.fields;
+        let row_error = |message: String| self.row_error(line, message);
+        let number = |i: usize, column: &str| {
+            finite(fields.get(i))
+                .ok_or_else(|| row_error(format!("`{column}` = `{}` is not a finite number", shown(fields.get(i)))))
+        };
+        let altitude = number(self.layout.altitude, "altitude_m")?;
+        let (a, b) = match self.layout.wind {
             WindColumns::Components { u, v } => (number(u, "u_m_s")?, number(v, "v_m_s")?),
             WindColumns::Polar { speed, direction } => {
-                let (speed_m_s, direction_deg) = (number(speed, "speed_m_s")?, number(direction, "direction_deg")?);
+                (number(speed, "speed_m_s")?, number(direction, "direction_deg")?)
+            }
+        };
+        let thermo = match self.layout.thermo {
+            Some((t, p)) => Some((number(t, "temperature_k")?, number(p, "pressure_pa")?)),
+            None => None,
+        };
+        Ok((time, [altitude, a, b, 0.0], thermo))
+    }
+
+    /// One more row into the current group; `Some(instant)` when the row starts a new time.
+    fn row(&mut self) -> Result<Option<WindInstant>, WindCsvError> {
+        let line = self.line;
+        let (time, [altitude, a, b, _], thermo) = match self.fast_values() {
+            Some((time_range, v)) => {
+                let time = self.row_time(line, time_range)?;
+                let (altitude, (a, b)) = (
+                    v[self.layout.altitude],
+                    match self.layout.wind {
+                        WindColumns::Components { u, v: v_column } => (v[u], v[v_column]),
+                        WindColumns::Polar { speed, direction } => (v[speed], v[direction]),
+                    },
+                );
+                (time, [altitude, a, b, 0.0], self.layout.thermo.map(|(t, p)| (v[t], v[p])))
+            }
+            None => self.checked_values(line)?,
+        };
+        let row_error = |message: String| WindCsvError::Row { source_name: self.source_name.clone(), line, message };
+        let (a, b) = match self.layout.wind {
+            WindColumns::Components { .. } => (a, b),
+            WindColumns::Polar { .. } => {
+                let (speed_m_s, direction_deg) = (a, b);
                 if speed_m_s < 0.0 {
                     return Err(row_error(format!("`speed_m_s` = {speed_m_s}: a wind speed cannot be negative")));
                 }
@@ -228,12 +484,14 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
                 (speed_m_s, direction_deg)
             }
         };
+        let mut finished = None;
+        let group = &mut self.group;
         if group.time != Some(time) {
             if let Some(previous) = group.time {
                 // Times strictly increase, so only a time not after the previous one can repeat
                 // an earlier one: the search runs once, on the error path (linear reading).
                 if time <= previous {
-                    let what = if instants.iter().any(|i| i.time == time) || time == previous {
+                    let what = if self.times.binary_search(&time).is_ok() || time == previous {
                         "appears again"
                     } else {
                         "goes back"
@@ -244,8 +502,13 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
                         utc_text(previous)
                     )));
                 }
-                instants.push(std::mem::take(&mut group).finish(&layout, source_name)?);
+                // The next profile most likely has as many samples as this one.
+                let next = Group::with_capacity(group.altitude.len(), self.layout.thermo.is_some());
+                let done = std::mem::replace(group, next);
+                self.times.push(previous);
+                finished = Some(done.finish(&self.layout, &self.source_name)?);
             }
+            let group = &mut self.group;
             group.time = Some(time);
             group.first_line = line;
         } else if let Some(&last) = group.altitude.last() {
@@ -263,24 +526,46 @@ pub fn read_wind_csv(mut reader: impl Read, source_name: &str) -> Result<(WindSe
                 )));
             }
         }
+        let group = &mut self.group;
         group.altitude.push(altitude);
         group.a.push(a);
         group.b.push(b);
-        if let Some((t, p)) = layout.thermo {
-            group.temperature.push(number(t, "temperature_k")?);
-            group.pressure.push(number(p, "pressure_pa")?);
+        if let Some((t, p)) = thermo {
+            group.temperature.push(t);
+            group.pressure.push(p);
         }
+        Ok(finished)
     }
-    if group.time.is_none() {
-        return Err(WindCsvError::Empty { source_name: name() });
+}
+
+impl<R: BufRead> Iterator for WindCsvReader<R> {
+    type Item = Result<WindInstant, WindCsvError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let result = loop {
+            match self.next_line() {
+                Ok(true) => {}
+                Ok(false) => {
+                    self.done = true;
+                    if self.group.time.is_none() {
+                        return None;
+                    }
+                    break std::mem::take(&mut self.group).finish(&self.layout, &self.source_name);
+                }
+                Err(e) => break Err(e),
+            }
+            match self.row() {
+                Ok(Some(instant)) => break Ok(instant),
+                Ok(None) => {}
+                Err(e) => break Err(e),
+            }
+        };
+        self.done |= result.is_err();
+        Some(result)
     }
-    instants.push(group.finish(&layout, source_name)?);
-    let series = WindSeries::new(instants).map_err(|e| WindCsvError::Row {
-        source_name: name(),
-        line: 0,
-        message: e.to_string(),
-    })?;
-    Ok((series, comments))
 }
 
 /// Writes `series` in the long format with `u_m_s`,`v_m_s` (and `temperature_k`,`pressure_pa`
@@ -345,6 +630,29 @@ mod tests {
         let p = &series.instants()[0].profile;
         assert!((p.u_m_s()[0] - 10.0).abs() < 1e-12 && (p.u_m_s()[1] + 10.0).abs() < 1e-12);
         assert_eq!(p.thermo().unwrap().pressure_pa, vec![100_000.0, 90_000.0]);
+    }
+
+    #[test]
+    fn quoted_blank_padded_and_crlf_rows_read_as_plain_ones() {
+        let plain = read_wind_csv(GOOD.as_bytes(), "w.csv").unwrap().0;
+        let odd = "\u{feff}time,altitude_m,u_m_s,v_m_s\r\n\"2019-07-01T00:00:00Z\",\"0\",1.5,-2\r\n\r\n\
+                   # between\n 2019-07-01T00:00:00Z , 1000 ,0.1, 0.30000000000000004\n\
+                   2019-07-01T06:00:00+00:00,0,3,4\n2019-07-01T06:00:00Z,1000,5,6";
+        let (series, comments) = read_wind_csv(odd.as_bytes(), "w.csv").unwrap();
+        assert_eq!(series, plain);
+        assert_eq!(comments, vec!["between".to_string()]);
+        assert_eq!(
+            message("time,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,\"x\",1\n"),
+            "w.csv: line 2: `u_m_s` = `x` is not a finite number"
+        );
+        assert_eq!(
+            message("time,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1,1,\n"),
+            "w.csv: line 2: expected 4 fields, found 5"
+        );
+        assert_eq!(
+            message("time,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1.5e,1\n"),
+            "w.csv: line 2: `u_m_s` = `1.5e` is not a finite number"
+        );
     }
 
     fn message(text: &str) -> String {
