@@ -223,6 +223,13 @@ pub struct ReplayArgs {
     /// `events.theta_warning_deg`, else 10).
     #[arg(long, value_name = "DEG")]
     pub theta_warning_deg: Option<f64>,
+    /// Log the tether and wind profiles (`/tether/scene`, `/tether/profile`, `/wind/profile`)
+    /// only at every Nth instant and at every instant that cannot hold; the state, events and
+    /// frame stay at every instant. Default 1: Foxglove draws the last scene at or before the
+    /// playhead, so with N > 1 the tether shown can be N − 1 instants older than the tension
+    /// plotted beside it. 24 on an hourly decade keeps one tether a day and cuts the log ~6×.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub profile_every: u64,
     /// `all`: replay every ensemble member and report the per-instant spread (min/median/max) as
     /// a table, JSON or `--csv`; it writes no MCAP, so `-o` is refused with it.
     #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "output"])]

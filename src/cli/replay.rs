@@ -139,7 +139,9 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         },
     };
     let (mcap_file, file) = AtomicFile::create(&output)?;
-    let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;
+    let mut mcap = McapLog::new(BufWriter::new(file), info)
+        .with_context(|| format!("{}", output.display()))?
+        .with_profile_every(args.profile_every as usize);
     let (csv_file, mut csv) = match &args.csv {
         Some(path) => {
             let (atomic, file) = AtomicFile::create(path)?;

@@ -60,6 +60,7 @@ pub fn open_writer<W: Write + Seek>(
 ) -> Result<Writer<W>, McapLogError> {
     let options = WriteOptions::new()
         .compression(Some(Compression::Zstd))
+        .compression_level(1)
         .profile("")
         .library(format!("stratotether {}", env!("CARGO_PKG_VERSION")));
     let mut writer = options.create(writer)?;
@@ -376,11 +377,25 @@ struct Channels {
 /// The MCAP observer of a replay.
 pub struct McapLog<W: Write + Seek> {
     writer: Writer<W>,
-    channels: Channels,
-    info: McapInfo,
+    encoder: InstantEncoder,
     event_sequence: u32,
     messages: u64,
+    /// The last batch, encoded and not yet written: it is written (and compressed) while the
+    /// next batch is encoded.
+    pending: Vec<(u64, u32, Encoded)>,
 }
+
+/// What turns one instant into its messages: everything but the writer, so that the instants of
+/// a batch are encoded in parallel before the writer (and zstd's own worker threads) take them
+/// in order.
+struct InstantEncoder {
+    channels: Channels,
+    info: McapInfo,
+    profile_every: usize,
+}
+
+/// One instant's messages: (channel, sequence, bytes); `None` for an event, numbered as written.
+type Encoded = Vec<(u16, Option<u32>, Vec<u8>)>;
 
 impl<W: Write + Seek> McapLog<W> {
     /// Starts the file: header, metadata, schemas and channels.
@@ -398,38 +413,85 @@ impl<W: Write + Seek> McapLog<W> {
             tf: protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?,
             events: protobuf_channel::<Log, W>(&mut writer, "/events")?,
         };
-        Ok(Self { writer, channels, info, event_sequence: 0, messages: 0 })
+        let encoder = InstantEncoder { channels, info, profile_every: 1 };
+        Ok(Self { writer, encoder, event_sequence: 0, messages: 0, pending: Vec::new() })
     }
 
-    fn write(&mut self, channel: u16, sequence: u32, ns: u64, data: &[u8]) -> Result<(), McapLogError> {
-        write_message(&mut self.writer, channel, sequence, ns, data)?;
-        self.messages += 1;
-        Ok(())
+    /// Logs the profiles (`/tether/scene`, `/tether/profile`, `/wind/profile`) only at every
+    /// `n`th instant (index 0, n, 2n, …) and at every instant that cannot hold; `/mission/state`,
+    /// `/tf` and `/events` stay at every instant. `n` = 1 (the default) logs every profile.
+    pub fn with_profile_every(mut self, n: usize) -> Self {
+        self.encoder.profile_every = n.max(1);
+        self
     }
 
-    /// Writes every channel's message for one instant.
+    /// Writes every channel's message for one instant (after any batch still pending).
     pub fn write_instant(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), McapLogError> {
+        self.write_pending()?;
+        let encoded = self.encoder.encode(record, wind)?;
+        let pending = vec![(unix_ns(record.time), record.index as u32, encoded)];
+        let (writer, counters) = (&mut self.writer, (&mut self.event_sequence, &mut self.messages));
+        write_batch(writer, counters, pending)
+    }
+
+    /// Writes the batch encoded last.
+    fn write_pending(&mut self) -> Result<(), McapLogError> {
+        let pending = std::mem::take(&mut self.pending);
+        write_batch(&mut self.writer, (&mut self.event_sequence, &mut self.messages), pending)
+    }
+}
+
+/// Writes encoded instants in order, numbering the events; counts the messages.
+fn write_batch<W: Write + Seek>(
+    writer: &mut Writer<W>,
+    (event_sequence, messages): (&mut u32, &mut u64),
+    batch: Vec<(u64, u32, Encoded)>,
+) -> Result<(), McapLogError> {
+    for (ns, sequence, encoded) in batch {
+        for (channel, own_sequence, data) in encoded {
+            let sequence = match own_sequence {
+                Some(_) => sequence,
+                None => {
+                    *event_sequence += 1;
+                    *event_sequence - 1
+                }
+            };
+            write_message(writer, channel, sequence, ns, &data)?;
+            *messages += 1;
+        }
+    }
+    Ok(())
+}
+
+impl InstantEncoder {
+    /// The messages of one instant, in the order they are written.
+    fn encode(&self, record: &InstantRecord, wind: &WindProfile) -> Result<Encoded, McapLogError> {
         let ns = unix_ns(record.time);
-        let sequence = record.index as u32;
-        let state = MissionStateMessage::new(record, self.info.design_safety_factor, &self.info.events);
-        self.write(self.channels.state, sequence, ns, &to_json(&state)?)?;
-        let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
-        let info = &self.info;
-        let scene =
-            tether_scene(record.solution(), &info.system, info.ground_altitude_m, info.design_safety_factor, ns, &text);
-        self.write(self.channels.scene, sequence, ns, &encode(&scene)?)?;
+        let (info, channels) = (&self.info, &self.channels);
+        let mut out: Encoded = Vec::with_capacity(6);
+        let state = MissionStateMessage::new(record, info.design_safety_factor, &info.events);
+        out.push((channels.state, Some(0), to_json(&state)?));
+        let with_profile = record.index % self.profile_every == 0 || record.failure().is_some();
+        if with_profile {
+            let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
+            let (system, ground, ksf) = (&info.system, info.ground_altitude_m, info.design_safety_factor);
+            let scene = tether_scene(record.solution(), system, ground, ksf, ns, &text);
+            out.push((channels.scene, Some(0), encode(&scene)?));
+        }
         let tf = FrameTransforms {
             transforms: vec![FrameTransform {
                 timestamp: Some(timestamp(ns)),
                 parent_frame_id: WORLD_FRAME.into(),
                 child_frame_id: SITE_FRAME.into(),
-                translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.info.ground_altitude_m }),
+                translation: Some(Vector3 { x: 0.0, y: 0.0, z: info.ground_altitude_m }),
                 rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
             }],
         };
-        self.write(self.channels.tf, sequence, ns, &encode(&tf)?)?;
-        self.write(self.channels.profile, sequence, ns, &to_json(&TetherProfileMessage::new(record))?)?;
-        self.write(self.channels.wind, sequence, ns, &to_json(&WindProfileMessage::new(record, wind))?)?;
+        out.push((channels.tf, Some(0), encode(&tf)?));
+        if with_profile {
+            out.push((channels.profile, Some(0), to_json(&TetherProfileMessage::new(record))?));
+            out.push((channels.wind, Some(0), to_json(&WindProfileMessage::new(record, wind))?));
+        }
         for (level, message) in self.events(record) {
             let log = Log {
                 timestamp: Some(timestamp(ns)),
@@ -439,11 +501,9 @@ impl<W: Write + Seek> McapLog<W> {
                 file: String::new(),
                 line: 0,
             };
-            let sequence = self.event_sequence;
-            self.event_sequence += 1;
-            self.write(self.channels.events, sequence, ns, &encode(&log)?)?;
+            out.push((channels.events, None, encode(&log)?));
         }
-        Ok(())
+        Ok(out)
     }
 
     fn events(&self, record: &InstantRecord) -> Vec<(log::Level, String)> {
@@ -499,8 +559,11 @@ impl<W: Write + Seek> McapLog<W> {
         }
         events
     }
+}
 
-    /// Messages written so far.
+impl<W: Write + Seek> McapLog<W> {
+    /// Messages written so far (all of them once the replay's finish hook has run: the last
+    /// batch is written there).
     pub fn messages(&self) -> u64 {
         self.messages
     }
@@ -508,20 +571,44 @@ impl<W: Write + Seek> McapLog<W> {
     /// Writes the summary, indexes and footer (unless the replay's finish hook did) and hands back
     /// the writer; the file is complete after this.
     pub fn finish(mut self) -> Result<W, McapLogError> {
+        self.write_pending()?;
         self.writer.finish()?;
         Ok(self.writer.into_inner())
     }
 }
 
-impl<W: Write + Seek> ReplayObserver for McapLog<W> {
+impl<W: Write + Seek + Send> ReplayObserver for McapLog<W> {
     fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError> {
         Ok(self.write_instant(record, wind)?)
+    }
+
+    /// Encodes the batch's instants in parallel (rayon) while the writer takes the batch before
+    /// (in time order, zstd compressing the chunks on its own threads); this batch is written
+    /// with the next one, or at the finish.
+    fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
+        use rayon::prelude::*;
+        let (encoder, writer) = (&self.encoder, &mut self.writer);
+        let counters = (&mut self.event_sequence, &mut self.messages);
+        let previous = std::mem::take(&mut self.pending);
+        let (written, encoded) = rayon::join(
+            || write_batch(writer, counters, previous),
+            || {
+                records
+                    .par_iter()
+                    .map(|(r, wind)| Ok((unix_ns(r.time), r.index as u32, encoder.encode(r, wind)?)))
+                    .collect::<Result<Vec<_>, McapLogError>>()
+            },
+        );
+        written?;
+        self.pending = encoded?;
+        Ok(())
     }
 
     /// Writes the last chunk, then the summary, indexes and footer, whether the replay completed,
     /// was stopped or failed: every delivered instant stays readable. [`McapLog::finish`] after
     /// this only hands back the writer.
     fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        self.write_pending()?;
         self.writer.flush()?;
         self.writer.finish()?;
         Ok(())

@@ -179,6 +179,13 @@ pub trait ReplayObserver {
     /// One more record.
     fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError>;
 
+    /// The records of one solved batch, in time order, each with its wind profile: by default
+    /// [`Self::record`] for each. A sink that can use both cores overrides it (the MCAP log
+    /// encodes a batch's messages in parallel).
+    fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
+        records.iter().try_for_each(|(record, wind)| self.record(record, wind))
+    }
+
     /// After the last delivered record: the summary of the run, or `None` when it failed (the
     /// records before the failure were delivered).
     fn finish(&mut self, summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
@@ -369,8 +376,16 @@ fn replay_records(
                 .collect();
             summary.solves += solved.len();
             let mut new_venting = false;
+            let mut deliver: Vec<(InstantRecord, &WindProfile)> = Vec::with_capacity(solved.len());
+            let mut failure = None;
             for (record, instant) in solved.into_iter().zip(&chunk[done..end]) {
-                let mut record = record?;
+                let mut record = match record {
+                    Ok(record) => record,
+                    Err(e) => {
+                        failure = Some(e);
+                        break;
+                    }
+                };
                 done += 1;
                 let length = record.solution().map(|s| s.tether_length_m);
                 if let (Some(length), Some((time, before))) = (length, previous) {
@@ -379,21 +394,31 @@ fn replay_records(
                     record.payout_rate_m_per_h = (hours > 0.0).then(|| (length - before) / hours);
                 }
                 previous = length.map(|l| (record.time, l));
-                for observer in observers.iter_mut() {
-                    observer
-                        .record(&record, &instant.profile)
-                        .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
-                }
-                summarise(&mut summary, mission, &record);
                 let middle_now = record.middle_gas.map_or(0.0, |g| g.vented_now_kg);
-                if record.top_gas.vented_now_kg > 0.0 || middle_now > 0.0 {
+                let vents = record.top_gas.vented_now_kg > 0.0 || middle_now > 0.0;
+                if vents {
                     vented = Vented {
                         top_kg: record.top_gas.vented_kg,
                         middle_kg: record.middle_gas.map_or(0.0, |g| g.vented_kg),
                     };
+                }
+                deliver.push((record, &instant.profile));
+                if vents {
                     new_venting = true;
                     break;
                 }
+            }
+            // Each observer takes the window's records at once (in time order).
+            for observer in observers.iter_mut() {
+                observer
+                    .records(&deliver)
+                    .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
+            }
+            for (record, _) in &deliver {
+                summarise(&mut summary, mission, record);
+            }
+            if let Some(e) = failure {
+                return Err(e);
             }
             window = if new_venting { after_vent_window } else { (2 * window).min(chunk.len()) };
         }

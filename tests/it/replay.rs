@@ -44,6 +44,15 @@ fn run(
     series: &WindSeries,
     settings: &ReplaySettings,
 ) -> (ReplaySummary, Vec<InstantRecord>, Vec<u8>) {
+    run_logging_profiles_every(mission, series, settings, 1)
+}
+
+fn run_logging_profiles_every(
+    mission: &Mission,
+    series: &WindSeries,
+    settings: &ReplaySettings,
+    profile_every: usize,
+) -> (ReplaySummary, Vec<InstantRecord>, Vec<u8>) {
     let (_, design) = t1_mission();
     let info = McapInfo {
         scenario_name: "T1".into(),
@@ -57,7 +66,7 @@ fn run(
         design_safety_factor: design,
         events: stratotether::scenario::events::EventThresholds { ksf_warning: design, ..Default::default() },
     };
-    let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap();
+    let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap().with_profile_every(profile_every);
     let mut keep = Keep(Vec::new());
     let summary = {
         let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log, &mut keep];
@@ -154,6 +163,31 @@ fn records_and_mcap_bytes_are_identical_across_thread_counts() {
     let (_, two_records, two_bytes) = in_pool(2);
     assert_eq!(one_records, two_records);
     assert_eq!(one_bytes, two_bytes);
+}
+
+#[test]
+fn profile_every_n_keeps_every_state_and_every_nth_profile_unchanged() {
+    let (mission, _) = t1_mission();
+    let series = month();
+    let settings = ReplaySettings { batch_size: 16, ..ReplaySettings::default() };
+    let (_, records, all) = run(&mission, &series, &settings);
+    let (_, _, fifth) = run_logging_profiles_every(&mission, &series, &settings, 5);
+    let (all, fifth) = (read_messages(&all), read_messages(&fifth));
+    let failed: Vec<u32> = records.iter().filter(|r| r.failure().is_some()).map(|r| r.index as u32).collect();
+    let on = |messages: &[Message], topic: &str| -> Vec<(u32, Vec<u8>)> {
+        messages.iter().filter(|m| m.0 == topic).map(|m| (m.4, m.3.clone())).collect()
+    };
+    for topic in ["/mission/state", "/tf", "/events"] {
+        assert_eq!(on(&fifth, topic), on(&all, topic), "{topic}: every instant, unchanged");
+    }
+    assert_eq!(on(&all, "/mission/state").len(), 124);
+    for topic in ["/tether/scene", "/tether/profile", "/wind/profile"] {
+        let kept: Vec<(u32, Vec<u8>)> =
+            on(&all, topic).into_iter().filter(|(k, _)| k % 5 == 0 || failed.contains(k)).collect();
+        assert_eq!(kept.len(), 25 + failed.iter().filter(|k| *k % 5 != 0).count(), "{topic}");
+        assert_eq!(on(&fifth, topic), kept, "{topic}: instants 0, 5, 10, … and the failed ones, unchanged");
+    }
+    assert!(fifth.len() < all.len());
 }
 
 /// (topic, schema name, log time, data, sequence, schema encoding, message encoding).
