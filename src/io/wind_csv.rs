@@ -247,6 +247,9 @@ fn finite(bytes: &[u8]) -> Option<f64> {
     fast_float2::parse::<f64, _>(bytes).ok().filter(|v| v.is_finite())
 }
 
+/// One row: its time, (altitude, u or speed, v or direction, unused), and temperature and pressure.
+type RowValues = (DateTime<Utc>, [f64; 4], Option<(f64, f64)>);
+
 /// A wind CSV read as a stream: the header first ([`WindCsvReader::new`]), then one
 /// [`WindInstant`] at a time, so that a caller can hold a bounded window of a long series. The
 /// rules and the messages are those of [`read_wind_csv`]; the comment lines are collected as they
@@ -388,7 +391,7 @@ impl<R: BufRead> WindCsvReader<R> {
                 // Mostly the time of the row before: compare with it before searching for the comma.
                 let same = self.cached.as_ref().map(|(t, _)| t.len()).filter(|&len| {
                     let rest = &text[pos..];
-                    rest.starts_with(&self.cached.as_ref().map_or(&[][..], |c| &c.0)[..])
+                    rest.starts_with(self.cached.as_ref().map_or(&[][..], |c| &c.0))
                         && matches!(rest.get(len), None | Some(b','))
                 });
                 let end = match same {
@@ -421,7 +424,7 @@ impl<R: BufRead> WindCsvReader<R> {
 
     /// The row's time and values through the general split, with the message of the first field
     /// that is wrong.
-    fn checked_values(&mut self, line: u64) -> Result<(DateTime<Utc>, [f64; 4], Option<(f64, f64)>), WindCsvError> {
+    fn checked_values(&mut self, line: u64) -> Result<RowValues, WindCsvError> {
         if let Err(e) = self.fields.split() {
             return Err(self.row_error(line, e.to_string()));
         }
@@ -550,9 +553,7 @@ impl<R: BufRead> Iterator for WindCsvReader<R> {
                 Ok(true) => {}
                 Ok(false) => {
                     self.done = true;
-                    if self.group.time.is_none() {
-                        return None;
-                    }
+                    self.group.time?;
                     break std::mem::take(&mut self.group).finish(&self.layout, &self.source_name);
                 }
                 Err(e) => break Err(e),
