@@ -174,6 +174,23 @@ pub struct FlightSeries {
 }
 
 /// Loads the scenario's flight system and its wind series (or `--wind`), cut to `--from`…`--to`.
+/// The SHA-256 of the file at `path`, hex, read in 1 MiB pieces.
+pub fn sha256_hex(path: &Path) -> Result<String> {
+    use std::io::Read;
+    let cannot = || format!("{}: cannot read", path.display());
+    let mut file = File::open(path).with_context(cannot)?;
+    let (mut hasher, mut buffer) = (Sha256::new(), vec![0u8; 1 << 20]);
+    loop {
+        match file.read(&mut buffer) {
+            Ok(0) => break,
+            Ok(n) => hasher.update(&buffer[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e).with_context(cannot),
+        }
+    }
+    Ok(hasher.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
 pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     let (scenario_path, wind) = (args.scenario.as_path(), args.wind.as_deref());
     let (from, to) = (args.from.as_deref(), args.to.as_deref());
@@ -203,9 +220,10 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     }
     let from = from.map(parse_utc).transpose().context("--from")?;
     let to = to.map(parse_utc).transpose().context("--to")?;
-    let series = series.between(from, to)?;
-    let bytes = std::fs::read(&wind_path).with_context(|| format!("{}: cannot read", wind_path.display()))?;
-    let wind_sha256 = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
+    // No copy of the whole series unless a range is asked for, and the file hashed as it streams
+    // by: a decade of hourly profiles is 150 MB of CSV (issue #16).
+    let series = if from.is_some() || to.is_some() { series.between(from, to)? } else { series };
+    let wind_sha256 = sha256_hex(&wind_path)?;
     let mut notices: Vec<String> =
         comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
     let mission = scenario.mission()?;

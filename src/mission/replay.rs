@@ -31,7 +31,7 @@ use crate::physics::equilibrium::{
 use crate::physics::gas::{GasState, Superheat};
 use crate::physics::solar::{sun_position, GeoPosition};
 use crate::physics::wind::WindProfile;
-use crate::weather::series::WindSeries;
+use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, Utc};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -203,6 +203,15 @@ pub enum ReplayError {
     /// Profile density was asked for and the series has no temperature and pressure.
     #[error(transparent)]
     Environment(#[from] EnvironmentError),
+    /// The streamed wind source failed (a bad row further on in the file); the records before it
+    /// were delivered.
+    #[error("wind series, after {delivered} instants: {error}")]
+    Source {
+        /// Records delivered before the failure.
+        delivered: usize,
+        /// The source's error.
+        error: ObserverError,
+    },
     /// An observer failed (disk full, closed pipe…); the records before it were delivered.
     #[error("after {delivered} instants: {error}")]
     Observer {
@@ -309,8 +318,57 @@ pub fn replay(
     for observer in observers.iter_mut() {
         observer.start(series).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
     }
-    let result = replay_records(mission, series, settings, observers, stop);
+    let result = replay_records(mission, Source::Series(series.instants()), settings, observers, stop);
     // Finish every observer, even after a failure; the first error is the one reported.
+    let mut finished: Result<(), ReplayError> = Ok(());
+    for observer in observers.iter_mut() {
+        if let Err(error) = observer.finish(result.as_ref().ok()) {
+            let delivered = result.as_ref().map_or(0, |s| s.delivered);
+            finished = finished.and(Err(ReplayError::Observer { delivered, error }));
+        }
+    }
+    let summary = result?;
+    finished.map(|()| summary)
+}
+
+/// A wind source read as the replay goes: a file streamed in batches, so that a decade of hourly
+/// profiles is never held at once (issue #16).
+pub type InstantStream<'a> = dyn Iterator<Item = Result<WindInstant, ObserverError>> + 'a;
+
+/// Where the driver takes its instants from.
+enum Source<'a> {
+    /// A series in memory.
+    Series(&'a [WindInstant]),
+    /// The first instant, already read, and the rest as they come; `expected` instants in all.
+    Stream { first: Vec<WindInstant>, rest: &'a mut InstantStream<'a>, expected: usize },
+}
+
+/// [`replay`] over instants read as it goes: at most a batch ([`ReplaySettings::batch_size`]) of
+/// profiles is held at a time. `expected` is the number of instants the stream holds (for the
+/// summary's `instants`; a first pass over the file counts them). The observers' `start` sees a
+/// series of the first instant only. The records are the same as [`replay`]'s over the same
+/// instants; a stream that fails ends the replay with [`ReplayError::Source`] after the records
+/// before it were delivered.
+pub fn replay_stream<'a>(
+    mission: &Mission,
+    instants: &'a mut InstantStream<'a>,
+    expected: usize,
+    settings: &ReplaySettings,
+    observers: &mut [&mut dyn ReplayObserver],
+    stop: &AtomicBool,
+) -> Result<ReplaySummary, ReplayError> {
+    let first = match instants.next() {
+        Some(Ok(first)) => first,
+        Some(Err(error)) => return Err(ReplayError::Source { delivered: 0, error }),
+        None => return Err(ReplayError::Source { delivered: 0, error: "the wind stream has no profiles".into() }),
+    };
+    let head =
+        WindSeries::new(vec![first.clone()]).map_err(|e| ReplayError::Source { delivered: 0, error: e.into() })?;
+    for observer in observers.iter_mut() {
+        observer.start(&head).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
+    }
+    let source = Source::Stream { first: vec![first], rest: instants, expected };
+    let result = replay_records(mission, source, settings, observers, stop);
     let mut finished: Result<(), ReplayError> = Ok(());
     for observer in observers.iter_mut() {
         if let Err(error) = observer.finish(result.as_ref().ok()) {
@@ -325,18 +383,19 @@ pub fn replay(
 /// The driver loop: solves the instants batch by batch and delivers their records.
 fn replay_records(
     mission: &Mission,
-    series: &WindSeries,
+    mut source: Source<'_>,
     settings: &ReplaySettings,
     observers: &mut [&mut dyn ReplayObserver],
     stop: &AtomicBool,
 ) -> Result<ReplaySummary, ReplayError> {
-    let start = series.start();
-    let instants = series.instants();
-    if let Some(first) = instants.first() {
-        Environment::new(&first.profile, settings.density)?;
-    }
+    let (first, instants) = match &source {
+        Source::Series(series) => (&series[0], series.len()),
+        Source::Stream { first, expected, .. } => (&first[0], *expected),
+    };
+    let start = first.time;
+    Environment::new(&first.profile, settings.density)?;
     let mut summary = ReplaySummary {
-        instants: instants.len(),
+        instants,
         delivered: 0,
         failed: Vec::new(),
         max_tension_kgf: Range::empty(),
@@ -359,9 +418,33 @@ fn replay_records(
     let batch = settings.batch_size.max(1);
     let after_vent_window = (2 * rayon::current_num_threads()).clamp(1, batch);
     let mut vented = Vented::default();
-    for (batch_index, chunk) in instants.chunks(batch).enumerate() {
+    let mut buffer: Vec<WindInstant> = Vec::new();
+    for batch_index in 0.. {
         if stop.load(Ordering::SeqCst) {
             summary.interrupted = true;
+            break;
+        }
+        let chunk: &[WindInstant] = match &mut source {
+            Source::Series(series) => {
+                let from = (batch_index * batch).min(series.len());
+                &series[from..(from + batch).min(series.len())]
+            }
+            Source::Stream { first, rest, .. } => {
+                buffer.clear();
+                buffer.append(first);
+                while buffer.len() < batch {
+                    match rest.next() {
+                        Some(Ok(instant)) => buffer.push(instant),
+                        Some(Err(error)) => {
+                            return Err(ReplayError::Source { delivered: summary.delivered, error });
+                        }
+                        None => break,
+                    }
+                }
+                &buffer
+            }
+        };
+        if chunk.is_empty() {
             break;
         }
         let mut done = 0;

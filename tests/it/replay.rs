@@ -166,6 +166,44 @@ fn records_and_mcap_bytes_are_identical_across_thread_counts() {
 }
 
 #[test]
+fn a_streamed_series_replays_to_the_same_records_batch_by_batch() {
+    let (mission, _) = t1_mission();
+    let settings = ReplaySettings { batch_size: 16, ..ReplaySettings::default() };
+    let (summary, records, _) = run(&mission, &month(), &settings);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-synthetic.csv");
+    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let reader = stratotether::io::wind_csv::WindCsvReader::new(file, "month.csv").unwrap();
+    // Profiles read from the file so far: never more than one batch ahead of the records.
+    let read = std::cell::Cell::new(0usize);
+    let mut stream = reader.map(|i| i.map_err(|e| e.into())).inspect(|_| read.set(read.get() + 1));
+    struct Ahead<'a>(&'a std::cell::Cell<usize>, usize);
+    impl ReplayObserver for Ahead<'_> {
+        fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+            assert!(self.0.get() <= (record.index / 16 + 1) * 16, "read {} at record {}", self.0.get(), record.index);
+            self.1 += 1;
+            Ok(())
+        }
+    }
+    let mut keep = Keep(Vec::new());
+    let mut ahead = Ahead(&read, 0);
+    let streamed = {
+        let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut keep, &mut ahead];
+        stratotether::mission::replay::replay_stream(
+            &mission,
+            &mut stream,
+            124,
+            &settings,
+            &mut observers,
+            &AtomicBool::new(false),
+        )
+        .unwrap()
+    };
+    assert_eq!((read.get(), ahead.1), (124, 124));
+    assert_eq!(keep.0, records);
+    assert_eq!(streamed, summary);
+}
+
+#[test]
 fn profile_every_n_keeps_every_state_and_every_nth_profile_unchanged() {
     let (mission, _) = t1_mission();
     let series = month();
