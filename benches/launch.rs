@@ -6,7 +6,7 @@ use std::path::Path;
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::launch::liftoff::LiftoffSettings;
 use stratotether::launch::screen::{screen_launches, Thresholds};
-use stratotether::mission::replay::Mission;
+use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::DensitySource;
 use stratotether::scenario::load::Scenario;
 

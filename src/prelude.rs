@@ -31,11 +31,9 @@ pub use crate::io::envelope_csv::{read_envelope_path, EnvelopeFile};
 pub use crate::io::wind_file::read_wind_series;
 pub use crate::launch::liftoff::{lift_off, LiftoffSettings};
 pub use crate::launch::screen::{launch_windows, screen_launches, LaunchClass, Thresholds};
-pub use crate::mission::replay::{
-    replay, InstantRecord, Mission, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
-};
+pub use crate::mission::flight::Mission;
+pub use crate::mission::replay::{replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary};
 pub use crate::physics::balloon::Balloon;
-pub use crate::physics::envelope::{EnvelopeLevel, WindEnvelope};
 pub use crate::physics::environment::{DensitySource, Environment};
 pub use crate::physics::equilibrium::{
     solve_equilibrium, Failure, Solution, SolveOutcome, SolverSettings, TetherSystem,
@@ -43,4 +41,5 @@ pub use crate::physics::equilibrium::{
 pub use crate::physics::tether::Tether;
 pub use crate::physics::wind::WindProfile;
 pub use crate::scenario::load::Scenario;
+pub use crate::weather::envelope::{EnvelopeLevel, WindEnvelope};
 pub use crate::weather::series::WindSeries;

@@ -10,11 +10,11 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
 use stratotether::io::wind_file::read_wind_file;
-use stratotether::mission::replay::Mission;
-use stratotether::physics::envelope::EnvelopeLevel;
+use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::DensitySource;
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
+use stratotether::weather::envelope::EnvelopeLevel;
 use stratotether::weather::series::WindSeries;
 
 /// A scenario with its envelope loaded.

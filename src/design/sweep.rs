@@ -11,11 +11,11 @@
 
 use super::method::{design_system, max_safety_factor, DesignOutcome, DesignSpec};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
-use crate::physics::envelope::WindEnvelope;
 use crate::physics::environment::{DensitySource, Environment};
 use crate::physics::equilibrium::{solve_equilibrium, SolveOutcome, SolverSettings, TetherSystem};
 use crate::physics::tether::Tether;
 use crate::physics::wind::{wind_components_m_s, WindProfile};
+use crate::weather::envelope::WindEnvelope;
 use rayon::prelude::*;
 use serde::Serialize;
 use thiserror::Error;

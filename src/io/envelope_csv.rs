@@ -12,7 +12,7 @@
 //! `# quantile-scale: NAME = FACTOR` (the quantile curve NAME is the maximum curve times FACTOR).
 //! Then a header with exactly the three columns, then one row per altitude, increasing.
 
-use crate::physics::envelope::{EnvelopeError, QuantileScale, WindEnvelope};
+use crate::weather::envelope::{EnvelopeError, QuantileScale, WindEnvelope};
 use std::io::Read;
 use std::path::Path;
 use thiserror::Error;

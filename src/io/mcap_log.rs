@@ -16,12 +16,12 @@
 //! The writer must be finished ([`McapLog::finish`]) to be readable: the CLI does so on Ctrl-C.
 
 use super::mission_state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
+use crate::mission::events::EventThresholds;
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
 use crate::physics::wind::WindProfile;
-use crate::scenario::events::EventThresholds;
 use chrono::{DateTime, Utc};
 use foxglove::messages::{
     log, scene_entity_deletion, Color, CubePrimitive, FrameTransform, FrameTransforms, KeyValuePair, LinePrimitive,

@@ -5,10 +5,10 @@
 //! types by [`crate::io::mcap_log::viewer_schema`]) give every field a single type, as the
 //! Foxglove-family viewers require.
 
+use crate::mission::events::EventThresholds;
 use crate::mission::replay::InstantRecord;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::wind::{wind_direction_deg, WindProfile};
-use crate::scenario::events::EventThresholds;
 use chrono::SecondsFormat;
 use schemars::JsonSchema;
 use serde::Serialize;

@@ -33,7 +33,7 @@
 //! month it sinks by about a metre near 7 km, slack there); the test
 //! `middle_balloon_altitude_rises_with_the_top` checks that it is wherever it can vent.
 
-use crate::mission::replay::Mission;
+use crate::mission::flight::Mission;
 use crate::physics::balloon::Balloon;
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};

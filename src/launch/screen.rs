@@ -5,7 +5,7 @@
 //! in parallel (rayon); results keep the series' time order.
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
-use crate::mission::replay::Mission;
+use crate::mission::flight::Mission;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::weather::series::WindSeries;
 use chrono::{DateTime, Utc};

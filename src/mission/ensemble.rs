@@ -9,8 +9,9 @@
 //! The median of an even count is the mean of the two middle values. Assumption: the members
 //! share their valid times (ERA5 ensembles do); a member with other times is an error.
 
+use crate::mission::flight::Mission;
 use crate::mission::replay::{
-    replay, InstantRecord, Mission, ObserverError, ReplayError, ReplayObserver, ReplaySettings, ReplaySummary,
+    replay, InstantRecord, ObserverError, ReplayError, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::wind::WindProfile;

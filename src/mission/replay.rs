@@ -23,40 +23,18 @@
 //! instants that doubles back to the batch size while nothing vents (the replay's `solves`
 //! counts the work).
 
+use super::flight::Mission;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
-use crate::physics::equilibrium::{
-    solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings, TetherSystem,
-};
-use crate::physics::gas::{GasState, Superheat};
-use crate::physics::solar::{sun_position, GeoPosition};
+use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};
+use crate::physics::gas::GasState;
+use crate::physics::solar::sun_position;
 use crate::physics::wind::WindProfile;
 use crate::weather::series::WindSeries;
 use chrono::{DateTime, Utc};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
-
-/// The fixed system flown and how it is held.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mission {
-    /// The system, with the helium it starts with.
-    pub system: TetherSystem,
-    /// Altitude the winch holds the top balloon at, m.
-    pub target_altitude_m: f64,
-    /// Winch altitude, m.
-    pub ground_altitude_m: f64,
-    /// Top balloon helium leak, kg/day.
-    pub top_leak_kg_per_day: f64,
-    /// Middle balloon helium leak, kg/day.
-    pub middle_leak_kg_per_day: f64,
-    /// Top balloon gas superheat by day and night (default none).
-    pub top_superheat: Superheat,
-    /// Middle balloon gas superheat by day and night (default none).
-    pub middle_superheat: Superheat,
-    /// Where the sun is reckoned from (needed only with a superheat).
-    pub site: Option<GeoPosition>,
-}
 
 /// Settings of a replay.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,7 +2,6 @@
 
 pub mod atmosphere;
 pub mod balloon;
-pub mod envelope;
 pub mod environment;
 pub mod equilibrium;
 pub mod gas;

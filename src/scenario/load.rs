@@ -122,7 +122,7 @@ pub struct Scenario {
     /// θ(h_gnd) defining max K_SF, degrees.
     pub max_ksf_ground_angle_deg: f64,
     /// What the replay flags on `/events` (`[events]`).
-    pub events: super::events::EventThresholds,
+    pub events: crate::mission::events::EventThresholds,
 }
 
 struct Checker<'a> {
@@ -341,7 +341,7 @@ impl Scenario {
             });
         }
 
-        let events = super::events::EventThresholds::from_section(
+        let events = super::events::event_thresholds(
             file.events.as_ref(),
             flight.as_ref().and_then(|f| f.design_safety_factor),
             path,
@@ -381,9 +381,9 @@ impl Scenario {
 
     /// The flight system as a mission (with the site's winch altitude), or an error naming what
     /// the file lacks.
-    pub fn mission(&self) -> Result<crate::mission::replay::Mission, ScenarioError> {
+    pub fn mission(&self) -> Result<crate::mission::flight::Mission, ScenarioError> {
         let flight = self.require_flight()?;
-        Ok(crate::mission::replay::Mission {
+        Ok(crate::mission::flight::Mission {
             system: flight.system,
             target_altitude_m: flight.target_altitude_m,
             ground_altitude_m: self.site.ground_altitude_m,

@@ -13,8 +13,8 @@
 //! turns are refined to 250 m so that the shifted reversal is resolved.
 
 use super::series::{WindInstant, WindSeries};
-use crate::physics::envelope::WindEnvelope;
 use crate::physics::wind::{wind_components_m_s, WindProfile};
+use crate::weather::envelope::WindEnvelope;
 use chrono::{DateTime, TimeDelta, Utc};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -259,7 +259,7 @@ pub fn synthesize(envelope: &WindEnvelope, settings: &SynthSettings) -> Result<W
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::envelope::QuantileScale;
+    use crate::weather::envelope::QuantileScale;
     use chrono::TimeZone;
 
     fn envelope() -> WindEnvelope {

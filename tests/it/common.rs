@@ -2,9 +2,9 @@
 
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::read_envelope_path;
-use stratotether::physics::envelope::WindEnvelope;
 use stratotether::physics::equilibrium::{Solution, SolveOutcome};
 use stratotether::scenario::load::Scenario;
+use stratotether::weather::envelope::WindEnvelope;
 
 pub const G: f64 = 9.80665;
 

@@ -9,8 +9,9 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
+use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
-    replay, InstantRecord, Mission, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
+    replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::atmosphere::{paper_density_kg_m3, us1976_pressure_pa, us1976_temperature_k};
 use stratotether::physics::environment::Environment;

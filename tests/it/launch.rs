@@ -6,7 +6,7 @@ use crate::common::{envelope, scenario, G};
 use chrono::{TimeDelta, TimeZone, Utc};
 use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
 use stratotether::launch::screen::{launch_windows, screen_launches, LaunchClass, Thresholds};
-use stratotether::mission::replay::Mission;
+use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::{DensitySource, Environment};
 use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};

@@ -100,7 +100,7 @@ fn sinks_complete_their_files_in_the_finish_hook() {
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor: Some(3.1),
-        events: stratotether::scenario::events::EventThresholds::default(),
+        events: stratotether::mission::events::EventThresholds::default(),
     };
     let mut mcap_bytes = Vec::new();
     let mut csv_bytes = Vec::new();

@@ -13,8 +13,9 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
-    replay, InstantRecord, Mission, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
+    replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};
@@ -55,7 +56,7 @@ fn run(
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor: design,
-        events: stratotether::scenario::events::EventThresholds { ksf_warning: design, ..Default::default() },
+        events: stratotether::mission::events::EventThresholds { ksf_warning: design, ..Default::default() },
     };
     let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap();
     let mut keep = Keep(Vec::new());

@@ -5,7 +5,7 @@ use crate::cli::{json, scratch, stderr, stratotether};
 use crate::common::{envelope, scenario};
 use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, SweepPoint, WindDirection};
 use stratotether::design::table4::{table4, table4_points, Trend};
-use stratotether::physics::envelope::WindEnvelope;
+use stratotether::weather::envelope::WindEnvelope;
 
 fn t1_base(envelope: &WindEnvelope, direction: WindDirection) -> SweepBase<'_> {
     let s = scenario("t1");

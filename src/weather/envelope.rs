@@ -6,7 +6,7 @@
 //! the paper's site and the quantile curves as the maximum curve scaled by 0.508, 0.610 and
 //! 0.745. A level of the envelope is the maximum curve scaled by one factor.
 
-use super::wind::{WindProfile, WindProfileError};
+use crate::physics::wind::{WindProfile, WindProfileError};
 use std::fmt;
 use std::str::FromStr;
 use thiserror::Error;
