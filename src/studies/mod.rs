@@ -5,3 +5,4 @@
 //! plain serialisable structs; printing and file formats stay in the binary.
 
 pub mod compare;
+pub mod report;

@@ -247,3 +247,91 @@ fn sweep_and_table4_commands() {
         assert!(stderr(&out).contains(message), "{args:?}: {}", stderr(&out));
     }
 }
+
+/// The report's numbers read from the typed study, checked against independent computations: the
+/// same solve made directly, the replay's own summary, and the launch screen's classes.
+#[test]
+fn the_report_study_agrees_with_the_solve_the_replay_and_the_screen() {
+    use chrono::{TimeZone, Utc};
+    use stratotether::launch::screen::LaunchClass;
+    use stratotether::mission::replay::{replay, ReplaySettings};
+    use stratotether::physics::environment::Environment;
+    use stratotether::physics::equilibrium::solve_equilibrium;
+    use stratotether::studies::report::{report_study, MonthQuantity, ReportInput, REPORT_LEVELS};
+    use stratotether::weather::envelope::EnvelopeLevel;
+
+    let s = scenario("t1");
+    let envelope = envelope();
+    let mission = s.mission().unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-synthetic.csv");
+    let month = stratotether::io::wind_csv::read_wind_csv_path(&path).unwrap().0;
+    let from = Utc.with_ymd_and_hms(2019, 7, 10, 0, 0, 0).unwrap();
+    let series = month.between(Some(from), Some(from + chrono::TimeDelta::days(2))).unwrap();
+    let scale = |level: &str| envelope.scale_of(&level.parse::<EnvelopeLevel>().unwrap()).unwrap();
+    let design_ksf = s.flight.as_ref().unwrap().design_safety_factor.unwrap();
+    let input = ReportInput {
+        mission: &mission,
+        series: &series,
+        envelope: &envelope,
+        level_scales: REPORT_LEVELS.map(scale),
+        density: s.density,
+        solver: s.solver,
+        design: s.design,
+        design_safety_factor: design_ksf,
+        ascent_at: None,
+    };
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let study = report_study(&input, &|| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(calls.into_inner(), 4);
+
+    // The levels: the same numbers as a direct solve; θ(h_gnd) falls as the wind grows, and the
+    // middle balloon holds the tether steeper than the top balloon alone (Table 3).
+    let p90 = &study.levels[2];
+    let direct = solve_equilibrium(
+        &mission.system,
+        &Environment::new(&envelope.profile(scale("p90")), s.density).unwrap(),
+        mission.target_altitude_m,
+        mission.ground_altitude_m,
+        &s.solver,
+    )
+    .unwrap();
+    assert_eq!(p90.tandem, direct);
+    let theta: Vec<f64> = study.levels.iter().map(|l| l.tandem.solution().unwrap().ground_angle_deg()).collect();
+    assert!(theta.windows(2).all(|w| w[0] > w[1]), "{theta:?}");
+    for level in &study.levels {
+        if let Some(single) = level.single.solution() {
+            assert!(level.tandem.solution().unwrap().ground_angle_deg() > single.ground_angle_deg(), "{}", level.level);
+        }
+    }
+    assert_eq!(study.max_level().level, "max");
+
+    // The month: the study's ranges are the replay summary's own.
+    let settings = ReplaySettings { density: s.density, solver: s.solver, ..ReplaySettings::default() };
+    let summary = replay(&mission, &series, &settings, &mut [], &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    assert_eq!(study.records.len(), series.len());
+    assert_eq!(study.failed_instants(), summary.failed.len());
+    let ksf = study.month_range(MonthQuantity::SafetyFactor).unwrap();
+    assert_eq!((ksf.min, ksf.max), (summary.ksf.min, summary.ksf.max));
+    let theta_month = study.month_range(MonthQuantity::GroundAngleDeg).unwrap();
+    assert_eq!((theta_month.min, theta_month.max), (summary.theta_ground_deg.min, summary.theta_ground_deg.max));
+    let length = study.month_range(MonthQuantity::TetherLengthM).unwrap();
+    assert_eq!((length.min, length.max), (summary.tether_length_m.min, summary.tether_length_m.max));
+    assert_eq!(
+        study.month_series(MonthQuantity::SafetyFactor, series.start()).len(),
+        series.len() - summary.failed.len()
+    );
+
+    // The launch screen: every profile classed once, the allowable tension F_break / K_SF, and the
+    // ascent in detail the one with the lowest peak.
+    assert_eq!(study.allowable_tension_n, mission.system.tether.breaking_force_n / design_ksf);
+    let classes = [LaunchClass::Safe, LaunchClass::Marginal, LaunchClass::Dangerous];
+    assert_eq!(classes.map(|c| study.launch_count(c)).iter().sum::<usize>(), series.len());
+    let peak = |p: Option<f64>| p.unwrap_or(f64::INFINITY);
+    let lowest =
+        study.launches.iter().map(|l| peak(l.ascent.peak().map(|p| p.max_tension_n))).fold(f64::INFINITY, f64::min);
+    assert_eq!(peak(study.ascent.peak().map(|p| p.max_tension_n)), lowest);
+    assert!(study.design.is_some());
+}
