@@ -1,20 +1,20 @@
 //! `stratotether solve`: one equilibrium of a scenario's system under an envelope wind.
 
 use super::args::{Format, GlobalArgs, SolveArgs};
-use super::common::{scenario_plan, write_atomically, Loaded};
+use super::common::{scenario_plan, write_atomically, LevelWind, Loaded};
 use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use std::path::Path;
-use stratotether::design::method::{design_system, DesignOutcome};
 use stratotether::io::profile_csv::write_profile;
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{
     solve_equilibrium, Failure, FailureReason, Solution, SolveOutcome, SolverSettings, TetherSystem,
 };
+use stratotether::studies::solve::{flown_system, middle_off_tether, FlownSystemError};
 
 /// The JSON form of a failure.
 #[derive(Serialize)]
@@ -60,20 +60,22 @@ pub struct SolveJson {
     pub notices: Vec<String>,
 }
 
-/// The system a scenario flies: its flight section, or else its design at the envelope maximum.
+/// The system a scenario flies: its flight section, or else its design at the envelope maximum
+/// (`studies::solve::flown_system`), with the scenario's keys in the errors.
 pub fn flight_system(loaded: &Loaded) -> Result<(TetherSystem, f64)> {
     let scenario = &loaded.scenario;
-    if let Some(flight) = &scenario.flight {
-        return Ok((flight.system, flight.target_altitude_m));
-    }
-    let spec = scenario.require_design()?;
+    let flight = scenario.flight.as_ref().map(|f| (f.system, f.target_altitude_m));
     let max = loaded.envelope.envelope.max_profile();
-    let environment = Environment::new(max, scenario.density)?;
-    match design_system(spec, &environment, &scenario.solver)? {
-        DesignOutcome::Feasible(d) => Ok((d.system, spec.target_altitude_m)),
-        DesignOutcome::Infeasible(why) => {
+    match flown_system(flight, scenario.design.as_ref(), max, scenario.density, &scenario.solver) {
+        Ok(flown) => Ok(flown),
+        Err(FlownSystemError::Nothing) => Err(scenario
+            .require_design()
+            .err()
+            .map_or_else(|| anyhow::anyhow!("{}: no flight system", scenario.path.display()), anyhow::Error::from)),
+        Err(FlownSystemError::Infeasible(why)) => {
             bail!("{}: the [design] section has no feasible design: {why}", scenario.path.display())
         }
+        Err(other) => Err(other.into()),
     }
 }
 
@@ -102,21 +104,44 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
     if let (Some(path), SolveOutcome::Held(solution)) = (&args.profile_csv, &outcome) {
         write_profile_file(path, solution)?;
     }
+    let report = solve_json(&loaded, &wind, &system, top_m, settings.elastic_tether, &outcome);
+    match global.format {
+        Format::Json => print_json(&report)?,
+        Format::Table => print_solve(&loaded, &wind, &report, &outcome)?,
+    }
+    Ok(if outcome.solution().is_some() { Outcome::Done } else { Outcome::NoGo })
+}
 
+fn solve_json(
+    loaded: &Loaded,
+    wind: &LevelWind,
+    system: &TetherSystem,
+    top_m: f64,
+    elastic_tether: bool,
+    outcome: &SolveOutcome,
+) -> SolveJson {
     let solution = outcome.solution();
-    let failure = match &outcome {
+    let failure = match outcome {
         SolveOutcome::CannotHold(f) => Some(f),
         SolveOutcome::Held(_) => None,
     };
-    let report = SolveJson {
-        scenario: scenario.name.clone(),
+    let mut notices = loaded.envelope.notices.clone();
+    if let Some((l12, paid_out)) = solution.and_then(|s| middle_off_tether(system, s)) {
+        notices.push(format!(
+            "the middle balloon is not on the tether: L₁₂ = {} m is longer than the {} m paid out",
+            num(l12, 0),
+            num(paid_out, 0)
+        ));
+    }
+    SolveJson {
+        scenario: loaded.scenario.name.clone(),
         envelope_level: wind.level.to_string(),
         envelope_scale: wind.scale,
         top_altitude_m: top_m,
         status: if solution.is_some() { "ok" } else { "failed" },
         failure: failure.map(FailureJson::from),
         tether_length_m: solution.map(|s| s.tether_length_m),
-        elastic_tether: settings.elastic_tether,
+        elastic_tether,
         stretched_tether_length_m: solution.map(|s| s.stretched_tether_length_m),
         max_tension_kgf: solution.map(|s| s.max_tension_n / G),
         max_tension_n: solution.map(|s| s.max_tension_n),
@@ -127,44 +152,25 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         ground_tension_n: solution.map(|s| s.ground_tension_n.into()),
         top_offset_m: solution.map(|s| s.top_offset_m.into()),
         middle_offset_m: solution.and_then(|s| s.middle.map(|m| m.offset_m.into())),
-        notices: {
-            let mut notices = loaded.envelope.notices.clone();
-            if let (Some(m), Some(s)) = (&system.middle, solution) {
-                if s.middle.is_none() {
-                    notices.push(format!(
-                        "the middle balloon is not on the tether: L₁₂ = {} m is longer than the {} m paid out",
-                        num(m.tether_length_below_top_m, 0),
-                        num(s.tether_length_m, 0)
-                    ));
-                }
-            }
-            notices
-        },
-    };
-    match global.format {
-        Format::Json => print_json(&report)?,
-        Format::Table => {
-            outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-            outln!(
-                "wind: envelope {} (×{:.3} of the maximum) from {}",
-                wind.level,
-                wind.scale,
-                loaded.envelope_path.display()
-            );
-            for notice in &report.notices {
-                outln!("note: {notice}");
-            }
-            outln!();
-            match (solution, failure) {
-                (Some(s), _) => outln!("{}", solution_table(s)),
-                (None, Some(f)) => {
-                    outln!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
-                }
-                (None, None) => {}
-            }
+        notices,
+    }
+}
+
+fn print_solve(loaded: &Loaded, wind: &LevelWind, report: &SolveJson, outcome: &SolveOutcome) -> Result<()> {
+    let scenario = &loaded.scenario;
+    outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
+    outln!("wind: envelope {} (×{:.3} of the maximum) from {}", wind.level, wind.scale, loaded.envelope_path.display());
+    for notice in &report.notices {
+        outln!("note: {notice}");
+    }
+    outln!();
+    match outcome {
+        SolveOutcome::Held(s) => outln!("{}", solution_table(s)),
+        SolveOutcome::CannotHold(f) => {
+            outln!("{}", key_values(&[("status", "CANNOT HOLD".into()), ("reason", f.to_string())]))
         }
     }
-    Ok(if solution.is_some() { Outcome::Done } else { Outcome::NoGo })
+    Ok(())
 }
 
 /// The readable summary of a solution.

@@ -6,10 +6,12 @@ use super::output::outln;
 use super::output::{num, print_json, Table};
 use super::progress::bar;
 use super::Outcome;
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use serde::Serialize;
 use serde_json::Value;
-use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, SweepPoint, WindDirection};
+use stratotether::design::sweep::{
+    sweep, sweep_diameters, Stage, SweepBase, SweepError, SweepParameter, SweepPoint, WindDirection,
+};
 use stratotether::design::table4::{table4 as measure_table4, table4_points, EffectRow};
 
 fn parameter(name: &str) -> Result<SweepParameter> {
@@ -125,20 +127,17 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
     let base = base(&loaded, direction);
     let total = values.len() * diameters.len().max(1);
     let progress = bar(total as u64, "sweep", global.quiet);
-    let mut points = Vec::with_capacity(total);
-    if diameters.is_empty() {
-        points = sweep(&base, parameter, stage, &values, &|| progress.inc(1))?;
+    let points = if diameters.is_empty() {
+        sweep(&base, parameter, stage, &values, &|| progress.inc(1))?
     } else {
-        for d in &diameters {
-            let mut spec =
-                base.design.ok_or_else(|| anyhow!("{}: needs a [design] section", loaded.scenario.path.display()))?;
-            spec.tether =
-                stratotether::physics::tether::Tether::from_catalogue(*d, spec.tether.normal_drag_coefficient)
-                    .with_context(|| format!("--diameters {d}"))?;
-            let grid_base = SweepBase { design: Some(spec), ..base };
-            points.extend(sweep(&grid_base, parameter, stage, &values, &|| progress.inc(1))?);
-        }
-    }
+        sweep_diameters(&base, parameter, stage, &values, &diameters, &|| progress.inc(1)).map_err(|e| match e {
+            SweepError::NoDesign => anyhow!("{}: needs a [design] section", loaded.scenario.path.display()),
+            SweepError::Cable { diameter_mm, source } => {
+                anyhow::Error::new(source).context(format!("--diameters {diameter_mm}"))
+            }
+            other => other.into(),
+        })?
+    };
     progress.finish_and_clear();
 
     if let Some(path) = &args.csv {

@@ -13,7 +13,7 @@ use super::method::{design_system, max_safety_factor, DesignOutcome, DesignSpec}
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::environment::{DensitySource, Environment};
 use crate::physics::equilibrium::{solve_equilibrium, SolveOutcome, SolverSettings, TetherSystem};
-use crate::physics::tether::Tether;
+use crate::physics::tether::{Tether, UnknownCable};
 use crate::physics::wind::{wind_components_m_s, WindProfile};
 use crate::weather::envelope::WindEnvelope;
 use rayon::prelude::*;
@@ -153,6 +153,14 @@ pub enum SweepError {
         parameter: &'static str,
         /// The value.
         value: f64,
+    },
+    /// A tether diameter of a grid that is not in the DM20 catalogue.
+    #[error("no {diameter_mm} mm cable in the DM20 catalogue")]
+    Cable {
+        /// The diameter asked for, mm.
+        diameter_mm: f64,
+        /// The catalogue's answer.
+        source: UnknownCable,
     },
 }
 
@@ -419,4 +427,26 @@ pub fn sweep(
             point
         })
         .collect()
+}
+
+/// The grid of `sweep` over `values` at each tether diameter of `diameters_mm` (the Table 1
+/// catalogue's cables, the design's drag coefficient): Fig. 15's K_SF × diameter study, one
+/// diameter after the other.
+pub fn sweep_diameters(
+    base: &SweepBase<'_>,
+    parameter: SweepParameter,
+    stage: Stage,
+    values: &[f64],
+    diameters_mm: &[f64],
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepPoint>, SweepError> {
+    let spec = base.design.ok_or(SweepError::NoDesign)?;
+    let mut points = Vec::with_capacity(values.len() * diameters_mm.len());
+    for &diameter_mm in diameters_mm {
+        let tether = Tether::from_catalogue(diameter_mm, spec.tether.normal_drag_coefficient)
+            .map_err(|source| SweepError::Cable { diameter_mm, source })?;
+        let grid_base = SweepBase { design: Some(DesignSpec { tether, ..spec }), ..*base };
+        points.extend(sweep(&grid_base, parameter, stage, values, progress)?);
+    }
+    Ok(points)
 }

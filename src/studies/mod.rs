@@ -6,3 +6,4 @@
 
 pub mod compare;
 pub mod report;
+pub mod solve;
