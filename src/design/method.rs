@@ -161,16 +161,8 @@ impl DesignSpec {
     /// A balloon of design volume `volume_m3` filled just full at `altitude_m`, with the shape
     /// law's envelope mass.
     fn balloon(&self, environment: &Environment<'_>, volume_m3: f64, altitude_m: f64, payload_mass_kg: f64) -> Balloon {
-        Balloon {
-            volume_m3,
-            envelope_mass_kg: envelope_mass_kg(volume_m3),
-            payload_mass_kg,
-            helium_mass_kg: Balloon::fill_mass_kg(volume_m3, &environment.air(altitude_m), 0.0, 0.0),
-            drag_coefficient: self.drag_coefficient,
-            lift_coefficient: self.lift_coefficient,
-            gas_temperature_excess_k: 0.0,
-            gas: crate::physics::gas::GasModel::default(),
-        }
+        let (cbd, cbl) = (self.drag_coefficient, self.lift_coefficient);
+        Balloon::filled(volume_m3, envelope_mass_kg(volume_m3), payload_mass_kg, &environment.air(altitude_m), cbd, cbl)
     }
 
     /// The same specification at another K_SF.

@@ -88,6 +88,29 @@ pub struct BalloonLoad {
 }
 
 impl Balloon {
+    /// A balloon of design volume `volume_m3` with `envelope_mass_kg` and `payload_mass_kg`,
+    /// filled just full (no superpressure, the gas at ambient temperature) in `air_at_fill`, with
+    /// the default gas model; the scenario and the design method both build their balloons so.
+    pub fn filled(
+        volume_m3: f64,
+        envelope_mass_kg: f64,
+        payload_mass_kg: f64,
+        air_at_fill: &AirState,
+        drag_coefficient: f64,
+        lift_coefficient: f64,
+    ) -> Self {
+        Self {
+            volume_m3,
+            envelope_mass_kg,
+            payload_mass_kg,
+            helium_mass_kg: Self::fill_mass_kg(volume_m3, air_at_fill, 0.0, 0.0),
+            drag_coefficient,
+            lift_coefficient,
+            gas_temperature_excess_k: 0.0,
+            gas: GasModel::default(),
+        }
+    }
+
     /// Helium mass, kg, that fills a balloon of `volume_m3` just full in air `air_at_fill` with a
     /// superpressure `superpressure_pa` (0 by default) and the gas `gas_temperature_excess_k`
     /// warmer than the air.

@@ -5,7 +5,7 @@
 //! method (`[design]`), or both. Every number is checked here, and an error names the file, the
 //! key and the value; paths inside the file are relative to the file.
 
-use super::schema::{ScenarioFile, SiteSection, TetherSection, TopBalloonSection};
+use super::schema::{BalloonGasKeys, ScenarioFile, SiteSection, TetherSection, TopBalloonSection};
 use crate::design::method::DesignSpec;
 use crate::physics::atmosphere::{standard_air, STANDARD_GRAVITY_M_S2};
 use crate::physics::balloon::{envelope_mass_kg, Balloon};
@@ -222,13 +222,7 @@ impl Scenario {
                 let design_safety_factor =
                     mission.design_safety_factor.map(|k| c.positive("mission.design_safety_factor", k)).transpose()?;
                 let mut top_balloon = top_balloon(&c, top, target_m, ground_m, cbd, cbl)?;
-                let gas = GasKeys {
-                    kind: top.gas,
-                    max_superpressure_pa: top.max_superpressure_pa,
-                    superheat_day_k: top.superheat_day_k,
-                    superheat_night_k: top.superheat_night_k,
-                };
-                let (top_model, top_superheat) = gas_model(&c, "top_balloon", &gas, &file.site)?;
+                let (top_model, top_superheat) = gas_model(&c, "top_balloon", &top.gas_keys(), &file.site)?;
                 top_balloon.gas = top_model;
                 let (middle, middle_leak, middle_superheat) = match &file.middle_balloon {
                     Some(m) => {
@@ -252,35 +246,15 @@ impl Scenario {
                             ),
                             |v| v < longest_m,
                         )?;
-                        let leak = leak_rate(
-                            &c,
-                            "middle_balloon",
-                            volume,
-                            m.helium_leak_kg_per_day,
-                            m.helium_leak_l_per_m2_day,
-                            m.leak_helium_density_kg_m3,
-                        )?;
-                        let mut balloon = filled_balloon(volume, mass, 0.0, fill_m, cbd, cbl);
-                        let gas = GasKeys {
-                            kind: m.gas,
-                            max_superpressure_pa: m.max_superpressure_pa,
-                            superheat_day_k: m.superheat_day_k,
-                            superheat_night_k: m.superheat_night_k,
-                        };
-                        let (model, superheat) = gas_model(&c, "middle_balloon", &gas, &file.site)?;
+                        let leak = leak_rate(&c, "middle_balloon", volume, &m.gas_keys())?;
+                        let mut balloon = Balloon::filled(volume, mass, 0.0, &standard_air(fill_m), cbd, cbl);
+                        let (model, superheat) = gas_model(&c, "middle_balloon", &m.gas_keys(), &file.site)?;
                         balloon.gas = model;
                         (Some(MiddleBalloon { balloon, tether_length_below_top_m: l12 }), leak, superheat)
                     }
                     None => (None, 0.0, Superheat::default()),
                 };
-                let top_leak = leak_rate(
-                    &c,
-                    "top_balloon",
-                    top.volume_m3,
-                    top.helium_leak_kg_per_day,
-                    top.helium_leak_l_per_m2_day,
-                    top.leak_helium_density_kg_m3,
-                )?;
+                let top_leak = leak_rate(&c, "top_balloon", top.volume_m3, &top.gas_keys())?;
                 Some(Flight {
                     target_altitude_m: target_m,
                     design_safety_factor,
@@ -418,16 +392,9 @@ impl Scenario {
 
 /// The leak rate, kg/day, given directly or as L/(m²·day) through the envelope area at a stated
 /// helium density (docs/model.md §3).
-fn leak_rate(
-    c: &Checker<'_>,
-    section: &str,
-    volume_m3: f64,
-    kg_per_day: Option<f64>,
-    l_per_m2_day: Option<f64>,
-    helium_density_kg_m3: Option<f64>,
-) -> Result<f64, ScenarioError> {
+fn leak_rate(c: &Checker<'_>, section: &str, volume_m3: f64, keys: &BalloonGasKeys) -> Result<f64, ScenarioError> {
     let key = |name: &str| format!("{section}.{name}");
-    match (kg_per_day, l_per_m2_day, helium_density_kg_m3) {
+    match (keys.helium_leak_kg_per_day, keys.helium_leak_l_per_m2_day, keys.leak_helium_density_kg_m3) {
         (Some(rate), None, None) => c.non_negative(&key("helium_leak_kg_per_day"), rate),
         (None, None, None) => Ok(0.0),
         (None, Some(litres), Some(density)) => {
@@ -468,6 +435,8 @@ fn tether(c: &Checker<'_>, t: &TetherSection) -> Result<Tether, ScenarioError> {
     }
 }
 
+/// The top balloon, filled just full at its fill altitude in the standard atmosphere (as is the
+/// middle balloon; docs/model.md §10).
 fn top_balloon(
     c: &Checker<'_>,
     top: &TopBalloonSection,
@@ -486,15 +455,7 @@ fn top_balloon(
         Some(h) => c.above_ground("top_balloon.fill_altitude_m", h, ground_m)?,
         None => target_m,
     };
-    Ok(filled_balloon(volume, mass, payload, fill_m, cbd, cbl))
-}
-
-/// The gas keys of a balloon section.
-struct GasKeys {
-    kind: GasKind,
-    max_superpressure_pa: Option<f64>,
-    superheat_day_k: Option<f64>,
-    superheat_night_k: Option<f64>,
+    Ok(Balloon::filled(volume, mass, payload, &standard_air(fill_m), cbd, cbl))
 }
 
 /// The gas model and superheat of `[section]`: the rating only for superpressure, superheat
@@ -502,10 +463,10 @@ struct GasKeys {
 fn gas_model(
     c: &Checker<'_>,
     section: &str,
-    keys: &GasKeys,
+    keys: &BalloonGasKeys,
     site: &SiteSection,
 ) -> Result<(GasModel, Superheat), ScenarioError> {
-    let model = match (keys.kind, keys.max_superpressure_pa) {
+    let model = match (keys.gas, keys.max_superpressure_pa) {
         (GasKind::Superpressure, rating) => GasModel::Superpressure {
             max_superpressure_pa: match rating {
                 Some(r) => c.positive(&format!("{section}.max_superpressure_pa"), r)?,
@@ -552,27 +513,6 @@ fn shorten_lines(text: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n")
-}
-
-/// A balloon filled just full at `fill_altitude_m` in the standard atmosphere (docs/model.md §10).
-fn filled_balloon(
-    volume_m3: f64,
-    envelope_mass_kg: f64,
-    payload_mass_kg: f64,
-    fill_altitude_m: f64,
-    cbd: f64,
-    cbl: f64,
-) -> Balloon {
-    Balloon {
-        volume_m3,
-        envelope_mass_kg,
-        payload_mass_kg,
-        helium_mass_kg: Balloon::fill_mass_kg(volume_m3, &standard_air(fill_altitude_m), 0.0, 0.0),
-        drag_coefficient: cbd,
-        lift_coefficient: cbl,
-        gas_temperature_excess_k: 0.0,
-        gas: GasModel::default(),
-    }
 }
 
 #[cfg(test)]
@@ -649,6 +589,11 @@ fill_altitude_m = 20000.0
         let e = load(&T1.replace("payload_mass_kg", "payload_kg")).unwrap_err();
         assert!(e.to_string().contains("unknown field `payload_kg`"), "{e}");
         assert!(e.to_string().contains("line 14"), "{e}");
+        // A misspelt key among the leak and gas keys both balloon sections share is named too.
+        let e = load(&T1.replace("[middle_balloon]", "[middle_balloon]\nhelium_leak_kg_per_dy = 0.1")).unwrap_err();
+        assert!(e.to_string().contains("unknown field `helium_leak_kg_per_dy`"), "{e}");
+        let e = load(&T1.replace("[top_balloon]", "[top_balloon]\nsuperheat_dy_k = 1.0")).unwrap_err();
+        assert!(e.to_string().contains("unknown field `superheat_dy_k`"), "{e}");
         let e = load(&T1.replace("target_altitude_m = 30000.0", "target_altitude_m = 1000.0")).unwrap_err();
         assert!(
             e.to_string()

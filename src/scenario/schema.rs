@@ -153,77 +153,106 @@ pub struct MissionSection {
     pub design_safety_factor: Option<f64>,
 }
 
-/// `[top_balloon]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TopBalloonSection {
-    /// Design volume, m³.
-    pub volume_m3: f64,
-    /// Envelope mass with fittings, kg (default: the shape law 0.14356·D² + 5).
-    #[serde(default)]
-    pub envelope_mass_kg: Option<f64>,
-    /// Payload, kg.
-    pub payload_mass_kg: f64,
-    /// Altitude where the helium fills the balloon just full, m (default: the target altitude).
-    #[serde(default)]
-    pub fill_altitude_m: Option<f64>,
+/// The keys every balloon section shares: the helium leak (§5.3) and the gas model (issue #13).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalloonGasKeys {
     /// Helium leak, kg/day (default 0).
-    #[serde(default)]
     pub helium_leak_kg_per_day: Option<f64>,
     /// Helium leak through the envelope, L/(m²·day) (instead of kg/day).
-    #[serde(default)]
     pub helium_leak_l_per_m2_day: Option<f64>,
     /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
-    #[serde(default)]
     pub leak_helium_density_kg_m3: Option<f64>,
-    /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3, issue #13).
-    #[serde(default)]
+    /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3).
     pub gas: crate::physics::gas::GasKind,
     /// Rated overpressure of a superpressure envelope, Pa (default 180).
-    #[serde(default)]
     pub max_superpressure_pa: Option<f64>,
     /// Gas minus air temperature with the sun up, K (default 0).
-    #[serde(default)]
     pub superheat_day_k: Option<f64>,
     /// Gas minus air temperature with the sun down, K (default 0).
-    #[serde(default)]
     pub superheat_night_k: Option<f64>,
 }
 
-/// `[middle_balloon]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MiddleBalloonSection {
-    /// Design volume, m³.
-    pub volume_m3: f64,
-    /// Envelope mass with fittings, kg (default: the shape law).
-    #[serde(default)]
-    pub envelope_mass_kg: Option<f64>,
-    /// Tether length from the top balloon down to the middle balloon, L₁₂, m.
-    pub tether_length_below_top_m: f64,
-    /// Altitude where the helium fills the balloon just full, m.
-    pub fill_altitude_m: f64,
-    /// Helium leak, kg/day (default 0).
-    #[serde(default)]
-    pub helium_leak_kg_per_day: Option<f64>,
-    /// Helium leak through the envelope, L/(m²·day) (instead of kg/day).
-    #[serde(default)]
-    pub helium_leak_l_per_m2_day: Option<f64>,
-    /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
-    #[serde(default)]
-    pub leak_helium_density_kg_m3: Option<f64>,
-    /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3, issue #13).
-    #[serde(default)]
-    pub gas: crate::physics::gas::GasKind,
-    /// Rated overpressure of a superpressure envelope, Pa (default 180).
-    #[serde(default)]
-    pub max_superpressure_pa: Option<f64>,
-    /// Gas minus air temperature with the sun up, K (default 0).
-    #[serde(default)]
-    pub superheat_day_k: Option<f64>,
-    /// Gas minus air temperature with the sun down, K (default 0).
-    #[serde(default)]
-    pub superheat_night_k: Option<f64>,
+/// A balloon section: its own keys, then the [`BalloonGasKeys`] written out as keys of the same
+/// table. The shared keys are spliced in by this macro rather than a `#[serde(flatten)]` field
+/// because serde's `flatten` is not supported together with `deny_unknown_fields` (serde's
+/// attribute documentation): a misspelt key would no longer be rejected with its name.
+/// `gas_keys()` hands the shared keys to the loader as one value.
+macro_rules! balloon_section {
+    ($(#[$meta:meta])* $name:ident { $($(#[$field_meta:meta])* $field:ident: $ty:ty,)* }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $($(#[$field_meta])* pub $field: $ty,)*
+            /// Helium leak, kg/day (default 0).
+            #[serde(default)]
+            pub helium_leak_kg_per_day: Option<f64>,
+            /// Helium leak through the envelope, L/(m²·day) (instead of kg/day).
+            #[serde(default)]
+            pub helium_leak_l_per_m2_day: Option<f64>,
+            /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
+            #[serde(default)]
+            pub leak_helium_density_kg_m3: Option<f64>,
+            /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3, issue #13).
+            #[serde(default)]
+            pub gas: crate::physics::gas::GasKind,
+            /// Rated overpressure of a superpressure envelope, Pa (default 180).
+            #[serde(default)]
+            pub max_superpressure_pa: Option<f64>,
+            /// Gas minus air temperature with the sun up, K (default 0).
+            #[serde(default)]
+            pub superheat_day_k: Option<f64>,
+            /// Gas minus air temperature with the sun down, K (default 0).
+            #[serde(default)]
+            pub superheat_night_k: Option<f64>,
+        }
+
+        impl $name {
+            /// The leak and gas keys of the section.
+            pub fn gas_keys(&self) -> BalloonGasKeys {
+                BalloonGasKeys {
+                    helium_leak_kg_per_day: self.helium_leak_kg_per_day,
+                    helium_leak_l_per_m2_day: self.helium_leak_l_per_m2_day,
+                    leak_helium_density_kg_m3: self.leak_helium_density_kg_m3,
+                    gas: self.gas,
+                    max_superpressure_pa: self.max_superpressure_pa,
+                    superheat_day_k: self.superheat_day_k,
+                    superheat_night_k: self.superheat_night_k,
+                }
+            }
+        }
+    };
+}
+
+balloon_section! {
+    /// `[top_balloon]`.
+    TopBalloonSection {
+        /// Design volume, m³.
+        volume_m3: f64,
+        /// Envelope mass with fittings, kg (default: the shape law 0.14356·D² + 5).
+        #[serde(default)]
+        envelope_mass_kg: Option<f64>,
+        /// Payload, kg.
+        payload_mass_kg: f64,
+        /// Altitude where the helium fills the balloon just full, m (default: the target altitude).
+        #[serde(default)]
+        fill_altitude_m: Option<f64>,
+    }
+}
+
+balloon_section! {
+    /// `[middle_balloon]`.
+    MiddleBalloonSection {
+        /// Design volume, m³.
+        volume_m3: f64,
+        /// Envelope mass with fittings, kg (default: the shape law).
+        #[serde(default)]
+        envelope_mass_kg: Option<f64>,
+        /// Tether length from the top balloon down to the middle balloon, L₁₂, m.
+        tether_length_below_top_m: f64,
+        /// Altitude where the helium fills the balloon just full, m.
+        fill_altitude_m: f64,
+    }
 }
 
 /// `[design]`.
