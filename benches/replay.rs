@@ -28,12 +28,14 @@ fn bench_replay(c: &mut Criterion) {
     let flight = scenario.flight.clone().unwrap();
     let mission = scenario.mission().unwrap();
     let info = McapInfo {
-        scenario_name: scenario.name.clone(),
-        scenario_path: "scenarios/t1.toml".into(),
-        scenario_toml: String::new(),
-        wind_path: String::new(),
-        wind_sha256: String::new(),
-        notices: vec![],
+        provenance: stratotether::io::mcap_log::Provenance {
+            scenario_name: scenario.name.clone(),
+            scenario_path: "scenarios/t1.toml".into(),
+            scenario_toml: String::new(),
+            wind_path: String::new(),
+            wind_sha256: String::new(),
+            notices: vec![],
+        },
         system: flight.system,
         ground_altitude_m: scenario.site.ground_altitude_m,
         design_safety_factor: flight.design_safety_factor,

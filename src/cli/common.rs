@@ -9,6 +9,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
+use stratotether::io::mcap_log::Provenance;
 use stratotether::io::wind_file::read_wind_file;
 use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::DensitySource;
@@ -246,14 +247,14 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     })
 }
 
-/// Provenance for MCAP metadata.
-pub fn provenance(f: &FlightSeries) -> std::collections::BTreeMap<String, String> {
-    std::collections::BTreeMap::from([
-        ("scenario".into(), f.scenario.name.clone()),
-        ("scenario_path".into(), f.scenario.path.display().to_string()),
-        ("scenario_toml".into(), std::fs::read_to_string(&f.scenario.path).unwrap_or_default()),
-        ("wind_path".into(), f.wind_path.display().to_string()),
-        ("wind_sha256".into(), f.wind_sha256.clone()),
-        ("notices".into(), f.notices.join("; ")),
-    ])
+/// Where a flight command's numbers come from, for the MCAP metadata.
+pub fn provenance(f: &FlightSeries) -> Provenance {
+    Provenance {
+        scenario_name: f.scenario.name.clone(),
+        scenario_path: f.scenario.path.display().to_string(),
+        scenario_toml: std::fs::read_to_string(&f.scenario.path).unwrap_or_default(),
+        wind_path: f.wind_path.display().to_string(),
+        wind_sha256: f.wind_sha256.clone(),
+        notices: f.notices.clone(),
+    }
 }

@@ -1,7 +1,7 @@
 //! `stratotether replay`: a wind time series against a fixed system, logged to MCAP and CSV.
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::{flight_plan, load_flight_series, FlightSeries};
+use super::common::{flight_plan, load_flight_series, provenance, FlightSeries};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile, STOP};
@@ -113,6 +113,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     // are still finished.
     let stop = stop_gracefully();
     let loaded = load_flight_series(&args.flight)?;
+    let provenance = provenance(&loaded);
     let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
     let settings = ReplaySettings {
         leakage: !args.no_leak,
@@ -121,12 +122,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         ..ReplaySettings::default()
     };
     let info = McapInfo {
-        scenario_name: scenario.name.clone(),
-        scenario_path: args.flight.scenario.display().to_string(),
-        scenario_toml: std::fs::read_to_string(&args.flight.scenario).unwrap_or_default(),
-        wind_path: wind_path.display().to_string(),
-        wind_sha256: wind_sha256.clone(),
-        notices: notices.clone(),
+        provenance,
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor,

@@ -10,19 +10,18 @@
 //! panel can follow as the system rises.
 
 use super::mcap_log::{
-    encode, json_channel, open_writer, protobuf_channel, tether_scene, timestamp, to_json, unix_ns, write_message,
-    McapLogError, SITE_FRAME, WORLD_FRAME,
+    encode, frame, json_channel, open_writer, protobuf_channel, tether_scene, to_json, unix_ns, write_message,
+    McapLogError, Provenance, SITE_FRAME, WORLD_FRAME,
 };
 use crate::launch::liftoff::Ascent;
 use crate::launch::screen::LaunchClass;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
 use chrono::{DateTime, SecondsFormat, Utc};
-use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, SceneUpdate, Vector3};
+use foxglove::messages::{FrameTransforms, SceneUpdate};
 use mcap::Writer;
 use schemars::JsonSchema;
 use serde::Serialize;
-use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
 /// One step of one lift-off (`/launch/state`).
@@ -82,15 +81,15 @@ pub struct LaunchLog<W: Write + Seek> {
 }
 
 impl<W: Write + Seek> LaunchLog<W> {
-    /// Starts the file, with `metadata` (provenance) as its metadata record.
+    /// Starts the file, with `provenance` as its metadata record.
     pub fn new(
         writer: W,
-        metadata: BTreeMap<String, String>,
+        provenance: Provenance,
         system: TetherSystem,
         ground_altitude_m: f64,
         design_safety_factor: f64,
     ) -> Result<Self, McapLogError> {
-        let mut writer = open_writer(writer, metadata)?;
+        let mut writer = open_writer(writer, provenance.metadata())?;
         let scene = protobuf_channel::<SceneUpdate, W>(&mut writer, "/launch/scene")?;
         let state = json_channel::<LaunchStepMessage, W>(&mut writer, "/launch/state", "stratotether.LaunchStep")?;
         let ascent =
@@ -158,17 +157,10 @@ impl<W: Write + Seek> LaunchLog<W> {
             // The middle of the winch-to-top segment (the top's drift is known only when solved).
             let (east, north) = step.solution.as_ref().map_or((0.0, 0.0), |s| (s.top_offset_m.x, s.top_offset_m.y));
             let up = step.top_altitude_m - self.ground_altitude_m;
-            let frame = |parent: &str, child: &str, x: f64, y: f64, z: f64| FrameTransform {
-                timestamp: Some(timestamp(ns)),
-                parent_frame_id: parent.into(),
-                child_frame_id: child.into(),
-                translation: Some(Vector3 { x, y, z }),
-                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
-            };
             let tf = FrameTransforms {
                 transforms: vec![
-                    frame(WORLD_FRAME, SITE_FRAME, 0.0, 0.0, self.ground_altitude_m),
-                    frame(SITE_FRAME, ASCENT_VIEW_FRAME, 0.5 * east, 0.5 * north, 0.5 * up),
+                    frame(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, self.ground_altitude_m], ns),
+                    frame(SITE_FRAME, ASCENT_VIEW_FRAME, [0.5 * east, 0.5 * north, 0.5 * up], ns),
                 ],
             };
             write_message(&mut self.writer, self.tf, sequence, ns, &encode(&tf)?)?;

@@ -42,6 +42,18 @@ pub const SITE_FRAME: &str = "site";
 /// Its parent: ENU with z from mean sea level.
 pub const WORLD_FRAME: &str = "world";
 
+/// The `/tf` transform of `child` in `parent` at `ns`: a translation, m (ENU), no rotation.
+pub fn frame(parent: &str, child: &str, translation_m: [f64; 3], ns: u64) -> FrameTransform {
+    let [x, y, z] = translation_m;
+    FrameTransform {
+        timestamp: Some(timestamp(ns)),
+        parent_frame_id: parent.into(),
+        child_frame_id: child.into(),
+        translation: Some(Vector3 { x, y, z }),
+        rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+    }
+}
+
 /// An MCAP file that cannot be written.
 #[derive(Debug, Error)]
 pub enum McapLogError {
@@ -325,9 +337,9 @@ pub fn tether_scene(
     SceneUpdate { deletions, entities }
 }
 
-/// What the log records about where it came from, and what it flags.
-#[derive(Debug, Clone, PartialEq)]
-pub struct McapInfo {
+/// Where a log's numbers come from: the metadata record of every MCAP file (replay and launch).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Provenance {
     /// Scenario name.
     pub scenario_name: String,
     /// Scenario file.
@@ -340,18 +352,10 @@ pub struct McapInfo {
     pub wind_sha256: String,
     /// Notices shown to users (synthetic or reconstructed data).
     pub notices: Vec<String>,
-    /// The system (for balloon sizes and the tension colour scale).
-    pub system: TetherSystem,
-    /// Winch altitude, m (the site frame's origin).
-    pub ground_altitude_m: f64,
-    /// K_SF the system was designed for (the tension colour scale's allowable, a plot's reference).
-    pub design_safety_factor: Option<f64>,
-    /// What is logged on `/events` (the scenario's `[events]`).
-    pub events: EventThresholds,
 }
 
-impl McapInfo {
-    /// The provenance as MCAP metadata.
+impl Provenance {
+    /// The provenance as MCAP metadata ([`open_writer`] adds the program).
     pub fn metadata(&self) -> BTreeMap<String, String> {
         BTreeMap::from([
             ("scenario".into(), self.scenario_name.clone()),
@@ -362,6 +366,21 @@ impl McapInfo {
             ("notices".into(), self.notices.join("; ")),
         ])
     }
+}
+
+/// What the replay log records about where it came from, and what it flags.
+#[derive(Debug, Clone, PartialEq)]
+pub struct McapInfo {
+    /// Where the numbers come from (the metadata record).
+    pub provenance: Provenance,
+    /// The system (for balloon sizes and the tension colour scale).
+    pub system: TetherSystem,
+    /// Winch altitude, m (the site frame's origin).
+    pub ground_altitude_m: f64,
+    /// K_SF the system was designed for (the tension colour scale's allowable, a plot's reference).
+    pub design_safety_factor: Option<f64>,
+    /// What is logged on `/events` (the scenario's `[events]`).
+    pub events: EventThresholds,
 }
 
 struct Channels {
@@ -385,7 +404,7 @@ pub struct McapLog<W: Write + Seek> {
 impl<W: Write + Seek> McapLog<W> {
     /// Starts the file: header, metadata, schemas and channels.
     pub fn new(writer: W, info: McapInfo) -> Result<Self, McapLogError> {
-        let mut writer = open_writer(writer, info.metadata())?;
+        let mut writer = open_writer(writer, info.provenance.metadata())?;
         let channels = Channels {
             state: json_channel::<MissionStateMessage, W>(&mut writer, "/mission/state", "stratotether.MissionState")?,
             profile: json_channel::<TetherProfileMessage, W>(
@@ -419,13 +438,7 @@ impl<W: Write + Seek> McapLog<W> {
             tether_scene(record.solution(), &info.system, info.ground_altitude_m, info.design_safety_factor, ns, &text);
         self.write(self.channels.scene, sequence, ns, &encode(&scene)?)?;
         let tf = FrameTransforms {
-            transforms: vec![FrameTransform {
-                timestamp: Some(timestamp(ns)),
-                parent_frame_id: WORLD_FRAME.into(),
-                child_frame_id: SITE_FRAME.into(),
-                translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.info.ground_altitude_m }),
-                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
-            }],
+            transforms: vec![frame(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, self.info.ground_altitude_m], ns)],
         };
         self.write(self.channels.tf, sequence, ns, &encode(&tf)?)?;
         self.write(self.channels.profile, sequence, ns, &to_json(&TetherProfileMessage::new(record))?)?;

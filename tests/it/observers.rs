@@ -91,12 +91,14 @@ fn when_one_observer_fails_every_observer_is_finished_and_the_error_names_the_de
 fn sinks_complete_their_files_in_the_finish_hook() {
     let mission = mission();
     let info = McapInfo {
-        scenario_name: "T1".into(),
-        scenario_path: "scenarios/t1.toml".into(),
-        scenario_toml: String::new(),
-        wind_path: "month.csv".into(),
-        wind_sha256: "00".into(),
-        notices: vec![],
+        provenance: stratotether::io::mcap_log::Provenance {
+            scenario_name: "T1".into(),
+            scenario_path: "scenarios/t1.toml".into(),
+            scenario_toml: String::new(),
+            wind_path: "month.csv".into(),
+            wind_sha256: "00".into(),
+            notices: vec![],
+        },
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor: Some(3.1),

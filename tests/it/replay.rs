@@ -47,12 +47,14 @@ fn run(
 ) -> (ReplaySummary, Vec<InstantRecord>, Vec<u8>) {
     let (_, design) = t1_mission();
     let info = McapInfo {
-        scenario_name: "T1".into(),
-        scenario_path: "scenarios/t1.toml".into(),
-        scenario_toml: "name = \"T1\"".into(),
-        wind_path: "month.csv".into(),
-        wind_sha256: "00".into(),
-        notices: vec![],
+        provenance: stratotether::io::mcap_log::Provenance {
+            scenario_name: "T1".into(),
+            scenario_path: "scenarios/t1.toml".into(),
+            scenario_toml: "name = \"T1\"".into(),
+            wind_path: "month.csv".into(),
+            wind_sha256: "00".into(),
+            notices: vec![],
+        },
         system: mission.system,
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor: design,
