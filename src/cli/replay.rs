@@ -15,6 +15,7 @@ use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::io::utc::utc_text;
+use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
     replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
@@ -104,10 +105,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output("--csv", csv);
     }
     plan.check()?;
-    if let Some(theta) = args.theta_warning_deg {
-        if !(theta.is_finite() && (0.0..=90.0).contains(&theta)) {
-            bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
-        }
+    if let Some(theta) = args.theta_warning_deg.filter(|t| !(t.is_finite() && (0.0..=90.0).contains(t))) {
+        bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
     }
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
@@ -115,34 +114,17 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let loaded = load_flight_series(&args.flight)?;
     let provenance = provenance(&loaded);
     let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
-    let settings = ReplaySettings {
-        leakage: !args.no_leak,
-        density: scenario.density,
-        solver: scenario.solver,
-        ..ReplaySettings::default()
-    };
-    let info = McapInfo {
-        provenance,
-        system: mission.system,
-        ground_altitude_m: mission.ground_altitude_m,
-        design_safety_factor,
-        events: {
-            let mut events = scenario.events;
-            if let Some(theta) = args.theta_warning_deg {
-                events.theta_warning_deg = theta;
-            }
-            events
-        },
-    };
+    let (density, solver) = (scenario.density, scenario.solver);
+    let settings = ReplaySettings { leakage: !args.no_leak, density, solver, ..ReplaySettings::default() };
+    let mut events = scenario.events;
+    if let Some(theta) = args.theta_warning_deg {
+        events.theta_warning_deg = theta;
+    }
+    let (system, ground_altitude_m) = (mission.system, mission.ground_altitude_m);
+    let info = McapInfo { provenance, system, ground_altitude_m, design_safety_factor, events };
     let (mcap_file, file) = AtomicFile::create(&output)?;
     let mut mcap = McapLog::new(BufWriter::new(file), info).with_context(|| format!("{}", output.display()))?;
-    let (csv_file, mut csv) = match &args.csv {
-        Some(path) => {
-            let (atomic, file) = AtomicFile::create(path)?;
-            (Some(atomic), Some(ReplayCsv::new(BufWriter::new(file))))
-        }
-        None => (None, None),
-    };
+    let (csv_file, mut csv) = open_csv(args.csv.as_deref())?.unzip();
     let mut pause = PauseForTest::from_env();
     let mut collect = Collect(Vec::new());
     let mut progress = ProgressObserver(bar(series.len() as u64, "replay", global.quiet));
@@ -173,15 +155,47 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     }
     mcap_file.commit_buffered(writer)?;
     let held = summary.delivered - summary.failed.len();
+    let sources = Sources { scenario: &scenario.name, wind_path: &wind_path, wind_sha256, notices };
+    let outputs = Outputs { mcap: &output, mcap_messages: messages, csv: args.csv.as_deref() };
+    let report = summary_json(&summary, &mission, sources, outputs);
+    match global.format {
+        Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
+        Format::Table => print_summary(&report, &series_span(&summary, &series))?,
+    }
+    Ok(if summary.interrupted {
+        Outcome::Interrupted
+    } else if held == 0 {
+        Outcome::NoGo
+    } else {
+        Outcome::Done
+    })
+}
 
-    let report = SummaryJson {
-        scenario: scenario.name.clone(),
-        wind: wind_path.display().to_string(),
-        wind_sha256,
-        notices,
+/// Where the replay's numbers came from, for its summary.
+struct Sources<'a> {
+    scenario: &'a str,
+    wind_path: &'a Path,
+    wind_sha256: String,
+    notices: Vec<String>,
+}
+
+/// The files the replay wrote, for its summary.
+struct Outputs<'a> {
+    mcap: &'a Path,
+    mcap_messages: u64,
+    csv: Option<&'a Path>,
+}
+
+/// The summary's JSON form (and what the table prints): the replay's summary in display units.
+fn summary_json(summary: &ReplaySummary, mission: &Mission, sources: Sources<'_>, outputs: Outputs<'_>) -> SummaryJson {
+    SummaryJson {
+        scenario: sources.scenario.to_string(),
+        wind: sources.wind_path.display().to_string(),
+        wind_sha256: sources.wind_sha256,
+        notices: sources.notices,
         instants: summary.instants,
         delivered: summary.delivered,
-        held,
+        held: summary.delivered - summary.failed.len(),
         interrupted: summary.interrupted,
         failed: summary.failed.len(),
         failed_instants: summary
@@ -217,21 +231,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
             .map(|(t, balloon, dp)| OverRatingJson { time: t.to_rfc3339(), balloon, superpressure_pa: *dp })
             .collect(),
         solves: summary.solves,
-        mcap: output.display().to_string(),
-        mcap_messages: messages,
-        csv: args.csv.as_ref().map(|p| p.display().to_string()),
-    };
-    match global.format {
-        Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
-        Format::Table => print_summary(&report, &series_span(&summary, &series))?,
+        mcap: outputs.mcap.display().to_string(),
+        mcap_messages: outputs.mcap_messages,
+        csv: outputs.csv.map(|p| p.display().to_string()),
     }
-    Ok(if summary.interrupted {
-        Outcome::Interrupted
-    } else if held == 0 {
-        Outcome::NoGo
-    } else {
-        Outcome::Done
-    })
 }
 
 fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::WindSeries) -> String {
@@ -264,6 +267,16 @@ fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {
     row("middle overpressure, Pa", r.middle_superpressure_pa, 1);
     outln!("{}", t.render());
     outln!();
+    outln!("{}", key_values(&summary_pairs(r)));
+    if r.held == 0 && !r.interrupted {
+        outln!();
+        outln!("NO-GO: the system held its altitude at none of the {} solved instants", num(r.delivered as f64, 0));
+    }
+    Ok(())
+}
+
+/// The key-value lines under the summary's table.
+fn summary_pairs(r: &SummaryJson) -> Vec<(&'static str, String)> {
     let failed = if r.failed == 0 {
         "none".to_string()
     } else {
@@ -271,66 +284,65 @@ fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {
             r.failed_instants.iter().take(5).map(|f| format!("{} ({})", f.time, f.message)).collect();
         format!("{}: {}{}", r.failed, first.join("; "), if r.failed > 5 { "; …" } else { "" })
     };
-    outln!(
-        "{}",
-        key_values(&[
-            (
-                "instants held",
-                if r.delivered == r.instants {
-                    format!("{} of {}", num(r.held as f64, 0), num(r.instants as f64, 0))
-                } else {
-                    format!(
-                        "{} of {} ({} of {} solved)",
-                        num(r.held as f64, 0),
-                        num(r.delivered as f64, 0),
-                        num(r.delivered as f64, 0),
-                        num(r.instants as f64, 0)
-                    )
-                }
-            ),
-            ("failed instants", failed),
-            ("fastest winch", r.max_payout_rate_m_per_h.map_or("—".into(), |v| format!("{} m/h", num(v, 0)))),
-            (
-                "helium lost",
-                format!("top {} kg, middle {} kg", num(r.top_helium_lost_kg, 2), num(r.middle_helium_lost_kg, 2))
-            ),
-            ("gas model", format!("top {}, middle {}", r.top_gas, r.middle_gas.unwrap_or("—"))),
-            (
-                "helium vented",
-                format!("top {} kg, middle {} kg", num(r.top_helium_vented_kg, 3), num(r.middle_helium_vented_kg, 3))
-            ),
-            (
-                "over the overpressure rating",
-                if r.over_rating_instants.is_empty() {
-                    "none".to_string()
-                } else {
-                    format!(
-                        "{} instants (burst risk), first {} ({} balloon)",
-                        r.over_rating_instants.len(),
-                        r.over_rating_instants[0].time,
-                        r.over_rating_instants[0].balloon
-                    )
-                }
-            ),
-            ("equilibrium solves", format!("{} for {} instants", r.solves, r.delivered)),
-            (
-                "top net lift at target",
+    vec![
+        (
+            "instants held",
+            if r.delivered == r.instants {
+                format!("{} of {}", num(r.held as f64, 0), num(r.instants as f64, 0))
+            } else {
                 format!(
-                    "{} → {} kgf ({} kgf)",
-                    num(r.top_net_lift_first_kgf, 1),
-                    num(r.top_net_lift_last_kgf, 1),
-                    num(r.top_net_lift_last_kgf - r.top_net_lift_first_kgf, 1)
+                    "{} of {} ({} of {} solved)",
+                    num(r.held as f64, 0),
+                    num(r.delivered as f64, 0),
+                    num(r.delivered as f64, 0),
+                    num(r.instants as f64, 0)
                 )
+            },
+        ),
+        ("failed instants", failed),
+        ("fastest winch", r.max_payout_rate_m_per_h.map_or("—".into(), |v| format!("{} m/h", num(v, 0)))),
+        (
+            "helium lost",
+            format!("top {} kg, middle {} kg", num(r.top_helium_lost_kg, 2), num(r.middle_helium_lost_kg, 2)),
+        ),
+        ("gas model", format!("top {}, middle {}", r.top_gas, r.middle_gas.unwrap_or("—"))),
+        (
+            "helium vented",
+            format!("top {} kg, middle {} kg", num(r.top_helium_vented_kg, 3), num(r.middle_helium_vented_kg, 3)),
+        ),
+        (
+            "over the overpressure rating",
+            if r.over_rating_instants.is_empty() {
+                "none".to_string()
+            } else {
+                format!(
+                    "{} instants (burst risk), first {} ({} balloon)",
+                    r.over_rating_instants.len(),
+                    r.over_rating_instants[0].time,
+                    r.over_rating_instants[0].balloon
+                )
+            },
+        ),
+        ("equilibrium solves", format!("{} for {} instants", r.solves, r.delivered)),
+        (
+            "top net lift at target",
+            format!(
+                "{} → {} kgf ({} kgf)",
+                num(r.top_net_lift_first_kgf, 1),
+                num(r.top_net_lift_last_kgf, 1),
+                num(r.top_net_lift_last_kgf - r.top_net_lift_first_kgf, 1)
             ),
-            ("MCAP for Foxglove", format!("{} ({} messages)", r.mcap, r.mcap_messages)),
-            ("CSV", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
-        ])
-    );
-    if r.held == 0 && !r.interrupted {
-        outln!();
-        outln!("NO-GO: the system held its altitude at none of the {} solved instants", num(r.delivered as f64, 0));
-    }
-    Ok(())
+        ),
+        ("MCAP for Foxglove", format!("{} ({} messages)", r.mcap, r.mcap_messages)),
+        ("CSV", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
+    ]
+}
+
+/// The `--csv` file, created as a hidden temporary, and its writer.
+fn open_csv(path: Option<&Path>) -> Result<Option<(AtomicFile, ReplayCsv<BufWriter<std::fs::File>>)>> {
+    let Some(path) = path else { return Ok(None) };
+    let (atomic, file) = AtomicFile::create(path)?;
+    Ok(Some((atomic, ReplayCsv::new(BufWriter::new(file)))))
 }
 
 fn atomic_path(path: &Option<PathBuf>) -> String {

@@ -195,87 +195,93 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     };
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => {
-            outln!("{}", report.file);
-            for n in &report.notices {
-                outln!("note: {n}");
-            }
-            let [lo, hi] = report.spacing_s;
-            let spacing = if report.instants == 1 {
-                "a single profile".to_string()
-            } else if lo == hi {
-                format!("every {}", span_text(lo))
-            } else {
-                format!("every {} to {}", span_text(lo), span_text(hi))
-            };
-            let profiles = if report.instants == 1 {
-                format!("1, {} ({spacing})", report.first)
-            } else {
-                format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)
-            };
-            let mut rows = Vec::new();
-            if let Some(g) = &report.grid_file {
-                let levels = match (g.levels_hpa.first(), g.levels_hpa.last()) {
-                    (Some(a), Some(b)) => format!("{} ({a} … {b} hPa)", g.levels_hpa.len()),
-                    _ => "none".into(),
-                };
-                let members = match (g.members.len(), g.member) {
-                    (0, _) => "none".to_string(),
-                    (n, Some(m)) => format!(
-                        "{n} ({}), reading member {m}",
-                        g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", ")
-                    ),
-                    (n, None) => format!("{n}"),
-                };
-                rows.extend([
-                    ("format", g.format.clone()),
-                    ("layout", g.layout.clone()),
-                    ("variables", g.variables.join(", ")),
-                    ("levels", levels),
-                    ("members", members),
-                    (
-                        "grid",
-                        format!(
-                            "latitude {} … {} ({}), longitude {} … {} ({})",
-                            g.latitudes_deg.0,
-                            g.latitudes_deg.1,
-                            g.latitudes_deg.2,
-                            g.longitudes_deg.0,
-                            g.longitudes_deg.1,
-                            g.longitudes_deg.2
-                        ),
-                    ),
-                    ("site cell", g.cell.clone()),
-                ]);
-            }
-            rows.extend([
-                ("profiles", profiles),
-                ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
-                ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
-            ]);
-            let rows: Vec<(&str, String)> = rows;
-            outln!("{}", key_values(&rows));
-            outln!();
-            let mut t =
-                Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
-            for a in &report.altitudes {
-                t.row(vec![
-                    num(a.altitude_m, 0),
-                    num(a.p50_m_s, 1),
-                    num(a.p70_m_s, 1),
-                    num(a.p80_m_s, 1),
-                    num(a.p90_m_s, 1),
-                    num(a.max_m_s, 1),
-                    num(a.mean_direction_deg, 0),
-                ]);
-            }
-            outln!("{}", t.render());
-            for w in &report.warnings {
-                outln!("warning: {w}");
-            }
-        }
+        Format::Table => print_info(&report)?,
     }
     Ok(Outcome::Done)
+}
+
+fn print_info(report: &InfoJson) -> Result<()> {
+    outln!("{}", report.file);
+    for n in &report.notices {
+        outln!("note: {n}");
+    }
+    let [lo, hi] = report.spacing_s;
+    let spacing = if report.instants == 1 {
+        "a single profile".to_string()
+    } else if lo == hi {
+        format!("every {}", span_text(lo))
+    } else {
+        format!("every {} to {}", span_text(lo), span_text(hi))
+    };
+    let profiles = if report.instants == 1 {
+        format!("1, {} ({spacing})", report.first)
+    } else {
+        format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)
+    };
+    let mut rows = Vec::new();
+    if let Some(g) = &report.grid_file {
+        rows.extend(grid_rows(g));
+    }
+    rows.extend([
+        ("profiles", profiles),
+        ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
+        ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
+    ]);
+    let rows: Vec<(&str, String)> = rows;
+    outln!("{}", key_values(&rows));
+    outln!();
+    let mut t = Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
+    for a in &report.altitudes {
+        t.row(vec![
+            num(a.altitude_m, 0),
+            num(a.p50_m_s, 1),
+            num(a.p70_m_s, 1),
+            num(a.p80_m_s, 1),
+            num(a.p90_m_s, 1),
+            num(a.max_m_s, 1),
+            num(a.mean_direction_deg, 0),
+        ]);
+    }
+    outln!("{}", t.render());
+    for w in &report.warnings {
+        outln!("warning: {w}");
+    }
+    Ok(())
+}
+
+/// The rows of what a NetCDF or GRIB file holds.
+fn grid_rows(g: &WindFileInfo) -> Vec<(&'static str, String)> {
+    let levels = match (g.levels_hpa.first(), g.levels_hpa.last()) {
+        (Some(a), Some(b)) => format!("{} ({a} … {b} hPa)", g.levels_hpa.len()),
+        _ => "none".into(),
+    };
+    let members = match (g.members.len(), g.member) {
+        (0, _) => "none".to_string(),
+        (n, Some(m)) => {
+            format!("{n} ({}), reading member {m}", g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", "))
+        }
+        (n, None) => format!("{n}"),
+    };
+    vec![
+        ("format", g.format.clone()),
+        ("layout", g.layout.clone()),
+        ("variables", g.variables.join(", ")),
+        ("levels", levels),
+        ("members", members),
+        (
+            "grid",
+            format!(
+                "latitude {} … {} ({}), longitude {} … {} ({})",
+                g.latitudes_deg.0,
+                g.latitudes_deg.1,
+                g.latitudes_deg.2,
+                g.longitudes_deg.0,
+                g.longitudes_deg.1,
+                g.longitudes_deg.2
+            ),
+        ),
+        ("site cell", g.cell.clone()),
+    ]
 }
 
 fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
