@@ -198,7 +198,7 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
                  the profile at {} has none",
                 scenario_path.display(),
                 wind_path.display(),
-                stratotether::io::utc::utc_text(bare.time)
+                stratotether::weather::time::utc_text(bare.time)
             );
         }
     }

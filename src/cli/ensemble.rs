@@ -10,7 +10,6 @@ use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
-use stratotether::io::utc::utc_text;
 use stratotether::io::wind_file::ensemble_members;
 use stratotether::launch::liftoff::LiftoffSettings;
 use stratotether::launch::screen::screen_launches;
@@ -18,6 +17,7 @@ use stratotether::mission::ensemble::{launch_fractions, replay_ensemble, Instant
 use stratotether::mission::replay::ReplaySettings;
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
+use stratotether::weather::time::utc_text;
 
 #[derive(Serialize)]
 struct MemberJson {

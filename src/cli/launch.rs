@@ -12,11 +12,11 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::io::BufWriter;
 use stratotether::io::mcap_launch::LaunchLog;
-use stratotether::io::utc::utc_text;
 use stratotether::launch::liftoff::{lift_off, AscentStep, LiftoffSettings};
 use stratotether::launch::screen::{launch_windows, screen_launches, LaunchWindow, ScreenedLaunch, Thresholds};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
+use stratotether::weather::time::utc_text;
 
 /// One instant of the screen (JSON and CSV).
 #[derive(Serialize)]

@@ -14,12 +14,12 @@ use std::path::{Path, PathBuf};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
-use stratotether::io::utc::utc_text;
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
     replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
+use stratotether::weather::time::utc_text;
 
 /// Keeps every state for `--format json`.
 struct Collect(Vec<MissionState>);

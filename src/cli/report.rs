@@ -14,7 +14,6 @@ use chrono::{DateTime, Utc};
 use nalgebra::Vector3;
 use std::io::Write;
 use stratotether::design::method::{Design, DesignOutcome};
-use stratotether::io::utc::utc_text;
 use stratotether::launch::screen::LaunchClass;
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::balloon::{diameter_m, height_m};
@@ -24,6 +23,7 @@ use stratotether::report::html::{Cell, Figure, Report, Section, Table};
 use stratotether::studies::report::{
     report_study, MonthQuantity, ReportError, ReportInput, ReportStudy, MARGINAL_FACTOR, REPORT_LEVELS,
 };
+use stratotether::weather::time::utc_text;
 
 /// A row of the design table: id suffix, label, decimals, and the value of a system.
 type DesignRow = (&'static str, &'static str, usize, fn(&TetherSystem) -> Option<f64>);

@@ -128,14 +128,14 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
     let total = values.len() * diameters.len().max(1);
     let progress = bar(total as u64, "sweep", global.quiet);
     let points = if diameters.is_empty() {
-        sweep(&base, parameter, stage, &values, &|| progress.inc(1))?
+        sweep(&base, parameter, stage, &values, &|| progress.inc(1)).map_err(sweep_error)?
     } else {
         sweep_diameters(&base, parameter, stage, &values, &diameters, &|| progress.inc(1)).map_err(|e| match e {
             SweepError::NoDesign => anyhow!("{}: needs a [design] section", loaded.scenario.path.display()),
             SweepError::Cable { diameter_mm, source } => {
                 anyhow::Error::new(source).context(format!("--diameters {diameter_mm}"))
             }
-            other => other.into(),
+            other => sweep_error(other),
         })?
     };
     progress.finish_and_clear();
@@ -157,6 +157,15 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
         Format::Table => print_points(&report, parameter, stage)?,
     }
     Ok(Outcome::Done)
+}
+
+/// A sweep's error with the scenario sections it needs named.
+fn sweep_error(error: SweepError) -> anyhow::Error {
+    match error {
+        SweepError::NoFlightSystem => anyhow!("the flight stage needs a flight system ([mission] and [top_balloon])"),
+        SweepError::NoDesign => anyhow!("the design stage needs a [design] section"),
+        other => other.into(),
+    }
 }
 
 /// The scalar fields of the points (profiles are JSON only), the swept value first.

@@ -11,13 +11,13 @@ use chrono::Datelike;
 use serde::Serialize;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::era5::{Era5Site, WindFileInfo};
-use stratotether::io::utc::utc_text;
 use stratotether::io::wind_csv::write_wind_csv;
 use stratotether::io::wind_file::{is_gridded, read_wind_file};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
 use stratotether::weather::synth::{synthesize, SynthSettings};
+use stratotether::weather::time::utc_text;
 
 /// The most profiles `wind synth` writes (a 6-hourly series of 137 years).
 const MAX_SYNTH_COUNT: usize = 200_000;

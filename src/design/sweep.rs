@@ -141,10 +141,10 @@ pub enum SweepError {
         stage: &'static str,
     },
     /// The flight stage needs a fixed system.
-    #[error("the flight stage needs a flight system ([mission] and [top_balloon])")]
+    #[error("the flight stage needs a fixed flight system")]
     NoFlightSystem,
     /// The design stage needs design inputs.
-    #[error("the design stage needs a [design] section")]
+    #[error("the design stage needs design inputs")]
     NoDesign,
     /// A value that is not a number the parameter can take.
     #[error("{parameter} = {value} is not a valid value")]

@@ -8,6 +8,5 @@ pub mod mcap_log;
 pub mod mission_state;
 pub mod profile_csv;
 pub mod replay_csv;
-pub mod utc;
 pub mod wind_csv;
 pub mod wind_file;

@@ -12,9 +12,9 @@
 //! strictly increase. `#` lines are comments. The writer emits u and v with Rust's shortest
 //! round-trip float formatting, so write → read is exact.
 
-use super::utc::utc_text;
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
+use crate::weather::time::utc_text;
 use chrono::{DateTime, SecondsFormat, Utc};
 use std::io::{Read, Write};
 use std::path::Path;
@@ -323,7 +323,7 @@ mod tests {
     fn times_to_the_minute_read_as_the_program_writes_them() {
         let text = "time,altitude_m,u_m_s,v_m_s\n2019-07-01T06:00Z,0,1,1\n2019-07-01T06:00Z,10,1,1\n";
         let (series, _) = read_wind_csv(text.as_bytes(), "w.csv").unwrap();
-        assert_eq!(crate::io::utc::utc_text(series.start()), "2019-07-01T06:00Z");
+        assert_eq!(utc_text(series.start()), "2019-07-01T06:00Z");
     }
 
     #[test]

@@ -106,7 +106,7 @@ impl WindSeries {
             .cloned()
             .collect();
         if instants.is_empty() {
-            let show = |t: Option<DateTime<Utc>>| t.map_or("…".to_string(), crate::io::utc::utc_text);
+            let show = |t: Option<DateTime<Utc>>| t.map_or("…".to_string(), crate::weather::time::utc_text);
             return Err(SeriesError::EmptyRange { from: show(from), to: show(to) });
         }
         Ok(Self { instants })
