@@ -153,27 +153,8 @@ pub struct MissionSection {
     pub design_safety_factor: Option<f64>,
 }
 
-/// The keys every balloon section shares: the helium leak (§5.3) and the gas model (issue #13).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BalloonGasKeys {
-    /// Helium leak, kg/day (default 0).
-    pub helium_leak_kg_per_day: Option<f64>,
-    /// Helium leak through the envelope, L/(m²·day) (instead of kg/day).
-    pub helium_leak_l_per_m2_day: Option<f64>,
-    /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
-    pub leak_helium_density_kg_m3: Option<f64>,
-    /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3).
-    pub gas: crate::physics::gas::GasKind,
-    /// Rated overpressure of a superpressure envelope, Pa (default 180).
-    pub max_superpressure_pa: Option<f64>,
-    /// Gas minus air temperature with the sun up, K (default 0).
-    pub superheat_day_k: Option<f64>,
-    /// Gas minus air temperature with the sun down, K (default 0).
-    pub superheat_night_k: Option<f64>,
-}
-
-/// A balloon section: its own keys, then the [`BalloonGasKeys`] written out as keys of the same
-/// table. The shared keys are spliced in by this macro rather than a `#[serde(flatten)]` field
+/// A balloon section: its own keys, then the keys every balloon section shares (the helium leak,
+/// §5.3, and the gas model, issue #13) written out as keys of the same table. The shared keys are spliced in by this macro rather than a `#[serde(flatten)]` field
 /// because serde's `flatten` is not supported together with `deny_unknown_fields` (serde's
 /// attribute documentation): a misspelt key would no longer be rejected with its name.
 /// `gas_keys()` hands the shared keys to the loader as one value.
@@ -222,6 +203,13 @@ macro_rules! balloon_section {
             }
         }
     };
+}
+
+balloon_section! {
+    /// The keys every balloon section shares, as one value for the loader (never read as a table
+    /// of its own).
+    #[derive(Copy, PartialEq)]
+    BalloonGasKeys {}
 }
 
 balloon_section! {
