@@ -1,4 +1,6 @@
-//! Missions over time: the long-duration replay of a fixed system over a wind series.
+//! Missions over time: the fixed system flown (`flight::Mission`), the operator's event
+//! thresholds (`events`), the long-duration replay of the system over a wind series, and the
+//! replay of every member of an ensemble.
 
 pub mod ensemble;
 pub mod events;
