@@ -1,7 +1,7 @@
 //! The flat, unit-suffixed view of one replay instant and of its profiles, shared by the MCAP
-//! JSON channels, the CSV log and `--format json`. An absent value (a failed instant has no
+//! JSON channels, the CSV log and the command line's JSON output. An absent value (a failed instant has no
 //! tension, the first instant no winch rate) is never NaN: it is an empty CSV cell, `null` in
-//! `--format json`, and left out of the MCAP JSON messages, whose JSON Schemas (derived from these
+//! the JSON output, and left out of the MCAP JSON messages, whose JSON Schemas (derived from these
 //! types by [`crate::io::mcap_log::viewer_schema`]) give every field a single type, as the
 //! Foxglove-family viewers require.
 

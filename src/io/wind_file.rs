@@ -2,7 +2,8 @@
 //! name): the long CSV format, ERA5 NetCDF-3 (`CDF\x01`, `CDF\x02`, `CDF\x05`), NetCDF-4/HDF5
 //! (`\x89HDF`), or GRIB editions 1 and 2 (`GRIB`), read at the site. A zip archive (`PK`, what the
 //! CDS returns for some requests) is refused with the name of the member that looks like data.
-//! This is the one entry point of `replay --wind`, `[wind] series`, `wind info` and `wind convert`.
+//! This is the one entry point of every wind-series file the program reads: a scenario's series,
+//! an override of it, and the files inspected or converted.
 
 use super::era5::{read_era5_path_with, Era5Error, Era5Options, Era5Site, WindFileInfo};
 use super::grib::{read_grib_path, GribError};

@@ -39,7 +39,7 @@ use thiserror::Error;
 /// Settings of a replay.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReplaySettings {
-    /// Apply the helium leak (default true; `--no-leak` switches it off).
+    /// Apply the helium leak (default true; false flies the helium the system starts with).
     pub leakage: bool,
     /// Density source (default: the standard atmosphere).
     pub density: DensitySource,

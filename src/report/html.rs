@@ -47,7 +47,7 @@ pub struct Table {
 /// A figure: an SVG drawing and its caption.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
-    /// Element id (also the file name with `--svg-dir`).
+    /// Element id (also the file name when the figures are written out one by one).
     pub id: String,
     /// Caption.
     pub caption: String,
