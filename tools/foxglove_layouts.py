@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Builds the four Foxglove layouts from one panel list, so that both formats show the same thing.
+"""Builds the six Foxglove layouts from one panel list each, so that both formats show the same thing.
 
   tools/foxglove-layout.json              replay, classic format (Lichtblick, Foxglove Studio 1.x)
   tools/foxglove-launch-layout.json       launch, classic format
+  tools/foxglove-ensemble-layout.json     replay --members all, classic format
   tools/foxglove-layout.current.json      replay, current Foxglove (layout schema 0.62)
   tools/foxglove-launch-layout.current.json  launch, current Foxglove
+  tools/foxglove-ensemble-layout.current.json  replay --members all, current Foxglove
 
 The current-format files are built with the official `foxglove-sdk` package's `foxglove.layouts`
 types (so that format is what the SDK accepts); the classic files are plain JSON. The outputs are
@@ -12,7 +14,7 @@ committed: CI never runs this script (tests/it/layouts.rs checks the committed f
 logs). Regenerate, or check that the committed files are up to date:
 
   python3 -m venv /tmp/fg-venv && /tmp/fg-venv/bin/pip install foxglove-sdk==0.30.3
-  /tmp/fg-venv/bin/python tools/foxglove_layouts.py          # writes the four files
+  /tmp/fg-venv/bin/python tools/foxglove_layouts.py          # writes the six files
   /tmp/fg-venv/bin/python tools/foxglove_layouts.py --check  # exit 1 if any differs
 """
 
@@ -130,6 +132,33 @@ LAUNCH_PANELS = {
 LAUNCH_TREE = ("row", [
     (60, "scene"),
     (40, ("column", [(2, "ascent"), (1, "tension"), (1, "altitude"), (1.2, "state")])),
+])
+
+E = "/ensemble/spread"
+BAND = "#9aa5b1"
+
+
+def band(quantity, unit):
+    """min and max as thin grey lines about the median: the members' band at every instant."""
+    return [
+        series(f"{E}.{quantity}.median", f"median ({unit})"),
+        series(f"{E}.{quantity}.min", f"min ({unit})", BAND, True),
+        series(f"{E}.{quantity}.max", f"max ({unit})", BAND, True),
+    ]
+
+
+ENSEMBLE_PANELS = {
+    "tension": time_plot("max tension over the members", band("max_tension_kgf", "kgf"), "kgf"),
+    "ksf": time_plot("K_SF over the members", band("ksf", "-"), "K_SF (-)"),
+    "theta": time_plot("θ(h_gnd) over the members", band("theta_ground_deg", "°"), "degrees"),
+    "middle": time_plot("middle balloon altitude over the members", band("middle_altitude_m", "m"), "m"),
+    "held": time_plot("members holding the target altitude",
+                      [series(f"{E}.held", "held"), series(f"{E}.members", "members", REF, True)], "members"),
+    "state": dict(kind="raw", title="spread now", topic=E),
+}
+ENSEMBLE_TREE = ("row", [
+    (60, ("column", [(1, "tension"), (1, "ksf"), (1, "theta"), (1, "middle")])),
+    (40, ("column", [(1, "held"), (2, "state")])),
 ])
 
 
@@ -274,6 +303,8 @@ def main():
         "foxglove-launch-layout.json": classic(LAUNCH_PANELS, LAUNCH_TREE),
         "foxglove-layout.current.json": current(REPLAY_PANELS, REPLAY_TREE),
         "foxglove-launch-layout.current.json": current(LAUNCH_PANELS, LAUNCH_TREE),
+        "foxglove-ensemble-layout.json": classic(ENSEMBLE_PANELS, ENSEMBLE_TREE),
+        "foxglove-ensemble-layout.current.json": current(ENSEMBLE_PANELS, ENSEMBLE_TREE),
     }
     check = "--check" in sys.argv[1:]
     stale = []

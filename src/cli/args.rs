@@ -224,8 +224,9 @@ pub struct ReplayArgs {
     #[arg(long, value_name = "DEG")]
     pub theta_warning_deg: Option<f64>,
     /// `all`: replay every ensemble member and report the per-instant spread (min/median/max) as
-    /// a table, JSON or `--csv`; it writes no MCAP, so `-o` is refused with it.
-    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "output"])]
+    /// a table, JSON or `--csv`, and log it to an MCAP file (`-o`, default
+    /// SCENARIO-ensemble.mcap; Foxglove layout tools/foxglove-ensemble-layout.json).
+    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member"])]
     pub members: Option<String>,
 }
 

@@ -1,15 +1,19 @@
 //! `replay --members all`: every ensemble member replayed, the per-instant spread reported
-//! (table, `--format json`, `--csv`); the work is [`stratotether::mission::ensemble`].
+//! (table, `--format json`, `--csv`, and an MCAP log for Foxglove); the work is
+//! [`stratotether::mission::ensemble`], the log [`stratotether::io::mcap_ensemble`].
 
 use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::{flight_plan, load_flight_series, write_atomically, FlightSeries};
 use super::output::{num, outln, print_json, Table};
-use super::outputs::stop_gracefully;
+use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
-use std::io::Write;
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use stratotether::io::mcap_ensemble::write_ensemble_mcap;
+use stratotether::io::mcap_log::McapInfo;
 use stratotether::io::utc::utc_text;
 use stratotether::io::wind_file::ensemble_members;
 use stratotether::launch::liftoff::LiftoffSettings;
@@ -41,6 +45,8 @@ struct ReportJson {
     notices: Vec<String>,
     ensemble: EnsembleJson,
     csv: Option<String>,
+    mcap: String,
+    mcap_messages: u64,
 }
 
 /// Each member's wind series.
@@ -70,8 +76,35 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
     Ok((wind_path, first.expect("at least one member"), per_member))
 }
 
+/// `<scenario stem>-ensemble.mcap` in the current folder.
+fn default_output(scenario: &Path) -> PathBuf {
+    let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from(format!("{stem}-ensemble.mcap"))
+}
+
+/// The ensemble log's provenance: the replay log's metadata and the members.
+fn mcap_metadata(scenario_path: &Path, loaded: &FlightSeries, members: &[i64]) -> BTreeMap<String, String> {
+    let mut metadata = McapInfo {
+        scenario_name: loaded.scenario.name.clone(),
+        scenario_path: scenario_path.display().to_string(),
+        scenario_toml: std::fs::read_to_string(scenario_path).unwrap_or_default(),
+        wind_path: loaded.wind_path.display().to_string(),
+        wind_sha256: loaded.wind_sha256.clone(),
+        notices: loaded.notices.clone(),
+        system: loaded.mission.system,
+        ground_altitude_m: loaded.mission.ground_altitude_m,
+        design_safety_factor: loaded.design_safety_factor,
+        events: loaded.scenario.events,
+    }
+    .metadata();
+    metadata.insert("members".into(), members.iter().map(i64::to_string).collect::<Vec<_>>().join(","));
+    metadata
+}
+
 pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
     let mut plan = flight_plan(&args.flight)?;
+    plan.output("-o", &output);
     if let Some(csv) = &args.csv {
         plan.output("--csv", csv);
     }
@@ -88,6 +121,11 @@ pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome>
     if let Some(path) = &args.csv {
         write_atomically(path, |w| write_csv(w, &ensemble.spread))?;
     }
+    let (mcap_file, file) = AtomicFile::create(&output)?;
+    let metadata = mcap_metadata(&args.flight.scenario, &loaded, &ensemble.members);
+    let (writer, mcap_messages) = write_ensemble_mcap(BufWriter::new(file), metadata, &ensemble)
+        .with_context(|| format!("{}: cannot write the MCAP file", output.display()))?;
+    mcap_file.commit_buffered(writer)?;
     let held_any = ensemble.spread.iter().any(|s| s.held > 0);
     let report = ReportJson {
         scenario: loaded.scenario.name.clone(),
@@ -105,6 +143,8 @@ pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome>
             spread: ensemble.spread,
         },
         csv: args.csv.as_ref().map(|p| p.display().to_string()),
+        mcap: output.display().to_string(),
+        mcap_messages,
     };
     match global.format {
         Format::Json => print_json(&report)?,
@@ -158,6 +198,7 @@ fn print_table(r: &ReportJson) -> Result<()> {
     for m in &e.per_member {
         outln!("member {}: held {} of {} instants", m.member, m.held, m.delivered);
     }
+    outln!("MCAP for Foxglove: {} ({} messages; layout tools/foxglove-ensemble-layout.json)", r.mcap, r.mcap_messages);
     outln!("CSV: {}", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into()));
     Ok(())
 }

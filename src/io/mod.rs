@@ -3,6 +3,7 @@
 pub mod envelope_csv;
 pub mod era5;
 pub mod grib;
+pub mod mcap_ensemble;
 pub mod mcap_launch;
 pub mod mcap_log;
 pub mod mission_state;

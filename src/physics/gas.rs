@@ -1,24 +1,25 @@
 //! The helium inside a balloon: zero-pressure or superpressure, its volume, overpressure and
 //! what it must vent (docs/model.md §2–3, revised §3; issue #13).
 //!
-//! The gas is ideal, in the form of docs/model.md §2: the helium density at ambient pressure and gas
-//! temperature T_gas is ρ_he = (M_he/M_air)·ρ_air·T_air/T_gas, which is p_air/(R_he·T_gas) when the
-//! air obeys p = ρ·R_d·T (R_he = R_d·M_air/M_he = 2077.2 J/(kg·K)). The helium that fills the design
-//! volume at ambient pressure is the *capacity* m_cap = ρ_he·V_design.
+//! The helium density at ambient pressure and gas temperature T_gas is docs/model.md §2's law,
+//! ρ_he = (M_he/M_air)·ρ_air·T_air/T_gas (p_air/(R_he·T_gas) when the air obeys p = ρ·R_d·T,
+//! R_he = R_d·M_air/M_he = 2077.2 J/(kg·K)). The helium that fills the design volume at ambient
+//! pressure is the *capacity* m_cap = ρ_he·V_design.
 //! - **Superpressure** (the default): a balloon holding m_he < m_cap is slack, at zero
 //!   overpressure, V = m_he/ρ_he; once m_he ≥ m_cap it is full, V = V_design, and the gas is
-//!   compressed to Δp = p_air·(m_he/m_cap − 1) — the §2 law solved for Δp, equal to
-//!   m_he·R_he·T_gas/V_design − p_air for ideal-gas air. The forces are those of the model as the
-//!   paper computed them (B = (ρ_air·V − m_he)·g, Eq. 1), so docs/model.md §10 stands under it. Δp is
-//!   compared with the envelope's rating `max_superpressure_pa`.
+//!   compressed to the ideal-gas overpressure Δp = m_he·R_he·T_gas/V_design − p_air (§3), never
+//!   below zero. The forces are those of the model as the paper computed them
+//!   (B = (ρ_air·V − m_he)·g, Eq. 1), so docs/model.md §10 stands under it. Δp is compared with the
+//!   envelope's rating `max_superpressure_pa`.
 //! - **Zero-pressure**: the envelope is open to the air through its ducts; the helium beyond m_cap
 //!   leaves, irreversibly, so the balloon holds min(m_he, m_cap) and never any overpressure.
 //!
-//! Assumption: with the paper's fitted density (the standard atmosphere of §2), ρ_air differs from
-//! p/(R_d·T) by 0.09 % at 20 km and 1.2 % at 30 km; the law above keeps the fill "just full at the
-//! design altitude" at Δp = 0 exactly, so Δp differs from m_he·R_he·T_gas/V − p_air(US-1976) by that
-//! departure (≈5 Pa at 20 km, ≈14 Pa at 30 km). With `density = "profile"` (ρ = p/(R_d·T)) the two
-//! are identical.
+//! Assumption: the volume and capacity follow the paper's fitted density (so that §10 stands),
+//! the overpressure the ideal-gas law with the pressure of the atmosphere in use. The fitted
+//! density departs from p/(R_d·T) by 0.09 % at 20 km and 1.2 % at 30 km, so a balloon filled just
+//! full at its design altitude is, by the ideal-gas law, ≈5 Pa (20 km) or ≈14 Pa (30 km) short of
+//! pressurising: Δp stays 0 until the gas makes up that difference. With `density = "profile"`
+//! (ρ = p/(R_d·T)) the two laws are one.
 
 use super::atmosphere::{AirState, DRY_AIR_GAS_CONSTANT_J_KG_K, HELIUM_TO_AIR_MOLAR_MASS_RATIO};
 use serde::Deserialize;
@@ -134,6 +135,13 @@ pub fn ambient_helium_density_kg_m3(air: &AirState, gas_temperature_k: f64) -> f
     HELIUM_TO_AIR_MOLAR_MASS_RATIO * air.density_kg_m3 * air.temperature_k / gas_temperature_k
 }
 
+/// Overpressure of `helium_mass_kg` at `gas_temperature_k` sealed in `volume_m3`, Pa, by the ideal-gas
+/// law (docs/model.md §3): Δp = m_he·R_he·T_gas/V − p_air, and 0 where that is negative (an envelope
+/// cannot hold its gas below the air's pressure).
+pub fn ideal_gas_overpressure_pa(helium_mass_kg: f64, gas_temperature_k: f64, volume_m3: f64, air: &AirState) -> f64 {
+    (helium_mass_kg * HELIUM_GAS_CONSTANT_J_KG_K * gas_temperature_k / volume_m3 - air.pressure_pa).max(0.0)
+}
+
 /// The gas state of `helium_mass_kg` in an envelope of design volume `volume_m3` holding it as
 /// `model`, in air `air`, the gas `gas_temperature_excess_k` warmer than the air.
 pub fn gas_state(
@@ -151,7 +159,8 @@ pub fn gas_state(
     let (helium_held_kg, excess_kg, superpressure_pa, margin) = match model {
         GasModel::ZeroPressure => (helium_mass_kg.min(capacity_kg), (helium_mass_kg - capacity_kg).max(0.0), 0.0, None),
         GasModel::Superpressure { max_superpressure_pa } => {
-            let dp = if full { air.pressure_pa * (helium_mass_kg / capacity_kg - 1.0) } else { 0.0 };
+            let dp =
+                if full { ideal_gas_overpressure_pa(helium_mass_kg, gas_temperature_k, volume_m3, air) } else { 0.0 };
             (helium_mass_kg, 0.0, dp, Some(max_superpressure_pa - dp))
         }
     };
@@ -245,10 +254,28 @@ mod tests {
 
     #[test]
     fn just_full_at_the_fill_altitude_is_zero_overpressure() {
+        // Filled just full at 30 km in the paper's air, the ideal-gas law puts the gas 14 Pa short
+        // of the air's pressure: full, but not yet pressurised.
         let air = standard_air(30_000.0);
         let m = gas_state(GasModel::ZeroPressure, 452_062.0, 0.0, &air, 0.0).capacity_kg;
         let s = gas_state(GasModel::default(), 452_062.0, m, &air, 0.0);
         assert_eq!(s.fill_fraction, 1.0);
-        assert!(s.superpressure_pa.abs() < 1e-9);
+        assert_eq!(s.superpressure_pa, 0.0);
+        let short_pa = air.pressure_pa - m * HELIUM_GAS_CONSTANT_J_KG_K * air.temperature_k / 452_062.0;
+        assert!((10.0..20.0).contains(&short_pa), "{short_pa}");
+    }
+
+    #[test]
+    fn overpressure_in_the_paper_air_is_the_ideal_gas_law() {
+        // Filled at 30 km, warmed 15 K by the sun: Δp = m·R_he·T_gas/V − p with the US-1976 pressure,
+        // written out with CODATA's R_he (2.4e-5 from ours: 0.03 Pa on the 1,270 Pa of gas).
+        let air = standard_air(30_000.0);
+        let v = 452_062.0;
+        let m = gas_state(GasModel::ZeroPressure, v, 0.0, &air, 0.0).capacity_kg;
+        let s = gas_state(GasModel::default(), v, m, &air, 15.0);
+        let by_hand = m * (8.314_462_618 / 0.004_002_602) * (us1976_temperature_k(30_000.0) + 15.0) / v
+            - us1976_pressure_pa(30_000.0);
+        assert!((s.superpressure_pa - by_hand).abs() < 0.05, "{} vs {by_hand}", s.superpressure_pa);
+        assert!((55.0..75.0).contains(&s.superpressure_pa), "{}", s.superpressure_pa);
     }
 }

@@ -124,7 +124,23 @@ pub fn least_occupied_corner(
     labels: usize,
     longest_label_chars: usize,
 ) -> SeriesLabelPosition {
-    let height = ((labels as f64 * 24.0 + 20.0) / 330.0).min(1.0);
+    least_occupied(points, x, y, labels, longest_label_chars).0
+}
+
+/// The fraction of the plot area's height that a legend of `labels` entries takes.
+fn legend_height_fraction(labels: usize) -> f64 {
+    ((labels as f64 * 24.0 + 20.0) / 330.0).min(1.0)
+}
+
+/// [`least_occupied_corner`] with the number of data cells under the legend there.
+fn least_occupied(
+    points: &[(f64, f64)],
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    labels: usize,
+    longest_label_chars: usize,
+) -> (SeriesLabelPosition, usize) {
+    let height = legend_height_fraction(labels);
     let width = ((longest_label_chars as f64 * 9.0 + 50.0) / 620.0).min(1.0);
     let (xs, ys) = (x.end - x.start, y.end - y.start);
     let corners = [
@@ -156,7 +172,23 @@ pub fn least_occupied_corner(
             best = (n, position);
         }
     }
-    best.1
+    (best.1, best.0)
+}
+
+/// The top of the y axis that keeps the legend off the data: `y.end` when a corner of the plot
+/// is free of `points`, else raised so that a legend-high band above the data stays empty.
+fn top_with_room_for_legend(
+    points: &[(f64, f64)],
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    labels: usize,
+    longest_label_chars: usize,
+) -> f64 {
+    if least_occupied(points, x, y.clone(), labels, longest_label_chars).1 == 0 {
+        return y.end;
+    }
+    // At most 60 % of the height for the band: a long legend beside thin data is the lesser harm.
+    y.start + (y.end - y.start) / (1.0 - legend_height_fraction(labels).min(0.6))
 }
 
 /// The points of line `points` with each segment sampled every 1/100 of the axes' spans, so
@@ -233,6 +265,14 @@ fn draw_lines(
     let all = || series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1) = padded(all().map(|p| p.0));
     let (mut y0, mut y1) = padded(all().map(|p| p.1));
+    let labels: Vec<&Series> = series.iter().filter(|s| !s.label.is_empty()).collect();
+    let longest = labels.iter().map(|s| s.label.chars().count()).max().unwrap_or(0);
+    let data = |x: std::ops::Range<f64>, y: std::ops::Range<f64>| -> Vec<(f64, f64)> {
+        series.iter().flat_map(|s| sampled(&s.points, &x, &y)).collect()
+    };
+    if !labels.is_empty() {
+        y1 = top_with_room_for_legend(&data(x0..x1, y0..y1), x0..x1, y0..y1, labels.len(), longest);
+    }
     if equal_aspect {
         // Plot area ≈ 620 × 330 px: widen the narrower span.
         let (sx, sy) = ((x1 - x0) / 620.0, (y1 - y0) / 330.0);
@@ -245,20 +285,15 @@ fn draw_lines(
         }
     }
     let mut chart = axes(root, title, x_label, y_label, x0..x1, y0..y1)?;
-    let mut labelled = false;
     for s in series.iter().filter(|s| s.color.is_none()).chain(series.iter().filter(|s| s.color.is_some())) {
         let style = ShapeStyle::from(colour(s.color)).stroke_width(s.width);
         let drawn = chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?;
         if !s.label.is_empty() {
-            labelled = true;
             drawn.label(s.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
         }
     }
-    if labelled {
-        let data: Vec<(f64, f64)> = series.iter().flat_map(|s| sampled(&s.points, &(x0..x1), &(y0..y1))).collect();
-        let labels: Vec<&Series> = series.iter().filter(|s| !s.label.is_empty()).collect();
-        let longest = labels.iter().map(|s| s.label.chars().count()).max().unwrap_or(0);
-        legend(&mut chart, least_occupied_corner(&data, x0..x1, y0..y1, labels.len(), longest))?;
+    if !labels.is_empty() {
+        legend(&mut chart, least_occupied_corner(&data(x0..x1, y0..y1), x0..x1, y0..y1, labels.len(), longest))?;
     }
     Ok(())
 }
@@ -298,7 +333,20 @@ fn draw_bars(
     root.fill(&WHITE)?;
     let (x0, x1) = padded(bars.iter().flat_map(|b| [b.x - width, b.x + width]));
     let top = bars.iter().map(|b| b.y).chain(thresholds.iter().map(|t| t.1)).fold(0.0, f64::max) * 1.08;
-    let y_top = top.max(1.0);
+    // Bars fill from 0 to their height; threshold lines cross the whole width.
+    let data = |y_top: f64| -> Vec<(f64, f64)> {
+        let mut data: Vec<(f64, f64)> =
+            bars.iter().flat_map(|b| (0..=20).map(move |k| (b.x, b.y * k as f64 / 20.0))).collect();
+        for (_, y, _) in thresholds {
+            data.extend(sampled(&[(x0, *y), (x1, *y)], &(x0..x1), &(0.0..y_top)));
+        }
+        data
+    };
+    let longest = thresholds.iter().map(|t| t.0.chars().count()).max().unwrap_or(0);
+    let mut y_top = top.max(1.0);
+    if !thresholds.is_empty() {
+        y_top = top_with_room_for_legend(&data(y_top), x0..x1, 0.0..y_top, thresholds.len(), longest);
+    }
     let mut chart = axes(root, title, x_label, y_label, x0..x1, 0.0..y_top)?;
     chart.draw_series(bars.iter().map(|b| {
         Rectangle::new([(b.x - width / 2.0, 0.0), (b.x + width / 2.0, b.y)], colour(Some(b.color)).filled())
@@ -310,14 +358,7 @@ fn draw_bars(
             .label(label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
     }
-    // Bars fill from 0 to their height; threshold lines cross the whole width.
-    let mut data: Vec<(f64, f64)> =
-        bars.iter().flat_map(|b| (0..=20).map(move |k| (b.x, b.y * k as f64 / 20.0))).collect();
-    for (_, y, _) in thresholds {
-        data.extend(sampled(&[(x0, *y), (x1, *y)], &(x0..x1), &(0.0..y_top)));
-    }
-    let longest = thresholds.iter().map(|t| t.0.chars().count()).max().unwrap_or(0);
-    legend(&mut chart, least_occupied_corner(&data, x0..x1, 0.0..y_top, thresholds.len(), longest))?;
+    legend(&mut chart, least_occupied_corner(&data(y_top), x0..x1, 0.0..y_top, thresholds.len(), longest))?;
     Ok(())
 }
 
@@ -392,6 +433,24 @@ mod tests {
         let mut crossing = sampled(&[(0.0, 6.0), (4.0, 10.0)], &x, &y);
         crossing.extend(others);
         assert_eq!(least_occupied_corner(&crossing, x.clone(), y.clone(), 2, 10), SeriesLabelPosition::UpperRight);
+    }
+
+    #[test]
+    fn a_legend_never_covers_data() {
+        // Data in all four corners (a zero line and two lines along the edges, as T_x, T_y, T_z
+        // against altitude): the axis grows a free band on top and the legend goes there.
+        let (x, y) = (0.0..10.0, 0.0..10.0);
+        let mut data = sampled(&[(0.0, 0.2), (10.0, 0.2)], &x, &y);
+        data.extend(sampled(&[(0.0, 5.0), (10.0, 5.0)], &x, &y));
+        data.extend(sampled(&[(0.0, 9.8), (10.0, 9.8)], &x, &y));
+        assert!(least_occupied(&data, x.clone(), y.clone(), 3, 10).1 > 0);
+        let top = top_with_room_for_legend(&data, x.clone(), y.clone(), 3, 10);
+        assert!(top > 10.0);
+        let (corner, under) = least_occupied(&data, x.clone(), 0.0..top, 3, 10);
+        assert_eq!((corner, under), (SeriesLabelPosition::UpperRight, 0));
+        // A free corner leaves the axis alone.
+        let rising = sampled(&[(0.0, 0.0), (10.0, 10.0)], &x, &y);
+        assert_eq!(top_with_room_for_legend(&rising, x.clone(), y.clone(), 2, 10), 10.0);
     }
 
     #[test]

@@ -23,6 +23,7 @@ fn min_median_max(mut v: Vec<f64>) -> [f64; 3] {
 fn replay_members_all_spread_equals_separate_member_replays() {
     let dir = scratch("ensemble-replay");
     let csv = dir.join("spread.csv");
+    let mcap = dir.join("spread.mcap");
     let run = stratotether(&[
         "--format",
         "json",
@@ -34,6 +35,8 @@ fn replay_members_all_spread_equals_separate_member_replays() {
         "all",
         "--csv",
         csv.to_str().unwrap(),
+        "-o",
+        mcap.to_str().unwrap(),
     ]);
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     let all = json(&run);
@@ -98,19 +101,35 @@ fn replay_members_all_spread_equals_separate_member_replays() {
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     assert!(stderr(&run).contains("holds no ensemble members"), "{}", stderr(&run));
     assert!(!dir.join("none.csv").exists(), "no CSV from a refused run");
-    // It writes no MCAP, so an MCAP output is refused rather than ignored.
-    let run = stratotether(&[
-        "replay",
-        "scenarios/euroc.toml",
-        "--wind",
-        "tests/data/era5/euroc-ensemble.nc",
-        "--members",
-        "all",
-        "-o",
-        dir.join("spread.mcap").to_str().unwrap(),
-    ]);
-    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
-    assert!(stderr(&run).contains("cannot be used with"), "{}", stderr(&run));
+    // The MCAP log holds the same spread, and every member's values, at the valid times.
+    assert_eq!(all["mcap"], mcap.to_str().unwrap());
+    let bytes = std::fs::read(&mcap).unwrap();
+    let mut logged: Vec<(u64, Value)> = Vec::new();
+    let mut per_member = 0;
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        let value: Value = serde_json::from_slice(&message.data).unwrap();
+        match message.channel.topic.as_str() {
+            "/ensemble/spread" => logged.push((message.log_time, value)),
+            "/ensemble/member" => {
+                let (m, k) = (value["member"].as_u64().unwrap() as usize, per_member / 3);
+                assert_eq!(value["max_tension_kgf"], members[m][k]["max_tension_kgf"]);
+                per_member += 1;
+            }
+            other => panic!("unexpected topic {other}"),
+        }
+    }
+    assert_eq!(per_member, 9);
+    assert_eq!(logged.len(), 3);
+    assert_eq!(all["mcap_messages"], 12);
+    for ((log_time, value), instant) in logged.iter().zip(spread) {
+        let time = chrono::DateTime::parse_from_rfc3339(instant["time"].as_str().unwrap()).unwrap();
+        assert_eq!(*log_time as i64, time.timestamp_nanos_opt().unwrap());
+        for q in QUANTITIES {
+            assert_eq!(value[q], instant[q], "{q}");
+        }
+        assert_eq!(value["held"], 3);
+    }
 }
 
 #[test]

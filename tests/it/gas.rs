@@ -159,14 +159,19 @@ fn superpressure_month_overpressure_by_the_ideal_gas_law() {
         let p = us1976_pressure_pa(h);
         if m.helium_kg > cap {
             full += 1;
-            // The §2 law solved for Δp …
-            let dp = p * (m.helium_kg / cap - 1.0);
-            assert!((s.superpressure_pa - dp).abs() < 1e-6 * p, "{}: {} vs {dp}", r.time, s.superpressure_pa);
-            // … and the ideal-gas law m·R_he·T/V − p, 5 Pa apart at 20 km (the paper's density fit).
-            let ideal = m.helium_kg * R_HE * us1976_temperature_k(h) / v_mid - p;
-            assert!((s.superpressure_pa - ideal).abs() < 6.0, "{}: {} vs {ideal}", r.time, s.superpressure_pa);
+            // The ideal-gas law m·R_he·T/V − p (never below zero) …
+            let dp = (m.helium_kg * R_HE * us1976_temperature_k(h) / v_mid - p).max(0.0);
+            assert!((s.superpressure_pa - dp).abs() < 1e-4 * p, "{}: {} vs {dp}", r.time, s.superpressure_pa);
+            // … within 6 Pa of the §2 law solved for Δp (the paper's density fit departs by 0.09 %).
+            let by_density = p * (m.helium_kg / cap - 1.0);
+            assert!(
+                (s.superpressure_pa - by_density).abs() < 6.0,
+                "{}: {} vs {by_density}",
+                r.time,
+                s.superpressure_pa
+            );
             assert_eq!(s.fill_fraction, 1.0);
-            assert!((s.superpressure_margin_pa.unwrap() - (180.0 - dp)).abs() < 1e-6 * p);
+            assert_eq!(s.superpressure_margin_pa.unwrap(), 180.0 - s.superpressure_pa);
         } else {
             assert_eq!(s.superpressure_pa, 0.0);
             assert!((s.fill_fraction - m.helium_kg / cap).abs() < 1e-9);
@@ -288,8 +293,9 @@ fn hourly_superheat_vents_by_day_and_loses_lift_at_night() {
         sp_records.iter().filter(|r| r.sun_elevation_deg.unwrap() > 10.0).map(|r| top_dp(&r)).fold(0.0, f64::max);
     let night_dp =
         sp_records.iter().filter(|r| r.sun_elevation_deg.unwrap() < -10.0).map(|r| top_dp(&r)).fold(0.0, f64::max);
-    // Δp by day ≈ p·(T_air + 15)/T_air − p = 1197·15/226.5 ≈ 79 Pa at 30 km; slack at night.
-    assert!((day_dp - 79.0).abs() < 3.0, "{day_dp}");
+    // Δp by day = m·R_he·(T_air + 15)/V − p ≈ 79 Pa less the 14 Pa the fill lacks by the ideal-gas
+    // law in the paper's air (docs/model.md, gas state) ≈ 64 Pa at 30 km; slack at night.
+    assert!((day_dp - 64.0).abs() < 3.0, "{day_dp}");
     assert_eq!(night_dp, 0.0);
 }
 
@@ -360,11 +366,12 @@ fn zero_pressure_ascent_past_its_fill_altitude_vents_to_the_capacity_at_the_top(
     let mid_held = last.middle_gas.unwrap().helium_held_kg;
     assert!((mid_held - mid_expected).abs() < 1e-4 * mid_expected, "{mid_held} vs {mid_expected}");
     // As superpressure the same ascent keeps all its helium and reports the overpressure at the
-    // top: Δp = p·(m/m_cap − 1) by the ideal-gas law.
+    // top: Δp = m·R_he·T/V − p by the ideal-gas law.
     let mut sp = scenario("t1").mission().unwrap();
     sp.target_altitude_m = 30_500.0;
     let last = ascent(&sp, envelope().max_profile()).steps.pop().unwrap();
-    let dp = us1976_pressure_pa(30_500.0) * (top.helium_mass_kg / top_cap - 1.0);
+    let dp = top.helium_mass_kg * R_HE * us1976_temperature_k(30_500.0) / top.volume_m3 - us1976_pressure_pa(30_500.0);
+    assert!(top.helium_mass_kg > top_cap && dp > 0.0);
     assert_eq!(last.top_gas.helium_held_kg, top.helium_mass_kg);
     assert!((last.top_gas.superpressure_pa - dp).abs() < 1e-3 * dp, "{} vs {dp}", last.top_gas.superpressure_pa);
     assert_eq!(last.top_gas.superpressure_margin_pa, Some(180.0 - last.top_gas.superpressure_pa));

@@ -111,14 +111,19 @@ struct Logs {
     t1: PathBuf,
     undersized: PathBuf,
     launch: PathBuf,
+    ensemble: PathBuf,
 }
 
 fn logs() -> &'static Logs {
     static LOGS: std::sync::OnceLock<Logs> = std::sync::OnceLock::new();
     LOGS.get_or_init(|| {
         let dir = scratch("layouts");
-        let logs =
-            Logs { t1: dir.join("t1.mcap"), undersized: dir.join("undersized.mcap"), launch: dir.join("launch.mcap") };
+        let logs = Logs {
+            t1: dir.join("t1.mcap"),
+            undersized: dir.join("undersized.mcap"),
+            launch: dir.join("launch.mcap"),
+            ensemble: dir.join("ensemble.mcap"),
+        };
         for (scenario, out) in [("scenarios/t1.toml", &logs.t1), ("scenarios/t1-undersized.toml", &logs.undersized)] {
             let o = stratotether(&["replay", scenario, "-o", out.to_str().unwrap(), "--quiet"]);
             assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -135,6 +140,10 @@ fn logs() -> &'static Logs {
             "--quiet",
         ]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let ensemble = logs.ensemble.to_str().unwrap();
+        let wind = "tests/data/era5/euroc-ensemble.nc";
+        let o = stratotether(&["replay", "scenarios/euroc.toml", "--wind", wind, "--members", "all", "-o", ensemble]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         logs
     })
 }
@@ -143,7 +152,7 @@ fn logs() -> &'static Logs {
 fn every_embedded_json_schema_parses_in_lichtblick_and_messages_omit_absent_values() {
     let l = logs();
     let mut json_topics = 0;
-    for path in [&l.t1, &l.undersized, &l.launch] {
+    for path in [&l.t1, &l.undersized, &l.launch, &l.ensemble] {
         for (name, topic) in read_log(path) {
             if topic.message_encoding != "json" {
                 continue;
@@ -172,7 +181,7 @@ fn every_embedded_json_schema_parses_in_lichtblick_and_messages_omit_absent_valu
             }
         }
     }
-    assert_eq!(json_topics, 3 + 3 + 2, "3 JSON topics per replay, 2 in the launch log");
+    assert_eq!(json_topics, 3 + 3 + 2 + 2, "3 JSON topics per replay, 2 in the launch log, 2 in the ensemble log");
     // The failed instants of the undersized system have a state without tension, not a null one.
     let states = &read_log(&l.undersized)["/mission/state"].messages;
     let failed: Vec<Value> = states
@@ -406,6 +415,10 @@ fn every_panel_of_every_layout_reads_fields_the_logs_write() {
     for file in ["foxglove-launch-layout.json", "foxglove-launch-layout.current.json"] {
         let (plots, _) = check_layout(file, &l.launch);
         assert_eq!(plots, 3, "{file}");
+    }
+    for file in ["foxglove-ensemble-layout.json", "foxglove-ensemble-layout.current.json"] {
+        // 4 bands of median, min and max, and held beside members, at each of the 3 instants.
+        assert_eq!(check_layout(file, &l.ensemble), (5, (4 * 3 + 2) * 3), "{file}");
     }
     // The bundled month flags what an operator wants to see.
     let events = &read_log(&l.t1)["/events"].messages;
