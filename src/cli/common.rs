@@ -182,13 +182,14 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     let wind_path = wind.map(Path::to_path_buf).or(scenario.series_path.clone()).ok_or_else(|| {
         anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", scenario_path.display())
     })?;
-    let read = read_wind_file(&wind_path, scenario.era5_site().as_ref(), &args.read.options()).with_context(|| {
-        if wind.is_some() {
-            "--wind".to_string()
-        } else {
-            format!("{}: `wind.series`", scenario_path.display())
-        }
-    })?;
+    let read = read_wind_file(&wind_path, scenario.era5_site().as_ref(), &args.read.options(scenario.wind_reading))
+        .with_context(|| {
+            if wind.is_some() {
+                "--wind".to_string()
+            } else {
+                format!("{}: `wind.series`", scenario_path.display())
+            }
+        })?;
     let (series, comments) = (read.series, read.comments);
     if scenario.density == DensitySource::Profile {
         if let Some(bare) = series.instants().iter().find(|i| i.profile.thermo().is_none()) {

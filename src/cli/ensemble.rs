@@ -59,8 +59,9 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
     let wind_path = flight.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
         anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", flight.scenario.display())
     })?;
-    let members = ensemble_members(&wind_path, scenario.era5_site().as_ref(), &flight.read.options())
-        .with_context(|| format!("--members all: {}", wind_path.display()))?;
+    let members =
+        ensemble_members(&wind_path, scenario.era5_site().as_ref(), &flight.read.options(scenario.wind_reading))
+            .with_context(|| format!("--members all: {}", wind_path.display()))?;
     if members.is_empty() {
         bail!("--members all: {} holds no ensemble members (no `number` dimension)", wind_path.display());
     }

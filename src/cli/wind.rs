@@ -14,7 +14,7 @@ use stratotether::io::era5::{Era5Site, WindFileInfo};
 use stratotether::io::utc::utc_text;
 use stratotether::io::wind_csv::write_wind_csv;
 use stratotether::io::wind_file::{is_gridded, read_wind_file};
-use stratotether::scenario::load::Scenario;
+use stratotether::scenario::load::{Scenario, WindReading};
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
 use stratotether::weather::synth::{synthesize, SynthSettings};
@@ -39,6 +39,8 @@ pub fn notices(comments: &[String]) -> Vec<String> {
 struct ResolvedSite {
     site: Option<Era5Site>,
     top_altitude_m: Option<f64>,
+    /// The scenario's `[wind]` reading keys (none without a scenario).
+    reading: WindReading,
 }
 
 fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
@@ -53,7 +55,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
         if needed && site.is_none() {
             bail!("{}: [site] needs latitude_deg and longitude_deg to read a NetCDF or GRIB file", path.display());
         }
-        return Ok(ResolvedSite { site, top_altitude_m: top });
+        return Ok(ResolvedSite { site, top_altitude_m: top, reading: scenario.wind_reading });
     }
     let site = match (args.lat, args.lon, args.ground_altitude_m) {
         (Some(latitude_deg), Some(longitude_deg), Some(ground_altitude_m)) => {
@@ -69,7 +71,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
             bail!("a NetCDF or GRIB file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m")
         }
     };
-    Ok(ResolvedSite { site, top_altitude_m: None })
+    Ok(ResolvedSite { site, top_altitude_m: None, reading: WindReading::default() })
 }
 
 fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
@@ -159,7 +161,7 @@ fn span_text(seconds: i64) -> String {
 
 fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     let resolved = resolve_site(&args.site, is_gridded(&args.file))?;
-    let read = read_wind_file(&args.file, resolved.site.as_ref(), &args.site.read.options())?;
+    let read = read_wind_file(&args.file, resolved.site.as_ref(), &args.site.read.options(resolved.reading))?;
     let (series, comments) = (read.series, read.comments);
     let bottoms: Vec<f64> = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).collect();
     let tops: Vec<f64> = series.instants().iter().map(|i| i.profile.top_altitude_m()).collect();
@@ -293,7 +295,7 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
             args.input.display()
         );
     }
-    let read = read_wind_file(&args.input, Some(&site), &args.site.read.options())?;
+    let read = read_wind_file(&args.input, Some(&site), &args.site.read.options(resolved.reading))?;
     let series = read.series;
     let info = read.info.ok_or_else(|| anyhow!("no grid information"))?;
     let altitude = if info.variables.iter().any(|v| v == "z") {

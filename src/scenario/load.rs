@@ -71,6 +71,18 @@ pub struct Site {
     pub longitude_deg: Option<f64>,
 }
 
+/// How a gridded wind file (ERA5 NetCDF or GRIB) is read at the site (`[wind]`); the command
+/// line's flags add to it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct WindReading {
+    /// The nearest grid point instead of bilinear interpolation.
+    pub nearest: bool,
+    /// Without geopotential, altitudes from the pressure levels.
+    pub altitude_from_pressure: bool,
+    /// The ensemble member to read.
+    pub member: Option<i64>,
+}
+
 /// A fixed system in flight.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Flight {
@@ -107,6 +119,8 @@ pub struct Scenario {
     pub series_path: Option<PathBuf>,
     /// Density source.
     pub density: DensitySource,
+    /// How a gridded wind file is read.
+    pub wind_reading: WindReading,
     /// The tether.
     pub tether: Tether,
     /// Balloon drag coefficient C_bd.
@@ -346,6 +360,19 @@ impl Scenario {
             flight.as_ref().and_then(|f| f.design_safety_factor),
             path,
         )?;
+        if let Some(member) = file.wind.member.filter(|m| *m < 0) {
+            return Err(ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                key: "wind.member".into(),
+                value: member as f64,
+                expected: "must be an ensemble member number >= 0".into(),
+            });
+        }
+        let wind_reading = WindReading {
+            nearest: file.wind.nearest,
+            altitude_from_pressure: file.wind.altitude_from_pressure,
+            member: file.wind.member,
+        };
         let base = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             path: path.to_path_buf(),
@@ -360,6 +387,7 @@ impl Scenario {
             envelope_path: file.wind.envelope.map(|p| base.join(p)),
             series_path: file.wind.series.map(|p| base.join(p)),
             density: file.wind.density,
+            wind_reading,
             tether,
             drag_coefficient: cbd,
             lift_coefficient: cbl,

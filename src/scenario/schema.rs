@@ -73,6 +73,16 @@ pub struct WindSection {
     /// Density source: `standard` (default) or `profile`.
     #[serde(default)]
     pub density: DensitySource,
+    /// Gridded files: the nearest grid point instead of bilinear interpolation (default false).
+    #[serde(default)]
+    pub nearest: bool,
+    /// Gridded files without geopotential: altitudes from the pressure levels (default false).
+    #[serde(default)]
+    pub altitude_from_pressure: bool,
+    /// Ensemble files: the member (`number`) to read (default: none; a file with several
+    /// members then needs one).
+    #[serde(default)]
+    pub member: Option<i64>,
 }
 
 /// `[tether]`.

@@ -393,3 +393,44 @@ fn a_time_beyond_year_9999_names_file_variable_and_value() {
         assert!(e.contains("outside the years 1900…9999"), "{e}");
     }
 }
+
+#[test]
+fn scenario_wind_keys_read_like_the_flags() {
+    // `[wind] member`, `nearest` and `altitude_from_pressure` give what --member, --nearest and
+    // --altitude-from-pressure give; a flag adds to the keys, and a negative member is refused.
+    let dir = scratch("wind-keys");
+    let t1 = std::fs::read_to_string("scenarios/euroc.toml").unwrap();
+    let with = |name: &str, keys: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, t1.replace("[wind]\n", &format!("[wind]\n{keys}\n"))).unwrap();
+        p
+    };
+    let replay = |scenario: &Path, wind: &str, extra: &[&str]| {
+        let mcap = dir.join("x.mcap");
+        let mut a = vec!["--format", "json", "replay", scenario.to_str().unwrap(), "--wind", wind];
+        a.extend_from_slice(&["-o", mcap.to_str().unwrap()]);
+        a.extend_from_slice(extra);
+        let run = stratotether(&a);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        let mut j = json(&run);
+        j["summary"]["mcap"] = serde_json::Value::Null;
+        j["summary"]["scenario"] = serde_json::Value::Null;
+        j
+    };
+    let ensemble = path("euroc-ensemble.nc");
+    let ensemble = ensemble.to_str().unwrap();
+    let keyed = with("member.toml", "member = 2\nnearest = true");
+    let plain = Path::new("scenarios/euroc.toml");
+    assert_eq!(replay(&keyed, ensemble, &[]), replay(plain, ensemble, &["--member", "2", "--nearest"]));
+    assert_ne!(replay(&keyed, ensemble, &[]), replay(plain, ensemble, &["--member", "2"]), "nearest is used");
+    // --member replaces the scenario's member.
+    assert_eq!(replay(&keyed, ensemble, &["--member", "1"]), replay(plain, ensemble, &["--member", "1", "--nearest"]));
+    let no_z = path("euroc-no-z.nc");
+    let no_z = no_z.to_str().unwrap();
+    let from_pressure = with("pressure.toml", "altitude_from_pressure = true");
+    assert_eq!(replay(&from_pressure, no_z, &[]), replay(plain, no_z, &["--altitude-from-pressure"]));
+    let bad = with("bad.toml", "member = -1");
+    let run = stratotether(&["replay", bad.to_str().unwrap(), "--wind", ensemble]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(stderr(&run).contains("`wind.member` = -1"), "{}", stderr(&run));
+}
