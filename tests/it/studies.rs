@@ -335,3 +335,33 @@ fn the_report_study_agrees_with_the_solve_the_replay_and_the_screen() {
     assert_eq!(peak(study.ascent.peak().map(|p| p.max_tension_n)), lowest);
     assert!(study.design.is_some());
 }
+
+/// A design-only scenario flies its design at the envelope's maximum wind, a flight scenario its
+/// own system; neither is an error, a scenario with neither is.
+#[test]
+fn the_flown_system_is_the_flight_or_the_design_at_the_maximum_wind() {
+    use stratotether::design::method::{design_system, DesignOutcome};
+    use stratotether::physics::environment::Environment;
+    use stratotether::studies::solve::{flown_system, FlownSystemError};
+
+    let envelope = envelope();
+    let max = envelope.max_profile();
+    let d = scenario("t1-design");
+    let spec = d.design.as_ref().unwrap();
+    let (system, top_m) = flown_system(None, Some(spec), max, d.density, &d.solver).unwrap();
+    let DesignOutcome::Feasible(design) =
+        design_system(spec, &Environment::new(max, d.density).unwrap(), &d.solver).unwrap()
+    else {
+        panic!("t1-design is feasible at the maximum wind")
+    };
+    assert_eq!((system, top_m), (design.system, spec.target_altitude_m));
+    // The paper's T1 design (Table 2): V₁ ≈ 452,062 m³, L₁₂ ≈ 10,174 m.
+    assert!((system.top.volume_m3 / 452_062.0 - 1.0).abs() < 0.05, "{}", system.top.volume_m3);
+    let l12 = system.middle.unwrap().tether_length_below_top_m;
+    assert!((l12 / 10_174.0 - 1.0).abs() < 0.05, "{l12}");
+
+    let t1 = scenario("t1");
+    let flight = t1.flight.as_ref().map(|f| (f.system, f.target_altitude_m));
+    assert_eq!(flown_system(flight, t1.design.as_ref(), max, t1.density, &t1.solver).unwrap(), flight.unwrap());
+    assert_eq!(flown_system(None, None, max, t1.density, &t1.solver), Err(FlownSystemError::Nothing));
+}
