@@ -167,6 +167,70 @@ fn files_without_t_or_z() {
 }
 
 #[test]
+fn grib1_and_grib2_ensemble_members_give_the_netcdf_paths_series() {
+    // tools/era5_grib_ensemble_fixture.py: ECMWF local definition 1 (GRIB1) and template 4.1
+    // (GRIB2) carry each message's member; ecCodes' decoded values as an ensemble NetCDF file.
+    use stratotether::io::wind_file::ensemble_members;
+    for name in ["euroc-ensemble.grib1", "euroc-ensemble.grib2", "euroc-ensemble-grib-decoded.nc"] {
+        assert_eq!(
+            ensemble_members(&path(name), Some(&SITE), &Era5Options::default()).unwrap(),
+            vec![0, 1, 2],
+            "{name}"
+        );
+        let e = read_wind_file(&path(name), Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
+        assert!(e.contains("3 ensemble members") && e.contains("--member N"), "{name}: {e}");
+    }
+    let original = read("euroc-ensemble.nc", Era5Options { member: Some(1), ..Default::default() }).series;
+    for member in 0..3 {
+        let options = Era5Options { member: Some(member), ..Default::default() };
+        let nc = read("euroc-ensemble-grib-decoded.nc", options);
+        let g1 = read("euroc-ensemble.grib1", options);
+        let g2 = read("euroc-ensemble.grib2", options);
+        assert_eq!(g1.series.len(), 3);
+        assert_eq!(max_difference(&g1.series, &nc.series), 0.0, "member {member}");
+        assert!(max_difference(&g2.series, &nc.series) < 1e-9, "member {member}");
+        if member == 1 {
+            // As for the reanalysis sample: the float32 values came from 16-bit GRIB, so packing
+            // them again at 16 bits loses nothing.
+            assert_eq!(max_difference(&g1.series, &original), 0.0);
+        }
+    }
+    // Each member differs from the others as the NetCDF fixture's do: u + 1 m/s for member 1.
+    let m = |k| read("euroc-ensemble.grib1", Era5Options { member: Some(k), ..Default::default() }).series;
+    let du = m(1).instants()[0].profile.u_m_s()[5] - m(0).instants()[0].profile.u_m_s()[5];
+    assert!((du - 1.0).abs() < 2e-3, "{du}");
+    let e = read_wind_file(
+        &path("euroc-ensemble.grib1"),
+        Some(&SITE),
+        &Era5Options { member: Some(7), ..Default::default() },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("no ensemble member 7: the file holds members 0, 1, 2"), "{e}");
+    // The ensemble replay of the GRIB file is that of its decoded values.
+    let spread = |wind: &Path| {
+        let dir = scratch("grib-ensemble");
+        let mcap = dir.join(format!("{}.mcap", wind.file_name().unwrap().to_string_lossy()));
+        let wind = wind.to_str().unwrap();
+        let run = stratotether(&[
+            "--format",
+            "json",
+            "replay",
+            "scenarios/euroc.toml",
+            "--wind",
+            wind,
+            "--members",
+            "all",
+            "-o",
+            mcap.to_str().unwrap(),
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        json(&run)["ensemble"]["spread"].clone()
+    };
+    assert_eq!(spread(&path("euroc-ensemble.grib1")), spread(&path("euroc-ensemble-grib-decoded.nc")));
+}
+
+#[test]
 fn one_grid_point_nearest_ensemble_and_cfgrib() {
     let full = read("euroc-2022-10-new-cds.nc", Era5Options::default()).series;
     let one = read("euroc-1x1.nc", Era5Options::default());
