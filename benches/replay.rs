@@ -9,7 +9,8 @@ use std::sync::atomic::AtomicBool;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::read_wind_csv_path;
-use stratotether::mission::replay::{replay, Mission, ReplayObserver, ReplaySettings};
+use stratotether::mission::flight::Mission;
+use stratotether::mission::replay::{replay, ReplayObserver, ReplaySettings};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::synth::{synthesize, SynthSettings};
@@ -27,12 +28,14 @@ fn bench_replay(c: &mut Criterion) {
     let flight = scenario.flight.clone().unwrap();
     let mission = scenario.mission().unwrap();
     let info = McapInfo {
-        scenario_name: scenario.name.clone(),
-        scenario_path: "scenarios/t1.toml".into(),
-        scenario_toml: String::new(),
-        wind_path: String::new(),
-        wind_sha256: String::new(),
-        notices: vec![],
+        provenance: stratotether::io::mcap_log::Provenance {
+            scenario_name: scenario.name.clone(),
+            scenario_path: "scenarios/t1.toml".into(),
+            scenario_toml: String::new(),
+            wind_path: String::new(),
+            wind_sha256: String::new(),
+            notices: vec![],
+        },
         system: flight.system,
         ground_altitude_m: scenario.site.ground_altitude_m,
         design_safety_factor: flight.design_safety_factor,

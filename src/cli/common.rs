@@ -9,12 +9,13 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
+use stratotether::io::mcap_log::Provenance;
 use stratotether::io::wind_file::read_wind_file;
-use stratotether::mission::replay::Mission;
-use stratotether::physics::envelope::EnvelopeLevel;
+use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::DensitySource;
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
+use stratotether::weather::envelope::EnvelopeLevel;
 use stratotether::weather::series::WindSeries;
 
 /// A scenario with its envelope loaded.
@@ -199,13 +200,14 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     let wind_path = wind.map(Path::to_path_buf).or(scenario.series_path.clone()).ok_or_else(|| {
         anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", scenario_path.display())
     })?;
-    let read = read_wind_file(&wind_path, scenario.era5_site().as_ref(), &args.read.options()).with_context(|| {
-        if wind.is_some() {
-            "--wind".to_string()
-        } else {
-            format!("{}: `wind.series`", scenario_path.display())
-        }
-    })?;
+    let read = read_wind_file(&wind_path, scenario.era5_site().as_ref(), &args.read.options(scenario.wind_reading))
+        .with_context(|| {
+            if wind.is_some() {
+                "--wind".to_string()
+            } else {
+                format!("{}: `wind.series`", scenario_path.display())
+            }
+        })?;
     let (series, comments) = (read.series, read.comments);
     if scenario.density == DensitySource::Profile {
         if let Some(bare) = series.instants().iter().find(|i| i.profile.thermo().is_none()) {
@@ -214,7 +216,7 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
                  the profile at {} has none",
                 scenario_path.display(),
                 wind_path.display(),
-                stratotether::io::utc::utc_text(bare.time)
+                stratotether::weather::time::utc_text(bare.time)
             );
         }
     }
@@ -264,14 +266,14 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     })
 }
 
-/// Provenance for MCAP metadata.
-pub fn provenance(f: &FlightSeries) -> std::collections::BTreeMap<String, String> {
-    std::collections::BTreeMap::from([
-        ("scenario".into(), f.scenario.name.clone()),
-        ("scenario_path".into(), f.scenario.path.display().to_string()),
-        ("scenario_toml".into(), std::fs::read_to_string(&f.scenario.path).unwrap_or_default()),
-        ("wind_path".into(), f.wind_path.display().to_string()),
-        ("wind_sha256".into(), f.wind_sha256.clone()),
-        ("notices".into(), f.notices.join("; ")),
-    ])
+/// Where a flight command's numbers come from, for the MCAP metadata.
+pub fn provenance(f: &FlightSeries) -> Provenance {
+    Provenance {
+        scenario_name: f.scenario.name.clone(),
+        scenario_path: f.scenario.path.display().to_string(),
+        scenario_toml: std::fs::read_to_string(&f.scenario.path).unwrap_or_default(),
+        wind_path: f.wind_path.display().to_string(),
+        wind_sha256: f.wind_sha256.clone(),
+        notices: f.notices.clone(),
+    }
 }

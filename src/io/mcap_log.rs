@@ -16,12 +16,12 @@
 //! The writer must be finished ([`McapLog::finish`]) to be readable: the CLI does so on Ctrl-C.
 
 use super::mission_state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
+use crate::mission::events::EventThresholds;
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
 use crate::physics::wind::WindProfile;
-use crate::scenario::events::EventThresholds;
 use chrono::{DateTime, Utc};
 use foxglove::messages::{
     log, scene_entity_deletion, Color, CubePrimitive, FrameTransform, FrameTransforms, KeyValuePair, LinePrimitive,
@@ -41,6 +41,18 @@ use thiserror::Error;
 pub const SITE_FRAME: &str = "site";
 /// Its parent: ENU with z from mean sea level.
 pub const WORLD_FRAME: &str = "world";
+
+/// The `/tf` transform of `child` in `parent` at `ns`: a translation, m (ENU), no rotation.
+pub fn frame(parent: &str, child: &str, translation_m: [f64; 3], ns: u64) -> FrameTransform {
+    let [x, y, z] = translation_m;
+    FrameTransform {
+        timestamp: Some(timestamp(ns)),
+        parent_frame_id: parent.into(),
+        child_frame_id: child.into(),
+        translation: Some(Vector3 { x, y, z }),
+        rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+    }
+}
 
 /// An MCAP file that cannot be written.
 #[derive(Debug, Error)]
@@ -326,9 +338,9 @@ pub fn tether_scene(
     SceneUpdate { deletions, entities }
 }
 
-/// What the log records about where it came from, and what it flags.
-#[derive(Debug, Clone, PartialEq)]
-pub struct McapInfo {
+/// Where a log's numbers come from: the metadata record of every MCAP file (replay and launch).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Provenance {
     /// Scenario name.
     pub scenario_name: String,
     /// Scenario file.
@@ -341,18 +353,10 @@ pub struct McapInfo {
     pub wind_sha256: String,
     /// Notices shown to users (synthetic or reconstructed data).
     pub notices: Vec<String>,
-    /// The system (for balloon sizes and the tension colour scale).
-    pub system: TetherSystem,
-    /// Winch altitude, m (the site frame's origin).
-    pub ground_altitude_m: f64,
-    /// K_SF the system was designed for (the tension colour scale's allowable, a plot's reference).
-    pub design_safety_factor: Option<f64>,
-    /// What is logged on `/events` (the scenario's `[events]`).
-    pub events: EventThresholds,
 }
 
-impl McapInfo {
-    /// The provenance as MCAP metadata.
+impl Provenance {
+    /// The provenance as MCAP metadata ([`open_writer`] adds the program).
     pub fn metadata(&self) -> BTreeMap<String, String> {
         BTreeMap::from([
             ("scenario".into(), self.scenario_name.clone()),
@@ -363,6 +367,21 @@ impl McapInfo {
             ("notices".into(), self.notices.join("; ")),
         ])
     }
+}
+
+/// What the replay log records about where it came from, and what it flags.
+#[derive(Debug, Clone, PartialEq)]
+pub struct McapInfo {
+    /// Where the numbers come from (the metadata record).
+    pub provenance: Provenance,
+    /// The system (for balloon sizes and the tension colour scale).
+    pub system: TetherSystem,
+    /// Winch altitude, m (the site frame's origin).
+    pub ground_altitude_m: f64,
+    /// K_SF the system was designed for (the tension colour scale's allowable, a plot's reference).
+    pub design_safety_factor: Option<f64>,
+    /// What is logged on `/events` (the scenario's `[events]`).
+    pub events: EventThresholds,
 }
 
 struct Channels {
@@ -400,7 +419,7 @@ type Encoded = Vec<(u16, Option<u32>, Vec<u8>)>;
 impl<W: Write + Seek> McapLog<W> {
     /// Starts the file: header, metadata, schemas and channels.
     pub fn new(writer: W, info: McapInfo) -> Result<Self, McapLogError> {
-        let mut writer = open_writer(writer, info.metadata())?;
+        let mut writer = open_writer(writer, info.provenance.metadata())?;
         let channels = Channels {
             state: json_channel::<MissionStateMessage, W>(&mut writer, "/mission/state", "stratotether.MissionState")?,
             profile: json_channel::<TetherProfileMessage, W>(
@@ -479,13 +498,7 @@ impl InstantEncoder {
             out.push((channels.scene, Some(0), encode(&scene)?));
         }
         let tf = FrameTransforms {
-            transforms: vec![FrameTransform {
-                timestamp: Some(timestamp(ns)),
-                parent_frame_id: WORLD_FRAME.into(),
-                child_frame_id: SITE_FRAME.into(),
-                translation: Some(Vector3 { x: 0.0, y: 0.0, z: info.ground_altitude_m }),
-                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
-            }],
+            transforms: vec![frame(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, info.ground_altitude_m], ns)],
         };
         out.push((channels.tf, Some(0), encode(&tf)?));
         if with_profile {
