@@ -19,6 +19,7 @@ pub mod bodies;
 pub mod field;
 pub mod gust;
 pub mod integrator;
+pub mod liftoff;
 pub mod line;
 pub mod model;
 pub mod winch;

@@ -194,3 +194,28 @@ fn launch_classes_do_not_depend_on_the_step() {
         assert!(classes_seen.contains(&class), "{class:?} missing from {classes_seen:?}");
     }
 }
+
+#[test]
+#[ignore]
+fn zz_dynamic_experiment() {
+    use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicLiftoffSettings};
+    let month = stratotether::io::wind_csv::read_wind_csv_path(std::path::Path::new(
+        "scenarios/wind/siziwangqi-2019-07-synthetic.csv",
+    ))
+    .unwrap()
+    .0;
+    let seg: f64 = std::env::var("SEG").ok().and_then(|s| s.parse().ok()).unwrap_or(1000.0);
+    let courant: f64 = std::env::var("CFL").ok().and_then(|s| s.parse().ok()).unwrap_or(0.5);
+    let rate: f64 = std::env::var("RATE").ok().and_then(|s| s.parse().ok()).unwrap_or(5.0);
+    let idx: usize = std::env::var("IDX").ok().and_then(|s| s.parse().ok()).unwrap_or(56);
+    let instant = &month.instants()[idx];
+    let environment = Environment::standard(&instant.profile);
+    let qs = lift_off(&t1(), &environment, &LiftoffSettings::default()).unwrap();
+    let t0 = std::time::Instant::now();
+    let mut s = DynamicLiftoffSettings { max_segment_length_m: seg, courant_number: courant, ..Default::default() };
+    s.winch.max_rate_m_s = rate;
+    let d = dynamic_lift_off(&t1(), &environment, &s).unwrap();
+    println!("{} qs peak {:.1} kgf at {:?}; fail {:?}", instant.time, qs.peak().unwrap().max_tension_n / G, qs.peak().unwrap().top_altitude_m, qs.failure.map(|f| f.0));
+    println!("dyn {:?}\n{:.2} s", d, t0.elapsed().as_secs_f64());
+    println!("dyn peak kgf {:.1}", d.peak.unwrap().tension_n / G);
+}
