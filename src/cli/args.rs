@@ -260,6 +260,16 @@ pub struct LaunchArgs {
     /// `all`: screen every ensemble member and report per profile the fraction classed safe.
     #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "csv", "mcap", "detail"])]
     pub members: Option<String>,
+    /// Also fly every lift-off in time with the dynamic model (payout from `[launch]`) and class
+    /// each instant by its dynamic peak tension.
+    #[arg(long, conflicts_with_all = ["mcap", "members"])]
+    pub dynamic: bool,
+    /// Payout speed limit of the dynamic lift-off, m/s (default: the scenario's `[launch] payout_rate_m_s`, 5).
+    #[arg(long, value_name = "M_S", requires = "dynamic", allow_hyphen_values = true)]
+    pub payout_rate_m_s: Option<f64>,
+    /// Longest tether segment of the dynamic lift-off, m (the mesh refines as the cable pays out).
+    #[arg(long, default_value_t = 1000.0, value_name = "M", requires = "dynamic", allow_hyphen_values = true)]
+    pub max_segment_m: f64,
 }
 
 /// `sweep`.

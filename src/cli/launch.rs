@@ -1,7 +1,7 @@
 //! `stratotether launch`: lift-off screening of launch windows over a wind series.
 
 use super::args::{Format, GlobalArgs, LaunchArgs};
-use super::common::{flight_plan, load_flight_series, parse_utc, provenance, write_atomically};
+use super::common::{flight_plan, load_flight_series, parse_utc, provenance, write_atomically, FlightSeries};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::AtomicFile;
@@ -14,7 +14,10 @@ use std::io::BufWriter;
 use stratotether::io::mcap_launch::LaunchLog;
 use stratotether::io::utc::utc_text;
 use stratotether::launch::liftoff::{lift_off, AscentStep, LiftoffSettings};
-use stratotether::launch::screen::{launch_windows, screen_launches, LaunchWindow, ScreenedLaunch, Thresholds};
+use stratotether::dynamics::liftoff::DynamicLiftoffSettings;
+use stratotether::launch::screen::{
+    launch_windows, screen_launches_with, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
+};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
 
@@ -22,14 +25,22 @@ use stratotether::physics::environment::Environment;
 #[derive(Serialize)]
 struct LaunchJson {
     time: String,
+    /// The peak that decides the class: the dynamic one with `--dynamic`.
     max_tension_kgf: Option<f64>,
     max_tension_top_altitude_m: Option<f64>,
     max_tension_arc_length_m: Option<f64>,
     ratio_to_allowable: Option<f64>,
+    quasi_static_max_tension_kgf: Option<f64>,
     class: &'static str,
+    class_reason: &'static str,
+    class_reason_text: String,
+    surface_wind_m_s: f64,
+    low_level_wind_m_s: f64,
     failure_reason: Option<&'static str>,
     failure_top_altitude_m: Option<f64>,
     middle_join_top_altitude_m: Option<f64>,
+    dynamic_duration_s: Option<f64>,
+    dynamic_segments: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -40,10 +51,28 @@ struct SummaryJson {
     step_m: f64,
     design_ksf: f64,
     allowable_tension_kgf: f64,
+    dynamic: Option<DynamicJson>,
+    criteria: CriteriaJson,
     safe: usize,
     marginal: usize,
     dangerous: usize,
     windows: Vec<LaunchWindow>,
+}
+
+#[derive(Serialize)]
+struct DynamicJson {
+    payout_rate_m_s: f64,
+    payout_acceleration_m_s2: f64,
+    max_segment_length_m: f64,
+    /// Instants whose class differs from the quasi-static one.
+    class_changed: usize,
+}
+
+#[derive(Serialize)]
+struct CriteriaJson {
+    max_surface_wind_m_s: Option<f64>,
+    low_level_height_m: f64,
+    max_low_level_wind_m_s: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -53,18 +82,69 @@ struct ScreenJson {
 }
 
 fn to_json(launch: &ScreenedLaunch, allowable_n: f64) -> LaunchJson {
-    let peak = launch.ascent.peak();
+    let quasi = launch.ascent.peak();
+    let (peak_altitude_m, peak_arc_m, failure_reason, failure_m, join_m) = match &launch.dynamic {
+        Some(d) => (
+            d.peak.map(|p| p.top_altitude_m),
+            d.peak.map(|p| p.arc_length_m),
+            d.failure.map(|f| f.code()),
+            d.failure.and_then(|f| f.top_altitude_m()),
+            d.middle_join_top_altitude_m,
+        ),
+        None => (
+            quasi.map(|p| p.top_altitude_m),
+            quasi.map(|p| p.max_tension_arc_length_m),
+            launch.ascent.failure.as_ref().map(|(_, f)| f.reason.code()),
+            launch.ascent.failure.as_ref().map(|(h, _)| *h),
+            launch.ascent.middle_join_altitude_m(),
+        ),
+    };
+    let peak_n = launch.max_tension_n();
     LaunchJson {
         time: utc_text(launch.time),
-        max_tension_kgf: peak.map(|p| p.max_tension_n / G),
-        max_tension_top_altitude_m: peak.map(|p| p.top_altitude_m),
-        max_tension_arc_length_m: peak.map(|p| p.max_tension_arc_length_m),
-        ratio_to_allowable: peak.map(|p| p.max_tension_n / allowable_n),
+        max_tension_kgf: peak_n.map(|t| t / G),
+        max_tension_top_altitude_m: peak_altitude_m,
+        max_tension_arc_length_m: peak_arc_m,
+        ratio_to_allowable: peak_n.map(|t| t / allowable_n),
+        quasi_static_max_tension_kgf: quasi.map(|p| p.max_tension_n / G),
         class: launch.class.name(),
-        failure_reason: launch.ascent.failure.as_ref().map(|(_, f)| f.reason.code()),
-        failure_top_altitude_m: launch.ascent.failure.as_ref().map(|(h, _)| *h),
-        middle_join_top_altitude_m: launch.ascent.middle_join_altitude_m(),
+        class_reason: launch.reason.code(),
+        class_reason_text: launch.reason.to_string(),
+        surface_wind_m_s: launch.winds.surface_m_s,
+        low_level_wind_m_s: launch.winds.low_level_m_s,
+        failure_reason,
+        failure_top_altitude_m: failure_m,
+        middle_join_top_altitude_m: join_m,
+        dynamic_duration_s: launch.dynamic.map(|d| d.duration_s),
+        dynamic_segments: launch.dynamic.map(|d| d.segments),
     }
+}
+
+/// The screen's settings from the flags and the scenario's `[launch]` section, checked.
+fn screen_settings(args: &LaunchArgs, f: &FlightSeries) -> Result<ScreenSettings> {
+    let launch = f.scenario.launch;
+    let dynamic = if args.dynamic {
+        let mut winch = launch.winch;
+        if let Some(rate) = args.payout_rate_m_s {
+            if !(rate.is_finite() && rate > 0.0) {
+                bail!("--payout-rate-m-s {rate}: must be a positive number of m/s");
+            }
+            winch.max_rate_m_s = rate;
+        }
+        let d = DynamicLiftoffSettings {
+            winch,
+            max_segment_length_m: args.max_segment_m,
+            solver: f.scenario.solver,
+            ..DynamicLiftoffSettings::default()
+        };
+        d.validate().map_err(|e| anyhow!("--max-segment-m {}: {e}", args.max_segment_m))?;
+        Some(d)
+    } else {
+        None
+    };
+    // The scenario's [solver] section (lift_off records the profile only with keep_solutions).
+    let liftoff = LiftoffSettings { step_m: args.step_m, solver: f.scenario.solver, keep_solutions: false };
+    Ok(ScreenSettings { liftoff, dynamic, criteria: launch.criteria })
 }
 
 pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
@@ -83,39 +163,16 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let (design_ksf, thresholds) = thresholds(args, &f)?;
     let allowable_n = thresholds.allowable_tension_n;
     let detail_time = args.detail.as_deref().map(parse_utc).transpose().context("--detail")?;
-    // The scenario's [solver] section (lift_off records the profile only with keep_solutions).
-    let settings = LiftoffSettings { step_m: args.step_m, solver: f.scenario.solver, keep_solutions: false };
-    let density = f.scenario.density;
+    let settings = screen_settings(args, &f)?;
 
-    let progress = bar(f.series.len() as u64, "lift-off", global.quiet);
-    let launches = screen_launches(&f.mission, &f.series, density, &settings, &thresholds, &|| progress.inc(1))?;
+    let what = if settings.dynamic.is_some() { "dynamic lift-off" } else { "lift-off" };
+    let progress = bar(f.series.len() as u64, what, global.quiet);
+    let launches =
+        screen_launches_with(&f.mission, &f.series, f.scenario.density, &settings, &thresholds, &|| progress.inc(1))?;
     progress.finish_and_clear();
 
     if let Some(path) = &args.mcap {
-        let (atomic, file) = AtomicFile::create(path)?;
-        let mut log = LaunchLog::new(
-            BufWriter::new(file),
-            provenance(&f),
-            f.mission.system,
-            f.mission.ground_altitude_m,
-            design_ksf,
-        )?;
-        let keep = LiftoffSettings { keep_solutions: true, ..settings };
-        let bar = bar(launches.len() as u64, "logging ascents", global.quiet);
-        // A few ascents at a time: each keeps every step's tether profile.
-        for (chunk, instants) in launches.chunks(8).zip(f.series.instants().chunks(8)) {
-            let ascents = instants
-                .par_iter()
-                .map(|i| Ok(lift_off(&f.mission, &Environment::new(&i.profile, density)?, &keep)?))
-                .collect::<Result<Vec<_>>>()?;
-            for (launch, ascent) in chunk.iter().zip(&ascents) {
-                log.write_ascent(launch.time, ascent, launch.class)?;
-                bar.inc(1);
-            }
-        }
-        bar.finish_and_clear();
-        let writer = log.finish().with_context(|| format!("{}: cannot finish", path.display()))?;
-        atomic.commit_buffered(writer)?;
+        write_mcap(path, &f, &launches, &settings.liftoff, design_ksf, global)?;
     }
     let instants: Vec<LaunchJson> = launches.iter().map(|l| to_json(l, allowable_n)).collect();
     if let Some(path) = &args.csv {
@@ -127,20 +184,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
             Ok(csv.flush()?)
         })?;
     }
-    let count = |name: &str| instants.iter().filter(|i| i.class == name).count();
-    let summary = SummaryJson {
-        scenario: f.scenario.name.clone(),
-        wind: f.wind_path.display().to_string(),
-        notices: f.notices.clone(),
-        step_m: args.step_m,
-        design_ksf,
-        allowable_tension_kgf: allowable_n / G,
-        safe: count("safe"),
-        marginal: count("marginal"),
-        dangerous: count("dangerous"),
-        windows: launch_windows(&launches),
-    };
-
+    let summary = summarise(&f, &settings, &launches, &instants, args.step_m, design_ksf, allowable_n);
     let detail = match detail_time {
         Some(t) => Some(
             launches
@@ -162,6 +206,72 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     Ok(Outcome::Done)
 }
 
+fn summarise(
+    f: &FlightSeries,
+    settings: &ScreenSettings,
+    launches: &[ScreenedLaunch],
+    instants: &[LaunchJson],
+    step_m: f64,
+    design_ksf: f64,
+    allowable_n: f64,
+) -> SummaryJson {
+    let count = |name: &str| instants.iter().filter(|i| i.class == name).count();
+    let c = &settings.criteria;
+    SummaryJson {
+        scenario: f.scenario.name.clone(),
+        wind: f.wind_path.display().to_string(),
+        notices: f.notices.clone(),
+        step_m,
+        design_ksf,
+        allowable_tension_kgf: allowable_n / G,
+        dynamic: settings.dynamic.map(|d| DynamicJson {
+            payout_rate_m_s: d.winch.max_rate_m_s,
+            payout_acceleration_m_s2: d.winch.max_acceleration_m_s2,
+            max_segment_length_m: d.max_segment_length_m,
+            class_changed: launches.iter().filter(|l| l.class != l.quasi_static_class).count(),
+        }),
+        criteria: CriteriaJson {
+            max_surface_wind_m_s: c.max_surface_wind_m_s,
+            low_level_height_m: c.low_level_height_m,
+            max_low_level_wind_m_s: c.max_low_level_wind_m_s,
+        },
+        safe: count("safe"),
+        marginal: count("marginal"),
+        dangerous: count("dangerous"),
+        windows: launch_windows(launches),
+    }
+}
+
+fn write_mcap(
+    path: &std::path::Path,
+    f: &FlightSeries,
+    launches: &[ScreenedLaunch],
+    settings: &LiftoffSettings,
+    design_ksf: f64,
+    global: &GlobalArgs,
+) -> Result<()> {
+    let density = f.scenario.density;
+    let (atomic, file) = AtomicFile::create(path)?;
+    let mut log =
+        LaunchLog::new(BufWriter::new(file), provenance(f), f.mission.system, f.mission.ground_altitude_m, design_ksf)?;
+    let keep = LiftoffSettings { keep_solutions: true, ..*settings };
+    let bar = bar(launches.len() as u64, "logging ascents", global.quiet);
+    // A few ascents at a time: each keeps every step's tether profile.
+    for (chunk, instants) in launches.chunks(8).zip(f.series.instants().chunks(8)) {
+        let ascents = instants
+            .par_iter()
+            .map(|i| Ok(lift_off(&f.mission, &Environment::new(&i.profile, density)?, &keep)?))
+            .collect::<Result<Vec<_>>>()?;
+        for (launch, ascent) in chunk.iter().zip(&ascents) {
+            log.write_ascent(launch.time, ascent, launch.class)?;
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    let writer = log.finish().with_context(|| format!("{}: cannot finish", path.display()))?;
+    atomic.commit_buffered(writer)
+}
+
 fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
     outln!("{} lift-off screen over {} ({} profiles, Δh = {} m)", s.scenario, s.wind, instants.len(), s.step_m);
     for n in &s.notices {
@@ -172,22 +282,17 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
         num(s.allowable_tension_kgf, 1),
         s.design_ksf
     );
-    outln!();
-    let mut t = Table::new(&["time (UTC)", "max tension kgf", "× allowable", "top altitude at max m", "class"]);
-    for i in instants {
-        let class = match (i.class, i.failure_top_altitude_m) {
-            ("dangerous", Some(h)) => format!("dangerous (fails at {} m)", num(h, 0)),
-            (c, _) => c.to_string(),
-        };
-        t.row(vec![
-            i.time.clone(),
-            i.max_tension_kgf.map_or("—".into(), |v| num(v, 0)),
-            i.ratio_to_allowable.map_or("—".into(), |v| format!("{v:.2}")),
-            i.max_tension_top_altitude_m.map_or("—".into(), |v| num(v, 0)),
-            class,
-        ]);
+    if let Some(d) = &s.dynamic {
+        outln!(
+            "dynamic lift-off: payout ≤ {} m/s, ≤ {} m/s², segments ≤ {} m; classed by the dynamic peak",
+            d.payout_rate_m_s,
+            d.payout_acceleration_m_s2,
+            num(d.max_segment_length_m, 0)
+        );
     }
-    outln!("{}", t.render());
+    outln!("{}", criteria_line(&s.criteria));
+    outln!();
+    outln!("{}", instants_table(instants, s.dynamic.is_some()).render());
     outln!();
     let windows: Vec<String> = s
         .windows
@@ -195,16 +300,55 @@ fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {
         .take(5)
         .map(|w| format!("{} → {} ({} profiles)", utc_text(w.start), utc_text(w.end), num(w.instants as f64, 0)))
         .collect();
-    outln!(
-        "{}",
-        key_values(&[
-            ("safe", format!("{} of {}", s.safe, instants.len())),
-            ("marginal (≤ 1.2 × allowable)", format!("{}", s.marginal)),
-            ("dangerous", format!("{}", s.dangerous)),
-            ("longest launch windows", if windows.is_empty() { "none".into() } else { windows.join("; ") }),
-        ])
-    );
+    let mut pairs = vec![
+        ("safe", format!("{} of {}", s.safe, instants.len())),
+        ("marginal (≤ 1.2 × allowable)", format!("{}", s.marginal)),
+        ("dangerous", format!("{}", s.dangerous)),
+        ("longest launch windows", if windows.is_empty() { "none".into() } else { windows.join("; ") }),
+    ];
+    if let Some(d) = &s.dynamic {
+        pairs.insert(3, ("class changed from quasi-static", format!("{}", d.class_changed)));
+    }
+    outln!("{}", key_values(&pairs));
     Ok(())
+}
+
+fn criteria_line(c: &CriteriaJson) -> String {
+    let limit = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v} m/s"));
+    format!(
+        "wind limits: at the winch {}, below {} m {}",
+        limit(c.max_surface_wind_m_s),
+        num(c.low_level_height_m, 0),
+        limit(c.max_low_level_wind_m_s)
+    )
+}
+
+fn instants_table(instants: &[LaunchJson], dynamic: bool) -> Table {
+    let mut head = vec!["time (UTC)", "max tension kgf"];
+    if dynamic {
+        head.push("quasi-static kgf");
+    }
+    head.extend(["× allowable", "top altitude at max m", "class", "decided by"]);
+    let mut t = Table::new(&head);
+    let dash = |v: Option<f64>, d: usize| v.map_or("—".into(), |v| num(v, d));
+    for i in instants {
+        let class = match (i.class, i.failure_top_altitude_m) {
+            ("dangerous", Some(h)) if i.class_reason == "ascent_fails" => format!("dangerous (fails at {} m)", num(h, 0)),
+            (c, _) => c.to_string(),
+        };
+        let mut row = vec![i.time.clone(), dash(i.max_tension_kgf, 0)];
+        if dynamic {
+            row.push(dash(i.quasi_static_max_tension_kgf, 0));
+        }
+        row.extend([
+            i.ratio_to_allowable.map_or("—".into(), |v| format!("{v:.2}")),
+            dash(i.max_tension_top_altitude_m, 0),
+            class,
+            i.class_reason_text.clone(),
+        ]);
+        t.row(row);
+    }
+    t
 }
 
 fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) -> Result<()> {
@@ -240,7 +384,7 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) -> Result<()> {
 }
 
 /// The design K_SF (flag, else the scenario's) and the classification thresholds, checked.
-pub(super) fn thresholds(args: &LaunchArgs, f: &super::common::FlightSeries) -> Result<(f64, Thresholds)> {
+pub(super) fn thresholds(args: &LaunchArgs, f: &FlightSeries) -> Result<(f64, Thresholds)> {
     let design_ksf = args.design_ksf.or(f.design_safety_factor).ok_or_else(|| {
         anyhow!("{}: set `mission.design_safety_factor` or pass --design-ksf K", args.flight.scenario.display())
     })?;

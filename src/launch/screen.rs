@@ -5,6 +5,7 @@
 //! in parallel (rayon); results keep the series' time order.
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
+use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
 use crate::mission::replay::Mission;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::weather::series::WindSeries;
@@ -61,15 +62,177 @@ impl Thresholds {
     }
 }
 
+/// Default top of the low-level wind band above the winch, m.
+pub const DEFAULT_LOW_LEVEL_HEIGHT_M: f64 = 300.0;
+
+/// The wind limits a launch director holds a launch to, besides the tension (`[launch]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaunchCriteria {
+    /// Largest wind speed at the winch, m/s (`None`: no limit).
+    pub max_surface_wind_m_s: Option<f64>,
+    /// Top of the low-level band, m above the winch (default 300 m).
+    pub low_level_height_m: f64,
+    /// Largest wind speed anywhere from the winch up to `low_level_height_m`, m/s (`None`: no limit).
+    pub max_low_level_wind_m_s: Option<f64>,
+}
+
+impl Default for LaunchCriteria {
+    fn default() -> Self {
+        Self { max_surface_wind_m_s: None, low_level_height_m: DEFAULT_LOW_LEVEL_HEIGHT_M, max_low_level_wind_m_s: None }
+    }
+}
+
+/// The criterion that decided a launch's class.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ClassReason {
+    /// The peak tension, as a ratio to the allowable tension.
+    Tension {
+        /// Peak over allowable.
+        ratio_to_allowable: f64,
+    },
+    /// The ascent cannot be held (or the cable came down) before the target.
+    AscentFails,
+    /// The wind at the winch is above the limit.
+    SurfaceWind {
+        /// Wind speed at the winch, m/s.
+        wind_m_s: f64,
+        /// The limit, m/s.
+        limit_m_s: f64,
+    },
+    /// The wind in the low-level band is above the limit.
+    LowLevelWind {
+        /// Largest wind speed in the band, m/s.
+        wind_m_s: f64,
+        /// The limit, m/s.
+        limit_m_s: f64,
+        /// Top of the band above the winch, m.
+        height_m: f64,
+    },
+}
+
+impl ClassReason {
+    /// Machine-readable name.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Self::Tension { .. } => "tension",
+            Self::AscentFails => "ascent_fails",
+            Self::SurfaceWind { .. } => "surface_wind",
+            Self::LowLevelWind { .. } => "low_level_wind",
+        }
+    }
+}
+
+impl std::fmt::Display for ClassReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Tension { ratio_to_allowable } => write!(f, "tension {ratio_to_allowable:.2} × allowable"),
+            Self::AscentFails => write!(f, "the ascent fails"),
+            Self::SurfaceWind { wind_m_s, limit_m_s } => {
+                write!(f, "surface wind {wind_m_s:.1} m/s > {limit_m_s} m/s")
+            }
+            Self::LowLevelWind { wind_m_s, limit_m_s, height_m } => {
+                write!(f, "wind below {height_m} m {wind_m_s:.1} m/s > {limit_m_s} m/s")
+            }
+        }
+    }
+}
+
+/// The winds a launch director looks at: at the winch and the largest up to `height_m` above it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LowWinds {
+    /// Wind speed at the winch, m/s.
+    pub surface_m_s: f64,
+    /// Largest wind speed from the winch up to the criteria's low-level height, m/s.
+    pub low_level_m_s: f64,
+}
+
+impl LowWinds {
+    /// The winds of `environment` over a winch at `ground_m` with the band of `criteria`. The wind
+    /// is linear in altitude between samples, so its speed (convex along each piece) is largest at
+    /// a sample or at an end of the band.
+    pub fn of(environment: &Environment<'_>, ground_m: f64, criteria: &LaunchCriteria) -> Self {
+        let top_m = ground_m + criteria.low_level_height_m;
+        let speed = |z: f64| environment.wind_m_s(z).norm();
+        let samples = environment.breakpoints_m().into_iter().filter(|&z| z > ground_m && z < top_m);
+        let low_level_m_s = samples.map(speed).fold(speed(ground_m).max(speed(top_m)), f64::max);
+        Self { surface_m_s: speed(ground_m), low_level_m_s }
+    }
+}
+
+impl Thresholds {
+    /// The class of a launch with peak tension `peak_n` (`None`: none held), `failed` if its
+    /// ascent stopped short, under the winds `winds` and the limits `criteria`, and why. A wind
+    /// limit broken makes it dangerous whatever its tension (the first broken: surface, low level).
+    pub fn classify_launch(
+        &self,
+        peak_n: Option<f64>,
+        failed: bool,
+        winds: &LowWinds,
+        criteria: &LaunchCriteria,
+    ) -> (LaunchClass, ClassReason) {
+        if let Some(limit_m_s) = criteria.max_surface_wind_m_s.filter(|&l| winds.surface_m_s > l) {
+            return (LaunchClass::Dangerous, ClassReason::SurfaceWind { wind_m_s: winds.surface_m_s, limit_m_s });
+        }
+        if let Some(limit_m_s) = criteria.max_low_level_wind_m_s.filter(|&l| winds.low_level_m_s > l) {
+            let height_m = criteria.low_level_height_m;
+            return (LaunchClass::Dangerous, ClassReason::LowLevelWind { wind_m_s: winds.low_level_m_s, limit_m_s, height_m });
+        }
+        let peak = peak_n.unwrap_or(0.0);
+        let reason = if failed {
+            ClassReason::AscentFails
+        } else {
+            ClassReason::Tension { ratio_to_allowable: peak / self.allowable_tension_n }
+        };
+        let class = if failed || peak > self.marginal_factor * self.allowable_tension_n {
+            LaunchClass::Dangerous
+        } else if peak > self.safe_factor * self.allowable_tension_n {
+            LaunchClass::Marginal
+        } else {
+            LaunchClass::Safe
+        };
+        (class, reason)
+    }
+}
+
 /// One screened instant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScreenedLaunch {
     /// Valid time of the profile.
     pub time: DateTime<Utc>,
-    /// The ascent.
+    /// The quasi-static ascent.
     pub ascent: Ascent,
+    /// The dynamic lift-off, when screened dynamically (its peak then decides the class).
+    pub dynamic: Option<DynamicAscent>,
+    /// The winds at the winch and in the low-level band.
+    pub winds: LowWinds,
     /// Its class.
     pub class: LaunchClass,
+    /// The criterion that decided it.
+    pub reason: ClassReason,
+    /// The class by the quasi-static ascent under the same criteria (equal to `class` when the
+    /// screen is quasi-static).
+    pub quasi_static_class: LaunchClass,
+}
+
+impl ScreenedLaunch {
+    /// The peak tension that decides the class, N: the dynamic one when screened dynamically.
+    pub fn max_tension_n(&self) -> Option<f64> {
+        match &self.dynamic {
+            Some(d) => d.peak.map(|p| p.tension_n),
+            None => self.ascent.peak().map(|p| p.max_tension_n),
+        }
+    }
+}
+
+/// What a screen runs: the quasi-static ascent, optionally the dynamic one, and the wind limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ScreenSettings {
+    /// The quasi-static ascent.
+    pub liftoff: LiftoffSettings,
+    /// The dynamic lift-off (`None`: quasi-static screen).
+    pub dynamic: Option<DynamicLiftoffSettings>,
+    /// The wind limits.
+    pub criteria: LaunchCriteria,
 }
 
 /// A run of consecutive safe instants.
@@ -92,9 +255,13 @@ pub enum ScreenError {
     /// Profile density without profile temperature and pressure.
     #[error(transparent)]
     Environment(#[from] EnvironmentError),
+    /// Bad dynamic lift-off settings, or its motion diverged.
+    #[error(transparent)]
+    Dynamic(#[from] DynamicLiftoffError),
 }
 
-/// Screens every profile of `series`; `progress` is called once per finished profile.
+/// Screens every profile of `series` quasi-statically by tension alone; `progress` is called once
+/// per finished profile.
 pub fn screen_launches(
     mission: &Mission,
     series: &WindSeries,
@@ -103,14 +270,50 @@ pub fn screen_launches(
     thresholds: &Thresholds,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
+    let settings = ScreenSettings { liftoff: *settings, ..ScreenSettings::default() };
+    screen_launches_with(mission, series, density, &settings, thresholds, progress)
+}
+
+/// One instant screened: the quasi-static ascent, the dynamic one if asked, the winds, the class.
+pub fn screen_instant(
+    mission: &Mission,
+    time: DateTime<Utc>,
+    environment: &Environment<'_>,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+) -> Result<ScreenedLaunch, ScreenError> {
+    let ascent = lift_off(mission, environment, &settings.liftoff)?;
+    let dynamic = settings.dynamic.as_ref().map(|d| dynamic_lift_off(mission, environment, d)).transpose()?;
+    let winds = LowWinds::of(environment, mission.ground_altitude_m, &settings.criteria);
+    let criteria = &settings.criteria;
+    let quasi_peak_n = ascent.peak().map(|p| p.max_tension_n);
+    let (quasi_static_class, quasi_reason) =
+        thresholds.classify_launch(quasi_peak_n, ascent.failure.is_some(), &winds, criteria);
+    let (class, reason) = match &dynamic {
+        Some(d) => thresholds.classify_launch(d.peak.map(|p| p.tension_n), d.failure.is_some(), &winds, criteria),
+        None => (quasi_static_class, quasi_reason),
+    };
+    Ok(ScreenedLaunch { time, ascent, dynamic, winds, class, reason, quasi_static_class })
+}
+
+/// Screens every profile of `series` under `settings` (in parallel, results in time order);
+/// `progress` is called once per finished profile. Each dynamic lift-off holds O(N) memory.
+pub fn screen_launches_with(
+    mission: &Mission,
+    series: &WindSeries,
+    density: DensitySource,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<ScreenedLaunch>, ScreenError> {
     series
         .instants()
         .par_iter()
         .map(|instant| {
             let environment = Environment::new(&instant.profile, density)?;
-            let ascent = lift_off(mission, &environment, settings)?;
+            let launch = screen_instant(mission, instant.time, &environment, settings, thresholds)?;
             progress();
-            Ok(ScreenedLaunch { time: instant.time, class: thresholds.classify(&ascent), ascent })
+            Ok(launch)
         })
         .collect()
 }

@@ -123,6 +123,8 @@ pub struct Scenario {
     pub max_ksf_ground_angle_deg: f64,
     /// What the replay flags on `/events` (`[events]`).
     pub events: super::events::EventThresholds,
+    /// Payout limits and launch wind limits (`[launch]`).
+    pub launch: super::launch::LaunchConfig,
 }
 
 struct Checker<'a> {
@@ -346,6 +348,7 @@ impl Scenario {
             flight.as_ref().and_then(|f| f.design_safety_factor),
             path,
         )?;
+        let launch = super::launch::LaunchConfig::from_section(file.launch.as_ref(), path)?;
         let base = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             path: path.to_path_buf(),
@@ -368,6 +371,7 @@ impl Scenario {
             design,
             max_ksf_ground_angle_deg,
             events,
+            launch,
         })
     }
 

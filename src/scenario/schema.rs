@@ -41,6 +41,9 @@ pub struct ScenarioFile {
     /// Thresholds of the replay's operator events (`/events`).
     #[serde(default)]
     pub events: Option<super::events::EventsSection>,
+    /// Payout limits of the dynamic lift-off and the launch screen's wind limits.
+    #[serde(default)]
+    pub launch: Option<super::launch::LaunchSection>,
 }
 
 /// `[site]`.

@@ -5,7 +5,11 @@ use crate::cli::{json, scratch, stderr, stratotether};
 use crate::common::{envelope, scenario, G};
 use chrono::{TimeDelta, TimeZone, Utc};
 use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
-use stratotether::launch::screen::{launch_windows, screen_launches, LaunchClass, Thresholds};
+use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffSettings};
+use stratotether::launch::screen::{
+    launch_windows, screen_launches, screen_launches_with, ClassReason, LaunchClass, LaunchCriteria, LowWinds,
+    ScreenSettings, Thresholds,
+};
 use stratotether::mission::replay::Mission;
 use stratotether::physics::environment::{DensitySource, Environment};
 use stratotether::physics::wind::WindProfile;
@@ -195,27 +199,152 @@ fn launch_classes_do_not_depend_on_the_step() {
     }
 }
 
-#[test]
-#[ignore]
-fn zz_dynamic_experiment() {
-    use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicLiftoffSettings};
-    let month = stratotether::io::wind_csv::read_wind_csv_path(std::path::Path::new(
+
+fn month() -> WindSeries {
+    stratotether::io::wind_csv::read_wind_csv_path(std::path::Path::new(
         "scenarios/wind/siziwangqi-2019-07-synthetic.csv",
     ))
     .unwrap()
-    .0;
-    let seg: f64 = std::env::var("SEG").ok().and_then(|s| s.parse().ok()).unwrap_or(1000.0);
-    let courant: f64 = std::env::var("CFL").ok().and_then(|s| s.parse().ok()).unwrap_or(0.5);
-    let rate: f64 = std::env::var("RATE").ok().and_then(|s| s.parse().ok()).unwrap_or(5.0);
-    let idx: usize = std::env::var("IDX").ok().and_then(|s| s.parse().ok()).unwrap_or(56);
-    let instant = &month.instants()[idx];
-    let environment = Environment::standard(&instant.profile);
-    let qs = lift_off(&t1(), &environment, &LiftoffSettings::default()).unwrap();
-    let t0 = std::time::Instant::now();
-    let mut s = DynamicLiftoffSettings { max_segment_length_m: seg, courant_number: courant, ..Default::default() };
-    s.winch.max_rate_m_s = rate;
-    let d = dynamic_lift_off(&t1(), &environment, &s).unwrap();
-    println!("{} qs peak {:.1} kgf at {:?}; fail {:?}", instant.time, qs.peak().unwrap().max_tension_n / G, qs.peak().unwrap().top_altitude_m, qs.failure.map(|f| f.0));
-    println!("dyn {:?}\n{:.2} s", d, t0.elapsed().as_secs_f64());
-    println!("dyn peak kgf {:.1}", d.peak.unwrap().tension_n / G);
+    .0
+}
+
+fn month_profile(time: &str) -> WindProfile {
+    let m = month();
+    let i = m.instants().iter().find(|i| i.time.to_rfc3339_opts(chrono::SecondsFormat::Secs, true) == time);
+    i.unwrap().profile.clone()
+}
+
+fn dynamic(profile: &WindProfile, max_segment_length_m: f64, courant_number: f64) -> DynamicAscent {
+    let settings = DynamicLiftoffSettings { max_segment_length_m, courant_number, ..Default::default() };
+    dynamic_lift_off(&t1(), &Environment::standard(profile), &settings).unwrap()
+}
+
+/// Convergence of one T1 lift-off through the jet of 3 July 12:00 (its peak with both balloons
+/// on comes as the top crosses the jet): the peak changes by under 1 % from segments of 1,000 m to
+/// 500 m (N to 2N) and from Δt to Δt/2 (Courant number 0.5 to 0.25). About 5 s.
+#[test]
+fn dynamic_lift_off_peak_converges_in_segments_and_time_step() {
+    let profile = month_profile("2019-07-03T12:00:00Z");
+    let base = dynamic(&profile, 1000.0, 0.5);
+    let fine = dynamic(&profile, 500.0, 0.5);
+    let short = dynamic(&profile, 1000.0, 0.25);
+    assert!(base.failure.is_none() && fine.segments == 2 * base.segments, "{base:?} / {fine:?}");
+    let peak = |a: &DynamicAscent| a.peak_with_middle.unwrap().tension_n;
+    for (what, other) in [("N → 2N", &fine), ("Δt → Δt/2", &short)] {
+        let change = (peak(other) / peak(&base) - 1.0).abs();
+        assert!(change < 0.01, "{what}: {} → {} kgf", peak(&base) / G, peak(other) / G);
+        let overall = (other.peak.unwrap().tension_n / base.peak.unwrap().tension_n - 1.0).abs();
+        assert!(overall < 0.01, "{what}: overall peak changes by {overall}");
+    }
+    // The peak is in the jet with both balloons on, and well below the quasi-static one (the
+    // tether is carried along by the jet while the balloons cross it at 5 m/s).
+    let p = base.peak_with_middle.unwrap();
+    assert!((10_000.0..=16_000.0).contains(&p.top_altitude_m), "{p:?}");
+    let quasi = ascent(&profile).peak().unwrap().max_tension_n;
+    assert!(p.tension_n < 0.9 * quasi && p.tension_n > 0.6 * quasi, "{} vs {} kgf", p.tension_n / G, quasi / G);
+    assert!(base.highest_top_altitude_m >= 30_000.0 && base.duration_s > 5_000.0);
+}
+
+/// In calm air the dynamic lift-off climbs at the payout rate: the largest tension is the start's
+/// (the top balloon's free lift less 200 m of cable, as the quasi-static first step), the middle
+/// balloon joins when L₁₂ is paid out, and a slower payout takes proportionally longer.
+#[test]
+fn a_calm_dynamic_lift_off_climbs_at_the_payout_rate() {
+    let calm = WindProfile::new(vec![0.0, 40_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
+    let a = dynamic(&calm, 1000.0, 0.5);
+    assert!(a.failure.is_none(), "{a:?}");
+    let l12 = t1().system.middle.unwrap().tether_length_below_top_m;
+    let join = a.middle_join_top_altitude_m.unwrap();
+    // Vertical, and stretched by T/EA ≈ 0.9 % at 4,900 kgf: the top is L₁₂ (plus 2–7 m) above the
+    // winch, stretched.
+    assert!(join > 1440.0 + l12 && join < 1440.0 + l12 * 1.01 + 10.0, "joins at {join} m, L12 {l12}");
+    let start = lift_off(
+        &t1(),
+        &Environment::standard(&calm),
+        &LiftoffSettings { step_m: 200.0, ..LiftoffSettings::default() },
+    )
+    .unwrap();
+    let first = start.steps[0].max_tension_n;
+    let peak = a.peak.unwrap();
+    assert!((peak.tension_n / first - 1.0).abs() < 2e-3, "{} vs {} kgf", peak.tension_n / G, first / G);
+    assert_eq!(peak.time_s, 0.0);
+    // 28.6 km of climb at 5 m/s (≈ 5,700 s) plus acceleration, braking and 120 s of settling.
+    assert!((5_700.0..6_300.0).contains(&a.duration_s), "{} s", a.duration_s);
+}
+
+#[test]
+fn wind_limits_make_a_launch_dangerous_whatever_its_tension() {
+    let calm = WindProfile::new(vec![1440.0, 1800.0, 40_000.0], vec![3.0, 6.0, 0.0], vec![0.0; 3]).unwrap();
+    let environment = Environment::standard(&calm);
+    let criteria = LaunchCriteria { max_surface_wind_m_s: Some(4.0), ..LaunchCriteria::default() };
+    let winds = LowWinds::of(&environment, 1440.0, &criteria);
+    assert_eq!(winds.surface_m_s, 3.0);
+    // 300 m up the linear profile: 3 + 3·300/360 = 5.5 m/s.
+    assert!((winds.low_level_m_s - 5.5).abs() < 1e-9, "{winds:?}");
+    let t = thresholds();
+    let peak = Some(0.5 * t.allowable_tension_n);
+    assert_eq!(t.classify_launch(peak, false, &winds, &criteria).0, LaunchClass::Safe);
+    let low = LaunchCriteria { max_low_level_wind_m_s: Some(5.0), ..criteria };
+    let (class, reason) = t.classify_launch(peak, false, &winds, &low);
+    assert_eq!(class, LaunchClass::Dangerous);
+    assert_eq!(reason, ClassReason::LowLevelWind { wind_m_s: winds.low_level_m_s, limit_m_s: 5.0, height_m: 300.0 });
+    let strict = LaunchCriteria { max_surface_wind_m_s: Some(2.5), ..low };
+    assert_eq!(t.classify_launch(peak, false, &winds, &strict).1.code(), "surface_wind");
+    // The screen honours them: a window of safe instants breaks where a wind limit is broken.
+    let month = month();
+    let days: Vec<WindInstant> = month.instants()[56..60].to_vec();
+    let series = WindSeries::new(days).unwrap();
+    let mut settings = ScreenSettings::default();
+    let tension_only = screen_launches_with(&t1(), &series, DensitySource::Standard, &settings, &t, &|| {}).unwrap();
+    assert!(tension_only.iter().all(|l| l.class == LaunchClass::Safe && l.reason.code() == "tension"));
+    let surface: Vec<f64> = tension_only.iter().map(|l| l.winds.surface_m_s).collect();
+    let limit = surface.iter().cloned().fold(f64::INFINITY, f64::min) + 1e-6;
+    settings.criteria.max_surface_wind_m_s = Some(limit);
+    let held = screen_launches_with(&t1(), &series, DensitySource::Standard, &settings, &t, &|| {}).unwrap();
+    for (l, w) in held.iter().zip(&surface) {
+        let broken = *w > limit;
+        assert_eq!(l.class == LaunchClass::Dangerous, broken, "{l:?}");
+        assert_eq!(l.reason.code() == "surface_wind", broken);
+    }
+    assert!(launch_windows(&held).iter().all(|w| w.instants < 4));
+}
+
+#[test]
+fn launch_dynamic_command_json_csv_and_bad_input() {
+    let dir = scratch("launch-dynamic");
+    let csv = dir.join("dynamic.csv");
+    let args = ["launch", "scenarios/t1.toml", "--dynamic", "--from", "2019-07-16T06:00Z", "--to", "2019-07-16T12:00Z"];
+    let out = stratotether(&[&args[..], &["--format", "json", "--csv", csv.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&out);
+    let instants = v["instants"].as_array().unwrap();
+    assert_eq!(instants.len(), 2);
+    for i in instants {
+        let (dynamic, quasi) = (i["max_tension_kgf"].as_f64().unwrap(), i["quasi_static_max_tension_kgf"].as_f64().unwrap());
+        assert!(dynamic > 4_000.0 && dynamic < quasi, "{i}");
+        assert_eq!(i["class_reason"], "tension");
+        assert!(i["dynamic_segments"].as_u64().unwrap() >= 33);
+    }
+    assert_eq!(v["summary"]["dynamic"]["payout_rate_m_s"], 5.0);
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert!(rows.lines().next().unwrap().contains("quasi_static_max_tension_kgf,class,class_reason"), "{rows}");
+    assert_eq!(rows.lines().count(), 3);
+    // Bad input names the key and exits 2.
+    for (flag, value, message) in [
+        ("--payout-rate-m-s", "-1", "--payout-rate-m-s -1: must be a positive number of m/s"),
+        ("--payout-rate-m-s", "NaN", "--payout-rate-m-s NaN"),
+        ("--max-segment-m", "0", "max_segment_length_m"),
+    ] {
+        let out = stratotether(&[&args[..], &[flag, value]].concat());
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        assert!(stderr(&out).contains(message), "{}", stderr(&out));
+    }
+    let bad = dir.join("bad.toml");
+    let t1 = std::fs::read_to_string("scenarios/t1.toml").unwrap();
+    let wind_dir = format!("\"{}/scenarios/wind/", env!("CARGO_MANIFEST_DIR"));
+    let t1 = t1.replace("\"wind/", &wind_dir).replace("[site]", "[launch]\npayout_acceleration_m_s2 = -0.1\n\n[site]");
+    std::fs::write(&bad, t1).unwrap();
+    let out = stratotether(&["launch", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("launch.payout_acceleration_m_s2"), "{}", stderr(&out));
 }

@@ -1,0 +1,40 @@
+//! Speed of the dynamic lift-off (issue #14): one T1 lift-off through the jet of 3 July 12:00 of
+//! the bundled month (targets ≤ 3 s on 2 cores), and the dynamic launch screen of the month's first
+//! eight profiles (the whole month, 124 profiles, is timed with `time` in the README: too long for
+//! criterion's samples).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::path::Path;
+use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicLiftoffSettings};
+use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::launch::screen::{screen_launches_with, ScreenSettings, Thresholds};
+use stratotether::mission::replay::Mission;
+use stratotether::physics::environment::{DensitySource, Environment};
+use stratotether::scenario::load::Scenario;
+
+fn bench_dynamics(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
+    // Fresh balloons at launch: no leakage.
+    let mission = Mission { top_leak_kg_per_day: 0.0, middle_leak_kg_per_day: 0.0, ..scenario.mission().unwrap() };
+    let month = read_wind_csv_path(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv")).unwrap().0;
+    let jet = month.instants().iter().find(|i| i.time.to_rfc3339() == "2019-07-03T12:00:00+00:00").unwrap();
+    let environment = Environment::standard(&jet.profile);
+    let settings = DynamicLiftoffSettings::default();
+    let mut group = c.benchmark_group("dynamics");
+    group.sample_size(10);
+    group.bench_function("t1_liftoff_2019_07_03T12_segments_1000m", |b| {
+        b.iter(|| dynamic_lift_off(&mission, &environment, &settings).unwrap())
+    });
+    let thresholds =
+        Thresholds { allowable_tension_n: mission.system.tether.breaking_force_n / 3.1, safe_factor: 1.0, marginal_factor: 1.2 };
+    let first = month.between(None, Some(month.instants()[7].time)).unwrap();
+    let screen = ScreenSettings { dynamic: Some(settings), ..ScreenSettings::default() };
+    group.bench_function("dynamic_screen_8_profiles", |b| {
+        b.iter(|| screen_launches_with(&mission, &first, DensitySource::Standard, &screen, &thresholds, &|| {}).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_dynamics);
+criterion_main!(benches);
