@@ -230,6 +230,7 @@ fn dynamic_lift_off_peak_converges_in_segments_and_time_step() {
     let short = dynamic(&profile, 1000.0, 0.25);
     assert!(base.failure.is_none() && fine.segments == 2 * base.segments, "{base:?} / {fine:?}");
     let peak = |a: &DynamicAscent| a.peak_with_middle.unwrap().tension_n;
+    println!("peak with both balloons: {:.1} kgf; 2N {:.1}; Δt/2 {:.1}", peak(&base) / G, peak(&fine) / G, peak(&short) / G);
     for (what, other) in [("N → 2N", &fine), ("Δt → Δt/2", &short)] {
         let change = (peak(other) / peak(&base) - 1.0).abs();
         assert!(change < 0.01, "{what}: {} → {} kgf", peak(&base) / G, peak(other) / G);
