@@ -1,8 +1,14 @@
 //! Launch-window screening: the lift-off of every profile of a wind series, each classified by
 //! its peak tension against the allowable tension F_break/K_SF_design (docs/model.md §8): safe (at or
 //! below it), marginal (at most `marginal_factor` × it, 1.2 by default), dangerous (above, or the
-//! ascent fails). Runs of consecutive safe instants are the launch windows. Profiles are screened
-//! in parallel (rayon); results keep the series' time order.
+//! ascent fails). A launch director's wind limits come first (docs/model.md §8, "Launch criteria";
+//! [`LaunchCriteria`], `[launch]`): a profile whose wind at the winch, or anywhere below the
+//! low-level height, is above its limit is dangerous whatever its tension, and every instant
+//! carries the criterion that decided its class ([`ClassReason`]). With
+//! [`ScreenSettings::dynamic`] each lift-off is also flown in time
+//! ([`crate::dynamics::liftoff`]) and the class is by its dynamic peak, the quasi-static class kept
+//! beside it. Runs of consecutive safe instants are the launch windows, so they honour every
+//! criterion. Profiles are screened in parallel (rayon); results keep the series' time order.
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
 use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
@@ -49,7 +55,7 @@ impl LaunchClass {
 }
 
 impl Thresholds {
-    /// The class of `ascent`.
+    /// The class of `ascent` by its tension alone (no wind limits).
     pub fn classify(&self, ascent: &Ascent) -> LaunchClass {
         let peak = ascent.peak().map_or(0.0, |p| p.max_tension_n);
         if ascent.failure.is_some() || peak > self.marginal_factor * self.allowable_tension_n {
