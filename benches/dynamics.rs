@@ -8,7 +8,7 @@ use std::path::Path;
 use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicLiftoffSettings};
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::launch::screen::{screen_launches_with, ScreenSettings, Thresholds};
-use stratotether::mission::replay::Mission;
+use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::{DensitySource, Environment};
 use stratotether::scenario::load::Scenario;
 
@@ -24,14 +24,20 @@ fn bench_dynamics(c: &mut Criterion) {
     let mut group = c.benchmark_group("dynamics");
     group.sample_size(10);
     group.bench_function("t1_liftoff_2019_07_03T12_segments_1000m", |b| {
-        b.iter(|| dynamic_lift_off(&mission, &environment, &settings).unwrap())
+        let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
+        b.iter(|| dynamic_lift_off(&mission.system, ground_m, target_m, &environment, &settings).unwrap())
     });
-    let thresholds =
-        Thresholds { allowable_tension_n: mission.system.tether.breaking_force_n / 3.1, safe_factor: 1.0, marginal_factor: 1.2 };
+    let thresholds = Thresholds {
+        allowable_tension_n: mission.system.tether.breaking_force_n / 3.1,
+        safe_factor: 1.0,
+        marginal_factor: 1.2,
+    };
     let first = month.between(None, Some(month.instants()[7].time)).unwrap();
     let screen = ScreenSettings { dynamic: Some(settings), ..ScreenSettings::default() };
     group.bench_function("dynamic_screen_8_profiles", |b| {
-        b.iter(|| screen_launches_with(&mission, &first, DensitySource::Standard, &screen, &thresholds, &|| {}).unwrap())
+        b.iter(|| {
+            screen_launches_with(&mission, &first, DensitySource::Standard, &screen, &thresholds, &|| {}).unwrap()
+        })
     });
     group.finish();
 }

@@ -194,12 +194,13 @@ pub struct WindReadArgs {
 }
 
 impl WindReadArgs {
-    /// The reader's options.
-    pub fn options(&self) -> stratotether::io::era5::Era5Options {
+    /// The reader's options: these flags over the scenario's `[wind]` keys `keys` (a flag
+    /// switches on what the scenario leaves off; `--member` replaces its member).
+    pub fn options(&self, keys: stratotether::scenario::load::WindReading) -> stratotether::io::era5::Era5Options {
         stratotether::io::era5::Era5Options {
-            nearest: self.nearest,
-            altitude_from_pressure: self.altitude_from_pressure,
-            member: self.member,
+            nearest: self.nearest || keys.nearest,
+            altitude_from_pressure: self.altitude_from_pressure || keys.altitude_from_pressure,
+            member: self.member.or(keys.member),
             first_member: false,
         }
     }
@@ -224,8 +225,9 @@ pub struct ReplayArgs {
     #[arg(long, value_name = "DEG")]
     pub theta_warning_deg: Option<f64>,
     /// `all`: replay every ensemble member and report the per-instant spread (min/median/max) as
-    /// a table, JSON or `--csv`; it writes no MCAP, so `-o` is refused with it.
-    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "output"])]
+    /// a table, JSON or `--csv`, and log it to an MCAP file (`-o`, default
+    /// SCENARIO-ensemble.mcap; Foxglove layout tools/foxglove-ensemble-layout.json).
+    #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member"])]
     pub members: Option<String>,
 }
 

@@ -11,15 +11,15 @@ use anyhow::{anyhow, bail, Context, Result};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::BufWriter;
-use stratotether::io::mcap_launch::LaunchLog;
-use stratotether::io::utc::utc_text;
-use stratotether::launch::liftoff::{lift_off, AscentStep, LiftoffSettings};
 use stratotether::dynamics::liftoff::DynamicLiftoffSettings;
+use stratotether::io::mcap_launch::LaunchLog;
+use stratotether::launch::liftoff::{lift_off, AscentStep, LiftoffSettings};
 use stratotether::launch::screen::{
     launch_windows, screen_launches_with, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
 };
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
+use stratotether::weather::time::utc_text;
 
 /// One instant of the screen (JSON and CSV).
 #[derive(Serialize)]
@@ -333,7 +333,9 @@ fn instants_table(instants: &[LaunchJson], dynamic: bool) -> Table {
     let dash = |v: Option<f64>, d: usize| v.map_or("—".into(), |v| num(v, d));
     for i in instants {
         let class = match (i.class, i.failure_top_altitude_m) {
-            ("dangerous", Some(h)) if i.class_reason == "ascent_fails" => format!("dangerous (fails at {} m)", num(h, 0)),
+            ("dangerous", Some(h)) if i.class_reason == "ascent_fails" => {
+                format!("dangerous (fails at {} m)", num(h, 0))
+            }
             (c, _) => c.to_string(),
         };
         let mut row = vec![i.time.clone(), dash(i.max_tension_kgf, 0)];

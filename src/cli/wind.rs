@@ -11,13 +11,13 @@ use chrono::Datelike;
 use serde::Serialize;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::era5::{Era5Site, WindFileInfo};
-use stratotether::io::utc::utc_text;
 use stratotether::io::wind_csv::write_wind_csv;
 use stratotether::io::wind_file::{is_gridded, read_wind_file};
-use stratotether::scenario::load::Scenario;
+use stratotether::scenario::load::{Scenario, WindReading};
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
 use stratotether::weather::synth::{synthesize, SynthSettings};
+use stratotether::weather::time::utc_text;
 
 /// The most profiles `wind synth` writes (a 6-hourly series of 137 years).
 const MAX_SYNTH_COUNT: usize = 200_000;
@@ -39,6 +39,8 @@ pub fn notices(comments: &[String]) -> Vec<String> {
 struct ResolvedSite {
     site: Option<Era5Site>,
     top_altitude_m: Option<f64>,
+    /// The scenario's `[wind]` reading keys (none without a scenario).
+    reading: WindReading,
 }
 
 fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
@@ -53,7 +55,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
         if needed && site.is_none() {
             bail!("{}: [site] needs latitude_deg and longitude_deg to read a NetCDF or GRIB file", path.display());
         }
-        return Ok(ResolvedSite { site, top_altitude_m: top });
+        return Ok(ResolvedSite { site, top_altitude_m: top, reading: scenario.wind_reading });
     }
     let site = match (args.lat, args.lon, args.ground_altitude_m) {
         (Some(latitude_deg), Some(longitude_deg), Some(ground_altitude_m)) => {
@@ -69,7 +71,7 @@ fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
             bail!("a NetCDF or GRIB file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m")
         }
     };
-    Ok(ResolvedSite { site, top_altitude_m: None })
+    Ok(ResolvedSite { site, top_altitude_m: None, reading: WindReading::default() })
 }
 
 fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
@@ -159,7 +161,7 @@ fn span_text(seconds: i64) -> String {
 
 fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     let resolved = resolve_site(&args.site, is_gridded(&args.file))?;
-    let read = read_wind_file(&args.file, resolved.site.as_ref(), &args.site.read.options())?;
+    let read = read_wind_file(&args.file, resolved.site.as_ref(), &args.site.read.options(resolved.reading))?;
     let (series, comments) = (read.series, read.comments);
     let bottoms: Vec<f64> = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).collect();
     let tops: Vec<f64> = series.instants().iter().map(|i| i.profile.top_altitude_m()).collect();
@@ -195,87 +197,93 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     };
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => {
-            outln!("{}", report.file);
-            for n in &report.notices {
-                outln!("note: {n}");
-            }
-            let [lo, hi] = report.spacing_s;
-            let spacing = if report.instants == 1 {
-                "a single profile".to_string()
-            } else if lo == hi {
-                format!("every {}", span_text(lo))
-            } else {
-                format!("every {} to {}", span_text(lo), span_text(hi))
-            };
-            let profiles = if report.instants == 1 {
-                format!("1, {} ({spacing})", report.first)
-            } else {
-                format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)
-            };
-            let mut rows = Vec::new();
-            if let Some(g) = &report.grid_file {
-                let levels = match (g.levels_hpa.first(), g.levels_hpa.last()) {
-                    (Some(a), Some(b)) => format!("{} ({a} … {b} hPa)", g.levels_hpa.len()),
-                    _ => "none".into(),
-                };
-                let members = match (g.members.len(), g.member) {
-                    (0, _) => "none".to_string(),
-                    (n, Some(m)) => format!(
-                        "{n} ({}), reading member {m}",
-                        g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", ")
-                    ),
-                    (n, None) => format!("{n}"),
-                };
-                rows.extend([
-                    ("format", g.format.clone()),
-                    ("layout", g.layout.clone()),
-                    ("variables", g.variables.join(", ")),
-                    ("levels", levels),
-                    ("members", members),
-                    (
-                        "grid",
-                        format!(
-                            "latitude {} … {} ({}), longitude {} … {} ({})",
-                            g.latitudes_deg.0,
-                            g.latitudes_deg.1,
-                            g.latitudes_deg.2,
-                            g.longitudes_deg.0,
-                            g.longitudes_deg.1,
-                            g.longitudes_deg.2
-                        ),
-                    ),
-                    ("site cell", g.cell.clone()),
-                ]);
-            }
-            rows.extend([
-                ("profiles", profiles),
-                ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
-                ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
-            ]);
-            let rows: Vec<(&str, String)> = rows;
-            outln!("{}", key_values(&rows));
-            outln!();
-            let mut t =
-                Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
-            for a in &report.altitudes {
-                t.row(vec![
-                    num(a.altitude_m, 0),
-                    num(a.p50_m_s, 1),
-                    num(a.p70_m_s, 1),
-                    num(a.p80_m_s, 1),
-                    num(a.p90_m_s, 1),
-                    num(a.max_m_s, 1),
-                    num(a.mean_direction_deg, 0),
-                ]);
-            }
-            outln!("{}", t.render());
-            for w in &report.warnings {
-                outln!("warning: {w}");
-            }
-        }
+        Format::Table => print_info(&report)?,
     }
     Ok(Outcome::Done)
+}
+
+fn print_info(report: &InfoJson) -> Result<()> {
+    outln!("{}", report.file);
+    for n in &report.notices {
+        outln!("note: {n}");
+    }
+    let [lo, hi] = report.spacing_s;
+    let spacing = if report.instants == 1 {
+        "a single profile".to_string()
+    } else if lo == hi {
+        format!("every {}", span_text(lo))
+    } else {
+        format!("every {} to {}", span_text(lo), span_text(hi))
+    };
+    let profiles = if report.instants == 1 {
+        format!("1, {} ({spacing})", report.first)
+    } else {
+        format!("{}, {} … {}, {spacing}", report.instants, report.first, report.last)
+    };
+    let mut rows = Vec::new();
+    if let Some(g) = &report.grid_file {
+        rows.extend(grid_rows(g));
+    }
+    rows.extend([
+        ("profiles", profiles),
+        ("lowest sample", format!("{} … {} m", num(report.bottom_m[0], 0), num(report.bottom_m[1], 0))),
+        ("highest sample", format!("{} … {} m", num(report.top_m[0], 0), num(report.top_m[1], 0))),
+    ]);
+    let rows: Vec<(&str, String)> = rows;
+    outln!("{}", key_values(&rows));
+    outln!();
+    let mut t = Table::new(&["altitude m", "p50 m/s", "p70 m/s", "p80 m/s", "p90 m/s", "max m/s", "mean dir °"]);
+    for a in &report.altitudes {
+        t.row(vec![
+            num(a.altitude_m, 0),
+            num(a.p50_m_s, 1),
+            num(a.p70_m_s, 1),
+            num(a.p80_m_s, 1),
+            num(a.p90_m_s, 1),
+            num(a.max_m_s, 1),
+            num(a.mean_direction_deg, 0),
+        ]);
+    }
+    outln!("{}", t.render());
+    for w in &report.warnings {
+        outln!("warning: {w}");
+    }
+    Ok(())
+}
+
+/// The rows of what a NetCDF or GRIB file holds.
+fn grid_rows(g: &WindFileInfo) -> Vec<(&'static str, String)> {
+    let levels = match (g.levels_hpa.first(), g.levels_hpa.last()) {
+        (Some(a), Some(b)) => format!("{} ({a} … {b} hPa)", g.levels_hpa.len()),
+        _ => "none".into(),
+    };
+    let members = match (g.members.len(), g.member) {
+        (0, _) => "none".to_string(),
+        (n, Some(m)) => {
+            format!("{n} ({}), reading member {m}", g.members.iter().map(i64::to_string).collect::<Vec<_>>().join(", "))
+        }
+        (n, None) => format!("{n}"),
+    };
+    vec![
+        ("format", g.format.clone()),
+        ("layout", g.layout.clone()),
+        ("variables", g.variables.join(", ")),
+        ("levels", levels),
+        ("members", members),
+        (
+            "grid",
+            format!(
+                "latitude {} … {} ({}), longitude {} … {} ({})",
+                g.latitudes_deg.0,
+                g.latitudes_deg.1,
+                g.latitudes_deg.2,
+                g.longitudes_deg.0,
+                g.longitudes_deg.1,
+                g.longitudes_deg.2
+            ),
+        ),
+        ("site cell", g.cell.clone()),
+    ]
 }
 
 fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
@@ -293,7 +301,7 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
             args.input.display()
         );
     }
-    let read = read_wind_file(&args.input, Some(&site), &args.site.read.options())?;
+    let read = read_wind_file(&args.input, Some(&site), &args.site.read.options(resolved.reading))?;
     let series = read.series;
     let info = read.info.ok_or_else(|| anyhow!("no grid information"))?;
     let altitude = if info.variables.iter().any(|v| v == "z") {

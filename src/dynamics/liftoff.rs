@@ -31,7 +31,6 @@ use super::integrator::{IntegrationSettings, Simulation};
 use super::line::LineProperties;
 use super::model::{check, DynamicState, DynamicSystem, DynamicsError, MiddleBody, TopEnd};
 use super::winch::Winch;
-use crate::mission::replay::Mission;
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, Failure, SolveError, SolveOutcome, SolverSettings, TetherSystem};
 use nalgebra::Vector3;
@@ -57,7 +56,10 @@ pub struct DynamicLiftoffSettings {
 impl Default for DynamicLiftoffSettings {
     fn default() -> Self {
         Self {
-            winch: Winch { max_rate_m_s: DEFAULT_PAYOUT_RATE_M_S, max_acceleration_m_s2: DEFAULT_PAYOUT_ACCELERATION_M_S2 },
+            winch: Winch {
+                max_rate_m_s: DEFAULT_PAYOUT_RATE_M_S,
+                max_acceleration_m_s2: DEFAULT_PAYOUT_ACCELERATION_M_S2,
+            },
             max_segment_length_m: 1000.0,
             start_height_m: 200.0,
             courant_number: 0.5,
@@ -185,15 +187,18 @@ const JOIN_LENGTH_M: f64 = 2.0;
 /// Simulated time between checks of the ground, the target, the mesh and the time step, s.
 const CHUNK_S: f64 = 1.0;
 
-/// The lift-off of `mission` (fresh balloons) through the steady wind of `environment`.
+/// The lift-off of `system` (fresh balloons) from a winch at `ground_m` to a top altitude
+/// `target_m` through the steady wind of `environment`.
 pub fn dynamic_lift_off(
-    mission: &Mission,
+    system: &TetherSystem,
+    ground_m: f64,
+    target_m: f64,
     environment: &Environment<'_>,
     settings: &DynamicLiftoffSettings,
 ) -> Result<DynamicAscent, DynamicLiftoffError> {
     settings.validate()?;
-    let ground_m = mission.ground_altitude_m;
-    let system = mission.system;
+    check("target_altitude_m", target_m, "above the start", target_m > ground_m + settings.start_height_m)?;
+    let system = *system;
     let alone = TetherSystem { middle: None, ..system };
     let start_m = ground_m + settings.start_height_m;
     let max_step_m = settings.start_height_m / 20.0;
@@ -227,18 +232,23 @@ pub fn dynamic_lift_off(
     let mut state = model.state_from_static(&start)?;
     state.winch.target_length_m = settings.solver.max_tether_length_m;
     let wind = SteadyWind { environment };
-    Run { mission, settings, wind: &wind, ground_m }.go(model, state)
+    Run { system: &system, target_m, settings, wind: &wind, ground_m }.go(model, state)
 }
 
 struct Run<'a, 'e> {
-    mission: &'a Mission,
+    system: &'a TetherSystem,
+    target_m: f64,
     settings: &'a DynamicLiftoffSettings,
     wind: &'a SteadyWind<'e>,
     ground_m: f64,
 }
 
 impl<'a, 'e> Run<'a, 'e> {
-    fn simulation(&self, system: DynamicSystem, state: DynamicState) -> Result<Simulation<'a, SteadyWind<'e>>, DynamicsError> {
+    fn simulation(
+        &self,
+        system: DynamicSystem,
+        state: DynamicState,
+    ) -> Result<Simulation<'a, SteadyWind<'e>>, DynamicsError> {
         let length = state.winch.length_m;
         let shortest = (0..system.segments).map(|j| system.segment_length_m(j, length)).fold(f64::INFINITY, f64::min);
         let dt = self.settings.courant_number * shortest / system.line.axial_wave_speed_m_s();
@@ -247,7 +257,7 @@ impl<'a, 'e> Run<'a, 'e> {
 
     fn go(&self, mut system: DynamicSystem, state: DynamicState) -> Result<DynamicAscent, DynamicLiftoffError> {
         let s = self.settings;
-        let target_m = self.mission.target_altitude_m;
+        let target_m = self.target_m;
         let longest_m = s.solver.max_tether_length_m;
         let mut sim = self.simulation(system, state)?;
         let mut peak: Option<DynamicPeak> = None;
@@ -330,7 +340,7 @@ impl<'a, 'e> Run<'a, 'e> {
     fn remeshed(&self, system: &DynamicSystem, length_m: f64) -> (DynamicSystem, bool) {
         let limit = self.settings.max_segment_length_m;
         let mut next = *system;
-        match (&system.middle, &self.mission.system.middle) {
+        match (&system.middle, &self.system.middle) {
             (None, Some(m)) if length_m - m.tether_length_below_top_m >= JOIN_LENGTH_M => {
                 let node = next.segments;
                 next.middle = Some(MiddleBody {

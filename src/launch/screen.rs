@@ -12,7 +12,7 @@
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
 use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
-use crate::mission::replay::Mission;
+use crate::mission::flight::Mission;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::weather::series::WindSeries;
 use chrono::{DateTime, Utc};
@@ -84,7 +84,11 @@ pub struct LaunchCriteria {
 
 impl Default for LaunchCriteria {
     fn default() -> Self {
-        Self { max_surface_wind_m_s: None, low_level_height_m: DEFAULT_LOW_LEVEL_HEIGHT_M, max_low_level_wind_m_s: None }
+        Self {
+            max_surface_wind_m_s: None,
+            low_level_height_m: DEFAULT_LOW_LEVEL_HEIGHT_M,
+            max_low_level_wind_m_s: None,
+        }
     }
 }
 
@@ -181,7 +185,10 @@ impl Thresholds {
         }
         if let Some(limit_m_s) = criteria.max_low_level_wind_m_s.filter(|&l| winds.low_level_m_s > l) {
             let height_m = criteria.low_level_height_m;
-            return (LaunchClass::Dangerous, ClassReason::LowLevelWind { wind_m_s: winds.low_level_m_s, limit_m_s, height_m });
+            return (
+                LaunchClass::Dangerous,
+                ClassReason::LowLevelWind { wind_m_s: winds.low_level_m_s, limit_m_s, height_m },
+            );
         }
         let peak = peak_n.unwrap_or(0.0);
         let reason = if failed {
@@ -289,7 +296,14 @@ pub fn screen_instant(
     thresholds: &Thresholds,
 ) -> Result<ScreenedLaunch, ScreenError> {
     let ascent = lift_off(mission, environment, &settings.liftoff)?;
-    let dynamic = settings.dynamic.as_ref().map(|d| dynamic_lift_off(mission, environment, d)).transpose()?;
+    let dynamic = settings
+        .dynamic
+        .as_ref()
+        .map(|d| {
+            let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
+            dynamic_lift_off(&mission.system, ground_m, target_m, environment, d)
+        })
+        .transpose()?;
     let winds = LowWinds::of(environment, mission.ground_altitude_m, &settings.criteria);
     let criteria = &settings.criteria;
     let quasi_peak_n = ascent.peak().map(|p| p.max_tension_n);

@@ -49,7 +49,10 @@ pub struct LaunchConfig {
 impl Default for LaunchConfig {
     fn default() -> Self {
         Self {
-            winch: Winch { max_rate_m_s: DEFAULT_PAYOUT_RATE_M_S, max_acceleration_m_s2: DEFAULT_PAYOUT_ACCELERATION_M_S2 },
+            winch: Winch {
+                max_rate_m_s: DEFAULT_PAYOUT_RATE_M_S,
+                max_acceleration_m_s2: DEFAULT_PAYOUT_ACCELERATION_M_S2,
+            },
             criteria: LaunchCriteria::default(),
         }
     }
@@ -101,7 +104,8 @@ mod tests {
         let nan = LaunchSection { max_surface_wind_m_s: Some(f64::NAN), ..Default::default() };
         let e = LaunchConfig::from_section(Some(&nan), p).unwrap_err().to_string();
         assert!(e.contains("launch.max_surface_wind_m_s"), "{e}");
-        let set = LaunchSection { max_surface_wind_m_s: Some(4.0), low_level_height_m: Some(500.0), ..Default::default() };
+        let set =
+            LaunchSection { max_surface_wind_m_s: Some(4.0), low_level_height_m: Some(500.0), ..Default::default() };
         let c = LaunchConfig::from_section(Some(&set), p).unwrap().criteria;
         assert_eq!((c.max_surface_wind_m_s, c.low_level_height_m, c.max_low_level_wind_m_s), (Some(4.0), 500.0, None));
     }

@@ -5,3 +5,5 @@
 //! plain serialisable structs; printing and file formats stay in the binary.
 
 pub mod compare;
+pub mod report;
+pub mod solve;

@@ -4,13 +4,13 @@
 use crate::cli::{json, scratch, stderr, stratotether};
 use crate::common::{envelope, scenario, G};
 use chrono::{TimeDelta, TimeZone, Utc};
-use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
 use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffSettings};
+use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
 use stratotether::launch::screen::{
     launch_windows, screen_launches, screen_launches_with, ClassReason, LaunchClass, LaunchCriteria, LowWinds,
     ScreenSettings, Thresholds,
 };
-use stratotether::mission::replay::Mission;
+use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::{DensitySource, Environment};
 use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};
@@ -199,7 +199,6 @@ fn launch_classes_do_not_depend_on_the_step() {
     }
 }
 
-
 fn month() -> WindSeries {
     stratotether::io::wind_csv::read_wind_csv_path(std::path::Path::new(
         "scenarios/wind/siziwangqi-2019-07-synthetic.csv",
@@ -216,7 +215,9 @@ fn month_profile(time: &str) -> WindProfile {
 
 fn dynamic(profile: &WindProfile, max_segment_length_m: f64, courant_number: f64) -> DynamicAscent {
     let settings = DynamicLiftoffSettings { max_segment_length_m, courant_number, ..Default::default() };
-    dynamic_lift_off(&t1(), &Environment::standard(profile), &settings).unwrap()
+    let m = t1();
+    dynamic_lift_off(&m.system, m.ground_altitude_m, m.target_altitude_m, &Environment::standard(profile), &settings)
+        .unwrap()
 }
 
 /// Convergence of one T1 lift-off through the jet of 3 July 12:00 (its peak with both balloons
@@ -230,7 +231,12 @@ fn dynamic_lift_off_peak_converges_in_segments_and_time_step() {
     let short = dynamic(&profile, 1000.0, 0.25);
     assert!(base.failure.is_none() && fine.segments == 2 * base.segments, "{base:?} / {fine:?}");
     let peak = |a: &DynamicAscent| a.peak_with_middle.unwrap().tension_n;
-    println!("peak with both balloons: {:.1} kgf; 2N {:.1}; Δt/2 {:.1}", peak(&base) / G, peak(&fine) / G, peak(&short) / G);
+    println!(
+        "peak with both balloons: {:.1} kgf; 2N {:.1}; Δt/2 {:.1}",
+        peak(&base) / G,
+        peak(&fine) / G,
+        peak(&short) / G
+    );
     for (what, other) in [("N → 2N", &fine), ("Δt → Δt/2", &short)] {
         let change = (peak(other) / peak(&base) - 1.0).abs();
         assert!(change < 0.01, "{what}: {} → {} kgf", peak(&base) / G, peak(other) / G);
@@ -321,7 +327,8 @@ fn launch_dynamic_command_json_csv_and_bad_input() {
     let instants = v["instants"].as_array().unwrap();
     assert_eq!(instants.len(), 2);
     for i in instants {
-        let (dynamic, quasi) = (i["max_tension_kgf"].as_f64().unwrap(), i["quasi_static_max_tension_kgf"].as_f64().unwrap());
+        let (dynamic, quasi) =
+            (i["max_tension_kgf"].as_f64().unwrap(), i["quasi_static_max_tension_kgf"].as_f64().unwrap());
         assert!(dynamic > 4_000.0 && dynamic < quasi, "{i}");
         assert_eq!(i["class_reason"], "tension");
         assert!(i["dynamic_segments"].as_u64().unwrap() >= 33);
