@@ -5,6 +5,7 @@ mod common;
 mod compare;
 mod design;
 mod ensemble;
+mod hints;
 mod launch;
 mod output;
 mod outputs;
@@ -17,6 +18,7 @@ mod sweep;
 mod wind;
 
 pub use args::Cli;
+pub use hints::hint;
 pub use outputs::install_signal_handler;
 
 use args::Command;

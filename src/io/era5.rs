@@ -136,10 +136,18 @@ pub enum Era5Error {
         level_hpa: f64,
     },
     /// No geopotential, and altitudes from pressure were not asked for.
-    #[error("{source_name}: no geopotential (variable `z`, ERA5 short name z, GRIB parameter 129): the levels' altitudes are unknown; add geopotential to the CDS request, or pass --altitude-from-pressure to compute them from the pressure levels (hypsometric with temperature `t` if present, else US-1976; expect errors of about 100 m with `t`, hundreds of metres without)")]
+    #[error("{source_name}: no geopotential (variable `z`, ERA5 short name z, GRIB parameter 129): the levels' altitudes are unknown; add geopotential to the CDS request, or read the altitudes from the pressure levels (hypsometric with temperature `t` if present, else US-1976; expect errors of about 100 m with `t`, hundreds of metres without)")]
     NoGeopotential {
         /// The file.
         source_name: String,
+    },
+    /// An ensemble file, and no member chosen.
+    #[error("{source_name}: the file holds {} ensemble members (`number` {}): choose one", members.len(), members.iter().map(i64::to_string).collect::<Vec<_>>().join(", "))]
+    MemberNeeded {
+        /// The file.
+        source_name: String,
+        /// Its members.
+        members: Vec<i64>,
     },
     /// Times, coordinates or profile values that make no series.
     #[error("{source_name}: {message}")]
@@ -411,7 +419,7 @@ pub fn site_weights(
     let cell = if lat_w.len() == 1 && lon_w.len() == 1 {
         let (lat, lon) = (lats[lat_w[0].0], lons[lon_w[0].0]);
         let km = distance_km(site.latitude_deg, site_lon, lat, lon);
-        let why = if options.nearest { "the nearest grid point (--nearest)" } else { "the file's only grid point" };
+        let why = if options.nearest { "the nearest grid point (as asked)" } else { "the file's only grid point" };
         notices.push(format!(
             "values are those of {why} {lat}° N, {lon}° E, {} km from the site, not interpolated to it",
             (km * 10.0).round() / 10.0
@@ -465,7 +473,7 @@ pub const ALTITUDE_FROM_PRESSURE_NOTICE_HYPSOMETRIC: &str = "altitudes computed 
 /// The same without temperature.
 pub const ALTITUDE_FROM_PRESSURE_NOTICE_STANDARD: &str = "altitudes computed from the pressure levels by the US-1976 standard atmosphere, not from geopotential (the file has neither z nor t): expect altitude errors of hundreds of metres (measured on the EuRoC test files: up to 492 m below 30 km)";
 /// Density from the standard atmosphere because the file has no temperature.
-pub const NO_TEMPERATURE_NOTICE: &str = "the file has no temperature `t`: profiles carry no temperature or pressure, so density can only come from the standard atmosphere (`[wind] density = \"standard\"`)";
+pub const NO_TEMPERATURE_NOTICE: &str = "the file has no temperature `t`: profiles carry no temperature or pressure, so density can only come from the standard atmosphere, not from the profiles";
 
 /// Turns the site's columns into a series: altitudes, levels above the ground, sorted.
 pub fn build_series(
@@ -748,11 +756,10 @@ impl Era5Reader<'_> {
                 })?,
                 None if members.len() == 1 || options.first_member => 0,
                 None => {
-                    return Err(self.invalid(format!(
-                        "the file holds {} ensemble members (`number` {}): choose one with --member N",
-                        members.len(),
-                        list(&members)
-                    )))
+                    return Err(Era5Error::MemberNeeded {
+                        source_name: self.source_name.to_string(),
+                        members: members.clone(),
+                    })
                 }
             }
         } else {

@@ -544,12 +544,10 @@ pub fn read_grib_bytes(
         }
         (None, 0 | 1) => members.first().copied(),
         (None, _) if options.first_member => members.first().copied(),
-        (None, n) => {
-            return Err(invalid(format!(
-                "the file holds {n} ensemble members ({}): choose one with --member N",
-                join(&members)
-            ))
-            .into())
+        (None, _) => {
+            return Err(
+                Era5Error::MemberNeeded { source_name: source_name.to_string(), members: members.clone() }.into()
+            )
         }
     };
     fields.retain(|f| f.member == member || (f.member.is_none() && members.len() <= 1));

@@ -1,5 +1,6 @@
-//! Launch: the quasi-static lift-off through one profile, and the screening of launch windows
-//! over a wind series.
+//! Launch: the quasi-static lift-off through one profile, the screening of launch windows
+//! over a wind series, and that screen over the members of an ensemble.
 
+pub mod ensemble;
 pub mod liftoff;
 pub mod screen;

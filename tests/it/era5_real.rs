@@ -150,7 +150,16 @@ fn files_without_t_or_z() {
     assert_eq!(p.altitudes_m(), full.instants()[0].profile.altitudes_m());
 
     let e = read_wind_file(&path("euroc-no-z.nc"), Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
-    assert!(e.contains("no geopotential") && e.contains("--altitude-from-pressure"), "{e}");
+    assert!(e.contains("no geopotential") && e.contains("from the pressure levels"), "{e}");
+    // The command line offers the flag and the scenario key.
+    let run = stratotether(&["replay", "scenarios/euroc.toml", "--wind", path("euroc-no-z.nc").to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(2));
+    let text = stderr(&run);
+    assert!(
+        text.contains("no geopotential")
+            && text.contains("hint: pass --altitude-from-pressure or set `[wind] altitude_from_pressure = true`"),
+        "{text}"
+    );
     let from_pressure = Era5Options { altitude_from_pressure: true, ..Default::default() };
     for (name, notice, bound_m) in [("euroc-no-z.nc", "hypsometric", 125.0), ("euroc-uv-only.nc", "US-1976", 500.0)] {
         let r = read(name, from_pressure);
@@ -178,7 +187,10 @@ fn grib1_and_grib2_ensemble_members_give_the_netcdf_paths_series() {
             "{name}"
         );
         let e = read_wind_file(&path(name), Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
-        assert!(e.contains("3 ensemble members") && e.contains("--member N"), "{name}: {e}");
+        assert!(e.ends_with("3 ensemble members (`number` 0, 1, 2): choose one"), "{name}: {e}");
+        let run = stratotether(&["replay", "scenarios/euroc.toml", "--wind", path(name).to_str().unwrap()]);
+        assert_eq!(run.status.code(), Some(2));
+        assert!(stderr(&run).contains("hint: choose one with --member N or `[wind] member = N`"), "{}", stderr(&run));
     }
     let original = read("euroc-ensemble.nc", Era5Options { member: Some(1), ..Default::default() }).series;
     for member in 0..3 {
@@ -248,7 +260,7 @@ fn one_grid_point_nearest_ensemble_and_cfgrib() {
     assert!(max_difference(&one.series, &full.between(None, Some(one.series.end())).unwrap()) > 0.1);
 
     let e = read_wind_file(&path("euroc-ensemble.nc"), Some(&SITE), &Era5Options::default()).unwrap_err().to_string();
-    assert!(e.ends_with("the file holds 3 ensemble members (`number` 0, 1, 2): choose one with --member N"), "{e}");
+    assert!(e.ends_with("the file holds 3 ensemble members (`number` 0, 1, 2): choose one"), "{e}");
     let m0 = read("euroc-ensemble.nc", Era5Options { member: Some(0), ..Default::default() });
     let m1 = read("euroc-ensemble.nc", Era5Options { member: Some(1), ..Default::default() });
     let cut = full.between(None, Some(m0.series.end())).unwrap();
