@@ -1,24 +1,24 @@
 //! `stratotether launch`: lift-off screening of launch windows over a wind series.
 
 use super::args::{Format, GlobalArgs, LaunchArgs};
-use super::common::{flight_plan, load_flight_series, parse_utc, provenance, write_atomically, FlightSeries};
+use super::common::{flight_plan, load_flight_series, parse_utc, provenance, FlightSeries};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::AtomicFile;
-use super::progress::bar;
+use super::progress::{bar, ProgressObserver};
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
-use rayon::prelude::*;
 use serde::Serialize;
+use std::fs::File;
 use std::io::BufWriter;
+use std::path::Path;
 use stratotether::dynamics::liftoff::DynamicLiftoffSettings;
 use stratotether::io::mcap_launch::LaunchLog;
-use stratotether::launch::liftoff::{lift_off, AscentStep, LiftoffSettings};
-use stratotether::launch::screen::{
-    launch_windows, screen_launches_with, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
-};
+use stratotether::launch::liftoff::{AscentStep, LiftoffSettings};
+use stratotether::launch::observer::{screen_launches_observed, LaunchObserver};
+use stratotether::launch::screen::{launch_windows, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds};
+use stratotether::mission::replay::ObserverError;
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
-use stratotether::physics::environment::Environment;
 use stratotether::weather::time::utc_text;
 
 /// One instant of the screen (JSON and CSV).
@@ -166,24 +166,27 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let settings = screen_settings(args, &f)?;
 
     let what = if settings.dynamic.is_some() { "dynamic lift-off" } else { "lift-off" };
-    let progress = bar(f.series.len() as u64, what, global.quiet);
-    let launches =
-        screen_launches_with(&f.mission, &f.series, f.scenario.density, &settings, &thresholds, &|| progress.inc(1))?;
-    progress.finish_and_clear();
-
-    if let Some(path) = &args.mcap {
-        write_mcap(path, &f, &launches, &settings.liftoff, design_ksf, global)?;
+    let mut progress = ProgressObserver(bar(f.series.len() as u64, what, global.quiet));
+    let mut mcap = args.mcap.as_deref().map(|path| mcap_sink(path, &f, design_ksf)).transpose()?;
+    let mut csv = args.csv.as_deref().map(|path| CsvSink::create(path, allowable_n)).transpose()?;
+    let launches = {
+        let mut observers: Vec<&mut dyn LaunchObserver> = vec![&mut progress];
+        if let Some((_, log)) = mcap.as_mut() {
+            observers.push(log);
+        }
+        if let Some(csv) = csv.as_mut() {
+            observers.push(csv);
+        }
+        screen_launches_observed(&f.mission, &f.series, f.scenario.density, &settings, &thresholds, &mut observers)?
+    };
+    // The sinks finished themselves (the screen's finish hooks); the files are committed whole.
+    if let (Some((atomic, log)), Some(path)) = (mcap, &args.mcap) {
+        atomic.commit_buffered(log.finish().with_context(|| format!("{}: cannot finish", path.display()))?)?;
+    }
+    if let (Some(csv), Some(path)) = (csv, &args.csv) {
+        csv.commit(path.display().to_string())?;
     }
     let instants: Vec<LaunchJson> = launches.iter().map(|l| to_json(l, allowable_n)).collect();
-    if let Some(path) = &args.csv {
-        write_atomically(path, |w| {
-            let mut csv = csv::Writer::from_writer(w);
-            for row in &instants {
-                csv.serialize(row)?;
-            }
-            Ok(csv.flush()?)
-        })?;
-    }
     let summary = summarise(&f, &settings, &launches, &instants, args.step_m, design_ksf, allowable_n);
     let detail = match detail_time {
         Some(t) => Some(
@@ -242,34 +245,42 @@ fn summarise(
     }
 }
 
-fn write_mcap(
-    path: &std::path::Path,
-    f: &FlightSeries,
-    launches: &[ScreenedLaunch],
-    settings: &LiftoffSettings,
-    design_ksf: f64,
-    global: &GlobalArgs,
-) -> Result<()> {
-    let density = f.scenario.density;
+/// The launch MCAP log, to be committed once the screen has finished it.
+fn mcap_sink(path: &Path, f: &FlightSeries, design_ksf: f64) -> Result<(AtomicFile, LaunchLog<BufWriter<File>>)> {
     let (atomic, file) = AtomicFile::create(path)?;
-    let mut log =
-        LaunchLog::new(BufWriter::new(file), provenance(f), f.mission.system, f.mission.ground_altitude_m, design_ksf)?;
-    let keep = LiftoffSettings { keep_solutions: true, ..*settings };
-    let bar = bar(launches.len() as u64, "logging ascents", global.quiet);
-    // A few ascents at a time: each keeps every step's tether profile.
-    for (chunk, instants) in launches.chunks(8).zip(f.series.instants().chunks(8)) {
-        let ascents = instants
-            .par_iter()
-            .map(|i| Ok(lift_off(&f.mission, &Environment::new(&i.profile, density)?, &keep)?))
-            .collect::<Result<Vec<_>>>()?;
-        for (launch, ascent) in chunk.iter().zip(&ascents) {
-            log.write_ascent(launch.time, ascent, launch.class)?;
-            bar.inc(1);
-        }
+    let log =
+        LaunchLog::new(BufWriter::new(file), provenance(f), f.mission.system, f.mission.ground_altitude_m, design_ksf)
+            .with_context(|| format!("{}", path.display()))?;
+    Ok((atomic, log))
+}
+
+/// One CSV row per screened instant, written as the screen delivers them.
+struct CsvSink {
+    atomic: AtomicFile,
+    writer: csv::Writer<BufWriter<File>>,
+    allowable_n: f64,
+}
+
+impl CsvSink {
+    fn create(path: &Path, allowable_n: f64) -> Result<Self> {
+        let (atomic, file) = AtomicFile::create(path)?;
+        Ok(Self { atomic, writer: csv::Writer::from_writer(BufWriter::new(file)), allowable_n })
     }
-    bar.finish_and_clear();
-    let writer = log.finish().with_context(|| format!("{}: cannot finish", path.display()))?;
-    atomic.commit_buffered(writer)
+
+    fn commit(self, shown: String) -> Result<()> {
+        let writer = self.writer.into_inner().map_err(|e| anyhow!("{shown}: cannot write: {}", e.error()))?;
+        self.atomic.commit_buffered(writer)
+    }
+}
+
+impl LaunchObserver for CsvSink {
+    fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
+        Ok(self.writer.serialize(to_json(launch, self.allowable_n))?)
+    }
+
+    fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
+        Ok(self.writer.flush()?)
+    }
 }
 
 fn print_table(s: &SummaryJson, instants: &[LaunchJson]) -> Result<()> {

@@ -2,6 +2,8 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use stratotether::launch::observer::LaunchObserver;
+use stratotether::launch::screen::ScreenedLaunch;
 use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use stratotether::physics::wind::WindProfile;
 
@@ -18,7 +20,7 @@ pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// A replay observer that advances a bar.
+/// A replay or launch-screen observer that advances a bar.
 pub struct ProgressObserver(pub ProgressBar);
 
 impl ReplayObserver for ProgressObserver {
@@ -28,6 +30,18 @@ impl ReplayObserver for ProgressObserver {
     }
 
     fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
+        self.0.finish_and_clear();
+        Ok(())
+    }
+}
+
+impl LaunchObserver for ProgressObserver {
+    fn record(&mut self, _launch: &ScreenedLaunch) -> Result<(), ObserverError> {
+        self.0.inc(1);
+        Ok(())
+    }
+
+    fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
         self.0.finish_and_clear();
         Ok(())
     }

@@ -7,14 +7,17 @@
 //! `/launch/ascent` (JSON, one message at the start of each ascent: its whole tension against
 //! top-balloon altitude as arrays, for an X-Y plot of the current ascent), and `/tf`: world → site,
 //! and site → `ascent_view`, a frame at the middle of the winch-to-top-balloon segment that a 3D
-//! panel can follow as the system rises.
+//! panel can follow as the system rises. The log is a [`LaunchObserver`] of the screen, which
+//! finishes the file itself.
 
 use super::mcap_log::{
     encode, frame, json_channel, open_writer, protobuf_channel, tether_scene, to_json, unix_ns, write_message,
     McapLogError, Provenance, SITE_FRAME, WORLD_FRAME,
 };
 use crate::launch::liftoff::Ascent;
-use crate::launch::screen::LaunchClass;
+use crate::launch::observer::LaunchObserver;
+use crate::launch::screen::{LaunchClass, ScreenedLaunch};
+use crate::mission::replay::ObserverError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
 use chrono::{DateTime, SecondsFormat, Utc};
@@ -168,9 +171,28 @@ impl<W: Write + Seek> LaunchLog<W> {
         Ok(())
     }
 
-    /// Writes the summary, indexes and footer.
+    /// Writes the summary, indexes and footer (unless the screen's finish hook did) and hands back
+    /// the writer; the file is complete after this.
     pub fn finish(mut self) -> Result<W, McapLogError> {
         self.writer.finish()?;
         Ok(self.writer.into_inner())
+    }
+}
+
+impl<W: Write + Seek> LaunchObserver for LaunchLog<W> {
+    /// The scene draws every step's tether.
+    fn wants_solutions(&self) -> bool {
+        true
+    }
+
+    fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
+        Ok(self.write_ascent(launch.time, &launch.ascent, launch.class)?)
+    }
+
+    /// Writes the summary, indexes and footer, whether the screen completed or failed: every
+    /// delivered ascent stays readable. [`LaunchLog::finish`] after this only hands back the writer.
+    fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
+        self.writer.finish()?;
+        Ok(())
     }
 }

@@ -3,4 +3,5 @@
 
 pub mod ensemble;
 pub mod liftoff;
+pub mod observer;
 pub mod screen;

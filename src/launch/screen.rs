@@ -271,6 +271,9 @@ pub enum ScreenError {
     /// Bad dynamic lift-off settings, or its motion diverged.
     #[error(transparent)]
     Dynamic(#[from] DynamicLiftoffError),
+    /// A sink of the screen failed ([`super::observer::LaunchObserver`]).
+    #[error("{0}")]
+    Observer(crate::mission::replay::ObserverError),
 }
 
 /// Screens every profile of `series` quasi-statically by tension alone; `progress` is called once

@@ -130,3 +130,83 @@ fn sinks_complete_their_files_in_the_finish_hook() {
     assert_eq!(text.lines().count(), 1 + 4, "header and one row per instant");
     assert!(text.lines().nth(4).unwrap().starts_with("2019-07-01T18:00:00"), "{text}");
 }
+
+/// Writes down every launch-screen hook call; fails on the record at `fail_at` if set.
+#[derive(Default)]
+struct LaunchJournal {
+    calls: Vec<String>,
+    fail_at: Option<usize>,
+    solutions: bool,
+}
+
+impl stratotether::launch::observer::LaunchObserver for LaunchJournal {
+    fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
+        self.calls.push(format!("start {}", series.len()));
+        Ok(())
+    }
+
+    fn wants_solutions(&self) -> bool {
+        self.solutions
+    }
+
+    fn record(&mut self, launch: &stratotether::launch::screen::ScreenedLaunch) -> Result<(), ObserverError> {
+        if self.fail_at == Some(self.calls.len() - 1) {
+            return Err("disk full".into());
+        }
+        let kept = launch.ascent.steps.iter().all(|s| s.solution.is_some());
+        self.calls.push(format!("record {} {}", launch.time.format("%dT%H"), if kept { "with" } else { "without" }));
+        Ok(())
+    }
+
+    fn finish(
+        &mut self,
+        launches: Option<&[stratotether::launch::screen::ScreenedLaunch]>,
+    ) -> Result<(), ObserverError> {
+        self.calls.push(match launches {
+            Some(l) => format!("finish {}", l.len()),
+            None => "finish failed".into(),
+        });
+        Ok(())
+    }
+}
+
+#[test]
+fn launch_screen_hooks_run_in_time_order_and_finish_after_a_failure() {
+    use stratotether::launch::observer::screen_launches_observed;
+    use stratotether::launch::screen::{screen_launches_with, ScreenSettings};
+    let (mission, series) = (mission(), first_day());
+    let thresholds = Thresholds { allowable_tension_n: 5_000.0 * 9.806_65, safe_factor: 1.0, marginal_factor: 1.2 };
+    let settings = ScreenSettings::default();
+    let density = stratotether::physics::environment::DensitySource::Standard;
+    let mut drawing = LaunchJournal { solutions: true, ..LaunchJournal::default() };
+    let mut counting = LaunchJournal::default();
+    let launches = screen_launches_observed(
+        &mission,
+        &series,
+        density,
+        &settings,
+        &thresholds,
+        &mut [&mut drawing, &mut counting],
+    )
+    .unwrap();
+    let records = |with: &str| -> Vec<String> {
+        ["01T00", "01T06", "01T12", "01T18"].iter().map(|t| format!("record {t} {with}")).collect()
+    };
+    let expected = |with| [vec!["start 4".to_string()], records(with), vec!["finish 4".to_string()]].concat();
+    // The drawing sink sees every step's tether; so does the other, in the same batch.
+    assert_eq!(drawing.calls, expected("with"));
+    assert_eq!(counting.calls, expected("with"));
+    // The result is the plain screen's, without the solutions kept for the sinks.
+    assert!(launches.iter().all(|l| l.ascent.steps.iter().all(|s| s.solution.is_none())));
+    let plain = screen_launches_with(&mission, &series, density, &settings, &thresholds, &|| {}).unwrap();
+    assert!(launches == plain, "the observed screen differs from the plain one");
+    // A sink that fails stops the screen; every sink is finished, and the error is the sink's.
+    let mut failing = LaunchJournal { fail_at: Some(2), ..LaunchJournal::default() };
+    let mut other = LaunchJournal::default();
+    let error =
+        screen_launches_observed(&mission, &series, density, &settings, &thresholds, &mut [&mut other, &mut failing])
+            .unwrap_err();
+    assert_eq!(error.to_string(), "disk full");
+    assert_eq!(failing.calls, ["start 4", "record 01T00 without", "record 01T06 without", "finish failed"]);
+    assert_eq!(other.calls.last().unwrap(), "finish failed");
+}
