@@ -158,6 +158,25 @@ pub struct SimulateArgs {
     /// Interval of the CSV rows, s.
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub every_s: f64,
+    /// Wind series (CSV, ERA5 NetCDF or GRIB read at the site) to take the start wind from, at
+    /// --at, instead of an envelope level.
+    #[arg(long, value_name = "FILE", requires = "at", conflicts_with = "to_envelope")]
+    pub wind: Option<PathBuf>,
+    /// Valid time of the --wind profile the system starts in, UTC (2019-07-10T00:00Z).
+    #[arg(long, value_name = "TIME", requires = "wind")]
+    pub at: Option<String>,
+    /// Valid time of the --wind profile the wind changes to at --change-at-s, over --change-over-s.
+    #[arg(long, value_name = "TIME", requires = "wind")]
+    pub to_at: Option<String>,
+    #[command(flatten)]
+    pub read: WindReadArgs,
+    /// Also write the motion as MCAP for Foxglove (the replay's topics and layout), log time =
+    /// simulation time.
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
+    /// Frames per second of simulated time in the --mcap file.
+    #[arg(long, default_value_t = 10.0, value_name = "HZ")]
+    pub mcap_rate_hz: f64,
 }
 
 /// A scenario's flight system and the stretch of its wind series to use.

@@ -13,7 +13,8 @@
 //! Files: [`line`] (segments, tension, drag), [`bodies`] (balloons as point bodies with added mass),
 //! [`winch`] (the payout controller), [`field`] (wind in time: steady, a change between profiles),
 //! [`gust`] (the 1-cosine gust), [`model`] (the assembled system and its state, from a static
-//! solution), [`integrator`] (the time step and the run).
+//! solution), [`integrator`] (the time step and the run), [`run`] (a run from a static solution,
+//! observed, with its extremes: what `simulate` makes).
 
 pub mod bodies;
 pub mod field;
@@ -21,4 +22,5 @@ pub mod gust;
 pub mod integrator;
 pub mod line;
 pub mod model;
+pub mod run;
 pub mod winch;

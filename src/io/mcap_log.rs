@@ -179,7 +179,7 @@ pub fn unix_ns(time: DateTime<Utc>) -> u64 {
     time.timestamp_nanos_opt().map_or(0, |n| n.max(0) as u64)
 }
 
-fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
+pub(crate) fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
     Color { r, g, b, a }
 }
 
@@ -206,7 +206,7 @@ pub fn tension_color(fraction: f64) -> Color {
 }
 
 /// A scale-invariant label `text` at `(x, y, z)` in the site frame.
-fn label(text: String, x: f64, y: f64, z: f64) -> TextPrimitive {
+pub(crate) fn label(text: String, x: f64, y: f64, z: f64) -> TextPrimitive {
     TextPrimitive {
         pose: Some(pose(x, y, z)),
         billboard: true,
@@ -217,11 +217,11 @@ fn label(text: String, x: f64, y: f64, z: f64) -> TextPrimitive {
     }
 }
 
-fn pose(x: f64, y: f64, z: f64) -> Pose {
+pub(crate) fn pose(x: f64, y: f64, z: f64) -> Pose {
     Pose { position: Some(Vector3 { x, y, z }), orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }) }
 }
 
-fn entity(id: &str, ns: u64) -> SceneEntity {
+pub(crate) fn entity(id: &str, ns: u64) -> SceneEntity {
     SceneEntity { timestamp: Some(timestamp(ns)), frame_id: SITE_FRAME.into(), id: id.into(), ..Default::default() }
 }
 

@@ -5,6 +5,7 @@ pub mod era5;
 pub mod grib;
 pub mod mcap_launch;
 pub mod mcap_log;
+pub mod mcap_motion;
 pub mod mission_state;
 pub mod profile_csv;
 pub mod replay_csv;

@@ -286,3 +286,93 @@ fn simulate_json_contract_and_bad_gust() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("--gust"), "{}", stderr(&bad));
 }
+
+/// A paper system (`t1`, `t2`, `s1`, `s2`) released at rest on its elastic static solution at
+/// the envelope scale `scale`, `segments` segments, run for `duration_s`: the largest relative
+/// node-position and segment-tension differences from that static solution at the start and at
+/// the end, and the fastest node at the end.
+fn released_on_static(name: &str, scale: f64, segments: usize, duration_s: f64) -> ([f64; 2], [f64; 2], f64) {
+    let flight = scenario(name).flight.unwrap();
+    let profile = envelope().max_profile().scaled(scale);
+    let environment = Environment::standard(&profile);
+    let settings = SolverSettings { max_step_m: 25.0, ..elastic() };
+    let start = held(
+        solve_equilibrium(&flight.system, &environment, flight.target_altitude_m, 1440.0, &settings).unwrap(),
+    );
+    let model =
+        DynamicSystem::from_tether_system(&flight.system, segments, start.tether_length_m, Winch::default()).unwrap();
+    let state = model.state_from_static(&start).unwrap();
+    let wind = SteadyWind { environment: &environment };
+    let mut sim = Simulation::new(model, state, &wind, &IntegrationSettings::default()).unwrap();
+    let (p0, t0) = static_errors(&sim, &start);
+    sim.run_until(duration_s, 1e9, |_| {}).unwrap();
+    let (p, t) = static_errors(&sim, &start);
+    ([p0, t0], [p, t], sim.snapshot().max_node_speed_m_s)
+}
+
+/// The envelope's 70, 80, 90 and 100 % curves (scenarios/wind/siziwangqi-2019-07-envelope.csv).
+const LEVELS: [(&str, f64); 4] = [("p70", 0.508), ("p80", 0.610), ("p90", 0.745), ("max", 1.0)];
+
+#[test]
+fn the_four_paper_systems_settle_on_their_static_solutions_at_70_to_100_percent_winds() {
+    // Released on the elastic static solution (interpolated onto the nodes, so up to ~2 % off in
+    // tension at the start), each system settles back on it: nodes and tensions within 0.5 %.
+    // S2 cannot hold at the maximum wind (docs/model.md §10), so it runs at 70–90 %.
+    for name in ["t1", "t2", "s1", "s2"] {
+        for (level, scale) in LEVELS {
+            if name == "s2" && level == "max" {
+                continue;
+            }
+            let (start, end, speed) = released_on_static(name, scale, 40, 600.0);
+            println!("{name} {level}: start {start:?}, end {end:?}, fastest node {speed:.4} m/s");
+            assert!(start[0] < 0.002, "{name} {level}: start positions {start:?}");
+            assert!(end[0] < 0.005 && end[1] < 0.005, "{name} {level}: positions, tensions off by {end:?}");
+            assert!(speed < 0.05, "{name} {level}: still moving at {speed} m/s");
+        }
+    }
+}
+
+#[test]
+#[ignore = "heavier: 11 runs of 3,000 s or more, until settled (about 30 s); its result is in the README"]
+fn the_four_paper_systems_settle_from_the_70_percent_state_to_each_wind() {
+    // From rest on the static solution at the 70 % wind, the wind set to the 80/90/100 % curve and
+    // the winch paying out to that wind's static length (as in the T1 test above), run until every
+    // node is slower than 5 mm/s.
+    for name in ["t1", "t2", "s1", "s2"] {
+        let flight = scenario(name).flight.unwrap();
+        let max = envelope().max_profile().clone();
+        let settings = SolverSettings { max_step_m: 25.0, ..elastic() };
+        let h = flight.target_altitude_m;
+        let solve_at = |p: &WindProfile| {
+            held(solve_equilibrium(&flight.system, &Environment::standard(p), h, 1440.0, &settings).unwrap())
+        };
+        let start = solve_at(&max.scaled(LEVELS[0].1));
+        for (level, scale) in &LEVELS[1..] {
+            if name == "s2" && *level == "max" {
+                continue;
+            }
+            let profile = max.scaled(*scale);
+            let target = solve_at(&profile);
+            let winch = Winch { max_rate_m_s: 5.0, max_acceleration_m_s2: 0.2 };
+            let model = DynamicSystem::from_tether_system(&flight.system, 50, start.tether_length_m, winch).unwrap();
+            let state = model.state_from_static(&start).unwrap();
+            let environment = Environment::standard(&profile);
+            let wind = SteadyWind { environment: &environment };
+            let mut sim = Simulation::new(model, state, &wind, &IntegrationSettings::default()).unwrap();
+            sim.set_winch_target_m(target.tether_length_m);
+            // Until every node is slower than 5 mm/s, in 1,000 s pieces, at least 3,000 s.
+            let mut end_s = 3000.0;
+            sim.run_until(end_s, 1e9, |_| {}).unwrap();
+            while sim.snapshot().max_node_speed_m_s > 0.005 && end_s < 30_000.0 {
+                end_s += 1000.0;
+                sim.run_until(end_s, 1e9, |_| {}).unwrap();
+            }
+            let (position, tension) = static_errors(&sim, &target);
+            let speed = sim.snapshot().max_node_speed_m_s;
+            println!(
+                "{name} p70 → {level}: after {end_s} s positions {position:.5}, tensions {tension:.5}, fastest node {speed:.4} m/s"
+            );
+            assert!(position < 0.005 && tension < 0.005, "{name} {level}: {position}, {tension}");
+        }
+    }
+}

@@ -1,0 +1,361 @@
+//! The motion of a `simulate` run as an MCAP file for Foxglove, played in real time.
+//!
+//! Log time = publish time = the simulation time in ns from the release (t = 0 is the Unix epoch;
+//! a viewer shows it as elapsed seconds), one frame every 1/`rate_hz` s of simulated time (10 Hz
+//! by default: smooth in real time; 2.2 MB per simulated minute on 40 segments).
+//! The topics are those of the replay ([`crate::io::mcap_log`]), so that the replay's Foxglove
+//! layout shows a run: `/mission/state` (JSON [`MotionStateMessage`]: time, max tension, K_SF,
+//! θ(h_gnd), top and middle altitude, tether lengths, winch rate, the balloons' gas state, and
+//! the scenario's `[events]` thresholds for reference lines), `/tether/scene`
+//! (`foxglove.SceneUpdate`: the tether nodes as a line strip coloured by tension on the replay's
+//! scale, the balloons as spheres of their gas volume, the winch), `/tether/profile` (JSON arrays
+//! of the nodes, for X-Y plots), `/tf` (world → site) and `/events` (`foxglove.Log`: the start,
+//! and each time K_SF or θ(h_gnd) crosses under its warning). Node tensions are the mean of the two
+//! segments meeting there (the end nodes take their one segment's).
+
+use super::mcap_log::{
+    color, encode, entity, json_channel, label, open_writer, pose, protobuf_channel, tension_color, timestamp,
+    to_json, write_message, McapLogError, SITE_FRAME, WORLD_FRAME,
+};
+use super::mission_state::TetherProfileMessage;
+use crate::dynamics::field::WindField;
+use crate::dynamics::run::Frame;
+use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
+use crate::physics::balloon::{diameter_m, Balloon};
+use crate::physics::equilibrium::TetherSystem;
+use crate::scenario::events::EventThresholds;
+use foxglove::messages::{
+    line_primitive, log, CubePrimitive, FrameTransform, FrameTransforms, LinePrimitive, Log, Point3, Quaternion,
+    SceneUpdate, SpherePrimitive, Vector3,
+};
+use mcap::Writer;
+use schemars::JsonSchema;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::{Seek, Write};
+
+/// Default frame rate of the motion log, Hz.
+pub const DEFAULT_RATE_HZ: f64 = 10.0;
+
+/// A balloon's gas at one instant of the motion.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct MotionBalloonMessage {
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Helium aboard, kg.
+    pub helium_kg: f64,
+    /// Gas volume over the envelope's volume.
+    pub fill_fraction: f64,
+    /// Gas pressure over the air's, Pa (0 for a slack zero-pressure envelope).
+    pub superpressure_pa: f64,
+}
+
+/// One frame of the motion (`/mission/state`).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct MotionStateMessage {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Largest segment tension, kgf.
+    pub max_tension_kgf: f64,
+    /// Largest segment tension, N.
+    pub max_tension_n: f64,
+    /// Safety factor F_break / max tension.
+    pub ksf: f64,
+    /// K_SF the system was designed for.
+    pub ksf_design: Option<f64>,
+    /// K_SF under this is an event.
+    pub ksf_warning: Option<f64>,
+    /// θ(h_gnd) on the bottom segment, degrees.
+    pub theta_ground_deg: f64,
+    /// θ(h_gnd) under this is an event, degrees.
+    pub theta_warning_deg: f64,
+    /// Top balloon altitude, m.
+    pub top_altitude_m: f64,
+    /// Top balloon east of the winch, m.
+    pub top_offset_east_m: f64,
+    /// Top balloon north of the winch, m.
+    pub top_offset_north_m: f64,
+    /// Middle balloon altitude, m.
+    pub middle_altitude_m: Option<f64>,
+    /// Unstretched tether paid out, m.
+    pub tether_length_m: f64,
+    /// Stretched tether length, m.
+    pub stretched_length_m: f64,
+    /// Payout rate, m/h (negative: hauling in).
+    pub payout_rate_m_per_h: f64,
+    /// |payout rate|, m/h.
+    pub winch_speed_m_per_h: f64,
+    /// A winch speed above this is an event, m/h.
+    pub max_winch_rate_m_per_h: Option<f64>,
+    /// Tension at the winch east, north, up, N.
+    pub ground_tension_east_n: f64,
+    /// See `ground_tension_east_n`.
+    pub ground_tension_north_n: f64,
+    /// See `ground_tension_east_n`.
+    pub ground_tension_up_n: f64,
+    /// Fastest node, m/s.
+    pub max_node_speed_m_s: f64,
+    /// The top balloon's gas.
+    pub top_balloon: MotionBalloonMessage,
+    /// The middle balloon's gas.
+    pub middle_balloon: Option<MotionBalloonMessage>,
+}
+
+/// What the motion log needs besides the frames.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionInfo {
+    /// Provenance (scenario, wind) for the metadata record.
+    pub metadata: BTreeMap<String, String>,
+    /// The system (breaking force, balloons).
+    pub system: TetherSystem,
+    /// Winch altitude, m (the site frame's origin).
+    pub ground_altitude_m: f64,
+    /// K_SF the system was designed for (the colour scale's allowable F_break/K_SF).
+    pub design_safety_factor: Option<f64>,
+    /// The scenario's `[events]`.
+    pub events: EventThresholds,
+    /// Frames per second of simulated time.
+    pub rate_hz: f64,
+    /// One line on the run, logged on `/events` at t = 0.
+    pub description: String,
+}
+
+struct Channels {
+    state: u16,
+    scene: u16,
+    profile: u16,
+    tf: u16,
+    events: u16,
+}
+
+/// The motion MCAP writer.
+pub struct MotionLog<W: Write + Seek> {
+    writer: Writer<W>,
+    channels: Channels,
+    info: MotionInfo,
+    next_s: f64,
+    sequence: u32,
+    event_sequence: u32,
+    under: [bool; 2],
+    messages: u64,
+}
+
+fn balloon_message(balloon: &Balloon, altitude_m: f64, wind: &dyn WindField) -> MotionBalloonMessage {
+    let gas = balloon.gas_state(&wind.air(altitude_m));
+    MotionBalloonMessage {
+        altitude_m,
+        helium_kg: balloon.helium_mass_kg,
+        fill_fraction: gas.fill_fraction,
+        superpressure_pa: gas.superpressure_pa,
+    }
+}
+
+/// Node tensions, N: the mean of the segments meeting at each node.
+fn node_tensions_n(frame: &Frame<'_>) -> Vec<f64> {
+    let t: Vec<f64> = frame.segments.iter().map(|s| s.tension_n).collect();
+    let n = t.len();
+    (0..=n)
+        .map(|i| match i {
+            0 => t[0],
+            i if i == n => t[n - 1],
+            i => 0.5 * (t[i - 1] + t[i]),
+        })
+        .collect()
+}
+
+impl<W: Write + Seek> MotionLog<W> {
+    /// Starts the file: header, metadata, schemas and channels.
+    pub fn new(writer: W, info: MotionInfo) -> Result<Self, McapLogError> {
+        if !(info.rate_hz.is_finite() && info.rate_hz > 0.0) {
+            return Err(McapLogError::Encode(format!("frame rate {} Hz must be > 0", info.rate_hz)));
+        }
+        let mut writer = open_writer(writer, info.metadata.clone())?;
+        let channels = Channels {
+            state: json_channel::<MotionStateMessage, W>(&mut writer, "/mission/state", "stratotether.MotionState")?,
+            profile: json_channel::<TetherProfileMessage, W>(
+                &mut writer,
+                "/tether/profile",
+                "stratotether.TetherProfile",
+            )?,
+            scene: protobuf_channel::<SceneUpdate, W>(&mut writer, "/tether/scene")?,
+            tf: protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?,
+            events: protobuf_channel::<Log, W>(&mut writer, "/events")?,
+        };
+        Ok(Self { writer, channels, info, next_s: 0.0, sequence: 0, event_sequence: 0, under: [false; 2], messages: 0 })
+    }
+
+    fn write(&mut self, channel: u16, sequence: u32, ns: u64, data: &[u8]) -> Result<(), McapLogError> {
+        write_message(&mut self.writer, channel, sequence, ns, data)?;
+        self.messages += 1;
+        Ok(())
+    }
+
+    /// Writes `frame` if a frame is due (one every 1/rate s of simulation time); `wind` gives the
+    /// air for the balloons' gas state.
+    pub fn write_frame(&mut self, frame: &Frame<'_>, wind: &dyn WindField) -> Result<(), McapLogError> {
+        let t = frame.snapshot.time_s;
+        let interval = 1.0 / self.info.rate_hz;
+        // Frames land on the first step at or after each 1/rate mark (within a quarter interval).
+        if t < self.next_s - 0.25 * interval {
+            return Ok(());
+        }
+        self.next_s = ((t + 0.25 * interval) / interval).floor() * interval + interval;
+        let ns = (t.max(0.0) * 1e9).round() as u64;
+        let sequence = self.sequence;
+        self.sequence += 1;
+        let state = self.state(frame, wind);
+        self.write(self.channels.state, sequence, ns, &to_json(&state)?)?;
+        let tensions = node_tensions_n(frame);
+        let scene = self.scene(frame, &tensions, wind, ns);
+        self.write(self.channels.scene, sequence, ns, &encode(&scene)?)?;
+        self.write(self.channels.profile, sequence, ns, &to_json(&self.profile(frame, &tensions))?)?;
+        let tf = FrameTransforms {
+            transforms: vec![FrameTransform {
+                timestamp: Some(timestamp(ns)),
+                parent_frame_id: WORLD_FRAME.into(),
+                child_frame_id: SITE_FRAME.into(),
+                translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.info.ground_altitude_m }),
+                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+            }],
+        };
+        self.write(self.channels.tf, sequence, ns, &encode(&tf)?)?;
+        for (level, message) in self.events(&state) {
+            let log = Log {
+                timestamp: Some(timestamp(ns)),
+                level: level as i32,
+                message,
+                name: "stratotether".into(),
+                file: String::new(),
+                line: 0,
+            };
+            let sequence = self.event_sequence;
+            self.event_sequence += 1;
+            self.write(self.channels.events, sequence, ns, &encode(&log)?)?;
+        }
+        Ok(())
+    }
+
+    fn state(&self, frame: &Frame<'_>, wind: &dyn WindField) -> MotionStateMessage {
+        let s = &frame.snapshot;
+        let system = &self.info.system;
+        let events = &self.info.events;
+        let middle = system.middle.as_ref().zip(s.middle_position_m);
+        MotionStateMessage {
+            time_s: s.time_s,
+            max_tension_kgf: s.max_tension_n / G,
+            max_tension_n: s.max_tension_n,
+            ksf: system.tether.breaking_force_n / s.max_tension_n,
+            ksf_design: self.info.design_safety_factor,
+            ksf_warning: events.ksf_warning,
+            theta_ground_deg: s.ground_angle_deg(),
+            theta_warning_deg: events.theta_warning_deg,
+            top_altitude_m: s.top_position_m.z,
+            top_offset_east_m: s.top_position_m.x,
+            top_offset_north_m: s.top_position_m.y,
+            middle_altitude_m: s.middle_position_m.map(|m| m.z),
+            tether_length_m: s.tether_length_m,
+            stretched_length_m: s.stretched_length_m,
+            payout_rate_m_per_h: s.winch_rate_m_s * 3600.0,
+            winch_speed_m_per_h: s.winch_rate_m_s.abs() * 3600.0,
+            max_winch_rate_m_per_h: events.max_winch_rate_m_per_h,
+            ground_tension_east_n: s.ground_tension_n.x,
+            ground_tension_north_n: s.ground_tension_n.y,
+            ground_tension_up_n: s.ground_tension_n.z,
+            max_node_speed_m_s: s.max_node_speed_m_s,
+            top_balloon: balloon_message(&system.top, s.top_position_m.z, wind),
+            middle_balloon: middle.map(|(m, r)| balloon_message(&m.balloon, r.z, wind)),
+        }
+    }
+
+    fn profile(&self, frame: &Frame<'_>, tensions_n: &[f64]) -> TetherProfileMessage {
+        let r = &frame.state.positions_m;
+        let length = frame.state.winch.length_m;
+        TetherProfileMessage {
+            time: format!("t+{:.3}s", frame.snapshot.time_s),
+            arc_length_m: (0..r.len()).map(|i| frame.system.node_arc_length_m(i, length)).collect(),
+            altitude_m: r.iter().map(|p| p.z).collect(),
+            east_m: r.iter().map(|p| p.x).collect(),
+            north_m: r.iter().map(|p| p.y).collect(),
+            tension_n: tensions_n.to_vec(),
+            tension_kgf: tensions_n.iter().map(|t| t / G).collect(),
+        }
+    }
+
+    fn scene(&self, frame: &Frame<'_>, tensions_n: &[f64], wind: &dyn WindField, ns: u64) -> SceneUpdate {
+        let info = &self.info;
+        let ground = info.ground_altitude_m;
+        let max = frame.snapshot.max_tension_n;
+        let allowed_n = info.design_safety_factor.map_or(max, |k| info.system.tether.breaking_force_n / k);
+        let mut winch = entity("winch", ns);
+        winch.cubes.push(CubePrimitive {
+            pose: Some(pose(0.0, 0.0, 50.0)),
+            size: Some(Vector3 { x: 100.0, y: 100.0, z: 100.0 }),
+            color: Some(color(0.35, 0.35, 0.35, 1.0)),
+        });
+        let r = &frame.state.positions_m;
+        let mut tether = entity("tether", ns);
+        tether.lines.push(LinePrimitive {
+            r#type: line_primitive::Type::LineStrip as i32,
+            pose: Some(pose(0.0, 0.0, 0.0)),
+            thickness: 3.0,
+            scale_invariant: true,
+            points: r.iter().map(|p| Point3 { x: p.x, y: p.y, z: p.z - ground }).collect(),
+            color: None,
+            colors: tensions_n.iter().map(|t| tension_color(t / allowed_n)).collect(),
+            indices: vec![],
+        });
+        let balloon = |id: &str, name: &str, b: &Balloon, node: usize| {
+            let p = r[node];
+            let d = diameter_m(b.gas_volume_m3(&wind.air(p.z)));
+            let mut e = entity(id, ns);
+            e.spheres.push(SpherePrimitive {
+                pose: Some(pose(p.x, p.y, p.z - ground + 0.3 * d)),
+                size: Some(Vector3 { x: d, y: d, z: 0.6 * d }),
+                color: Some(color(0.95, 0.95, 0.9, 0.9)),
+            });
+            let text = format!("{name} {:.0} m, {:.0} kgf", p.z, tensions_n[node] / G);
+            e.texts.push(label(text, p.x, p.y, p.z - ground + d));
+            e
+        };
+        let mut entities = vec![winch, balloon("top_balloon", "top", &info.system.top, 0)];
+        if let (Some(m), Some(body)) = (&info.system.middle, &frame.system.middle) {
+            entities.push(balloon("middle_balloon", "middle", &m.balloon, body.node));
+        }
+        entities.push(tether);
+        SceneUpdate { deletions: vec![], entities }
+    }
+
+    fn events(&mut self, state: &MotionStateMessage) -> Vec<(log::Level, String)> {
+        let mut events = Vec::new();
+        let t = state.time_s;
+        if self.sequence == 1 {
+            events.push((log::Level::Info, format!("t = 0 s: {}", self.info.description)));
+        }
+        let ksf_under = self.info.events.ksf_warning.is_some_and(|w| state.ksf < w);
+        if ksf_under && !self.under[0] {
+            let w = self.info.events.ksf_warning.unwrap_or(0.0);
+            events.push((log::Level::Warning, format!("t = {t:.1} s: K_SF {:.3} under the warning {w}", state.ksf)));
+        }
+        let theta_under = state.theta_ground_deg < state.theta_warning_deg;
+        if theta_under && !self.under[1] {
+            let message = format!(
+                "t = {t:.1} s: θ(h_gnd) {:.1}° under the warning {}°",
+                state.theta_ground_deg, state.theta_warning_deg
+            );
+            events.push((log::Level::Warning, message));
+        }
+        self.under = [ksf_under, theta_under];
+        events
+    }
+
+    /// Messages written so far.
+    pub fn messages(&self) -> u64 {
+        self.messages
+    }
+
+    /// Writes the summary, indexes and footer and hands back the writer.
+    pub fn finish(mut self) -> Result<W, McapLogError> {
+        self.writer.finish()?;
+        Ok(self.writer.into_inner())
+    }
+}
