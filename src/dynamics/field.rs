@@ -5,7 +5,9 @@
 //! linearly in altitude); the air's density, temperature and pressure come from the first profile's
 //! [`Environment`] (a change of profile changes the wind, not the atmosphere). The wind's time
 //! derivative ∂w/∂t, which the balloons' fluid inertia needs, is a central difference over
-//! ±[`WIND_DERIVATIVE_STEP_S`] unless a field knows it exactly.
+//! ±[`WIND_DERIVATIVE_STEP_S`] unless a field knows it exactly. [`UniformFlow`] is one fluid of
+//! uniform density in a uniform current that steps or ramps: the configuration of the MoorDyn
+//! cross-check (tools/moordyn_crosscheck.py), which a profile of the atmosphere cannot be.
 
 use crate::physics::atmosphere::AirState;
 use crate::physics::environment::Environment;
@@ -113,6 +115,59 @@ impl WindField for ProfileChange<'_> {
     }
 }
 
+/// One fluid of uniform density, temperature and pressure at every altitude, in a uniform
+/// horizontal current that changes from `before_m_s` to `after_m_s` at `start_s` over `ramp_s`
+/// (the half-cosine of [`ProfileChange`]; a step when `ramp_s` is 0). With `fluid_inertia` off,
+/// ∂w/∂t is reported as zero: the balloons then feel no Froude–Krylov force from the change, as
+/// MoorDyn's point bodies do not (the cross-check's configuration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformFlow {
+    /// The fluid everywhere.
+    pub air: AirState,
+    /// Current before the change, m/s, ENU.
+    pub before_m_s: Vector3<f64>,
+    /// Current after the change, m/s, ENU.
+    pub after_m_s: Vector3<f64>,
+    /// When the change begins, s.
+    pub start_s: f64,
+    /// How long it takes, s.
+    pub ramp_s: f64,
+    /// Whether ∂w/∂t is reported (central difference) or zero.
+    pub fluid_inertia: bool,
+}
+
+impl UniformFlow {
+    fn fraction(&self, time_s: f64) -> f64 {
+        let tau = time_s - self.start_s;
+        if tau < 0.0 {
+            0.0
+        } else if tau >= self.ramp_s {
+            1.0
+        } else {
+            0.5 * (1.0 - (std::f64::consts::PI * tau / self.ramp_s).cos())
+        }
+    }
+}
+
+impl WindField for UniformFlow {
+    fn wind_m_s(&self, _altitude_m: f64, time_s: f64) -> Vector3<f64> {
+        self.before_m_s + (self.after_m_s - self.before_m_s) * self.fraction(time_s)
+    }
+    fn air(&self, _altitude_m: f64) -> AirState {
+        self.air
+    }
+    fn air_density_kg_m3(&self, _altitude_m: f64) -> f64 {
+        self.air.density_kg_m3
+    }
+    fn wind_acceleration_m_s2(&self, altitude_m: f64, time_s: f64) -> Vector3<f64> {
+        if !self.fluid_inertia {
+            return Vector3::zeros();
+        }
+        let h = WIND_DERIVATIVE_STEP_S;
+        (self.wind_m_s(altitude_m, time_s + h) - self.wind_m_s(altitude_m, time_s - h)) / (2.0 * h)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -130,6 +185,27 @@ mod tests {
         assert_eq!(change.wind_m_s(5_000.0, 40.0).x, 20.0);
         // Peak ∂w/∂t of the cosine ramp: Δw·π/(2·ramp).
         let peak = change.wind_acceleration_m_s2(5_000.0, 20.0).x;
+        assert_relative_eq!(peak, 10.0 * std::f64::consts::PI / 40.0, max_relative = 1e-4);
+    }
+
+    #[test]
+    fn a_uniform_flow_steps_everywhere_at_once_and_can_hide_its_acceleration() {
+        let air = AirState { density_kg_m3: 1.225, temperature_k: 288.15, pressure_pa: 101_325.0 };
+        let step = UniformFlow {
+            air,
+            before_m_s: Vector3::zeros(),
+            after_m_s: Vector3::new(10.0, 0.0, 0.0),
+            start_s: 0.0,
+            ramp_s: 0.0,
+            fluid_inertia: false,
+        };
+        assert_eq!(step.wind_m_s(0.0, -0.01).x, 0.0);
+        assert_eq!(step.wind_m_s(5_000.0, 0.0).x, 10.0);
+        assert_eq!(step.air_density_kg_m3(30_000.0), 1.225);
+        assert_eq!(step.wind_acceleration_m_s2(100.0, 0.0), Vector3::zeros());
+        let ramp = UniformFlow { ramp_s: 20.0, fluid_inertia: true, ..step };
+        assert_relative_eq!(ramp.wind_m_s(0.0, 10.0).x, 5.0, max_relative = 1e-12);
+        let peak = ramp.wind_acceleration_m_s2(0.0, 10.0).x;
         assert_relative_eq!(peak, 10.0 * std::f64::consts::PI / 40.0, max_relative = 1e-4);
     }
 }

@@ -376,3 +376,115 @@ fn the_four_paper_systems_settle_from_the_70_percent_state_to_each_wind() {
         }
     }
 }
+
+/// tests/data/moordyn/balloon_step.csv: its `# param:` values and its rows.
+fn moordyn_result() -> (std::collections::HashMap<String, f64>, Vec<[f64; 5]>) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/moordyn/balloon_step.csv");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut params = std::collections::HashMap::new();
+    let mut rows = Vec::new();
+    for line in text.lines() {
+        if let Some(p) = line.strip_prefix("# param: ") {
+            let (k, v) = p.split_once(" = ").unwrap();
+            params.insert(k.to_string(), v.parse().unwrap());
+        } else if !line.starts_with('#') && !line.starts_with("time_s") {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            rows.push([v[0], v[1], v[2], v[3], v[4]]);
+        }
+    }
+    (params, rows)
+}
+
+/// stratotether's run of the cross-check's configuration against MoorDyn's rows, with the balloon's
+/// added-mass coefficient `added_mass`: the largest differences of the top and anchor tensions
+/// (relative), the body's x and z (m), and the rise of the top tension over the run, N.
+fn moordyn_differences(added_mass: Option<f64>) -> ([f64; 4], f64) {
+    use stratotether::dynamics::bodies::BalloonBody;
+    use stratotether::dynamics::field::UniformFlow;
+    use stratotether::physics::atmosphere::AirState;
+    use stratotether::physics::balloon::Balloon;
+    let (p, md) = moordyn_result();
+    let air =
+        AirState { density_kg_m3: p["density_kg_m3"], temperature_k: p["temperature_k"], pressure_pa: p["pressure_pa"] };
+    let tether = Tether {
+        diameter_m: p["diameter_m"],
+        linear_density_kg_m: p["linear_density_kg_m"],
+        breaking_force_n: 16_157.0 * G,
+        normal_drag_coefficient: p["normal_drag_coefficient"],
+        axial_stiffness_n: p["axial_stiffness_n"],
+    };
+    let balloon = Balloon {
+        volume_m3: p["volume_m3"],
+        envelope_mass_kg: p["envelope_mass_kg"],
+        payload_mass_kg: 0.0,
+        helium_mass_kg: p["helium_mass_kg"],
+        drag_coefficient: p["drag_coefficient"],
+        lift_coefficient: 0.0,
+        gas_temperature_excess_k: 0.0,
+        gas: Default::default(),
+    };
+    let segments = p["segments"] as usize;
+    let length = p["tether_length_m"];
+    let body = BalloonBody { balloon, added_mass_coefficient: added_mass.unwrap_or(p["added_mass_coefficient"]) };
+    let system = DynamicSystem {
+        line: LineProperties { tether, damping_ratio: p["damping_ratio"] },
+        top: TopEnd::Balloon(body),
+        middle: None,
+        winch: Winch::default(),
+        segments,
+    };
+    assert!((system.line.internal_damping_n_s(length / segments as f64) / p["internal_damping_n_s"] - 1.0).abs() < 1e-12);
+    // At rest in still fluid: |T| = T₀ − λ·g·s from the top, z(s) = ∫_s^L (1 + |T|/EA) ds.
+    let t0 = balloon.load(&air, &Vector3::zeros()).force_n.z;
+    let (w, ea) = (tether.weight_per_length_n_m(), tether.axial_stiffness_n);
+    let z = |s: f64| (length - s) + (t0 * (length - s) - 0.5 * w * (length * length - s * s)) / ea;
+    let positions = (0..=segments).map(|i| Vector3::new(0.0, 0.0, z(length * i as f64 / segments as f64))).collect();
+    let flow = UniformFlow {
+        air,
+        before_m_s: Vector3::zeros(),
+        after_m_s: Vector3::new(p["current_m_s"], 0.0, 0.0),
+        start_s: 0.0,
+        ramp_s: 0.0,
+        fluid_inertia: false,
+    };
+    let state = DynamicState::at_rest(positions, length);
+    let mut sim = Simulation::new(system, state, &flow, &IntegrationSettings::default()).unwrap();
+    let mut worst = [0.0f64; 4];
+    for row in &md {
+        sim.run_until(row[0], 1e9, |_| {}).unwrap();
+        let seg = sim.segment_states();
+        let r = sim.state().positions_m[0];
+        let now = [
+            (seg[0].tension_n - row[1]).abs() / row[1],
+            (seg[segments - 1].tension_n - row[2]).abs() / row[2],
+            (r.x - row[3]).abs(),
+            (r.z - row[4]).abs(),
+        ];
+        for (w, n) in worst.iter_mut().zip(now) {
+            *w = w.max(n);
+        }
+    }
+    let rise = md.last().unwrap()[1] - md[0][1];
+    (worst, rise)
+}
+
+#[test]
+fn moordyn_current_step_tension_agrees() {
+    // tools/moordyn_crosscheck.py: a 2,000 m³ balloon on 1 km of 12 mm cable anchored at the
+    // ground, in one fluid of 1.225 kg/m³; the current steps from 0 to 10 m/s at t = 0 and the
+    // body swings 280 m downstream in 120 s while the top tension rises by 668 N. The same
+    // configuration here, built from the CSV's parameters, on the same 40 segments. Tolerance:
+    // 0.1 % of the tension (18 N, 2.7 % of the rise) and 0.5 m, for what differs between the models
+    // (MoorDyn's drag at the nodes on the mean tangent against ours at segment midpoints, its RK2
+    // against our symplectic Euler); measured: 0.009 % and 0.016 m.
+    let ([top, anchor, x, z], rise) = moordyn_differences(None);
+    println!("top {top:.2e}, anchor {anchor:.2e}, x {x:.4} m, z {z:.4} m, rise {rise:.1} N");
+    assert!((660.0..680.0).contains(&rise), "MoorDyn's top tension rises by {rise} N");
+    assert!(top < 1e-3 && anchor < 1e-3, "tensions differ by {top:.2e}, {anchor:.2e}");
+    assert!(x < 0.5 && z < 0.5, "the body is {x} m, {z} m off");
+    // The check sees the body's inertia: without its added mass (C_a = 0, MoorDyn keeps 0.5) the
+    // transient is off by more than the tolerance.
+    let ([top, _, x, _], _) = moordyn_differences(Some(0.0));
+    println!("C_a = 0: top {top:.2e}, x {x:.3} m");
+    assert!(top > 1e-3 || x > 0.5, "C_a = 0 passes too: top {top:.2e}, x {x} m");
+}
