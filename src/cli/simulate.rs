@@ -205,6 +205,7 @@ struct Outputs {
     csv: Option<(AtomicFile, BufWriter<File>)>,
     csv_next_s: f64,
     every_s: f64,
+    observe_s: f64,
     mcap: Option<(AtomicFile, MotionLog<BufWriter<File>>)>,
     error: Option<anyhow::Error>,
 }
@@ -263,7 +264,7 @@ impl Outputs {
             }
             None => None,
         };
-        Ok(Self { csv, csv_next_s: 0.0, every_s: args.every_s, mcap, error: None })
+        Ok(Self { csv, csv_next_s: 0.0, every_s: args.every_s, observe_s: Self::interval_s(args), mcap, error: None })
     }
 
     /// How often the run must call [`Outputs::observe`], s.
@@ -281,10 +282,9 @@ impl Outputs {
         }
         let t = frame.snapshot.time_s;
         if let Some((_, w)) = self.csv.as_mut() {
-            if t >= self.csv_next_s - 1e-6 {
-                while self.csv_next_s <= t + 1e-6 {
-                    self.csv_next_s += self.every_s;
-                }
+            // A row on the first observation within half an observation interval of each mark.
+            if t >= self.csv_next_s - 0.5 * self.observe_s {
+                self.csv_next_s = (t / self.every_s).round() * self.every_s + self.every_s;
                 if let Err(e) = writeln!(w, "{}", csv_row(&frame.snapshot)) {
                     self.error = Some(anyhow!(e).context("--csv: cannot write"));
                 }

@@ -195,11 +195,11 @@ impl<W: Write + Seek> MotionLog<W> {
     pub fn write_frame(&mut self, frame: &Frame<'_>, wind: &dyn WindField) -> Result<(), McapLogError> {
         let t = frame.snapshot.time_s;
         let interval = 1.0 / self.info.rate_hz;
-        // Frames land on the first step at or after each 1/rate mark (within a quarter interval).
-        if t < self.next_s - 0.25 * interval {
+        // One frame per 1/rate mark: the first step within half an interval of it.
+        if t < self.next_s - 0.5 * interval {
             return Ok(());
         }
-        self.next_s = ((t + 0.25 * interval) / interval).floor() * interval + interval;
+        self.next_s = (t / interval).round() * interval + interval;
         let ns = (t.max(0.0) * 1e9).round() as u64;
         let sequence = self.sequence;
         self.sequence += 1;

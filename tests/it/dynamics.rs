@@ -333,7 +333,7 @@ fn the_four_paper_systems_settle_on_their_static_solutions_at_70_to_100_percent_
 }
 
 #[test]
-#[ignore = "heavier: 11 runs of 3,000 s or more, until settled (about 30 s); its result is in the README"]
+#[ignore = "heavier: 11 runs of 3,000 s or more, until settled (about 45 s); its result is in the README"]
 fn the_four_paper_systems_settle_from_the_70_percent_state_to_each_wind() {
     // From rest on the static solution at the 70 % wind, the wind set to the 80/90/100 % curve and
     // the winch paying out to that wind's static length (as in the T1 test above), run until every
@@ -487,4 +487,150 @@ fn moordyn_current_step_tension_agrees() {
     let ([top, _, x, _], _) = moordyn_differences(Some(0.0));
     println!("C_a = 0: top {top:.2e}, x {x:.3} m");
     assert!(top > 1e-3 || x > 0.5, "C_a = 0 passes too: top {top:.2e}, x {x} m");
+}
+
+const SERIES: &str = "scenarios/wind/siziwangqi-2019-07-synthetic.csv";
+
+#[test]
+fn simulate_takes_its_wind_from_a_series_at_a_valid_time() {
+    use crate::cli::{json, stderr, stratotether};
+    use stratotether::io::wind_file::read_wind_file;
+    // The start is the elastic static solution in the series' profile at --at, as the library
+    // computes it from the same file; released on it, the system stays within 0.5 % of it (the
+    // dynamic maximum is a segment's tension, at its midpoint: λ·g·l/2 = 13 kgf below the static
+    // peak at the middle balloon on 100 segments).
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(SERIES);
+    let series = read_wind_file(&path, None, &Default::default()).unwrap().series;
+    let time: chrono::DateTime<chrono::Utc> = "2019-07-10T00:00:00Z".parse().unwrap();
+    let profile = &series.instants().iter().find(|i| i.time == time).unwrap().profile;
+    let settings = SolverSettings { max_step_m: 25.0, ..elastic() };
+    let expected = solve(&t1_system(), profile, &settings);
+    let args = ["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10T00:00Z"];
+    let out = stratotether(&[&args[..], &["--duration-s", "600", "--format", "json"]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["wind"], format!("{SERIES} at 2019-07-10T00:00Z"));
+    assert!(v["envelope_level"].is_null());
+    let quasi = v["quasi_static"][0]["max_tension_kgf"].as_f64().unwrap();
+    assert_relative_eq!(quasi, expected.max_tension_n / G, max_relative = 1e-9);
+    let end = v["end"]["max_tension_kgf"].as_f64().unwrap();
+    assert!((end / quasi - 1.0).abs() < 0.005, "end {end} against static {quasi}");
+    let length = v["end"]["tether_length_m"].as_f64().unwrap();
+    assert_relative_eq!(length, expected.tether_length_m, max_relative = 1e-9);
+    assert!(length < 30_000.0, "a calmer day than the maximum wind pays out {length} m");
+}
+
+#[test]
+fn simulate_changes_between_two_profiles_of_a_series() {
+    use crate::cli::{json, stderr, stratotether};
+    // 10 July 00:00 to 18 July 12:00 over 60 s from t = 10 s, the winch holding: both static
+    // references are listed and the dynamic peak lies above the start's static tension.
+    let out = stratotether(&[
+        "simulate",
+        "scenarios/t1.toml",
+        "--wind",
+        SERIES,
+        "--at",
+        "2019-07-10T00:00Z",
+        "--to-at",
+        "2019-07-18T12:00Z",
+        "--duration-s",
+        "120",
+        "--segments",
+        "40",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["to_wind"], format!("{SERIES} at 2019-07-18T12:00Z"));
+    let quasi = v["quasi_static"].as_array().unwrap();
+    assert_eq!(quasi.len(), 2, "{quasi:?}");
+    let (a, b) = (quasi[0]["max_tension_kgf"].as_f64().unwrap(), quasi[1]["max_tension_kgf"].as_f64().unwrap());
+    assert!((a - b).abs() > 1.0, "the two profiles give different static tensions: {a}, {b}");
+    let peak = v["peaks"]["max_tension_kgf"].as_f64().unwrap();
+    assert!(peak > a, "peak {peak} against the start's {a}");
+}
+
+#[test]
+fn simulate_wind_file_errors_name_the_flag_and_the_file() {
+    use crate::cli::{stderr, stratotether};
+    let missing = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10T01:00Z"]);
+    assert_eq!(missing.status.code(), Some(2));
+    let e = stderr(&missing);
+    assert!(e.contains("--at 2019-07-10T01:00Z") && e.contains(SERIES) && e.contains("124 profiles"), "{e}");
+    let no_time = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES]);
+    assert_eq!(no_time.status.code(), Some(2));
+    assert!(stderr(&no_time).contains("--at"), "{}", stderr(&no_time));
+    let both = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10", "--to-envelope", "p90"]);
+    assert_eq!(both.status.code(), Some(2));
+    let bad_time = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "July"]);
+    assert_eq!(bad_time.status.code(), Some(2));
+    assert!(stderr(&bad_time).contains("--at"), "{}", stderr(&bad_time));
+    let no_file = stratotether(&["simulate", "scenarios/t1.toml", "--wind", "no/such.csv", "--at", "2019-07-10"]);
+    assert_eq!(no_file.status.code(), Some(2));
+    assert!(stderr(&no_file).contains("no/such.csv"), "{}", stderr(&no_file));
+    let rate = stratotether(&["simulate", "scenarios/t1.toml", "--mcap", "/tmp/x.mcap", "--mcap-rate-hz", "-1"]);
+    assert_eq!(rate.status.code(), Some(2));
+    let onto_input = stratotether(&["simulate", "scenarios/t1.toml", "--mcap", "scenarios/t1.toml"]);
+    assert_eq!(onto_input.status.code(), Some(2));
+    assert!(stderr(&onto_input).contains("--mcap"), "{}", stderr(&onto_input));
+}
+
+#[test]
+fn simulate_mcap_logs_the_nodes_at_ten_hertz_in_simulation_time() {
+    use crate::cli::{json, scratch, stderr, stratotether};
+    use crate::replay::read_messages;
+    let dir = scratch("simulate-mcap");
+    let (mcap, csv) = (dir.join("motion.mcap"), dir.join("motion.csv"));
+    let out = stratotether(&[
+        "simulate",
+        "scenarios/t1.toml",
+        "--duration-s",
+        "20",
+        "--segments",
+        "40",
+        "--gust",
+        "5,10,8000,14000,2",
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    let messages = read_messages(&std::fs::read(&mcap).unwrap());
+    let on = |topic: &str| messages.iter().filter(|m| m.0 == topic).collect::<Vec<_>>();
+    let states = on("/mission/state");
+    // t = 0, 0.1, …, 20 s: 201 frames, log time = simulation time.
+    assert_eq!(states.len(), 201);
+    for topic in ["/tether/scene", "/tether/profile", "/tf"] {
+        assert_eq!(on(topic).len(), 201, "{topic}");
+    }
+    assert_eq!(states[0].2, 0);
+    for pair in states.windows(2) {
+        let dt_ns = pair[1].2 as f64 - pair[0].2 as f64;
+        assert!((0.05e9..0.15e9).contains(&dt_ns), "frames {dt_ns} ns apart");
+    }
+    let last: serde_json::Value = serde_json::from_slice(&states.last().unwrap().3).unwrap();
+    let t_end = last["time_s"].as_f64().unwrap();
+    assert_relative_eq!(states.last().unwrap().2 as f64, t_end * 1e9, max_relative = 1e-9);
+    // The last frame is the reported end state.
+    assert_relative_eq!(last["max_tension_kgf"].as_f64().unwrap(), v["end"]["max_tension_kgf"].as_f64().unwrap(), max_relative = 1e-12);
+    assert_relative_eq!(last["top_altitude_m"].as_f64().unwrap(), v["end"]["top_altitude_m"].as_f64().unwrap(), max_relative = 1e-12);
+    assert_relative_eq!(last["ksf"].as_f64().unwrap(), 16_157.0 / last["max_tension_kgf"].as_f64().unwrap(), max_relative = 1e-9);
+    assert!(last["middle_balloon"]["helium_kg"].as_f64().unwrap() > 0.0);
+    // Every node on /tether/profile, the top one at the top balloon.
+    let profile: serde_json::Value = serde_json::from_slice(&on("/tether/profile").last().unwrap().3).unwrap();
+    let altitudes = profile["altitude_m"].as_array().unwrap();
+    assert_eq!(altitudes.len(), 41);
+    assert_relative_eq!(altitudes[0].as_f64().unwrap(), last["top_altitude_m"].as_f64().unwrap(), max_relative = 1e-12);
+    assert_relative_eq!(altitudes[40].as_f64().unwrap(), 1440.0, max_relative = 1e-12);
+    let start = on("/events");
+    assert!(!start.is_empty() && start[0].2 == 0);
+    // The CSV: a row every second (t = 0 … 20 s).
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
+    assert_eq!(rows, 1 + 21);
 }
