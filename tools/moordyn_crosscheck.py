@@ -26,7 +26,8 @@ Where the models differ (and why the test's tolerance is not tighter):
   - MoorDyn's points have no fluid-inertia (Froude–Krylov) force (its Point.cpp marks it TODO);
     stratotether's balloons do, (1 + C_a)·ρ·V·∂w/∂t. The check uses a field with ∂w/∂t = 0 (a step
     that is not an acceleration of the fluid), so that term is switched off on our side.
-  - Time schemes: MoorDyn RK2 at dtM = 0.5 ms; stratotether symplectic Euler at its Courant step.
+  - Time schemes: MoorDyn RK2 at dtM = 0.5 ms; stratotether symplectic Euler at its Courant step
+    (1.6 ms on these 25 m segments).
 
 Setup (nothing to install system-wide; a venv under /tmp):
   python3 -m venv /tmp/moordyn-venv && /tmp/moordyn-venv/bin/pip install moordyn==2.7.2 numpy

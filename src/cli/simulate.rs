@@ -91,7 +91,11 @@ fn resolve_winds(args: &SimulateArgs, loaded: &Loaded) -> Result<(NamedWind, Opt
     let Some(path) = &args.wind else {
         let named = |level: &str| -> Result<NamedWind> {
             let w = loaded.level(level)?;
-            Ok(NamedWind { label: format!("envelope {}", w.level), level: Some(w.level.to_string()), profile: w.profile })
+            Ok(NamedWind {
+                label: format!("envelope {}", w.level),
+                level: Some(w.level.to_string()),
+                profile: w.profile,
+            })
         };
         return Ok((named(&args.envelope)?, args.to_envelope.as_deref().map(named).transpose()?));
     };
@@ -191,7 +195,11 @@ impl Setup<'_> {
     /// The elastic static solution in `profile` (a profile that ends below the top is an error).
     fn solve(&self, wind: &str, profile: &WindProfile) -> Result<SolveOutcome> {
         if profile.top_altitude_m() < self.top_m {
-            bail!("{wind}: the wind ends at {} m, below the top balloon's {} m", num(profile.top_altitude_m(), 0), num(self.top_m, 0));
+            bail!(
+                "{wind}: the wind ends at {} m, below the top balloon's {} m",
+                num(profile.top_altitude_m(), 0),
+                num(self.top_m, 0)
+            );
         }
         let scenario = &self.loaded.scenario;
         let env = self.environment(profile)?;

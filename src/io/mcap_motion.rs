@@ -2,7 +2,8 @@
 //!
 //! Log time = publish time = the simulation time in ns from the release (t = 0 is the Unix epoch;
 //! a viewer shows it as elapsed seconds), one frame every 1/`rate_hz` s of simulated time (10 Hz
-//! by default: smooth in real time; 2.2 MB per simulated minute on 40 segments).
+//! by default: smooth in real time; 1.8 MB per simulated minute on 100 segments, positions to the
+//! centimetre and tensions to 0.1 N on the profile and scene).
 //! The topics are those of the replay ([`crate::io::mcap_log`]), so that the replay's Foxglove
 //! layout shows a run: `/mission/state` (JSON [`MotionStateMessage`]: time, max tension, K_SF,
 //! θ(h_gnd), top and middle altitude, tether lengths, winch rate, the balloons' gas state, and
@@ -14,8 +15,8 @@
 //! segments meeting there (the end nodes take their one segment's).
 
 use super::mcap_log::{
-    color, encode, entity, json_channel, label, open_writer, pose, protobuf_channel, tension_color, timestamp,
-    to_json, write_message, McapLogError, SITE_FRAME, WORLD_FRAME,
+    color, encode, entity, json_channel, label, open_writer, pose, protobuf_channel, tension_color, timestamp, to_json,
+    write_message, McapLogError, SITE_FRAME, WORLD_FRAME,
 };
 use super::mission_state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
@@ -150,6 +151,14 @@ fn balloon_message(balloon: &Balloon, altitude_m: f64, wind: &dyn WindField) -> 
     }
 }
 
+/// `value` rounded to a multiple of `step` (the profile and scene carry centimetres and tenths of
+/// a newton: a third of the file's size, far below what a viewer shows).
+fn round_to(value: f64, step: f64) -> f64 {
+    // Divided by the reciprocal: the nearest double to the decimal, printed short in JSON.
+    let per_unit = (1.0 / step).round();
+    (value * per_unit).round() / per_unit
+}
+
 /// Node tensions, N: the mean of the segments meeting at each node.
 fn node_tensions_n(frame: &Frame<'_>) -> Vec<f64> {
     let t: Vec<f64> = frame.segments.iter().map(|s| s.tension_n).collect();
@@ -272,12 +281,12 @@ impl<W: Write + Seek> MotionLog<W> {
         let length = frame.state.winch.length_m;
         TetherProfileMessage {
             time: format!("t+{:.3}s", frame.snapshot.time_s),
-            arc_length_m: (0..r.len()).map(|i| frame.system.node_arc_length_m(i, length)).collect(),
-            altitude_m: r.iter().map(|p| p.z).collect(),
-            east_m: r.iter().map(|p| p.x).collect(),
-            north_m: r.iter().map(|p| p.y).collect(),
-            tension_n: tensions_n.to_vec(),
-            tension_kgf: tensions_n.iter().map(|t| t / G).collect(),
+            arc_length_m: (0..r.len()).map(|i| round_to(frame.system.node_arc_length_m(i, length), 0.01)).collect(),
+            altitude_m: r.iter().map(|p| round_to(p.z, 0.01)).collect(),
+            east_m: r.iter().map(|p| round_to(p.x, 0.01)).collect(),
+            north_m: r.iter().map(|p| round_to(p.y, 0.01)).collect(),
+            tension_n: tensions_n.iter().map(|t| round_to(*t, 0.1)).collect(),
+            tension_kgf: tensions_n.iter().map(|t| round_to(t / G, 0.01)).collect(),
         }
     }
 
@@ -299,7 +308,10 @@ impl<W: Write + Seek> MotionLog<W> {
             pose: Some(pose(0.0, 0.0, 0.0)),
             thickness: 3.0,
             scale_invariant: true,
-            points: r.iter().map(|p| Point3 { x: p.x, y: p.y, z: p.z - ground }).collect(),
+            points: r
+                .iter()
+                .map(|p| Point3 { x: round_to(p.x, 0.01), y: round_to(p.y, 0.01), z: round_to(p.z - ground, 0.01) })
+                .collect(),
             color: None,
             colors: tensions_n.iter().map(|t| tension_color(t / allowed_n)).collect(),
             indices: vec![],
