@@ -1,16 +1,18 @@
 //! `replay --members all`: every ensemble member replayed, the per-instant spread reported
-//! (table, `--format json`, `--csv`); the work is [`stratotether::mission::ensemble`].
+//! (table, `--format json`, `--csv`, and an MCAP log for Foxglove); the work is
+//! [`stratotether::mission::ensemble`], the log [`stratotether::io::mcap_ensemble`].
 
 use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
-use super::common::{flight_plan, load_flight_series, write_atomically, FlightSeries};
+use super::common::{flight_plan, load_flight_series, provenance, write_atomically, FlightSeries};
 use super::output::{num, outln, print_json, Table};
-use super::outputs::stop_gracefully;
+use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
 use serde::Serialize;
-use std::io::Write;
-use std::path::PathBuf;
-use stratotether::io::utc::utc_text;
+use std::collections::BTreeMap;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use stratotether::io::mcap_ensemble::write_ensemble_mcap;
 use stratotether::io::wind_file::ensemble_members;
 use stratotether::launch::liftoff::LiftoffSettings;
 use stratotether::launch::screen::screen_launches;
@@ -18,6 +20,7 @@ use stratotether::mission::ensemble::{launch_fractions, replay_ensemble, Instant
 use stratotether::mission::replay::ReplaySettings;
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
+use stratotether::weather::time::utc_text;
 
 #[derive(Serialize)]
 struct MemberJson {
@@ -41,6 +44,8 @@ struct ReportJson {
     notices: Vec<String>,
     ensemble: EnsembleJson,
     csv: Option<String>,
+    mcap: String,
+    mcap_messages: u64,
 }
 
 /// Each member's wind series.
@@ -53,8 +58,9 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
     let wind_path = flight.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
         anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", flight.scenario.display())
     })?;
-    let members = ensemble_members(&wind_path, scenario.era5_site().as_ref(), &flight.read.options())
-        .with_context(|| format!("--members all: {}", wind_path.display()))?;
+    let members =
+        ensemble_members(&wind_path, scenario.era5_site().as_ref(), &flight.read.options(scenario.wind_reading))
+            .with_context(|| format!("--members all: {}", wind_path.display()))?;
     if members.is_empty() {
         bail!("--members all: {} holds no ensemble members (no `number` dimension)", wind_path.display());
     }
@@ -70,8 +76,23 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
     Ok((wind_path, first.expect("at least one member"), per_member))
 }
 
+/// `<scenario stem>-ensemble.mcap` in the current folder.
+fn default_output(scenario: &Path) -> PathBuf {
+    let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from(format!("{stem}-ensemble.mcap"))
+}
+
+/// The ensemble log's provenance: the replay log's metadata and the members.
+fn mcap_metadata(loaded: &FlightSeries, members: &[i64]) -> BTreeMap<String, String> {
+    let mut metadata = provenance(loaded).metadata();
+    metadata.insert("members".into(), members.iter().map(i64::to_string).collect::<Vec<_>>().join(","));
+    metadata
+}
+
 pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
+    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
     let mut plan = flight_plan(&args.flight)?;
+    plan.output("-o", &output);
     if let Some(csv) = &args.csv {
         plan.output("--csv", csv);
     }
@@ -88,6 +109,11 @@ pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome>
     if let Some(path) = &args.csv {
         write_atomically(path, |w| write_csv(w, &ensemble.spread))?;
     }
+    let (mcap_file, file) = AtomicFile::create(&output)?;
+    let metadata = mcap_metadata(&loaded, &ensemble.members);
+    let (writer, mcap_messages) = write_ensemble_mcap(BufWriter::new(file), metadata, &ensemble)
+        .with_context(|| format!("{}: cannot write the MCAP file", output.display()))?;
+    mcap_file.commit_buffered(writer)?;
     let held_any = ensemble.spread.iter().any(|s| s.held > 0);
     let report = ReportJson {
         scenario: loaded.scenario.name.clone(),
@@ -105,6 +131,8 @@ pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome>
             spread: ensemble.spread,
         },
         csv: args.csv.as_ref().map(|p| p.display().to_string()),
+        mcap: output.display().to_string(),
+        mcap_messages,
     };
     match global.format {
         Format::Json => print_json(&report)?,
@@ -158,6 +186,7 @@ fn print_table(r: &ReportJson) -> Result<()> {
     for m in &e.per_member {
         outln!("member {}: held {} of {} instants", m.member, m.held, m.delivered);
     }
+    outln!("MCAP for Foxglove: {} ({} messages; layout tools/foxglove-ensemble-layout.json)", r.mcap, r.mcap_messages);
     outln!("CSV: {}", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into()));
     Ok(())
 }

@@ -1,14 +1,14 @@
 //! The flat, unit-suffixed view of one replay instant and of its profiles, shared by the MCAP
-//! JSON channels, the CSV log and `--format json`. An absent value (a failed instant has no
+//! JSON channels, the CSV log and the command line's JSON output. An absent value (a failed instant has no
 //! tension, the first instant no winch rate) is never NaN: it is an empty CSV cell, `null` in
-//! `--format json`, and left out of the MCAP JSON messages, whose JSON Schemas (derived from these
+//! the JSON output, and left out of the MCAP JSON messages, whose JSON Schemas (derived from these
 //! types by [`crate::io::mcap_log::viewer_schema`]) give every field a single type, as the
 //! Foxglove-family viewers require.
 
+use crate::mission::events::EventThresholds;
 use crate::mission::replay::InstantRecord;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::wind::{wind_direction_deg, WindProfile};
-use crate::scenario::events::EventThresholds;
 use chrono::SecondsFormat;
 use schemars::JsonSchema;
 use serde::Serialize;
