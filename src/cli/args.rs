@@ -160,7 +160,7 @@ pub struct SimulateArgs {
     pub every_s: f64,
     /// Wind series (CSV, ERA5 NetCDF or GRIB read at the site) to take the start wind from, at
     /// --at, instead of an envelope level.
-    #[arg(long, value_name = "FILE", requires = "at", conflicts_with = "to_envelope")]
+    #[arg(long, value_name = "FILE", requires = "at", conflicts_with_all = ["envelope", "to_envelope"])]
     pub wind: Option<PathBuf>,
     /// Valid time of the --wind profile the system starts in, UTC (2019-07-10T00:00Z).
     #[arg(long, value_name = "TIME", requires = "wind")]

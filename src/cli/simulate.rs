@@ -21,12 +21,12 @@ use stratotether::dynamics::integrator::{IntegrationSettings, Snapshot};
 use stratotether::dynamics::run::{elastic_static, frozen_profile, run_from_static, Frame, RunResult, RunSettings};
 use stratotether::dynamics::winch::Winch;
 use stratotether::io::mcap_motion::{MotionInfo, MotionLog};
-use stratotether::io::utc::utc_text;
 use stratotether::io::wind_file::read_wind_file;
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{Solution, SolveOutcome, TetherSystem};
 use stratotether::physics::wind::{wind_direction_deg, WindProfile};
+use stratotether::weather::time::utc_text;
 
 #[derive(Serialize)]
 struct StateJson {
@@ -100,7 +100,8 @@ fn resolve_winds(args: &SimulateArgs, loaded: &Loaded) -> Result<(NamedWind, Opt
         return Ok((named(&args.envelope)?, args.to_envelope.as_deref().map(named).transpose()?));
     };
     let site = loaded.scenario.era5_site();
-    let read = read_wind_file(path, site.as_ref(), &args.read.options()).context("--wind")?;
+    let read =
+        read_wind_file(path, site.as_ref(), &args.read.options(loaded.scenario.wind_reading)).context("--wind")?;
     let series = read.series;
     let at = |flag: &str, text: &str| -> Result<NamedWind> {
         let time = parse_utc(text).with_context(|| flag.to_string())?;

@@ -21,10 +21,10 @@ use super::mcap_log::{
 use super::mission_state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
 use crate::dynamics::run::Frame;
+use crate::mission::events::EventThresholds;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
-use crate::scenario::events::EventThresholds;
 use foxglove::messages::{
     line_primitive, log, CubePrimitive, FrameTransform, FrameTransforms, LinePrimitive, Log, Point3, Quaternion,
     SceneUpdate, SpherePrimitive, Vector3,

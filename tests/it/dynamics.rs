@@ -577,6 +577,10 @@ fn simulate_wind_file_errors_name_the_flag_and_the_file() {
         "p90",
     ]);
     assert_eq!(both.status.code(), Some(2));
+    let level_too =
+        stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10", "--envelope", "p90"]);
+    assert_eq!(level_too.status.code(), Some(2));
+    assert!(stderr(&level_too).contains("--envelope"), "{}", stderr(&level_too));
     let bad_time = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "July"]);
     assert_eq!(bad_time.status.code(), Some(2));
     assert!(stderr(&bad_time).contains("--at"), "{}", stderr(&bad_time));
