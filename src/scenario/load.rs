@@ -137,6 +137,8 @@ pub struct Scenario {
     pub max_ksf_ground_angle_deg: f64,
     /// What the replay flags on `/events` (`[events]`).
     pub events: crate::mission::events::EventThresholds,
+    /// Payout limits and launch wind limits (`[launch]`).
+    pub launch: super::launch::LaunchConfig,
 }
 
 struct Checker<'a> {
@@ -334,6 +336,7 @@ impl Scenario {
             flight.as_ref().and_then(|f| f.design_safety_factor),
             path,
         )?;
+        let launch = super::launch::LaunchConfig::from_section(file.launch.as_ref(), path)?;
         if let Some(member) = file.wind.member.filter(|m| *m < 0) {
             return Err(ScenarioError::Invalid {
                 path: path.to_path_buf(),
@@ -370,6 +373,7 @@ impl Scenario {
             design,
             max_ksf_ground_angle_deg,
             events,
+            launch,
         })
     }
 
