@@ -286,3 +286,381 @@ fn simulate_json_contract_and_bad_gust() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("--gust"), "{}", stderr(&bad));
 }
+
+/// A paper system (`t1`, `t2`, `s1`, `s2`) released at rest on its elastic static solution at
+/// the envelope scale `scale`, `segments` segments, run for `duration_s`: the largest relative
+/// node-position and segment-tension differences from that static solution at the start and at
+/// the end, and the fastest node at the end.
+fn released_on_static(name: &str, scale: f64, segments: usize, duration_s: f64) -> ([f64; 2], [f64; 2], f64) {
+    let flight = scenario(name).flight.unwrap();
+    let profile = envelope().max_profile().scaled(scale);
+    let environment = Environment::standard(&profile);
+    let settings = SolverSettings { max_step_m: 25.0, ..elastic() };
+    let start =
+        held(solve_equilibrium(&flight.system, &environment, flight.target_altitude_m, 1440.0, &settings).unwrap());
+    let model =
+        DynamicSystem::from_tether_system(&flight.system, segments, start.tether_length_m, Winch::default()).unwrap();
+    let state = model.state_from_static(&start).unwrap();
+    let wind = SteadyWind { environment: &environment };
+    let mut sim = Simulation::new(model, state, &wind, &IntegrationSettings::default()).unwrap();
+    let (p0, t0) = static_errors(&sim, &start);
+    sim.run_until(duration_s, 1e9, |_| {}).unwrap();
+    let (p, t) = static_errors(&sim, &start);
+    ([p0, t0], [p, t], sim.snapshot().max_node_speed_m_s)
+}
+
+/// The envelope's 70, 80, 90 and 100 % curves (scenarios/wind/siziwangqi-2019-07-envelope.csv).
+const LEVELS: [(&str, f64); 4] = [("p70", 0.508), ("p80", 0.610), ("p90", 0.745), ("max", 1.0)];
+
+#[test]
+fn the_four_paper_systems_settle_on_their_static_solutions_at_70_to_100_percent_winds() {
+    // Released on the elastic static solution (interpolated onto the nodes, so up to ~2 % off in
+    // tension at the start), each system settles back on it: nodes and tensions within 0.5 %.
+    // S2 cannot hold at the maximum wind (docs/model.md §10), so it runs at 70–90 %.
+    for name in ["t1", "t2", "s1", "s2"] {
+        for (level, scale) in LEVELS {
+            if name == "s2" && level == "max" {
+                continue;
+            }
+            let (start, end, speed) = released_on_static(name, scale, 40, 600.0);
+            println!("{name} {level}: start {start:?}, end {end:?}, fastest node {speed:.4} m/s");
+            assert!(start[0] < 0.002, "{name} {level}: start positions {start:?}");
+            assert!(end[0] < 0.005 && end[1] < 0.005, "{name} {level}: positions, tensions off by {end:?}");
+            assert!(speed < 0.05, "{name} {level}: still moving at {speed} m/s");
+        }
+    }
+}
+
+#[test]
+#[ignore = "heavier: 11 runs of 3,000 s or more, until settled (about 45 s); its result is in the README"]
+fn the_four_paper_systems_settle_from_the_70_percent_state_to_each_wind() {
+    // From rest on the static solution at the 70 % wind, the wind set to the 80/90/100 % curve and
+    // the winch paying out to that wind's static length (as in the T1 test above), run until every
+    // node is slower than 5 mm/s.
+    for name in ["t1", "t2", "s1", "s2"] {
+        let flight = scenario(name).flight.unwrap();
+        let max = envelope().max_profile().clone();
+        let settings = SolverSettings { max_step_m: 25.0, ..elastic() };
+        let h = flight.target_altitude_m;
+        let solve_at = |p: &WindProfile| {
+            held(solve_equilibrium(&flight.system, &Environment::standard(p), h, 1440.0, &settings).unwrap())
+        };
+        let start = solve_at(&max.scaled(LEVELS[0].1));
+        for (level, scale) in &LEVELS[1..] {
+            if name == "s2" && *level == "max" {
+                continue;
+            }
+            let profile = max.scaled(*scale);
+            let target = solve_at(&profile);
+            let winch = Winch { max_rate_m_s: 5.0, max_acceleration_m_s2: 0.2 };
+            let model = DynamicSystem::from_tether_system(&flight.system, 50, start.tether_length_m, winch).unwrap();
+            let state = model.state_from_static(&start).unwrap();
+            let environment = Environment::standard(&profile);
+            let wind = SteadyWind { environment: &environment };
+            let mut sim = Simulation::new(model, state, &wind, &IntegrationSettings::default()).unwrap();
+            sim.set_winch_target_m(target.tether_length_m);
+            // Until every node is slower than 5 mm/s, in 1,000 s pieces, at least 3,000 s.
+            let mut end_s = 3000.0;
+            sim.run_until(end_s, 1e9, |_| {}).unwrap();
+            while sim.snapshot().max_node_speed_m_s > 0.005 && end_s < 30_000.0 {
+                end_s += 1000.0;
+                sim.run_until(end_s, 1e9, |_| {}).unwrap();
+            }
+            let (position, tension) = static_errors(&sim, &target);
+            let speed = sim.snapshot().max_node_speed_m_s;
+            println!(
+                "{name} p70 → {level}: after {end_s} s positions {position:.5}, tensions {tension:.5}, fastest node {speed:.4} m/s"
+            );
+            assert!(position < 0.005 && tension < 0.005, "{name} {level}: {position}, {tension}");
+        }
+    }
+}
+
+/// tests/data/moordyn/balloon_step.csv: its `# param:` values and its rows.
+fn moordyn_result() -> (std::collections::HashMap<String, f64>, Vec<[f64; 5]>) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/moordyn/balloon_step.csv");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut params = std::collections::HashMap::new();
+    let mut rows = Vec::new();
+    for line in text.lines() {
+        if let Some(p) = line.strip_prefix("# param: ") {
+            let (k, v) = p.split_once(" = ").unwrap();
+            params.insert(k.to_string(), v.parse().unwrap());
+        } else if !line.starts_with('#') && !line.starts_with("time_s") {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            rows.push([v[0], v[1], v[2], v[3], v[4]]);
+        }
+    }
+    (params, rows)
+}
+
+/// stratotether's run of the cross-check's configuration against MoorDyn's rows, with the balloon's
+/// added-mass coefficient `added_mass`: the largest differences of the top and anchor tensions
+/// (relative), the body's x and z (m), and the rise of the top tension over the run, N.
+fn moordyn_differences(added_mass: Option<f64>) -> ([f64; 4], f64) {
+    use stratotether::dynamics::bodies::BalloonBody;
+    use stratotether::dynamics::field::UniformFlow;
+    use stratotether::physics::atmosphere::AirState;
+    use stratotether::physics::balloon::Balloon;
+    let (p, md) = moordyn_result();
+    let air = AirState {
+        density_kg_m3: p["density_kg_m3"],
+        temperature_k: p["temperature_k"],
+        pressure_pa: p["pressure_pa"],
+    };
+    let tether = Tether {
+        diameter_m: p["diameter_m"],
+        linear_density_kg_m: p["linear_density_kg_m"],
+        breaking_force_n: 16_157.0 * G,
+        normal_drag_coefficient: p["normal_drag_coefficient"],
+        axial_stiffness_n: p["axial_stiffness_n"],
+    };
+    let balloon = Balloon {
+        volume_m3: p["volume_m3"],
+        envelope_mass_kg: p["envelope_mass_kg"],
+        payload_mass_kg: 0.0,
+        helium_mass_kg: p["helium_mass_kg"],
+        drag_coefficient: p["drag_coefficient"],
+        lift_coefficient: 0.0,
+        gas_temperature_excess_k: 0.0,
+        gas: Default::default(),
+    };
+    let segments = p["segments"] as usize;
+    let length = p["tether_length_m"];
+    let body = BalloonBody { balloon, added_mass_coefficient: added_mass.unwrap_or(p["added_mass_coefficient"]) };
+    let system = DynamicSystem {
+        line: LineProperties { tether, damping_ratio: p["damping_ratio"] },
+        top: TopEnd::Balloon(body),
+        middle: None,
+        winch: Winch::default(),
+        segments,
+    };
+    assert!(
+        (system.line.internal_damping_n_s(length / segments as f64) / p["internal_damping_n_s"] - 1.0).abs() < 1e-12
+    );
+    // At rest in still fluid: |T| = T₀ − λ·g·s from the top, z(s) = ∫_s^L (1 + |T|/EA) ds.
+    let t0 = balloon.load(&air, &Vector3::zeros()).force_n.z;
+    let (w, ea) = (tether.weight_per_length_n_m(), tether.axial_stiffness_n);
+    let z = |s: f64| (length - s) + (t0 * (length - s) - 0.5 * w * (length * length - s * s)) / ea;
+    let positions = (0..=segments).map(|i| Vector3::new(0.0, 0.0, z(length * i as f64 / segments as f64))).collect();
+    let flow = UniformFlow {
+        air,
+        before_m_s: Vector3::zeros(),
+        after_m_s: Vector3::new(p["current_m_s"], 0.0, 0.0),
+        start_s: 0.0,
+        ramp_s: 0.0,
+        fluid_inertia: false,
+    };
+    let state = DynamicState::at_rest(positions, length);
+    let mut sim = Simulation::new(system, state, &flow, &IntegrationSettings::default()).unwrap();
+    let mut worst = [0.0f64; 4];
+    for row in &md {
+        sim.run_until(row[0], 1e9, |_| {}).unwrap();
+        let seg = sim.segment_states();
+        let r = sim.state().positions_m[0];
+        let now = [
+            (seg[0].tension_n - row[1]).abs() / row[1],
+            (seg[segments - 1].tension_n - row[2]).abs() / row[2],
+            (r.x - row[3]).abs(),
+            (r.z - row[4]).abs(),
+        ];
+        for (w, n) in worst.iter_mut().zip(now) {
+            *w = w.max(n);
+        }
+    }
+    let rise = md.last().unwrap()[1] - md[0][1];
+    (worst, rise)
+}
+
+#[test]
+fn moordyn_current_step_tension_agrees() {
+    // tools/moordyn_crosscheck.py: a 2,000 m³ balloon on 1 km of 12 mm cable anchored at the
+    // ground, in one fluid of 1.225 kg/m³; the current steps from 0 to 10 m/s at t = 0 and the
+    // body swings 280 m downstream in 120 s while the top tension rises by 668 N. The same
+    // configuration here, built from the CSV's parameters, on the same 40 segments. Tolerance:
+    // 0.1 % of the tension (18 N, 2.7 % of the rise) and 0.5 m, for what differs between the models
+    // (MoorDyn's drag at the nodes on the mean tangent against ours at segment midpoints, its RK2
+    // against our symplectic Euler); measured: 0.009 % and 0.016 m.
+    let ([top, anchor, x, z], rise) = moordyn_differences(None);
+    println!("top {top:.2e}, anchor {anchor:.2e}, x {x:.4} m, z {z:.4} m, rise {rise:.1} N");
+    assert!((660.0..680.0).contains(&rise), "MoorDyn's top tension rises by {rise} N");
+    assert!(top < 1e-3 && anchor < 1e-3, "tensions differ by {top:.2e}, {anchor:.2e}");
+    assert!(x < 0.5 && z < 0.5, "the body is {x} m, {z} m off");
+    // The check sees the body's inertia: without its added mass (C_a = 0, MoorDyn keeps 0.5) the
+    // transient is off by more than the tolerance.
+    let ([top, _, x, _], _) = moordyn_differences(Some(0.0));
+    println!("C_a = 0: top {top:.2e}, x {x:.3} m");
+    assert!(top > 1e-3 || x > 0.5, "C_a = 0 passes too: top {top:.2e}, x {x} m");
+}
+
+const SERIES: &str = "scenarios/wind/siziwangqi-2019-07-synthetic.csv";
+
+#[test]
+fn simulate_takes_its_wind_from_a_series_at_a_valid_time() {
+    use crate::cli::{json, stderr, stratotether};
+    use stratotether::io::wind_file::read_wind_file;
+    // The start is the elastic static solution in the series' profile at --at, as the library
+    // computes it from the same file; released on it, the system stays within 0.5 % of it (the
+    // dynamic maximum is a segment's tension, at its midpoint: λ·g·l/2 = 13 kgf below the static
+    // peak at the middle balloon on 100 segments).
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(SERIES);
+    let series = read_wind_file(&path, None, &Default::default()).unwrap().series;
+    let time: chrono::DateTime<chrono::Utc> = "2019-07-10T00:00:00Z".parse().unwrap();
+    let profile = &series.instants().iter().find(|i| i.time == time).unwrap().profile;
+    let settings = SolverSettings { max_step_m: 25.0, ..elastic() };
+    let expected = solve(&t1_system(), profile, &settings);
+    let args = ["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10T00:00Z"];
+    let out = stratotether(&[&args[..], &["--duration-s", "600", "--format", "json"]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["wind"], format!("{SERIES} at 2019-07-10T00:00Z"));
+    assert!(v["envelope_level"].is_null());
+    let quasi = v["quasi_static"][0]["max_tension_kgf"].as_f64().unwrap();
+    assert_relative_eq!(quasi, expected.max_tension_n / G, max_relative = 1e-9);
+    let end = v["end"]["max_tension_kgf"].as_f64().unwrap();
+    assert!((end / quasi - 1.0).abs() < 0.005, "end {end} against static {quasi}");
+    let length = v["end"]["tether_length_m"].as_f64().unwrap();
+    assert_relative_eq!(length, expected.tether_length_m, max_relative = 1e-9);
+    assert!(length < 30_000.0, "a calmer day than the maximum wind pays out {length} m");
+}
+
+#[test]
+fn simulate_changes_between_two_profiles_of_a_series() {
+    use crate::cli::{json, stderr, stratotether};
+    // 10 July 00:00 to 18 July 12:00 over 60 s from t = 10 s, the winch holding: both static
+    // references are listed and the dynamic peak lies above the start's static tension.
+    let out = stratotether(&[
+        "simulate",
+        "scenarios/t1.toml",
+        "--wind",
+        SERIES,
+        "--at",
+        "2019-07-10T00:00Z",
+        "--to-at",
+        "2019-07-18T12:00Z",
+        "--duration-s",
+        "120",
+        "--segments",
+        "40",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["to_wind"], format!("{SERIES} at 2019-07-18T12:00Z"));
+    let quasi = v["quasi_static"].as_array().unwrap();
+    assert_eq!(quasi.len(), 2, "{quasi:?}");
+    let (a, b) = (quasi[0]["max_tension_kgf"].as_f64().unwrap(), quasi[1]["max_tension_kgf"].as_f64().unwrap());
+    assert!((a - b).abs() > 1.0, "the two profiles give different static tensions: {a}, {b}");
+    let peak = v["peaks"]["max_tension_kgf"].as_f64().unwrap();
+    assert!(peak > a, "peak {peak} against the start's {a}");
+}
+
+#[test]
+fn simulate_wind_file_errors_name_the_flag_and_the_file() {
+    use crate::cli::{stderr, stratotether};
+    let missing = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10T01:00Z"]);
+    assert_eq!(missing.status.code(), Some(2));
+    let e = stderr(&missing);
+    assert!(e.contains("--at 2019-07-10T01:00Z") && e.contains(SERIES) && e.contains("124 profiles"), "{e}");
+    let no_time = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES]);
+    assert_eq!(no_time.status.code(), Some(2));
+    assert!(stderr(&no_time).contains("--at"), "{}", stderr(&no_time));
+    let both = stratotether(&[
+        "simulate",
+        "scenarios/t1.toml",
+        "--wind",
+        SERIES,
+        "--at",
+        "2019-07-10",
+        "--to-envelope",
+        "p90",
+    ]);
+    assert_eq!(both.status.code(), Some(2));
+    let level_too =
+        stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10", "--envelope", "p90"]);
+    assert_eq!(level_too.status.code(), Some(2));
+    assert!(stderr(&level_too).contains("--envelope"), "{}", stderr(&level_too));
+    let bad_time = stratotether(&["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "July"]);
+    assert_eq!(bad_time.status.code(), Some(2));
+    assert!(stderr(&bad_time).contains("--at"), "{}", stderr(&bad_time));
+    let no_file = stratotether(&["simulate", "scenarios/t1.toml", "--wind", "no/such.csv", "--at", "2019-07-10"]);
+    assert_eq!(no_file.status.code(), Some(2));
+    assert!(stderr(&no_file).contains("no/such.csv"), "{}", stderr(&no_file));
+    let rate = stratotether(&["simulate", "scenarios/t1.toml", "--mcap", "/tmp/x.mcap", "--mcap-rate-hz", "-1"]);
+    assert_eq!(rate.status.code(), Some(2));
+    let onto_input = stratotether(&["simulate", "scenarios/t1.toml", "--mcap", "scenarios/t1.toml"]);
+    assert_eq!(onto_input.status.code(), Some(2));
+    assert!(stderr(&onto_input).contains("--mcap"), "{}", stderr(&onto_input));
+}
+
+#[test]
+fn simulate_mcap_logs_the_nodes_at_ten_hertz_in_simulation_time() {
+    use crate::cli::{json, scratch, stderr, stratotether};
+    use crate::replay::read_messages;
+    let dir = scratch("simulate-mcap");
+    let (mcap, csv) = (dir.join("motion.mcap"), dir.join("motion.csv"));
+    let out = stratotether(&[
+        "simulate",
+        "scenarios/t1.toml",
+        "--duration-s",
+        "20",
+        "--segments",
+        "40",
+        "--gust",
+        "5,10,8000,14000,2",
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    let messages = read_messages(&std::fs::read(&mcap).unwrap());
+    let on = |topic: &str| messages.iter().filter(|m| m.0 == topic).collect::<Vec<_>>();
+    let states = on("/mission/state");
+    // t = 0, 0.1, …, 20 s: 201 frames, log time = simulation time.
+    assert_eq!(states.len(), 201);
+    for topic in ["/tether/scene", "/tether/profile", "/tf"] {
+        assert_eq!(on(topic).len(), 201, "{topic}");
+    }
+    assert_eq!(states[0].2, 0);
+    for pair in states.windows(2) {
+        let dt_ns = pair[1].2 as f64 - pair[0].2 as f64;
+        assert!((0.05e9..0.15e9).contains(&dt_ns), "frames {dt_ns} ns apart");
+    }
+    let last: serde_json::Value = serde_json::from_slice(&states.last().unwrap().3).unwrap();
+    let t_end = last["time_s"].as_f64().unwrap();
+    assert_relative_eq!(states.last().unwrap().2 as f64, t_end * 1e9, max_relative = 1e-9);
+    // The last frame is the reported end state.
+    assert_relative_eq!(
+        last["max_tension_kgf"].as_f64().unwrap(),
+        v["end"]["max_tension_kgf"].as_f64().unwrap(),
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        last["top_altitude_m"].as_f64().unwrap(),
+        v["end"]["top_altitude_m"].as_f64().unwrap(),
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        last["ksf"].as_f64().unwrap(),
+        16_157.0 / last["max_tension_kgf"].as_f64().unwrap(),
+        max_relative = 1e-9
+    );
+    assert!(last["middle_balloon"]["helium_kg"].as_f64().unwrap() > 0.0);
+    // Every node on /tether/profile, the top one at the top balloon.
+    let profile: serde_json::Value = serde_json::from_slice(&on("/tether/profile").last().unwrap().3).unwrap();
+    let altitudes = profile["altitude_m"].as_array().unwrap();
+    assert_eq!(altitudes.len(), 41);
+    // (to the centimetre)
+    assert!((altitudes[0].as_f64().unwrap() - last["top_altitude_m"].as_f64().unwrap()).abs() <= 0.005);
+    assert_relative_eq!(altitudes[40].as_f64().unwrap(), 1440.0, max_relative = 1e-12);
+    let start = on("/events");
+    assert!(!start.is_empty() && start[0].2 == 0);
+    // The CSV: a row every second (t = 0 … 20 s).
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
+    assert_eq!(rows, 1 + 21);
+}
