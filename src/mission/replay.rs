@@ -297,7 +297,14 @@ pub fn replay(
         observer.start(series).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
     }
     let result = replay_records(mission, Source::Series(series.instants()), settings, observers, stop);
-    // Finish every observer, even after a failure; the first error is the one reported.
+    finish_all(observers, result)
+}
+
+/// Finishes every observer, even after a failure; the first error is the one reported.
+fn finish_all(
+    observers: &mut [&mut dyn ReplayObserver],
+    result: Result<ReplaySummary, ReplayError>,
+) -> Result<ReplaySummary, ReplayError> {
     let mut finished: Result<(), ReplayError> = Ok(());
     for observer in observers.iter_mut() {
         if let Err(error) = observer.finish(result.as_ref().ok()) {
@@ -347,15 +354,7 @@ pub fn replay_stream<'a>(
     }
     let source = Source::Stream { first: vec![first], rest: instants, expected };
     let result = replay_records(mission, source, settings, observers, stop);
-    let mut finished: Result<(), ReplayError> = Ok(());
-    for observer in observers.iter_mut() {
-        if let Err(error) = observer.finish(result.as_ref().ok()) {
-            let delivered = result.as_ref().map_or(0, |s| s.delivered);
-            finished = finished.and(Err(ReplayError::Observer { delivered, error }));
-        }
-    }
-    let summary = result?;
-    finished.map(|()| summary)
+    finish_all(observers, result)
 }
 
 /// The driver loop: solves the instants batch by batch and delivers their records.
