@@ -3,7 +3,7 @@
 //! [`stratotether::mission::ensemble`], the log [`stratotether::io::mcap_ensemble`].
 
 use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
-use super::common::{flight_plan, load_flight_series, provenance, write_atomically, FlightSeries};
+use super::common::{load_flight_series, provenance, write_atomically, FlightSeries};
 use super::output::{num, outln, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
@@ -18,7 +18,6 @@ use stratotether::launch::ensemble::{launch_fractions, LaunchFraction};
 use stratotether::launch::liftoff::LiftoffSettings;
 use stratotether::launch::screen::screen_launches;
 use stratotether::mission::ensemble::{replay_ensemble, InstantSpread, Spread};
-use stratotether::mission::replay::ReplaySettings;
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::time::utc_text;
@@ -77,12 +76,6 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
     Ok((wind_path, first.expect("at least one member"), per_member))
 }
 
-/// `<scenario stem>-ensemble.mcap` in the current folder.
-fn default_output(scenario: &Path) -> PathBuf {
-    let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from(format!("{stem}-ensemble.mcap"))
-}
-
 /// The ensemble log's provenance: the replay log's metadata and the members.
 fn mcap_metadata(loaded: &FlightSeries, members: &[i64]) -> BTreeMap<String, String> {
     let mut metadata = provenance(loaded).metadata();
@@ -90,27 +83,16 @@ fn mcap_metadata(loaded: &FlightSeries, members: &[i64]) -> BTreeMap<String, Str
     metadata
 }
 
-pub fn replay_members(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
-    let mut plan = flight_plan(&args.flight)?;
-    plan.output("-o", &output);
-    if let Some(csv) = &args.csv {
-        plan.output("--csv", csv);
-    }
-    plan.check()?;
+/// `replay --members all`, its outputs (the MCAP log `output`, `--csv`) already checked by `replay`.
+pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outcome> {
     let stop = stop_gracefully();
     let (wind_path, loaded, per_member) = load_members(&args.flight)?;
-    let settings = ReplaySettings {
-        leakage: !args.no_leak,
-        density: loaded.scenario.density,
-        solver: loaded.scenario.solver,
-        ..ReplaySettings::default()
-    };
+    let settings = super::replay::replay_settings(args, &loaded.scenario);
     let ensemble = replay_ensemble(&loaded.mission, &per_member, &settings, stop)?;
     if let Some(path) = &args.csv {
         write_atomically(path, |w| write_csv(w, &ensemble.spread))?;
     }
-    let (mcap_file, file) = AtomicFile::create(&output)?;
+    let (mcap_file, file) = AtomicFile::create(output)?;
     let metadata = mcap_metadata(&loaded, &ensemble.members);
     let (writer, mcap_messages) = write_ensemble_mcap(BufWriter::new(file), metadata, &ensemble)
         .with_context(|| format!("{}: cannot write the MCAP file", output.display()))?;

@@ -19,6 +19,7 @@ use stratotether::mission::replay::{
     replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
+use stratotether::scenario::load::Scenario;
 use stratotether::weather::time::utc_text;
 
 /// Keeps every state for `--format json`.
@@ -88,23 +89,32 @@ struct ReplayJson {
     instants: Vec<MissionState>,
 }
 
-fn default_output(scenario: &Path) -> PathBuf {
+/// The MCAP file when `-o` is not given: the scenario's name with `suffix` (`.mcap`, or
+/// `-ensemble.mcap` for `--members all`), in the current folder.
+fn default_output(scenario: &Path, suffix: &str) -> PathBuf {
     let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from(format!("{stem}.mcap"))
+    PathBuf::from(format!("{stem}{suffix}"))
+}
+
+/// The replay's settings: leakage unless `--no-leak`, the scenario's density source and solver.
+pub(super) fn replay_settings(args: &ReplayArgs, scenario: &Scenario) -> ReplaySettings {
+    let (density, solver) = (scenario.density, scenario.solver);
+    ReplaySettings { leakage: !args.no_leak, density, solver, ..ReplaySettings::default() }
 }
 
 pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
-    if args.members.is_some() {
-        return super::ensemble::replay_members(args, global);
-    }
     // Every output checked before any work and before any file is touched.
-    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario));
+    let suffix = if args.members.is_some() { "-ensemble.mcap" } else { ".mcap" };
+    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario, suffix));
     let mut plan = flight_plan(&args.flight)?;
     plan.output("-o", &output);
     if let Some(csv) = &args.csv {
         plan.output("--csv", csv);
     }
     plan.check()?;
+    if args.members.is_some() {
+        return super::ensemble::replay_members(args, &output, global);
+    }
     if let Some(theta) = args.theta_warning_deg.filter(|t| !(t.is_finite() && (0.0..=90.0).contains(t))) {
         bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
     }
@@ -114,8 +124,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let loaded = load_flight_series(&args.flight)?;
     let provenance = provenance(&loaded);
     let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
-    let (density, solver) = (scenario.density, scenario.solver);
-    let settings = ReplaySettings { leakage: !args.no_leak, density, solver, ..ReplaySettings::default() };
+    let settings = replay_settings(args, &scenario);
     let mut events = scenario.events;
     if let Some(theta) = args.theta_warning_deg {
         events.theta_warning_deg = theta;
