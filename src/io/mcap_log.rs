@@ -238,6 +238,29 @@ pub(crate) fn entity(id: &str, ns: u64) -> SceneEntity {
     SceneEntity { timestamp: Some(timestamp(ns)), frame_id: SITE_FRAME.into(), id: id.into(), ..Default::default() }
 }
 
+/// The winch: a grey 100 m cube on the ground at the site's origin.
+pub(crate) fn winch_entity(ns: u64) -> SceneEntity {
+    let mut winch = entity("winch", ns);
+    winch.cubes.push(CubePrimitive {
+        pose: Some(pose(0.0, 0.0, 50.0)),
+        size: Some(Vector3 { x: 100.0, y: 100.0, z: 100.0 }),
+        color: Some(color(0.35, 0.35, 0.35, 1.0)),
+    });
+    winch
+}
+
+/// An `/events` message at `ns`.
+pub(crate) fn event_log(level: log::Level, message: String, ns: u64) -> Log {
+    Log {
+        timestamp: Some(timestamp(ns)),
+        level: level as i32,
+        message,
+        name: "stratotether".into(),
+        file: String::new(),
+        line: 0,
+    }
+}
+
 /// The scene of one equilibrium in the site frame: the tether as a line strip coloured by tension
 /// (as a fraction of F_break/K_SF_design, or of its own maximum), the balloons as spheres of their
 /// gas volume's diameter and height (slack balloons are smaller), the winch. Without a solution:
@@ -250,12 +273,7 @@ pub fn tether_scene(
     ns: u64,
     failure_text: &str,
 ) -> SceneUpdate {
-    let mut winch = entity("winch", ns);
-    winch.cubes.push(CubePrimitive {
-        pose: Some(pose(0.0, 0.0, 50.0)),
-        size: Some(Vector3 { x: 100.0, y: 100.0, z: 100.0 }),
-        color: Some(color(0.35, 0.35, 0.35, 1.0)),
-    });
+    let winch = winch_entity(ns);
     let delete = |id: &str| SceneEntityDeletion {
         timestamp: Some(timestamp(ns)),
         r#type: scene_entity_deletion::Type::MatchingId as i32,
@@ -506,15 +524,7 @@ impl InstantEncoder {
             out.push((channels.wind, Some(0), to_json(&WindProfileMessage::new(record, wind))?));
         }
         for (level, message) in self.events(record) {
-            let log = Log {
-                timestamp: Some(timestamp(ns)),
-                level: level as i32,
-                message,
-                name: "stratotether".into(),
-                file: String::new(),
-                line: 0,
-            };
-            out.push((channels.events, None, encode(&log)?));
+            out.push((channels.events, None, encode(&event_log(level, message, ns))?));
         }
         Ok(out)
     }

@@ -15,8 +15,8 @@
 //! segments meeting there (the end nodes take their one segment's).
 
 use super::mcap_log::{
-    color, encode, entity, json_channel, label, open_writer, pose, protobuf_channel, tension_color, timestamp, to_json,
-    write_message, McapLogError, SITE_FRAME, WORLD_FRAME,
+    color, encode, entity, event_log, frame as frame_transform, json_channel, label, open_writer, pose,
+    protobuf_channel, tension_color, to_json, winch_entity, write_message, McapLogError, SITE_FRAME, WORLD_FRAME,
 };
 use super::mission_state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
@@ -26,8 +26,7 @@ use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
 use foxglove::messages::{
-    line_primitive, log, CubePrimitive, FrameTransform, FrameTransforms, LinePrimitive, Log, Point3, Quaternion,
-    SceneUpdate, SpherePrimitive, Vector3,
+    line_primitive, log, FrameTransforms, LinePrimitive, Log, Point3, SceneUpdate, SpherePrimitive, Vector3,
 };
 use mcap::Writer;
 use schemars::JsonSchema;
@@ -219,24 +218,11 @@ impl<W: Write + Seek> MotionLog<W> {
         self.write(self.channels.scene, sequence, ns, &encode(&scene)?)?;
         self.write(self.channels.profile, sequence, ns, &to_json(&self.profile(frame, &tensions))?)?;
         let tf = FrameTransforms {
-            transforms: vec![FrameTransform {
-                timestamp: Some(timestamp(ns)),
-                parent_frame_id: WORLD_FRAME.into(),
-                child_frame_id: SITE_FRAME.into(),
-                translation: Some(Vector3 { x: 0.0, y: 0.0, z: self.info.ground_altitude_m }),
-                rotation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
-            }],
+            transforms: vec![frame_transform(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, self.info.ground_altitude_m], ns)],
         };
         self.write(self.channels.tf, sequence, ns, &encode(&tf)?)?;
         for (level, message) in self.events(&state) {
-            let log = Log {
-                timestamp: Some(timestamp(ns)),
-                level: level as i32,
-                message,
-                name: "stratotether".into(),
-                file: String::new(),
-                line: 0,
-            };
+            let log = event_log(level, message, ns);
             let sequence = self.event_sequence;
             self.event_sequence += 1;
             self.write(self.channels.events, sequence, ns, &encode(&log)?)?;
@@ -295,12 +281,7 @@ impl<W: Write + Seek> MotionLog<W> {
         let ground = info.ground_altitude_m;
         let max = frame.snapshot.max_tension_n;
         let allowed_n = info.design_safety_factor.map_or(max, |k| info.system.tether.breaking_force_n / k);
-        let mut winch = entity("winch", ns);
-        winch.cubes.push(CubePrimitive {
-            pose: Some(pose(0.0, 0.0, 50.0)),
-            size: Some(Vector3 { x: 100.0, y: 100.0, z: 100.0 }),
-            color: Some(color(0.35, 0.35, 0.35, 1.0)),
-        });
+        let winch = winch_entity(ns);
         let r = &frame.state.positions_m;
         let mut tether = entity("tether", ns);
         tether.lines.push(LinePrimitive {
