@@ -2,18 +2,17 @@
 //! ([`crate::mission::replay::ReplayObserver`]), so that an MCAP log, a CSV file or a progress bar
 //! receives each screened instant in time order and finishes itself.
 //!
-//! The profiles are screened in parallel batches ([`screen_instant`] per profile, rayon) and
-//! delivered in the series' order after each batch. An observer that draws the ascents asks for
-//! every step's tether solution ([`LaunchObserver::wants_solutions`]); they are then kept for the
-//! batch being delivered only, so memory stays bounded by the batch, not the series.
+//! The profiles are screened in parallel batches ([`super::screen::screen_instant`] per profile,
+//! rayon) and delivered in the series' order after each batch. An observer that draws the ascents
+//! asks for every step's tether solution ([`LaunchObserver::wants_solutions`]); they are then kept
+//! for the batch being delivered only, so memory stays bounded by the batch, not the series.
 
 use super::liftoff::LiftoffSettings;
-use super::screen::{screen_instant, ScreenError, ScreenSettings, ScreenedLaunch, Thresholds};
+use super::screen::{screen_batch, ScreenError, ScreenSettings, ScreenedLaunch, Thresholds};
 use crate::mission::flight::Mission;
 use crate::mission::replay::ObserverError;
-use crate::physics::environment::{DensitySource, Environment};
+use crate::physics::environment::DensitySource;
 use crate::weather::series::WindSeries;
-use rayon::prelude::*;
 
 /// A sink of the launch screen.
 pub trait LaunchObserver {
@@ -87,13 +86,7 @@ fn deliver(
     let batch = 4 * rayon::current_num_threads().max(1);
     let mut launches = Vec::with_capacity(series.len());
     for instants in series.instants().chunks(batch) {
-        let mut screened = instants
-            .par_iter()
-            .map(|instant| {
-                let environment = Environment::new(&instant.profile, density)?;
-                screen_instant(mission, instant.time, &environment, &settings, thresholds)
-            })
-            .collect::<Result<Vec<_>, ScreenError>>()?;
+        let mut screened = screen_batch(mission, instants, density, &settings, thresholds, &|| {})?;
         for launch in &mut screened {
             for observer in observers.iter_mut() {
                 observer.record(launch).map_err(ScreenError::Observer)?;

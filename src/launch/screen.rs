@@ -14,7 +14,7 @@ use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
 use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
 use crate::mission::flight::Mission;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
-use crate::weather::series::WindSeries;
+use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, Utc};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -329,8 +329,20 @@ pub fn screen_launches_with(
     thresholds: &Thresholds,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
-    series
-        .instants()
+    screen_batch(mission, series.instants(), density, settings, thresholds, progress)
+}
+
+/// Screens `instants` in parallel, results in their order; `progress` is called once per
+/// finished profile.
+pub(crate) fn screen_batch(
+    mission: &Mission,
+    instants: &[WindInstant],
+    density: DensitySource,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<ScreenedLaunch>, ScreenError> {
+    instants
         .par_iter()
         .map(|instant| {
             let environment = Environment::new(&instant.profile, density)?;
