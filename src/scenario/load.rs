@@ -337,13 +337,8 @@ impl Scenario {
             path,
         )?;
         let launch = super::launch::LaunchConfig::from_section(file.launch.as_ref(), path)?;
-        if let Some(member) = file.wind.member.filter(|m| *m < 0) {
-            return Err(ScenarioError::Invalid {
-                path: path.to_path_buf(),
-                key: "wind.member".into(),
-                value: member as f64,
-                expected: "must be an ensemble member number >= 0".into(),
-            });
+        if let Some(member) = file.wind.member {
+            c.check("wind.member", member as f64, "must be an ensemble member number >= 0", |m| m >= 0.0)?;
         }
         let wind_reading = WindReading {
             nearest: file.wind.nearest,
