@@ -1,6 +1,7 @@
 //! Loading what every scenario command needs: the scenario, its envelope, the wind level.
 
 use super::args::{FlightArgs, ScenarioArgs};
+use super::output::num;
 use super::outputs::OutputPlan;
 use anyhow::{anyhow, bail, Context, Result};
 use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, Utc};
@@ -10,13 +11,13 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use stratotether::io::envelope_csv::{read_envelope_path, EnvelopeFile};
 use stratotether::io::mcap_log::Provenance;
-use stratotether::io::wind_file::read_wind_file;
+use stratotether::io::wind_file::{read_wind_file, survey_wind_file, SurveyedWind};
 use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::DensitySource;
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::envelope::EnvelopeLevel;
-use stratotether::weather::series::WindSeries;
+use stratotether::weather::series::{SeriesSurvey, TimeRange, WindSeries};
 
 /// A scenario with its envelope loaded.
 pub struct Loaded {
@@ -174,7 +175,18 @@ pub struct FlightSeries {
     pub notices: Vec<String>,
 }
 
-/// Loads the scenario's flight system and its wind series (or `--wind`), cut to `--from`…`--to`.
+/// A scenario's flight system with its wind file surveyed and checked, the profiles not held
+/// (`replay`: a decade of hourly profiles streams from its CSV, issue #16).
+pub struct FlightWind {
+    pub scenario: Scenario,
+    pub mission: Mission,
+    pub design_safety_factor: Option<f64>,
+    pub wind_path: PathBuf,
+    pub wind_sha256: String,
+    pub wind: SurveyedWind,
+    pub notices: Vec<String>,
+}
+
 /// The SHA-256 of the file at `path`, hex, read in 1 MiB pieces.
 pub fn sha256_hex(path: &Path) -> Result<String> {
     use std::io::Read;
@@ -189,91 +201,157 @@ pub fn sha256_hex(path: &Path) -> Result<String> {
             Err(e) => return Err(e).with_context(cannot),
         }
     }
-    Ok(hasher.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    Ok(hex(hasher))
 }
 
-pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
-    let (scenario_path, wind) = (args.scenario.as_path(), args.wind.as_deref());
-    let (from, to) = (args.from.as_deref(), args.to.as_deref());
-    let scenario = Scenario::load(scenario_path)?;
-    let flight = scenario.require_flight()?.clone();
-    let wind_path = wind.map(Path::to_path_buf).or(scenario.series_path.clone()).ok_or_else(|| {
-        anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", scenario_path.display())
-    })?;
-    let read = read_wind_file(&wind_path, scenario.era5_site().as_ref(), &args.read.options(scenario.wind_reading))
-        .with_context(|| {
-            if wind.is_some() {
-                "--wind".to_string()
-            } else {
-                format!("{}: `wind.series`", scenario_path.display())
-            }
+fn hex(hasher: Sha256) -> String {
+    hasher.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// What a flight command knows before it reads its wind: the scenario, the mission, the wind
+/// file and the `--from`/`--to` range (a bad time is reported after the file is read, as always).
+struct FlightStart {
+    scenario: Scenario,
+    mission: Mission,
+    design_safety_factor: Option<f64>,
+    wind_path: PathBuf,
+    range: TimeRange,
+    range_error: Option<anyhow::Error>,
+    wind_is_override: bool,
+}
+
+impl FlightStart {
+    fn new(args: &FlightArgs) -> Result<Self> {
+        let scenario_path = args.scenario.as_path();
+        let scenario = Scenario::load(scenario_path)?;
+        let design_safety_factor = scenario.require_flight()?.design_safety_factor;
+        let wind_path = args.wind.clone().or(scenario.series_path.clone()).ok_or_else(|| {
+            anyhow!("{}: [wind] names no series; add `series = \"FILE\"` or pass --wind FILE", scenario_path.display())
         })?;
-    let (series, comments) = (read.series, read.comments);
-    if scenario.density == DensitySource::Profile {
-        if let Some(bare) = series.instants().iter().find(|i| i.profile.thermo().is_none()) {
-            bail!(
-                "{}: `wind.density = \"profile\"` needs temperature_k and pressure_pa in every profile of {}; \
-                 the profile at {} has none",
-                scenario_path.display(),
-                wind_path.display(),
-                stratotether::weather::time::utc_text(bare.time)
-            );
+        let from = args.from.as_deref().map(parse_utc).transpose().context("--from");
+        let to = args.to.as_deref().map(parse_utc).transpose().context("--to");
+        let range = TimeRange { from: from.as_ref().ok().copied().flatten(), to: to.as_ref().ok().copied().flatten() };
+        let range_error = from.err().or(to.err());
+        let mission = scenario.mission()?;
+        Ok(Self {
+            scenario,
+            mission,
+            design_safety_factor,
+            wind_path,
+            range,
+            range_error,
+            wind_is_override: args.wind.is_some(),
+        })
+    }
+
+    /// The context of an error reading the wind file: which option or key named it.
+    fn wind_context(&self) -> String {
+        if self.wind_is_override {
+            "--wind".to_string()
+        } else {
+            format!("{}: `wind.series`", self.scenario.path.display())
         }
     }
-    let from = from.map(parse_utc).transpose().context("--from")?;
-    let to = to.map(parse_utc).transpose().context("--to")?;
-    // No copy of the whole series unless a range is asked for, and the file hashed as it streams
-    // by: a decade of hourly profiles is 150 MB of CSV (issue #16).
-    let series = if from.is_some() || to.is_some() { series.between(from, to)? } else { series };
-    let wind_sha256 = sha256_hex(&wind_path)?;
-    let mut notices: Vec<String> =
-        comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
-    let mission = scenario.mission()?;
-    let above: Vec<f64> = series
-        .instants()
-        .iter()
-        .map(|i| i.profile.bottom_altitude_m())
-        .filter(|&b| b > mission.ground_altitude_m)
-        .collect();
-    if !above.is_empty() {
-        notices.push(format!(
-            "{} of {} profiles start above the ground at {} m (lowest sample up to {} m): below it the lowest \
-             sample's wind is held (docs/model.md §1)",
-            super::output::num(above.len() as f64, 0),
-            super::output::num(series.len() as f64, 0),
-            super::output::num(mission.ground_altitude_m, 0),
-            super::output::num(above.iter().copied().fold(f64::NEG_INFINITY, f64::max), 0)
-        ));
+
+    fn survey(&self) -> SeriesSurvey {
+        SeriesSurvey::new(self.range, self.mission.ground_altitude_m)
     }
-    let highest_top_m = series.instants().iter().map(|i| i.profile.top_altitude_m()).fold(f64::NEG_INFINITY, f64::max);
-    if highest_top_m < mission.target_altitude_m {
-        bail!(
-            "{}: every profile ends below the target altitude {} m (the highest reaches {} m); \
-             use a series that covers the top balloon",
-            wind_path.display(),
-            super::output::num(mission.target_altitude_m, 0),
-            super::output::num(highest_top_m, 0)
-        );
+
+    /// The checks of the profiles in the range, in the order they always ran, and the notices.
+    fn check(&mut self, survey: &SeriesSurvey, comments: &[String]) -> Result<Vec<String>> {
+        let (scenario_path, wind_path) = (self.scenario.path.display(), self.wind_path.display());
+        if let (DensitySource::Profile, Some(bare)) = (self.scenario.density, survey.first_without_thermo) {
+            bail!(
+                "{scenario_path}: `wind.density = \"profile\"` needs temperature_k and pressure_pa in every profile of \
+                 {wind_path}; the profile at {} has none",
+                stratotether::weather::time::utc_text(bare)
+            );
+        }
+        if let Some(error) = self.range_error.take() {
+            return Err(error);
+        }
+        if (self.range.from.is_some() || self.range.to.is_some()) && survey.selected == 0 {
+            return Err(self.range.empty().into());
+        }
+        let mut notices: Vec<String> =
+            comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect();
+        if survey.above_ground > 0 {
+            notices.push(format!(
+                "{} of {} profiles start above the ground at {} m (lowest sample up to {} m): below it the lowest \
+                 sample's wind is held (docs/model.md §1)",
+                num(survey.above_ground as f64, 0),
+                num(survey.selected as f64, 0),
+                num(self.mission.ground_altitude_m, 0),
+                num(survey.highest_bottom_m, 0)
+            ));
+        }
+        if survey.highest_top_m < self.mission.target_altitude_m {
+            bail!(
+                "{wind_path}: every profile ends below the target altitude {} m (the highest reaches {} m); \
+                 use a series that covers the top balloon",
+                num(self.mission.target_altitude_m, 0),
+                num(survey.highest_top_m, 0)
+            );
+        }
+        Ok(notices)
     }
-    Ok(FlightSeries {
-        design_safety_factor: flight.design_safety_factor,
-        scenario,
-        mission,
-        wind_path,
-        wind_sha256,
-        series,
-        notices,
-    })
+}
+
+/// Loads the scenario's flight system and its wind series (or `--wind`), cut to `--from`…`--to`.
+pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
+    let mut start = FlightStart::new(args)?;
+    let options = args.read.options(start.scenario.wind_reading);
+    let read = read_wind_file(&start.wind_path, start.scenario.era5_site().as_ref(), &options)
+        .with_context(|| start.wind_context())?;
+    let survey = SeriesSurvey::of(&read.series, start.range, start.mission.ground_altitude_m);
+    let notices = start.check(&survey, &read.comments)?;
+    // No copy of the whole series unless a range is asked for (issue #16).
+    let range = start.range;
+    let series = if range.from.is_some() || range.to.is_some() {
+        read.series.between(range.from, range.to)?
+    } else {
+        read.series
+    };
+    let wind_sha256 = sha256_hex(&start.wind_path)?;
+    let FlightStart { scenario, mission, design_safety_factor, wind_path, .. } = start;
+    Ok(FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices })
+}
+
+/// Surveys the scenario's wind series (or `--wind`) in the range `--from`…`--to` and checks it as
+/// [`load_flight_series`] does, with the same messages, without holding a CSV file's profiles: one
+/// pass that keeps only what the checks, the notices and the summary need, and hashes the file.
+pub fn survey_flight_wind(args: &FlightArgs) -> Result<FlightWind> {
+    let mut start = FlightStart::new(args)?;
+    let options = args.read.options(start.scenario.wind_reading);
+    let mut hasher = Sha256::new();
+    let site = start.scenario.era5_site();
+    let wind =
+        survey_wind_file(&start.wind_path, site.as_ref(), &options, start.survey(), &mut |bytes| hasher.update(bytes))
+            .with_context(|| start.wind_context())?;
+    let notices = start.check(&wind.survey, &wind.comments)?;
+    let FlightStart { scenario, mission, design_safety_factor, wind_path, .. } = start;
+    Ok(FlightWind { scenario, mission, design_safety_factor, wind_path, wind_sha256: hex(hasher), wind, notices })
+}
+
+impl FlightWind {
+    /// Where the numbers come from, for the MCAP metadata.
+    pub fn provenance(&self) -> Provenance {
+        provenance_of(&self.scenario, &self.wind_path, &self.wind_sha256, &self.notices)
+    }
 }
 
 /// Where a flight command's numbers come from, for the MCAP metadata.
 pub fn provenance(f: &FlightSeries) -> Provenance {
+    provenance_of(&f.scenario, &f.wind_path, &f.wind_sha256, &f.notices)
+}
+
+fn provenance_of(scenario: &Scenario, wind_path: &Path, wind_sha256: &str, notices: &[String]) -> Provenance {
     Provenance {
-        scenario_name: f.scenario.name.clone(),
-        scenario_path: f.scenario.path.display().to_string(),
-        scenario_toml: std::fs::read_to_string(&f.scenario.path).unwrap_or_default(),
-        wind_path: f.wind_path.display().to_string(),
-        wind_sha256: f.wind_sha256.clone(),
-        notices: f.notices.clone(),
+        scenario_name: scenario.name.clone(),
+        scenario_path: scenario.path.display().to_string(),
+        scenario_toml: std::fs::read_to_string(&scenario.path).unwrap_or_default(),
+        wind_path: wind_path.display().to_string(),
+        wind_sha256: wind_sha256.to_string(),
+        notices: notices.to_vec(),
     }
 }

@@ -1,7 +1,7 @@
 //! `stratotether replay`: a wind time series against a fixed system, logged to MCAP and CSV.
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::{flight_plan, load_flight_series, provenance, FlightSeries};
+use super::common::{flight_plan, survey_flight_wind, FlightWind};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile, STOP};
@@ -16,10 +16,11 @@ use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
-    replay, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
+    replay_stream, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
 };
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
+use stratotether::weather::series::SeriesSurvey;
 use stratotether::weather::time::utc_text;
 
 /// Keeps every state for `--format json`.
@@ -121,9 +122,13 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
     let stop = stop_gracefully();
-    let loaded = load_flight_series(&args.flight)?;
-    let provenance = provenance(&loaded);
-    let FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices } = loaded;
+    // A first pass checks the series and keeps only what the checks and the summary need; the
+    // replay reads the profiles again as it goes (a CSV file is never held, issue #16).
+    let loaded = survey_flight_wind(&args.flight)?;
+    let provenance = loaded.provenance();
+    let FlightWind { scenario, mission, design_safety_factor, wind_path, wind_sha256, wind, notices } = loaded;
+    let survey = wind.survey.clone();
+    let mut instants = wind.instants()?;
     let settings = replay_settings(args, &scenario);
     let mut events = scenario.events;
     if let Some(theta) = args.theta_warning_deg {
@@ -138,7 +143,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let (csv_file, mut csv) = open_csv(args.csv.as_deref())?.unzip();
     let mut pause = PauseForTest::from_env();
     let mut collect = Collect(Vec::new());
-    let mut progress = ProgressObserver(bar(series.len() as u64, "replay", global.quiet));
+    let mut progress = ProgressObserver(bar(survey.selected as u64, "replay", global.quiet));
 
     let result = {
         let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut mcap, &mut progress];
@@ -151,7 +156,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         if let Some(pause) = pause.as_mut() {
             observers.push(pause);
         }
-        replay(&mission, &series, &settings, &mut observers, stop)
+        replay_stream(&mission, &mut *instants, survey.selected, &settings, &mut observers, stop)
     };
     // The sinks finished themselves (the replay's finish hooks: chunks, summary and footer of the
     // MCAP, every CSV row) and the progress bar cleared itself. A replay that failed with an error
@@ -171,7 +176,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let report = summary_json(&summary, &mission, sources, outputs);
     match global.format {
         Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
-        Format::Table => print_summary(&report, &series_span(&summary, &series))?,
+        Format::Table => print_summary(&report, &series_span(&summary, &survey))?,
     }
     Ok(if summary.interrupted {
         Outcome::Interrupted
@@ -248,8 +253,9 @@ fn summary_json(summary: &ReplaySummary, mission: &Mission, sources: Sources<'_>
     }
 }
 
-fn series_span(summary: &ReplaySummary, series: &stratotether::weather::series::WindSeries) -> String {
-    format!("{} profiles, {} … {}", num(summary.instants as f64, 0), utc_text(series.start()), utc_text(series.end()))
+fn series_span(summary: &ReplaySummary, survey: &SeriesSurvey) -> String {
+    let (start, end) = survey.span.map_or((String::new(), String::new()), |(a, b)| (utc_text(a), utc_text(b)));
+    format!("{} profiles, {start} … {end}", num(summary.instants as f64, 0))
 }
 
 fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {

@@ -173,6 +173,24 @@ pub fn read_wind_csv(reader: impl Read, source_name: &str) -> Result<(WindSeries
     Ok((series, rows.into_comments()))
 }
 
+/// Reads a wind series from `reader` into `survey`, holding one profile at a time (the first
+/// pass of a replay too long to hold, issue #16); returns the file's `#` comment lines. The rules
+/// and messages are those of [`read_wind_csv`].
+pub fn survey_wind_csv(
+    reader: impl Read,
+    source_name: &str,
+    survey: &mut crate::weather::series::SeriesSurvey,
+) -> Result<Vec<String>, WindCsvError> {
+    let mut rows = WindCsvReader::new(std::io::BufReader::with_capacity(1 << 16, reader), source_name)?;
+    for instant in rows.by_ref() {
+        survey.add(&instant?);
+    }
+    if survey.profiles == 0 {
+        return Err(WindCsvError::Empty { source_name: source_name.to_string() });
+    }
+    Ok(rows.into_comments())
+}
+
 /// The fields of one line: byte ranges into `text`, trimmed of ASCII blanks.
 #[derive(Default)]
 struct Fields {

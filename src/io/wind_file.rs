@@ -7,10 +7,11 @@
 
 use super::era5::{read_era5_path_with, Era5Error, Era5Options, Era5Site, WindFileInfo};
 use super::grib::{read_grib_path, GribError};
-use super::wind_csv::{read_wind_csv_path, WindCsvError};
-use crate::weather::series::WindSeries;
+use super::wind_csv::{read_wind_csv_path, survey_wind_csv, WindCsvError, WindCsvReader};
+use crate::mission::replay::{InstantStream, ObserverError};
+use crate::weather::series::{SeriesSurvey, WindInstant, WindSeries};
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// A wind file that cannot be read.
@@ -141,6 +142,128 @@ pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Option
     let mut comments = vec![format!("ERA5 pressure levels ({}, {}) from {source}", read.info.format, read.info.layout)];
     comments.extend(read.notices.iter().map(|n| format!("notice: {n}")));
     Ok(WindRead { series: read.series, comments, info: Some(read.info) })
+}
+
+/// A wind file surveyed for a replay (issue #16): what its checks need ([`SeriesSurvey`]), its
+/// comment lines, and how to read its profiles in the survey's range. A CSV file is read twice, a
+/// profile at a time — the survey, then the replay — so that a decade of hourly profiles is never
+/// held; a NetCDF or GRIB file, read whole by its reader (a month at a site is small), is held.
+#[derive(Debug)]
+pub struct SurveyedWind {
+    /// What the checks of the replay need.
+    pub survey: SeriesSurvey,
+    /// Comment lines; notices start with `notice:`.
+    pub comments: Vec<String>,
+    source: Surveyed,
+}
+
+#[derive(Debug)]
+enum Surveyed {
+    Held(WindSeries),
+    Csv(PathBuf),
+}
+
+/// Surveys the series in `path` (as [`read_wind_file`] reads it) into `survey`; `tap` sees every
+/// byte of the file once, in order (the caller hashes it for the provenance).
+pub fn survey_wind_file(
+    path: &Path,
+    site: Option<&Era5Site>,
+    options: &Era5Options,
+    mut survey: SeriesSurvey,
+    tap: &mut dyn FnMut(&[u8]),
+) -> Result<SurveyedWind, WindFileError> {
+    let source_name = path.display().to_string();
+    let io = |e: std::io::Error| WindFileError::Io { path: source_name.clone(), message: e.to_string() };
+    if detect_format(path)? != WindFormat::Csv {
+        let read = read_wind_file(path, site, options)?;
+        read.series.instants().iter().for_each(|i| survey.add(i));
+        let mut file = std::fs::File::open(path).map_err(io)?;
+        let mut buffer = vec![0u8; 1 << 20];
+        loop {
+            match file.read(&mut buffer) {
+                Ok(0) => break,
+                Ok(n) => tap(&buffer[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(io(e)),
+            }
+        }
+        return Ok(SurveyedWind { survey, comments: read.comments, source: Surveyed::Held(read.series) });
+    }
+    let file =
+        std::fs::File::open(path).map_err(|error| WindCsvError::Io { source_name: source_name.clone(), error })?;
+    let comments = survey_wind_csv(Tap { inner: file, tap }, &source_name, &mut survey)?;
+    Ok(SurveyedWind { survey, comments, source: Surveyed::Csv(path.to_path_buf()) })
+}
+
+/// A reader that shows every byte it reads to `tap`.
+struct Tap<'a, R> {
+    inner: R,
+    tap: &'a mut dyn FnMut(&[u8]),
+}
+
+impl<R: Read> Read for Tap<'_, R> {
+    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buffer)?;
+        (self.tap)(&buffer[..n]);
+        Ok(n)
+    }
+}
+
+impl SurveyedWind {
+    /// The profiles in the survey's range, in time order: a held series handed over one at a
+    /// time, a CSV file read again as the replay goes.
+    pub fn instants(self) -> Result<Box<InstantStream<'static>>, WindFileError> {
+        self.instants_with(|path| std::fs::File::open(path))
+    }
+
+    /// [`Self::instants`] with the CSV file opened by `open` (a test counts what is read).
+    pub fn instants_with<R: Read + 'static>(
+        self,
+        open: impl FnOnce(&Path) -> std::io::Result<R>,
+    ) -> Result<Box<InstantStream<'static>>, WindFileError> {
+        let (range, expected) = (self.survey.range, self.survey.selected);
+        let path = match self.source {
+            Surveyed::Held(series) => {
+                return Ok(Box::new(series.into_instants().into_iter().filter(move |i| range.contains(i.time)).map(Ok)))
+            }
+            Surveyed::Csv(path) => path,
+        };
+        let source_name = path.display().to_string();
+        let file = open(&path).map_err(|error| WindCsvError::Io { source_name: source_name.clone(), error })?;
+        let reader = WindCsvReader::new(std::io::BufReader::with_capacity(1 << 16, file), &source_name)?;
+        let selected = reader.filter(move |i| i.as_ref().map_or(true, |i| range.contains(i.time)));
+        Ok(Box::new(Expected { inner: selected, expected, seen: 0, source_name }))
+    }
+}
+
+/// The profiles of a file read a second time: as many as the survey counted, or an error if the
+/// file changed in between (it would otherwise replay other profiles than it was checked for).
+struct Expected<I> {
+    inner: I,
+    expected: usize,
+    seen: usize,
+    source_name: String,
+}
+
+impl<I: Iterator<Item = Result<WindInstant, WindCsvError>>> Iterator for Expected<I> {
+    type Item = Result<WindInstant, ObserverError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.seen >= self.expected {
+            // The last profile in the range is read: the rest of the file is not needed.
+            return None;
+        }
+        self.seen += 1;
+        match self.inner.next() {
+            Some(item) => Some(item.map_err(Into::into)),
+            None => {
+                let message =
+                    format!("{}: the file changed during the replay (fewer profiles than checked)", self.source_name);
+                self.seen = self.expected;
+                Some(Err(message.into()))
+            }
+        }
+    }
 }
 
 /// The ensemble members of `path` (empty for CSV and files without members).

@@ -99,22 +99,113 @@ impl WindSeries {
 
     /// The instants with `from ≤ time ≤ to` (either bound optional).
     pub fn between(&self, from: Option<DateTime<Utc>>, to: Option<DateTime<Utc>>) -> Result<Self, SeriesError> {
-        let instants: Vec<WindInstant> = self
-            .instants
-            .iter()
-            .filter(|i| from.is_none_or(|f| i.time >= f) && to.is_none_or(|t| i.time <= t))
-            .cloned()
-            .collect();
+        let range = TimeRange { from, to };
+        let instants: Vec<WindInstant> = self.instants.iter().filter(|i| range.contains(i.time)).cloned().collect();
         if instants.is_empty() {
-            let show = |t: Option<DateTime<Utc>>| t.map_or("…".to_string(), crate::weather::time::utc_text);
-            return Err(SeriesError::EmptyRange { from: show(from), to: show(to) });
+            return Err(range.empty());
         }
         Ok(Self { instants })
+    }
+
+    /// The instants, taking them (a replay moves them one at a time into its batches).
+    pub fn into_instants(self) -> Vec<WindInstant> {
+        self.instants
     }
 
     /// The lowest top altitude of all profiles, m: the series covers altitudes up to here.
     pub fn lowest_top_m(&self) -> f64 {
         self.instants.iter().map(|i| i.profile.top_altitude_m()).fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// `from ≤ time ≤ to`, either bound optional (`--from`/`--to`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TimeRange {
+    /// First time kept.
+    pub from: Option<DateTime<Utc>>,
+    /// Last time kept.
+    pub to: Option<DateTime<Utc>>,
+}
+
+impl TimeRange {
+    /// Whether `time` is in the range.
+    pub fn contains(&self, time: DateTime<Utc>) -> bool {
+        self.from.is_none_or(|f| time >= f) && self.to.is_none_or(|t| time <= t)
+    }
+
+    /// The error of a range that selects no profile.
+    pub fn empty(&self) -> SeriesError {
+        let show = |t: Option<DateTime<Utc>>| t.map_or("…".to_string(), crate::weather::time::utc_text);
+        SeriesError::EmptyRange { from: show(self.from), to: show(self.to) }
+    }
+}
+
+/// What the checks of a replay need to know of a series, gathered one profile at a time so that a
+/// file too long to hold can be checked in a first pass (issue #16): the whole file's count and
+/// its first profile without temperature and pressure, and of the profiles in `range` their
+/// count, time span, highest top and how many start above the ground.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeriesSurvey {
+    /// The profiles kept (`--from`/`--to`).
+    pub range: TimeRange,
+    /// The ground altitude the bottoms are compared with, m.
+    pub ground_altitude_m: f64,
+    /// Profiles in the file.
+    pub profiles: usize,
+    /// The time of the file's first profile without temperature and pressure.
+    pub first_without_thermo: Option<DateTime<Utc>>,
+    /// Profiles in the range.
+    pub selected: usize,
+    /// First and last time in the range.
+    pub span: Option<(DateTime<Utc>, DateTime<Utc>)>,
+    /// Profiles in the range whose lowest sample is above the ground.
+    pub above_ground: usize,
+    /// The highest lowest sample among those, m (−∞ if none).
+    pub highest_bottom_m: f64,
+    /// The highest top of the profiles in the range, m (−∞ if none).
+    pub highest_top_m: f64,
+}
+
+impl SeriesSurvey {
+    /// An empty survey of the profiles in `range`, with the ground at `ground_altitude_m`.
+    pub fn new(range: TimeRange, ground_altitude_m: f64) -> Self {
+        Self {
+            range,
+            ground_altitude_m,
+            profiles: 0,
+            first_without_thermo: None,
+            selected: 0,
+            span: None,
+            above_ground: 0,
+            highest_bottom_m: f64::NEG_INFINITY,
+            highest_top_m: f64::NEG_INFINITY,
+        }
+    }
+
+    /// One more profile, in time order.
+    pub fn add(&mut self, instant: &WindInstant) {
+        self.profiles += 1;
+        if self.first_without_thermo.is_none() && instant.profile.thermo().is_none() {
+            self.first_without_thermo = Some(instant.time);
+        }
+        if !self.range.contains(instant.time) {
+            return;
+        }
+        self.selected += 1;
+        self.span = Some((self.span.map_or(instant.time, |s| s.0), instant.time));
+        let bottom = instant.profile.bottom_altitude_m();
+        if bottom > self.ground_altitude_m {
+            self.above_ground += 1;
+            self.highest_bottom_m = self.highest_bottom_m.max(bottom);
+        }
+        self.highest_top_m = self.highest_top_m.max(instant.profile.top_altitude_m());
+    }
+
+    /// The survey of every profile of `series`.
+    pub fn of(series: &WindSeries, range: TimeRange, ground_altitude_m: f64) -> Self {
+        let mut survey = Self::new(range, ground_altitude_m);
+        series.instants().iter().for_each(|i| survey.add(i));
+        survey
     }
 }
 
@@ -143,5 +234,23 @@ mod tests {
         let s = WindSeries::new(vec![instant(0), instant(6), instant(12)]).unwrap();
         assert_eq!(s.between(Some(instant(6).time), None).unwrap().len(), 2);
         assert!(s.between(Some(instant(13).time), None).is_err());
+    }
+
+    #[test]
+    fn a_survey_counts_the_range_and_the_profiles_above_the_ground() {
+        let high = |hour: u32, bottom: f64, top: f64| WindInstant {
+            profile: WindProfile::new(vec![bottom, top], vec![0.0; 2], vec![0.0; 2]).unwrap(),
+            ..instant(hour)
+        };
+        let s = WindSeries::new(vec![high(0, 900.0, 5_000.0), high(6, 1_200.0, 9_000.0), high(12, 1_500.0, 7_000.0)])
+            .unwrap();
+        let range = TimeRange { from: Some(instant(6).time), to: None };
+        let survey = SeriesSurvey::of(&s, range, 1_000.0);
+        assert_eq!((survey.profiles, survey.selected, survey.above_ground), (3, 2, 2));
+        assert_eq!(survey.span, Some((instant(6).time, instant(12).time)));
+        assert_eq!((survey.highest_bottom_m, survey.highest_top_m), (1_500.0, 9_000.0));
+        assert_eq!(survey.first_without_thermo, Some(instant(0).time), "the whole file, not only the range");
+        let none = SeriesSurvey::of(&s, TimeRange { from: Some(instant(13).time), to: None }, 1_000.0);
+        assert_eq!((none.selected, none.span, none.highest_top_m), (0, None, f64::NEG_INFINITY));
     }
 }
