@@ -173,7 +173,10 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let held = summary.delivered - summary.failed.len();
     let sources = Sources { scenario: &scenario.name, wind_path: &wind_path, wind_sha256, notices };
     let outputs = Outputs { mcap: &output, mcap_messages: messages, csv: args.csv.as_deref() };
-    let report = summary_json(&summary, &mission, sources, outputs);
+    // The table names the first five failed instants; only the JSON lists every one (a decade
+    // can fail at tens of thousands, 18 MB of text for a table that shows five).
+    let failed_shown = if global.format == Format::Json { usize::MAX } else { FAILED_IN_TABLE };
+    let report = summary_json(&summary, &mission, sources, outputs, failed_shown);
     match global.format {
         Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
         Format::Table => print_summary(&report, &series_span(&summary, &survey))?,
@@ -202,8 +205,18 @@ struct Outputs<'a> {
     csv: Option<&'a Path>,
 }
 
-/// The summary's JSON form (and what the table prints): the replay's summary in display units.
-fn summary_json(summary: &ReplaySummary, mission: &Mission, sources: Sources<'_>, outputs: Outputs<'_>) -> SummaryJson {
+/// Failed instants the summary table names.
+const FAILED_IN_TABLE: usize = 5;
+
+/// The summary's JSON form (and what the table prints): the replay's summary in display units,
+/// with the first `failed_shown` failed instants.
+fn summary_json(
+    summary: &ReplaySummary,
+    mission: &Mission,
+    sources: Sources<'_>,
+    outputs: Outputs<'_>,
+    failed_shown: usize,
+) -> SummaryJson {
     SummaryJson {
         scenario: sources.scenario.to_string(),
         wind: sources.wind_path.display().to_string(),
@@ -217,6 +230,7 @@ fn summary_json(summary: &ReplaySummary, mission: &Mission, sources: Sources<'_>
         failed_instants: summary
             .failed
             .iter()
+            .take(failed_shown)
             .map(|(t, f)| FailedJson {
                 time: utc_text(*t),
                 reason: f.reason.code(),
@@ -298,8 +312,8 @@ fn summary_pairs(r: &SummaryJson) -> Vec<(&'static str, String)> {
         "none".to_string()
     } else {
         let first: Vec<String> =
-            r.failed_instants.iter().take(5).map(|f| format!("{} ({})", f.time, f.message)).collect();
-        format!("{}: {}{}", r.failed, first.join("; "), if r.failed > 5 { "; …" } else { "" })
+            r.failed_instants.iter().take(FAILED_IN_TABLE).map(|f| format!("{} ({})", f.time, f.message)).collect();
+        format!("{}: {}{}", r.failed, first.join("; "), if r.failed > FAILED_IN_TABLE { "; …" } else { "" })
     };
     vec![
         (

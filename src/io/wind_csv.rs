@@ -265,6 +265,43 @@ fn finite(bytes: &[u8]) -> Option<f64> {
     fast_float2::parse::<f64, _>(bytes).ok().filter(|v| v.is_finite())
 }
 
+/// Increasing times kept as runs of equal steps (start, step, count): an hourly decade is one
+/// run, not 87,600 times, so a streamed file's reader does not grow with its length (issue #16).
+#[derive(Default)]
+struct PastTimes {
+    runs: Vec<(DateTime<Utc>, i64, usize)>,
+}
+
+impl PastTimes {
+    /// One more time, later than every one before.
+    fn push(&mut self, time: DateTime<Utc>) {
+        if let Some((start, step, count)) = self.runs.last_mut() {
+            // Steps in nanoseconds: a run spans at most the ±292 years an i64 holds.
+            if let Some(offset) = (time - *start).num_nanoseconds() {
+                if *count == 1 {
+                    (*step, *count) = (offset, 2);
+                    return;
+                }
+                if offset == *step * *count as i64 {
+                    *count += 1;
+                    return;
+                }
+            }
+        }
+        self.runs.push((time, 0, 1));
+    }
+
+    fn contains(&self, time: DateTime<Utc>) -> bool {
+        let i = self.runs.partition_point(|r| r.0 <= time);
+        let Some(&(start, step, count)) = i.checked_sub(1).map(|i| &self.runs[i]) else { return false };
+        match (time - start).num_nanoseconds() {
+            Some(0) => true,
+            Some(offset) => count > 1 && offset % step == 0 && ((offset / step) as usize) < count,
+            None => false,
+        }
+    }
+}
+
 /// One row: its time, (altitude, u or speed, v or direction, unused), and temperature and pressure.
 type RowValues = (DateTime<Utc>, [f64; 4], Option<(f64, f64)>);
 
@@ -286,8 +323,8 @@ pub struct WindCsvReader<R: BufRead> {
     comments: Vec<String>,
     fields: Fields,
     group: Group,
-    /// The valid times of the finished profiles, increasing (for the "appears again" message).
-    times: Vec<DateTime<Utc>>,
+    /// The valid times of the finished profiles (for the "appears again" message).
+    times: PastTimes,
     cached: Option<(Vec<u8>, DateTime<Utc>)>,
     done: bool,
 }
@@ -304,7 +341,7 @@ impl<R: BufRead> WindCsvReader<R> {
             comments: Vec::new(),
             fields: Fields::default(),
             group: Group::default(),
-            times: Vec::new(),
+            times: PastTimes::default(),
             cached: None,
             done: false,
         };
@@ -512,11 +549,8 @@ impl<R: BufRead> WindCsvReader<R> {
                 // Times strictly increase, so only a time not after the previous one can repeat
                 // an earlier one: the search runs once, on the error path (linear reading).
                 if time <= previous {
-                    let what = if self.times.binary_search(&time).is_ok() || time == previous {
-                        "appears again"
-                    } else {
-                        "goes back"
-                    };
+                    let what =
+                        if self.times.contains(time) || time == previous { "appears again" } else { "goes back" };
                     return Err(row_error(format!(
                         "time {} {what} after {} (rows of one time must be contiguous, times increasing)",
                         utc_text(time),
@@ -622,6 +656,25 @@ mod tests {
     use super::*;
 
     const GOOD: &str = "# a test\ntime,altitude_m,u_m_s,v_m_s\n2019-07-01T00:00:00Z,0,1.5,-2\n2019-07-01T00:00:00Z,1000,0.1,0.30000000000000004\n2019-07-01T06:00:00+00:00,0,3,4\n2019-07-01T06:00:00Z,1000,5,6\n";
+
+    #[test]
+    fn past_times_are_runs_of_equal_steps() {
+        let at = |h: i64| DateTime::<Utc>::UNIX_EPOCH + chrono::TimeDelta::hours(h);
+        let mut past = PastTimes::default();
+        for h in [0, 6, 12, 18, 19, 20, 100] {
+            past.push(at(h));
+        }
+        assert_eq!(past.runs.len(), 3, "{:?}", past.runs);
+        for h in -1..=101 {
+            assert_eq!(past.contains(at(h)), [0, 6, 12, 18, 19, 20, 100].contains(&h), "hour {h}");
+        }
+        assert!(!past.contains(at(3) + chrono::TimeDelta::nanoseconds(1)));
+        let hourly = (0..87_600).fold(PastTimes::default(), |mut p, h| {
+            p.push(at(h));
+            p
+        });
+        assert_eq!((hourly.runs.len(), hourly.contains(at(50_000)), hourly.contains(at(87_600))), (1, true, false));
+    }
 
     #[test]
     fn times_to_the_minute_read_as_the_program_writes_them() {

@@ -217,7 +217,7 @@ impl SurveyedWind {
     }
 
     /// [`Self::instants`] with the CSV file opened by `open` (a test counts what is read).
-    pub fn instants_with<R: Read + 'static>(
+    pub fn instants_with<R: Read + Send + 'static>(
         self,
         open: impl FnOnce(&Path) -> std::io::Result<R>,
     ) -> Result<Box<InstantStream<'static>>, WindFileError> {
@@ -232,7 +232,52 @@ impl SurveyedWind {
         let file = open(&path).map_err(|error| WindCsvError::Io { source_name: source_name.clone(), error })?;
         let reader = WindCsvReader::new(std::io::BufReader::with_capacity(1 << 16, file), &source_name)?;
         let selected = reader.filter(move |i| i.as_ref().map_or(true, |i| range.contains(i.time)));
-        Ok(Box::new(Expected { inner: selected, expected, seen: 0, source_name }))
+        Ok(Box::new(Prefetch::new(Expected { inner: selected, expected, seen: 0, source_name })))
+    }
+}
+
+/// Profiles a [`Prefetch`] reads ahead of the replay: one default batch (about 50 kB hourly).
+pub const PREFETCH_PROFILES: usize = 64;
+
+/// An iterator run on its own thread, at most [`PREFETCH_PROFILES`] items ahead: the CSV's second
+/// reading (a sixth of a decade's CPU) overlaps the solves instead of coming between batches.
+struct Prefetch<T> {
+    items: Option<std::sync::mpsc::Receiver<T>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl<T: Send + 'static> Prefetch<T> {
+    fn new(inner: impl Iterator<Item = T> + Send + 'static) -> Self {
+        let (send, items) = std::sync::mpsc::sync_channel(PREFETCH_PROFILES);
+        // The thread ends at the end of `inner` or when the receiver is gone (a stopped replay).
+        let thread =
+            std::thread::spawn(move || inner.map(|item| send.send(item)).take_while(Result::is_ok).for_each(drop));
+        Self { items: Some(items), thread: Some(thread) }
+    }
+}
+
+impl<T> Iterator for Prefetch<T> {
+    type Item = T;
+
+    fn next(&mut self) -> Option<T> {
+        let item = self.items.as_ref()?.recv().ok();
+        if item.is_none() {
+            // The end, or the reader panicked: pass the panic on rather than end the series early.
+            if let Some(Err(panic)) = self.thread.take().map(std::thread::JoinHandle::join) {
+                std::panic::resume_unwind(panic);
+            }
+        }
+        item
+    }
+}
+
+impl<T> Drop for Prefetch<T> {
+    fn drop(&mut self) {
+        // Hang up first, so that a reader blocked on a full channel ends, then wait for it.
+        drop(self.items.take());
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
     }
 }
 

@@ -206,6 +206,114 @@ fn a_streamed_series_replays_to_the_same_records_batch_by_batch() {
     assert_eq!(streamed, summary);
 }
 
+/// A file reader that counts the bytes read from it.
+struct Counting(std::fs::File, std::sync::Arc<std::sync::atomic::AtomicUsize>);
+
+impl std::io::Read for Counting {
+    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.0.read(buffer)?;
+        self.1.fetch_add(n, std::sync::atomic::Ordering::SeqCst);
+        Ok(n)
+    }
+}
+
+#[test]
+fn the_replay_commands_surveyed_csv_streams_a_batch_and_a_prefetch_ahead_and_stops_after_the_range() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use stratotether::io::wind_file::{survey_wind_file, PREFETCH_PROFILES};
+    use stratotether::weather::series::{SeriesSurvey, TimeRange};
+    // Eight months back to back (992 hourly-spaced profiles, 1.7 MB): long next to what the
+    // bounds below allow to be read ahead.
+    let month = month().into_instants();
+    let instants: Vec<WindInstant> = (0..8)
+        .flat_map(|copy| month.iter().map(move |i| (copy, i)))
+        .enumerate()
+        .map(|(k, (_, i))| WindInstant { time: month[0].time + TimeDelta::hours(k as i64), profile: i.profile.clone() })
+        .collect();
+    let series = WindSeries::new(instants).unwrap();
+    let path = scratch("stream").join("eight-months.csv");
+    let mut text = Vec::new();
+    stratotether::io::wind_csv::write_wind_csv(&mut text, &series, &["notice: eight months".into()]).unwrap();
+    std::fs::write(&path, &text).unwrap();
+    // Where each profile's rows end in the file (the header and comment lines before them).
+    let mut ends = Vec::new();
+    let (mut offset, mut last_time) = (0, "");
+    for line in std::str::from_utf8(&text).unwrap().split_inclusive('\n') {
+        let time = line.split(',').next().unwrap();
+        if time.starts_with("20") && time != last_time && !last_time.is_empty() {
+            ends.push(offset);
+        }
+        if time.starts_with("20") {
+            last_time = time;
+        }
+        offset += line.len();
+    }
+    ends.push(offset);
+    assert_eq!(ends.len(), 992);
+
+    let (mission, _) = t1_mission();
+    let settings = ReplaySettings { batch_size: 16, ..ReplaySettings::default() };
+    let to = series.instants()[599].time;
+    let held = series.between(None, Some(to)).unwrap();
+    let (summary, records, _) = run(&mission, &held, &settings);
+
+    let range = TimeRange { from: None, to: Some(to) };
+    let mut hashed = 0;
+    let options = stratotether::io::era5::Era5Options::default();
+    let wind = survey_wind_file(&path, None, &options, SeriesSurvey::new(range, mission.ground_altitude_m), &mut |b| {
+        hashed += b.len()
+    })
+    .unwrap();
+    assert_eq!(hashed, text.len(), "the survey shows the whole file to the hasher");
+    assert_eq!((wind.survey.profiles, wind.survey.selected), (992, 600));
+    assert_eq!(wind.survey.span, Some((series.start(), to)));
+    assert_eq!(wind.comments, vec!["notice: eight months".to_string()]);
+
+    let read = std::sync::Arc::new(AtomicUsize::new(0));
+    let counter = read.clone();
+    let mut stream = wind.instants_with(move |p| std::fs::File::open(p).map(|f| Counting(f, counter))).unwrap();
+    // At a record of batch b: the batch's profiles, the prefetch's queue, the one its thread
+    // holds and the one whose first row ended the last, and the 64 KiB read buffer.
+    struct Ahead<'a>(&'a AtomicUsize, &'a [usize], usize);
+    impl ReplayObserver for Ahead<'_> {
+        fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+            let profiles = (record.index / 16 + 1) * 16 + PREFETCH_PROFILES + 2;
+            let bound = self.1[profiles.min(self.1.len() - 1)] + (1 << 16);
+            let read = self.0.load(Ordering::SeqCst);
+            assert!(read <= bound, "read {read} bytes at record {}, bound {bound}", record.index);
+            if record.index == 0 {
+                self.2 = read;
+            }
+            Ok(())
+        }
+    }
+    let mut keep = Keep(Vec::new());
+    let mut ahead = Ahead(&read, &ends, 0);
+    let streamed = {
+        let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut keep, &mut ahead];
+        stratotether::mission::replay::replay_stream(
+            &mission,
+            &mut *stream,
+            600,
+            &settings,
+            &mut observers,
+            &AtomicBool::new(false),
+        )
+        .unwrap()
+    };
+    assert_eq!(keep.0, records);
+    assert_eq!(streamed, summary);
+    assert!(ahead.2 < text.len() / 4, "at record 0 already {} of {} bytes read", ahead.2, text.len());
+    drop(stream);
+    let after = read.load(Ordering::SeqCst);
+    assert!(
+        after <= ends[599 + PREFETCH_PROFILES + 2] + (1 << 16),
+        "read {after} bytes for a range that ends at {}",
+        ends[599]
+    );
+    assert!(after < text.len(), "the profiles after the range are not read");
+}
+
 #[test]
 fn profile_every_n_keeps_every_state_and_every_nth_profile_unchanged() {
     let (mission, _) = t1_mission();
