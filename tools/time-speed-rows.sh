@@ -4,6 +4,9 @@
 #
 #   tools/time-speed-rows.sh BEFORE_BIN AFTER_BIN [REPEATS]     # REPEATS: default 5
 #
+# BEFORE_DIR=DIR runs the before build in DIR (a checkout of its commit), for a build whose
+# scenarios differ from this checkout's (an older scenario schema).
+#
 # Rows: instructions of one T1 solve (callgrind, independent of the load), the `launch` command
 # on the bundled month, the `replay` command with MCAP on an hourly year and on an hourly decade
 # (wall, user CPU, peak RSS from /usr/bin/time). The year and decade CSVs are made once by
@@ -12,6 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 before=$(realpath "$1") after=$(realpath "$2") repeats=${3:-5}
+before_dir=$(realpath "${BEFORE_DIR:-.}") after_dir=$PWD
 work=${WORK:-${TMPDIR:-/tmp}/time-speed-rows}
 mkdir -p "$work"
 envelope=scenarios/wind/siziwangqi-2019-07-envelope.csv
@@ -24,12 +28,12 @@ done
 # Median of the numbers on stdin.
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-# One timed run: appends "wall user rss_mb" to $work/$label.times.
+# One timed run in folder DIR: appends "wall user rss_mb" to $work/$label.times.
 timed() {
-    local label=$1
-    shift
+    local label=$1 dir=$2
+    shift 2
     rm -f "$work"/out.mcap
-    /usr/bin/time -f "%e %U %M" -o "$work/time.txt" "$@" >/dev/null 2>"$work/stderr.txt" ||
+    (cd "$dir" && /usr/bin/time -f "%e %U %M" -o "$work/time.txt" "$@" >/dev/null 2>"$work/stderr.txt") ||
         { cat "$work/stderr.txt" >&2; exit 1; }
     awk '{ printf "%s %s %.1f\n", $1, $2, $3 / 1024 }' "$work/time.txt" >>"$work/$label.times"
 }
@@ -43,13 +47,13 @@ rm -f "$work"/*.times
 for ((i = 0; i < repeats; i++)); do
     for r in "${!rows[@]}"; do
         read -ra args <<<"${rows[$r]#*|}"
-        timed "before-$r" "$before" -q "${args[@]}"
-        timed "after-$r" "$after" -q "${args[@]}"
+        timed "before-$r" "$before_dir" "$before" -q "${args[@]}"
+        timed "after-$r" "$after_dir" "$after" -q "${args[@]}"
     done
 done
 
 instructions() {
-    valgrind --tool=callgrind --callgrind-out-file="$work/callgrind.out" \
+    cd "$2" && valgrind --tool=callgrind --callgrind-out-file="$work/callgrind.out" \
         --toggle-collect='*solve_equilibrium*' "$1" -q solve scenarios/t1.toml >/dev/null 2>&1
     awk '/^summary:/ { print $2 }' "$work/callgrind.out"
 }
@@ -58,7 +62,7 @@ column() { awk -v c="$2" '{ print $c }' "$work/$1.times" | median; }
 echo "| what | before: wall / user / peak RSS | after: wall / user / peak RSS | wall ratio |"
 echo "|---|---|---|---|"
 if command -v valgrind >/dev/null; then
-    b=$(instructions "$before") a=$(instructions "$after")
+    b=$(instructions "$before" "$before_dir") a=$(instructions "$after" "$after_dir")
     echo "| one T1 solve, instructions in \`solve_equilibrium\` (callgrind) | $b | $a | $(awk -v b="$b" -v a="$a" 'BEGIN { printf "%.2f×", b / a }') |"
 fi
 for r in "${!rows[@]}"; do
