@@ -11,6 +11,8 @@
 # on the bundled month, the `replay` command with MCAP on an hourly year and on an hourly decade
 # (wall, user CPU, peak RSS from /usr/bin/time). The year and decade CSVs are made once by
 # AFTER_BIN's `wind synth` (same seed: the same files from either build) in $WORK.
+# SCALING=1 adds a second table: AFTER_BIN's replay with MCAP on the bundled month, the year and
+# the decade at RAYON_NUM_THREADS=1 and 2 (time against instants and against threads).
 # Not run in CI (it needs a baseline binary from before the change, valgrind and minutes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -74,3 +76,21 @@ for r in "${!rows[@]}"; do
 done
 echo
 echo "Medians of $repeats alternated runs; load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)."
+
+[[ ${SCALING:-0} == 1 ]] || exit 0
+echo
+echo "| instants | threads | wall | user CPU | peak RSS |"
+echo "|---|---|---|---|---|"
+for spec in "124 (the bundled month)|replay scenarios/t1.toml -o $work/out.mcap" \
+    "8,760 (hourly year)|replay scenarios/t1.toml --wind $work/year.csv -o $work/out.mcap" \
+    "87,600 (hourly decade)|replay scenarios/t1.toml --wind $work/decade.csv -o $work/out.mcap"; do
+    read -ra args <<<"${spec#*|}"
+    for threads in 1 2; do
+        rm -f "$work/scaling.times"
+        for ((i = 0; i < repeats; i++)); do
+            RAYON_NUM_THREADS=$threads timed scaling "$after_dir" "$after" -q "${args[@]}"
+        done
+        printf '| %s | %s | %s s | %s s | %s MB |\n' "${spec%%|*}" "$threads" "$(column scaling 1)" \
+            "$(column scaling 2)" "$(column scaling 3)"
+    done
+done
