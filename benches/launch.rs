@@ -1,5 +1,6 @@
 //! Speed of launch screening: the lift-off of every profile of the bundled month at Δh = 100 m
-//! (124 × 286 ≈ 35,500 static solves).
+//! (the library's default; 124 × 305 ≈ 37,800 static solves: 286 coarse steps and about 19 to
+//! locate the peak and the join) and at the CLI's default 500 m (124 × 77 ≈ 9,500 solves).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -27,6 +28,12 @@ fn bench_launch(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("screen_month_124_step_100m", |b| {
         b.iter(|| screen_launches(&mission, &month, DensitySource::Standard, &settings, &thresholds, &|| {}).unwrap())
+    });
+    let default_cli = LiftoffSettings { step_m: 500.0, ..settings };
+    group.bench_function("screen_month_124_step_500m", |b| {
+        b.iter(|| {
+            screen_launches(&mission, &month, DensitySource::Standard, &default_cli, &thresholds, &|| {}).unwrap()
+        })
     });
     let quarter = month.between(None, Some(month.instants()[30].time)).unwrap();
     group.bench_function("screen_31_profiles_step_100m", |b| {

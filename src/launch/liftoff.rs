@@ -2,21 +2,28 @@
 //! docs/model.md §8).
 //!
 //! The top balloon's altitude rises from ground + Δh to the target in steps of Δh (100 m by
-//! default); at each step the static solve of docs/model.md §5 holds it there. Below their fill
+//! default, 500 m in the CLI); at each step the static solve of docs/model.md §5 holds it there. Below their fill
 //! altitudes the balloons are slack — their gas volume, and so their drag area, is the helium's
 //! zero-pressure volume — and the middle balloon is on the tether only once the paid-out length
 //! exceeds L₁₂ (before that it still lies at the winch). The result is the largest tension over
 //! the ascent, where it happened, the tension against the top balloon's altitude, and the first
 //! step that cannot be held (T_z ≤ 0), after which the ascent stops.
 //!
-//! The peak is located, not sampled: the fixed steps are a coarse scan (at most
-//! [`MAX_STEP_M`] apart), and the largest tension is then searched for around every coarse local
-//! maximum within [`PEAK_SEARCH_FRACTION`] of the largest. The tension against the top altitude
-//! has kinks where the top balloon crosses a seam of the wind profile or the density law (most
-//! peaks of the bundled month sit on one) and jumps where the middle balloon joins, so the
-//! search solves on those seams, finds the join by bisection, and runs a golden-section maximum
-//! search on each smooth interval next to the best sample, to [`PEAK_ALTITUDE_TOLERANCE_M`] in
-//! top altitude. The classes on the bundled month then equal those of a 10 m scan for any step.
+//! The peak is located, not sampled: the fixed steps are a coarse scan (at most [`MAX_STEP_M`]
+//! apart), and the largest tension is then searched for near the largest coarse ones. The
+//! tension against the top altitude has kinks where the top balloon crosses a seam of the wind
+//! profile or the density law (121 of the bundled month's 124 peaks sit on one) and jumps where
+//! the middle balloon joins. So the search finds the join (Brent's root of the paid-out length
+//! less L₁₂, to [`PEAK_ALTITUDE_TOLERANCE_M`]), solves on the seams inside every coarse interval
+//! with an end within [`PEAK_SEARCH_FRACTION`] of the largest tension, and then, beside every
+//! local maximum within that fraction, probes each smooth interval one tolerance away: where the
+//! curve falls (a peak on a seam) that side is done; where it rises, Brent's parabolic maximum
+//! search locates the maximum inside to [`PEAK_ALTITUDE_TOLERANCE_M`] in top altitude (each
+//! smooth interval is taken as unimodal, as a golden section would). On the bundled month that is
+//! about 19 solves per ascent besides the scan (114 with bisection, every seam and golden
+//! sections on both sides), the peak is the same at any step and the classes equal those of a
+//! 10 m scan (`launch_classes_do_not_depend_on_the_step`, every profile at 100, 500 and 1000 m).
+//! The static solve is one integration from the top down, with nothing to start warm.
 //!
 //! The gas is that of the replay ([`crate::physics::gas`], issue #13): a balloon is slack until it
 //! fills; a superpressure balloon that overshoots is reported with its overpressure
@@ -34,6 +41,7 @@
 //! `middle_balloon_altitude_rises_with_the_top` checks that it is wherever it can vent.
 
 use crate::mission::flight::Mission;
+use crate::numerics::roots;
 use crate::physics::balloon::Balloon;
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};
@@ -42,9 +50,11 @@ use thiserror::Error;
 
 /// Longest coarse step of the ascent, m: the scan must see every hump of the tension curve.
 pub const MAX_STEP_M: f64 = 1000.0;
-/// The peak's top altitude is located to this, m (golden section and the join's bisection).
+/// The peak's top altitude is located to this, m (the maximum search and the join's root).
 pub const PEAK_ALTITUDE_TOLERANCE_M: f64 = 0.05;
-/// Coarse local maxima within this fraction of the largest are searched around.
+/// Seams are solved in the coarse intervals with an end within this fraction of the largest
+/// tension, and the local maxima within it are searched around (on the bundled month at a 1000 m
+/// step the interval holding the peak has an end within 5.5 % of the largest for T1, 6 % for T2).
 pub const PEAK_SEARCH_FRACTION: f64 = 0.9;
 
 /// Settings of the lift-off.
@@ -87,7 +97,7 @@ pub struct AscentStep {
     pub top_gas: GasState,
     /// The middle balloon's gas at its altitude, when it is on the tether.
     pub middle_gas: Option<GasState>,
-    /// The equilibrium, if kept.
+    /// The equilibrium, if kept (coarse steps only: the search's solves keep no tether profile).
     pub solution: Option<Solution>,
 }
 
@@ -153,7 +163,7 @@ pub fn lift_off(
     let mut failure = None;
     for k in 1..=count {
         let top_m = (mission.ground_altitude_m + k as f64 * step).min(mission.target_altitude_m);
-        match at.solve(top_m)? {
+        match at.solve(top_m, true)? {
             Ok(s) => {
                 at.reached(&s);
                 steps.push(s);
@@ -210,8 +220,10 @@ impl Solver<'_, '_> {
         });
     }
 
-    fn solve(&mut self, top_m: f64) -> Result<Result<AscentStep, Failure>, SolveError> {
+    /// The solve at `top_m`, with its tether profile if `record` (and the settings keep them).
+    fn solve(&mut self, top_m: f64, record: bool) -> Result<Result<AscentStep, Failure>, SolveError> {
         self.solves += 1;
+        let settings = SolverSettings { record_profile: record && self.solver.record_profile, ..self.solver };
         let m = self.mission;
         // The helium left after the venting below `top_m` (the last coarse step strictly below).
         let below = self.floors.partition_point(|f| f.top_altitude_m < top_m);
@@ -222,7 +234,7 @@ impl Solver<'_, '_> {
                 mid.balloon = vented_to(mid.balloon, f.middle_kg);
             }
         }
-        Ok(match solve_equilibrium(&system, self.environment, top_m, m.ground_altitude_m, &self.solver)? {
+        Ok(match solve_equilibrium(&system, self.environment, top_m, m.ground_altitude_m, &settings)? {
             SolveOutcome::Held(s) => {
                 let top_gas = system.top.vented(&self.environment.air(top_m)).0.gas_state(&self.environment.air(top_m));
                 let middle_gas = s.middle.zip(system.middle).map(|(state, mid)| {
@@ -237,21 +249,19 @@ impl Solver<'_, '_> {
                     middle_attached: s.middle.is_some(),
                     top_gas,
                     middle_gas,
-                    solution: self.solver.record_profile.then_some(s),
+                    solution: settings.record_profile.then_some(s),
                 })
             }
             SolveOutcome::CannotHold(f) => Err(f),
         })
     }
 
-    /// The solve at `top_m` if it holds; a step that cannot be held is no peak candidate.
+    /// The solve at `top_m` if it holds (no tether profile: a search solve is not logged); a step
+    /// that cannot be held is no peak candidate.
     fn held(&mut self, top_m: f64) -> Result<Option<AscentStep>, SolveError> {
-        Ok(self.solve(top_m)?.ok())
+        Ok(self.solve(top_m, false)?.ok())
     }
 }
-
-/// Golden-section ratio (√5 − 1)/2.
-const GOLDEN: f64 = 0.618_033_988_749_894_9;
 
 /// The peak of the ascent located from the coarse `steps`, and the located middle-balloon join.
 fn locate_peak(at: &mut Solver<'_, '_>, steps: &[AscentStep]) -> Result<(Option<AscentStep>, Option<f64>), SolveError> {
@@ -259,39 +269,33 @@ fn locate_peak(at: &mut Solver<'_, '_>, steps: &[AscentStep]) -> Result<(Option<
     let ground_m = at.mission.ground_altitude_m;
     let mut samples: Vec<AscentStep> = steps.iter().map(|s| AscentStep { solution: None, ..s.clone() }).collect();
     let tension = |s: &AscentStep| s.max_tension_n;
+    let join_m = locate_join(at, &mut samples)?;
+    samples.sort_by(|a, b| a.top_altitude_m.total_cmp(&b.top_altitude_m));
 
-    // The middle balloon's join: bisection between the last step without it and the first with.
-    let mut join_m = None;
-    if let Some(j) = samples.iter().position(|s| s.middle_attached) {
-        let (mut lo, mut hi) =
-            if j == 0 { (None, samples[0].clone()) } else { (Some(samples[j - 1].clone()), samples[j].clone()) };
-        let mut lo_m = lo.as_ref().map_or(ground_m, |s| s.top_altitude_m);
-        while hi.top_altitude_m - lo_m > PEAK_ALTITUDE_TOLERANCE_M {
-            let mid_m = 0.5 * (lo_m + hi.top_altitude_m);
-            match at.held(mid_m)? {
-                Some(s) if s.middle_attached => hi = s,
-                Some(s) => {
-                    lo_m = mid_m;
-                    lo = Some(s);
-                }
-                None => break,
-            }
-        }
-        join_m = Some(hi.top_altitude_m);
-        samples.push(hi);
-        samples.extend(lo);
-    }
-
-    // The top balloon on every seam of the wind and the density (where the curve has kinks).
+    // The top balloon on the seams of the wind and the density (where the curve has kinks) inside
+    // every interval between the samples so far with an end near the largest: the curve is
+    // continuous inside one, so an interval whose ends are both far below the largest holds no
+    // peak unless it rises and falls by that much within the step ([`PEAK_SEARCH_FRACTION`]).
+    let anchors_best = samples.iter().map(tension).fold(f64::NEG_INFINITY, f64::max);
+    let mut seams = Vec::new();
     for seam_m in at.environment.breakpoints_m() {
-        if seam_m > ground_m && seam_m < last.top_altitude_m && !samples.iter().any(|s| s.top_altitude_m == seam_m) {
-            samples.extend(at.held(seam_m)?);
+        if seam_m <= ground_m || seam_m >= last.top_altitude_m {
+            continue;
+        }
+        let k = samples.partition_point(|s| s.top_altitude_m < seam_m);
+        if samples[k].top_altitude_m == seam_m {
+            continue;
+        }
+        let near = k.checked_sub(1).map_or(tension(&samples[k]), |j| tension(&samples[j]).max(tension(&samples[k])));
+        if near >= PEAK_SEARCH_FRACTION * anchors_best {
+            seams.extend(at.held(seam_m)?);
         }
     }
+    samples.extend(seams);
     samples.sort_by(|a, b| a.top_altitude_m.total_cmp(&b.top_altitude_m));
     samples.dedup_by(|a, b| a.top_altitude_m == b.top_altitude_m);
 
-    // Golden section on both smooth intervals beside every local maximum near the largest.
+    // On both smooth intervals beside every local maximum near the largest, the maximum inside.
     let best = samples.iter().map(tension).fold(f64::NEG_INFINITY, f64::max);
     let mut found = Vec::new();
     for k in 0..samples.len() {
@@ -304,13 +308,14 @@ fn locate_peak(at: &mut Solver<'_, '_>, steps: &[AscentStep]) -> Result<(Option<
             continue;
         }
         // Never across the middle balloon's join, where the curve jumps.
-        let lower_m = match below {
-            None => Some(ground_m),
-            Some(b) => Some(b.top_altitude_m).filter(|_| b.middle_attached == s.middle_attached),
+        let lower = match below {
+            None => Some((ground_m, None)),
+            Some(b) => Some((b.top_altitude_m, Some(tension(b)))).filter(|_| b.middle_attached == s.middle_attached),
         };
-        let upper_m = above.filter(|a| a.middle_attached == s.middle_attached).map(|a| a.top_altitude_m);
-        for end_m in [lower_m, upper_m].into_iter().flatten() {
-            found.extend(golden_maximum(at, s, end_m)?);
+        let upper =
+            above.filter(|a| a.middle_attached == s.middle_attached).map(|a| (a.top_altitude_m, Some(tension(a))));
+        for (end_m, end_n) in [lower, upper].into_iter().flatten() {
+            found.extend(side_maximum(at, s, end_m, end_n)?);
         }
     }
     samples.extend(found);
@@ -318,39 +323,179 @@ fn locate_peak(at: &mut Solver<'_, '_>, steps: &[AscentStep]) -> Result<(Option<
     Ok((peak, join_m))
 }
 
-/// The largest tension between the sample `from` and the top altitude `to_m` (a smooth interval),
-/// by golden section to [`PEAK_ALTITUDE_TOLERANCE_M`]; `None` if nothing beats `from`.
-fn golden_maximum(at: &mut Solver<'_, '_>, from: &AscentStep, to_m: f64) -> Result<Option<AscentStep>, SolveError> {
-    let (mut a, mut b) = (from.top_altitude_m, to_m);
-    let mut best: Option<AscentStep> = None;
-    let keep = |s: AscentStep, best: &mut Option<AscentStep>| {
-        let t = s.max_tension_n;
-        if t > from.max_tension_n && best.as_ref().is_none_or(|b| t > b.max_tension_n) {
-            *best = Some(s.clone());
-        }
-        t
-    };
-    let mut x1 = b - GOLDEN * (b - a);
-    let mut x2 = a + GOLDEN * (b - a);
-    let Some(s1) = at.held(x1)? else { return Ok(None) };
-    let Some(s2) = at.held(x2)? else { return Ok(None) };
-    let (mut f1, mut f2) = (keep(s1, &mut best), keep(s2, &mut best));
-    while (b - a).abs() > PEAK_ALTITUDE_TOLERANCE_M {
-        if f1 >= f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - GOLDEN * (b - a);
-            let Some(s) = at.held(x1)? else { break };
-            f1 = keep(s, &mut best);
+/// The top altitude at which the middle balloon joins, to [`PEAK_ALTITUDE_TOLERANCE_M`]: Brent's
+/// root of (tether paid out − L₁₂) between the last sample without it and the first with it
+/// (the length is smooth in the top altitude on either side and L₁₂ at the join, so a few solves
+/// do what bisection needs fourteen for). Both ends of the final bracket join `samples`.
+fn locate_join(at: &mut Solver<'_, '_>, samples: &mut Vec<AscentStep>) -> Result<Option<f64>, SolveError> {
+    let Some(l12_m) = at.mission.system.middle.map(|m| m.tether_length_below_top_m) else { return Ok(None) };
+    let Some(j) = samples.iter().position(|s| s.middle_attached) else { return Ok(None) };
+    // Negative without the middle balloon, positive with it (never zero: the side stays known).
+    let side = |s: &AscentStep| {
+        let excess_m = s.tether_length_m - l12_m;
+        if s.middle_attached {
+            excess_m.max(f64::MIN_POSITIVE)
         } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + GOLDEN * (b - a);
-            let Some(s) = at.held(x2)? else { break };
-            f2 = keep(s, &mut best);
+            excess_m.min(-f64::MIN_POSITIVE)
+        }
+    };
+    let mut hi = samples[j].clone();
+    let mut lo = j.checked_sub(1).map(|k| samples[k].clone());
+    // The top at the ground pays out nothing.
+    let (lo_m, lo_excess) = lo.as_ref().map_or((at.mission.ground_altitude_m, -l12_m), |s| (s.top_altitude_m, side(s)));
+    let (hi_m, hi_excess) = (hi.top_altitude_m, side(&hi));
+    let mut error = None;
+    // An ascent that cannot be held inside the bracket stops the search (NaN ends Brent's).
+    let _ = roots::brent(
+        |h_m| {
+            if h_m == lo_m {
+                return lo_excess;
+            }
+            if h_m == hi_m {
+                return hi_excess;
+            }
+            match at.held(h_m) {
+                Ok(Some(s)) => {
+                    let excess = side(&s);
+                    if s.middle_attached && s.top_altitude_m < hi.top_altitude_m {
+                        hi = s;
+                    } else if !s.middle_attached && lo.as_ref().is_none_or(|l| s.top_altitude_m > l.top_altitude_m) {
+                        lo = Some(s);
+                    }
+                    excess
+                }
+                Ok(None) => f64::NAN,
+                Err(e) => {
+                    error = Some(e);
+                    f64::NAN
+                }
+            }
+        },
+        lo_m,
+        hi_m,
+        JOIN_ROOT_TOLERANCE_M,
+    );
+    if let Some(e) = error {
+        return Err(e);
+    }
+    let join_m = hi.top_altitude_m;
+    samples.push(hi);
+    samples.extend(lo);
+    samples.sort_by(|a, b| a.top_altitude_m.total_cmp(&b.top_altitude_m));
+    samples.dedup_by(|a, b| a.top_altitude_m == b.top_altitude_m);
+    Ok(Some(join_m))
+}
+
+/// Tolerance handed to Brent's root for the join: its final bracket is within
+/// [`PEAK_ALTITUDE_TOLERANCE_M`] (Brent's own bracket may exceed the tolerance by rounding).
+const JOIN_ROOT_TOLERANCE_M: f64 = 0.9 * PEAK_ALTITUDE_TOLERANCE_M;
+
+/// The largest tension between the sample `from` and the top altitude `to_m` (a smooth interval;
+/// `to_n` the tension there, if solved), to [`PEAK_ALTITUDE_TOLERANCE_M`]; `None` if nothing
+/// beats `from`. One solve a tolerance from `from` tells whether the curve rises into the
+/// interval: if it does not, the interval's maximum (unimodal, as a golden section assumes) is
+/// within the tolerance of `from` — most peaks sit on a seam, where the curve falls on both
+/// sides. If it does, Brent's parabolic maximum search on the interval.
+fn side_maximum(
+    at: &mut Solver<'_, '_>,
+    from: &AscentStep,
+    to_m: f64,
+    to_n: Option<f64>,
+) -> Result<Option<AscentStep>, SolveError> {
+    let tol = PEAK_ALTITUDE_TOLERANCE_M;
+    let (from_m, from_n) = (from.top_altitude_m, from.max_tension_n);
+    if (to_m - from_m).abs() <= tol {
+        return Ok(None);
+    }
+    let Some(probe) = at.held(from_m + tol.copysign(to_m - from_m))? else { return Ok(None) };
+    if probe.max_tension_n <= from_n {
+        return Ok(None);
+    }
+    let known = [(from_m, from_n), (to_m, to_n.unwrap_or(f64::NEG_INFINITY))];
+    brent_maximum(at, probe, (from_m.min(to_m), from_m.max(to_m)), known)
+}
+
+/// Golden-section ratio (3 − √5)/2 of Brent's minimisation.
+const CGOLD: f64 = 0.381_966_011_250_105_1;
+
+/// Brent's maximum search (golden section with parabolic steps; Brent 1973, ch. 5) of the tension
+/// on the open interval `(a, b)` from the solved `best` inside it, with the tensions `known` at
+/// the ends (−∞ when not solved) as the first parabola's other points. Located to
+/// [`PEAK_ALTITUDE_TOLERANCE_M`]: it stops when the maximum is within that of the best solve.
+fn brent_maximum(
+    at: &mut Solver<'_, '_>,
+    best: AscentStep,
+    (mut a, mut b): (f64, f64),
+    known: [(f64, f64); 2],
+) -> Result<Option<AscentStep>, SolveError> {
+    let tol1 = 0.5 * PEAK_ALTITUDE_TOLERANCE_M;
+    // Minimise −T: x the best point, w the second best, v the one before.
+    let (mut x, mut fx) = (best.top_altitude_m, -best.max_tension_n);
+    let [(w0, fw0), (v0, fv0)] = known;
+    let (mut w, mut fw, mut v, mut fv) = (w0, -fw0, v0, -fv0);
+    if !fv.is_finite() {
+        (v, fv) = (w, fw);
+    }
+    let mut best = best;
+    // The first step may be parabolic, through the seeds.
+    let (mut d, mut e): (f64, f64) = (0.0, b - a);
+    for _ in 0..MAX_SEARCH_SOLVES {
+        let xm = 0.5 * (a + b);
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            // A parabolic step shorter than half the step before last, inside the bracket.
+            if q != 0.0 && p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+        let Some(s) = at.held(u)? else { break };
+        let fu = -s.max_tension_n;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+            best = s;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
         }
     }
-    Ok(best)
+    Ok(Some(best))
 }
+
+/// A bound on the solves of one maximum search (it needs about ten).
+const MAX_SEARCH_SOLVES: usize = 100;

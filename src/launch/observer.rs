@@ -81,9 +81,12 @@ fn deliver(
         liftoff: LiftoffSettings { keep_solutions: asked || keep_for_observers, ..settings.liftoff },
         ..*settings
     };
-    // A few profiles per thread per batch: enough to keep the threads busy, few enough that the
-    // kept solutions and the progress follow closely.
-    let batch = 4 * rayon::current_num_threads().max(1);
+    // A few profiles per thread per batch while tether solutions are kept for the observers (they
+    // bound the memory), more otherwise: each batch ends with threads idle while the last profile
+    // finishes, and the progress still moves every batch (16 per thread: four batches for the
+    // bundled month on two threads, instead of sixteen).
+    let per_thread = if keep_for_observers { 4 } else { 16 };
+    let batch = per_thread * rayon::current_num_threads().max(1);
     let mut launches = Vec::with_capacity(series.len());
     for instants in series.instants().chunks(batch) {
         let mut screened = screen_batch(mission, instants, density, &settings, thresholds, &|| {})?;

@@ -12,6 +12,7 @@ use stratotether::launch::screen::{
 };
 use stratotether::mission::flight::Mission;
 use stratotether::physics::environment::{DensitySource, Environment};
+use stratotether::physics::equilibrium::{solve_equilibrium, SolveOutcome};
 use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};
 
@@ -157,45 +158,74 @@ fn launch_bad_input() {
     assert!(stderr(&out).contains("--marginal-factor 0.5 is below --safe-factor 1"));
 }
 
-/// The classes of the bundled month's hardest profiles (those whose class changed with the step
-/// before the peak was located: near a threshold, or peaking on a wind seam between steps) at a
-/// coarse step of 100 m and of 1000 m equal those of a plain 10 m scan.
+/// Over every profile of the bundled month, the classes at a coarse step of 100 m, 500 m (the
+/// CLI's default) and 1000 m equal those of a plain 10 m scan (its largest step, no located
+/// peak); the located peak is at least the 10 m scan's largest step, within 0.1 % of it, and the
+/// same at every step (to 2e-6: a peak on a seam is the same solve; one between seams, at a kink
+/// of the curve on 17 July 18:00 and 22 July 06:00, is located to 0.05 m of top altitude, where
+/// the tension changes by under 0.5 kgf/m, 0.025 kgf in 19,094). Before the peak was located, the classes of 2019-07-01T18:00,
+/// 07-06T00:00, 07-07T06:00 and 07-09T12:00 changed with the step. About 360,000 solves.
 #[test]
 fn launch_classes_do_not_depend_on_the_step() {
-    let month = stratotether::io::wind_csv::read_wind_csv_path(std::path::Path::new(
-        "scenarios/wind/siziwangqi-2019-07-synthetic.csv",
-    ))
-    .unwrap()
-    .0;
-    let hard = ["2019-07-01T18:00:00Z", "2019-07-06T00:00:00Z", "2019-07-07T06:00:00Z", "2019-07-09T12:00:00Z"];
+    let month = month();
+    let screen = |step_m| {
+        let settings = LiftoffSettings { step_m, ..LiftoffSettings::default() };
+        screen_launches(&t1(), &month, DensitySource::Standard, &settings, &thresholds(), &|| {}).unwrap()
+    };
+    let fine = screen(10.0);
+    let coarse: Vec<_> = [100.0, 500.0, 1000.0].into_iter().map(|step_m| (step_m, screen(step_m))).collect();
     let mut classes_seen = Vec::new();
-    for time in hard {
-        let instant =
-            month.instants().iter().find(|i| i.time.to_rfc3339_opts(chrono::SecondsFormat::Secs, true) == time);
-        let environment = Environment::standard(&instant.unwrap().profile);
-        let at =
-            |step_m| lift_off(&t1(), &environment, &LiftoffSettings { step_m, ..LiftoffSettings::default() }).unwrap();
+    for (k, f) in fine.iter().enumerate() {
         // The reference: the largest of the 10 m steps alone, without the located peak.
-        let fine = at(10.0);
-        let scan = Ascent { located_peak: None, ..fine.clone() };
+        let scan = Ascent { located_peak: None, ..f.ascent.clone() };
         let reference = thresholds().classify(&scan);
         let scan_peak = scan.peak().unwrap().max_tension_n;
-        for step_m in [100.0, 1000.0] {
-            let coarse = at(step_m);
-            assert_eq!(thresholds().classify(&coarse), reference, "{time} at {step_m} m");
-            // The located peak is at least the 10 m scan's and within 0.1 % of it.
-            let peak = coarse.peak().unwrap().max_tension_n;
+        let located = f.ascent.peak().unwrap().max_tension_n;
+        for (step_m, launches) in &coarse {
+            let c = &launches[k];
+            assert_eq!(c.class, reference, "{} at {step_m} m", f.time);
+            let peak = c.ascent.peak().unwrap().max_tension_n;
             assert!(
                 peak >= scan_peak * (1.0 - 1e-9) && peak <= scan_peak * (1.0 + 1e-3),
-                "{time}: {peak} vs {scan_peak}"
+                "{} at {step_m} m: {peak} vs {scan_peak}",
+                f.time
             );
-            assert!(coarse.solves < fine.solves / 5, "{} solves", coarse.solves);
+            assert!((peak / located - 1.0).abs() < 2e-6, "{} at {step_m} m: {peak} vs {located} at 10 m", f.time);
+            assert!(c.ascent.solves < f.ascent.solves / 5, "{} solves", c.ascent.solves);
         }
         classes_seen.push(reference);
     }
-    // The battery covers all three classes.
+    // The month covers all three classes.
     for class in [LaunchClass::Safe, LaunchClass::Marginal, LaunchClass::Dangerous] {
-        assert!(classes_seen.contains(&class), "{class:?} missing from {classes_seen:?}");
+        assert!(classes_seen.contains(&class), "{class:?} missing");
+    }
+}
+
+/// The located peak, the middle balloon's join and the solves a 500 m scan takes per ascent on
+/// the bundled month: a peak on a seam (121 of the 124) costs two solves besides the scan's and
+/// the seams near the largest tension, the join about four (bisection took fourteen).
+#[test]
+fn the_located_peak_costs_a_few_solves_per_ascent() {
+    let settings = LiftoffSettings { step_m: 500.0, ..LiftoffSettings::default() };
+    let launches = screen_launches(&t1(), &month(), DensitySource::Standard, &settings, &thresholds(), &|| {}).unwrap();
+    let steps: usize = launches.iter().map(|l| l.ascent.steps.len()).sum();
+    let solves: usize = launches.iter().map(|l| l.ascent.solves).sum();
+    assert_eq!(steps, 124 * 58);
+    let search = (solves - steps) as f64 / 124.0;
+    // 172 solves per ascent before (114 of them searching); now about 19.
+    assert!(search < 25.0, "{search} search solves per ascent");
+    // The join is located to 0.05 m: the middle balloon is on the tether there, not 0.05 m lower.
+    let m = t1();
+    let month = month();
+    let solver = LiftoffSettings::default().solver;
+    for (l, instant) in launches.iter().zip(month.instants()) {
+        let join_m = l.ascent.middle_join_altitude_m().unwrap();
+        let environment = Environment::standard(&instant.profile);
+        let attached = |top_m| match solve_equilibrium(&m.system, &environment, top_m, m.ground_altitude_m, &solver) {
+            Ok(SolveOutcome::Held(s)) => s.middle.is_some(),
+            other => panic!("{}: {other:?}", l.time),
+        };
+        assert!(attached(join_m) && !attached(join_m - 0.05), "{}: joins at {join_m} m", l.time);
     }
 }
 
