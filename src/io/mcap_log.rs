@@ -35,6 +35,8 @@ use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
 use thiserror::Error;
 
 /// The frame the scene is drawn in: ENU at the winch, z up from the ground.
@@ -63,6 +65,9 @@ pub enum McapLogError {
     /// Encoding a message.
     #[error("encoding a message: {0}")]
     Encode(String),
+    /// The writer thread stopped without an MCAP error of its own.
+    #[error("the MCAP writer thread: {0}")]
+    WriterThread(String),
 }
 
 /// A new MCAP writer with zstd chunks, summary and indexes, and one metadata record.
@@ -175,9 +180,16 @@ pub fn to_json(value: &impl Serialize) -> Result<Vec<u8>, McapLogError> {
     serde_json::to_vec(&value).map_err(encode)
 }
 
+/// The bytes `write` appends to an empty buffer (a JSON message of [`super::mission_state`]).
+fn json_of(write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    let mut out = Vec::with_capacity(1024);
+    write(&mut out);
+    out
+}
+
 /// Encodes a Foxglove message as protobuf.
 pub fn encode(message: &impl Encode) -> Result<Vec<u8>, McapLogError> {
-    let mut buffer = Vec::new();
+    let mut buffer = Vec::with_capacity(message.encoded_len().unwrap_or(0));
     message.encode(&mut buffer).map_err(|e| McapLogError::Encode(e.to_string()))?;
     Ok(buffer)
 }
@@ -411,15 +423,35 @@ struct Channels {
     events: u16,
 }
 
-/// The MCAP observer of a replay.
-pub struct McapLog<W: Write + Seek> {
-    writer: Writer<W>,
+/// The MCAP observer of a replay. The MCAP writer and its zstd compression run on a thread of
+/// their own (issue #16), so that the next window is solved while the last one is written: the
+/// replay's thread encodes a window's instants in parallel (rayon) and hands the messages over in
+/// order; at most one window waits for the writer. The file is complete once the replay's finish
+/// hook (or [`McapLog::finish`]) has joined the thread, after a completed, stopped or failed run
+/// alike; dropping the log joins it too.
+pub struct McapLog<W: Write + Seek + Send + 'static> {
     encoder: InstantEncoder,
     event_sequence: u32,
     messages: u64,
-    /// The last batch, encoded and not yet written: it is written (and compressed) while the
-    /// next batch is encoded.
-    pending: Vec<(u64, u32, Encoded)>,
+    sink: Sink<W>,
+}
+
+/// Where the writer is.
+enum Sink<W: Write + Seek> {
+    /// On its thread, taking batches of messages in order.
+    Running { batches: SyncSender<Vec<Outgoing>>, thread: JoinHandle<Result<Writer<W>, McapLogError>> },
+    /// Back from its thread with the file complete.
+    Finished(Writer<W>),
+    /// Its thread failed (the error was reported once), or the writer was handed back.
+    Gone,
+}
+
+/// One message for the writer thread.
+struct Outgoing {
+    channel: u16,
+    sequence: u32,
+    ns: u64,
+    data: Vec<u8>,
 }
 
 /// What turns one instant into its messages: everything but the writer, so that the instants of
@@ -431,11 +463,12 @@ struct InstantEncoder {
     profile_every: usize,
 }
 
-/// One instant's messages: (channel, sequence, bytes); `None` for an event, numbered as written.
+/// One instant's messages: (channel, sequence, bytes); `None` for an event, numbered as handed
+/// to the writer.
 type Encoded = Vec<(u16, Option<u32>, Vec<u8>)>;
 
-impl<W: Write + Seek> McapLog<W> {
-    /// Starts the file: header, metadata, schemas and channels.
+impl<W: Write + Seek + Send + 'static> McapLog<W> {
+    /// Starts the file (header, metadata, schemas and channels) and its writer thread.
     pub fn new(writer: W, info: McapInfo) -> Result<Self, McapLogError> {
         let mut writer = open_writer(writer, info.provenance.metadata())?;
         let channels = Channels {
@@ -450,8 +483,14 @@ impl<W: Write + Seek> McapLog<W> {
             tf: protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?,
             events: protobuf_channel::<Log, W>(&mut writer, "/events")?,
         };
+        // One batch may wait while the writer writes the one before: memory stays bounded.
+        let (batches, receive) = sync_channel::<Vec<Outgoing>>(1);
+        let thread = std::thread::Builder::new()
+            .name("mcap-writer".into())
+            .spawn(move || write_batches(writer, receive))
+            .map_err(mcap::McapError::Io)?;
         let encoder = InstantEncoder { channels, info, profile_every: 1 };
-        Ok(Self { writer, encoder, event_sequence: 0, messages: 0, pending: Vec::new() })
+        Ok(Self { encoder, event_sequence: 0, messages: 0, sink: Sink::Running { batches, thread } })
     }
 
     /// Logs the profiles (`/tether/scene`, `/tether/profile`, `/wind/profile`) only at every
@@ -462,42 +501,67 @@ impl<W: Write + Seek> McapLog<W> {
         self
     }
 
-    /// Writes every channel's message for one instant (after any batch still pending).
+    /// Writes every channel's message for one instant (after every instant handed over before).
     pub fn write_instant(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), McapLogError> {
-        self.write_pending()?;
         let encoded = self.encoder.encode(record, wind)?;
-        let pending = vec![(unix_ns(record.time), record.index as u32, encoded)];
-        let (writer, counters) = (&mut self.writer, (&mut self.event_sequence, &mut self.messages));
-        write_batch(writer, counters, pending)
+        self.hand_over(vec![(unix_ns(record.time), encoded)])
     }
 
-    /// Writes the batch encoded last.
-    fn write_pending(&mut self) -> Result<(), McapLogError> {
-        let pending = std::mem::take(&mut self.pending);
-        write_batch(&mut self.writer, (&mut self.event_sequence, &mut self.messages), pending)
+    /// Numbers the events of encoded instants (in time order) and hands their messages to the
+    /// writer thread; if it has stopped, joins it and returns its error.
+    fn hand_over(&mut self, instants: Vec<(u64, Encoded)>) -> Result<(), McapLogError> {
+        let mut batch = Vec::with_capacity(instants.iter().map(|(_, e)| e.len()).sum());
+        for (ns, encoded) in instants {
+            for (channel, sequence, data) in encoded {
+                let sequence = sequence.unwrap_or_else(|| {
+                    self.event_sequence += 1;
+                    self.event_sequence - 1
+                });
+                batch.push(Outgoing { channel, sequence, ns, data });
+            }
+        }
+        let count = batch.len() as u64;
+        let Sink::Running { batches, .. } = &self.sink else {
+            return Err(McapLogError::WriterThread("the log was already finished".into()));
+        };
+        if batches.send(batch).is_err() {
+            // The thread ended early: only an error ends it before the sender is dropped.
+            return self.join().and(Err(McapLogError::WriterThread("it ended early".into())));
+        }
+        self.messages += count;
+        Ok(())
+    }
+
+    /// Closes the writer thread's queue and waits for it to write every batch, the summary, the
+    /// indexes and the footer; the first call returns its error, if any.
+    fn join(&mut self) -> Result<(), McapLogError> {
+        if !matches!(self.sink, Sink::Running { .. }) {
+            return Ok(());
+        }
+        let Sink::Running { batches, thread } = std::mem::replace(&mut self.sink, Sink::Gone) else {
+            return Ok(());
+        };
+        drop(batches);
+        let writer = thread.join().map_err(|_| McapLogError::WriterThread("it panicked".into()))??;
+        self.sink = Sink::Finished(writer);
+        Ok(())
     }
 }
 
-/// Writes encoded instants in order, numbering the events; counts the messages.
-fn write_batch<W: Write + Seek>(
-    writer: &mut Writer<W>,
-    (event_sequence, messages): (&mut u32, &mut u64),
-    batch: Vec<(u64, u32, Encoded)>,
-) -> Result<(), McapLogError> {
-    for (ns, sequence, encoded) in batch {
-        for (channel, own_sequence, data) in encoded {
-            let sequence = match own_sequence {
-                Some(_) => sequence,
-                None => {
-                    *event_sequence += 1;
-                    *event_sequence - 1
-                }
-            };
-            write_message(writer, channel, sequence, ns, &data)?;
-            *messages += 1;
+/// The writer thread: writes the batches in order until the queue is closed, then completes the
+/// file; an error ends it at once (the next hand-over sees the queue gone and joins it).
+fn write_batches<W: Write + Seek>(
+    mut writer: Writer<W>,
+    batches: Receiver<Vec<Outgoing>>,
+) -> Result<Writer<W>, McapLogError> {
+    for batch in batches {
+        for m in batch {
+            write_message(&mut writer, m.channel, m.sequence, m.ns, &m.data)?;
         }
     }
-    Ok(())
+    writer.flush()?;
+    writer.finish()?;
+    Ok(writer)
 }
 
 impl InstantEncoder {
@@ -505,23 +569,26 @@ impl InstantEncoder {
     fn encode(&self, record: &InstantRecord, wind: &WindProfile) -> Result<Encoded, McapLogError> {
         let ns = unix_ns(record.time);
         let (info, channels) = (&self.info, &self.channels);
+        let sequence = Some(record.index as u32);
         let mut out: Encoded = Vec::with_capacity(6);
         let state = MissionStateMessage::new(record, info.design_safety_factor, &info.events);
-        out.push((channels.state, Some(0), to_json(&state)?));
+        out.push((channels.state, sequence, json_of(|o| state.write_json(o))));
         let with_profile = record.index % self.profile_every == 0 || record.failure().is_some();
         if with_profile {
             let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
             let (system, ground, ksf) = (&info.system, info.ground_altitude_m, info.design_safety_factor);
             let scene = tether_scene(record.solution(), system, ground, ksf, ns, &text);
-            out.push((channels.scene, Some(0), encode(&scene)?));
+            out.push((channels.scene, sequence, encode(&scene)?));
         }
         let tf = FrameTransforms {
             transforms: vec![frame(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, info.ground_altitude_m], ns)],
         };
-        out.push((channels.tf, Some(0), encode(&tf)?));
+        out.push((channels.tf, sequence, encode(&tf)?));
         if with_profile {
-            out.push((channels.profile, Some(0), to_json(&TetherProfileMessage::new(record))?));
-            out.push((channels.wind, Some(0), to_json(&WindProfileMessage::new(record, wind))?));
+            let profile = TetherProfileMessage::new(record);
+            out.push((channels.profile, sequence, json_of(|o| profile.write_json(o))));
+            let wind = WindProfileMessage::new(record, wind);
+            out.push((channels.wind, sequence, json_of(|o| wind.write_json(o))));
         }
         for (level, message) in self.events(record) {
             out.push((channels.events, None, encode(&event_log(level, message, ns))?));
@@ -584,57 +651,53 @@ impl InstantEncoder {
     }
 }
 
-impl<W: Write + Seek> McapLog<W> {
-    /// Messages written so far (all of them once the replay's finish hook has run: the last
-    /// batch is written there).
+impl<W: Write + Seek + Send + 'static> McapLog<W> {
+    /// Messages handed to the writer so far; once the replay's finish hook has run without an
+    /// error, every one of them is in the file.
     pub fn messages(&self) -> u64 {
         self.messages
     }
 
-    /// Writes the summary, indexes and footer (unless the replay's finish hook did) and hands back
-    /// the writer; the file is complete after this.
+    /// Completes the file (unless the replay's finish hook did) and hands back the writer.
     pub fn finish(mut self) -> Result<W, McapLogError> {
-        self.write_pending()?;
-        self.writer.finish()?;
-        Ok(self.writer.into_inner())
+        self.join()?;
+        match std::mem::replace(&mut self.sink, Sink::Gone) {
+            Sink::Finished(writer) => Ok(writer.into_inner()),
+            _ => Err(McapLogError::WriterThread("it failed before (the error was reported then)".into())),
+        }
     }
 }
 
-impl<W: Write + Seek + Send> ReplayObserver for McapLog<W> {
+impl<W: Write + Seek + Send + 'static> Drop for McapLog<W> {
+    /// Joins the writer thread, which completes the file: no thread outlives the log.
+    fn drop(&mut self) {
+        let _ = self.join();
+    }
+}
+
+impl<W: Write + Seek + Send + 'static> ReplayObserver for McapLog<W> {
     fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError> {
         Ok(self.write_instant(record, wind)?)
     }
 
-    /// Encodes the batch's instants in parallel (rayon) while the writer takes the batch before
-    /// (in time order, zstd compressing the chunks on its own threads); this batch is written
-    /// with the next one, or at the finish.
+    /// Encodes the batch's instants in parallel (rayon) and hands them to the writer thread,
+    /// which writes them (zstd compressing the chunks on its own workers) while the replay goes
+    /// on to the next batch.
     fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
         use rayon::prelude::*;
-        let (encoder, writer) = (&self.encoder, &mut self.writer);
-        let counters = (&mut self.event_sequence, &mut self.messages);
-        let previous = std::mem::take(&mut self.pending);
-        let (written, encoded) = rayon::join(
-            || write_batch(writer, counters, previous),
-            || {
-                records
-                    .par_iter()
-                    .map(|(r, wind)| Ok((unix_ns(r.time), r.index as u32, encoder.encode(r, wind)?)))
-                    .collect::<Result<Vec<_>, McapLogError>>()
-            },
-        );
-        written?;
-        self.pending = encoded?;
-        Ok(())
+        let encoder = &self.encoder;
+        let encoded = records
+            .par_iter()
+            .map(|(r, wind)| Ok((unix_ns(r.time), encoder.encode(r, wind)?)))
+            .collect::<Result<Vec<_>, McapLogError>>()?;
+        Ok(self.hand_over(encoded)?)
     }
 
-    /// Writes the last chunk, then the summary, indexes and footer, whether the replay completed,
-    /// was stopped or failed: every delivered instant stays readable. [`McapLog::finish`] after
-    /// this only hands back the writer.
+    /// Lets the writer thread write every batch handed over, then the summary, indexes and
+    /// footer, and joins it, whether the replay completed, was stopped or failed: every delivered
+    /// instant stays readable. [`McapLog::finish`] after this only hands back the writer.
     fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
-        self.write_pending()?;
-        self.writer.flush()?;
-        self.writer.finish()?;
-        Ok(())
+        Ok(self.join()?)
     }
 }
 

@@ -286,3 +286,325 @@ impl WindProfileMessage {
         }
     }
 }
+
+/// A JSON object written straight into a message buffer, byte for byte what
+/// [`crate::io::mcap_log::to_json`] gives for the same members (issue #16: building a
+/// `serde_json::Value` tree per message and stripping its nulls was a quarter of the replay's
+/// CPU): serde_json's number and string formatting, the members in the order they are written,
+/// and a member without a value (`None`, NaN, ±∞) left out. Inside arrays a NaN or ±∞ is `null`,
+/// as there. Member names are written unescaped: they are Rust field names.
+pub(crate) struct JsonObject<'a> {
+    out: &'a mut Vec<u8>,
+    first: bool,
+}
+
+/// A finite `value` as serde_json writes it, or `null`.
+fn json_number(out: &mut Vec<u8>, value: f64) {
+    use serde_json::ser::Formatter;
+    // A Vec takes every byte: these io::Results cannot be errors.
+    let _ = if value.is_finite() {
+        serde_json::ser::CompactFormatter.write_f64(out, value)
+    } else {
+        serde_json::ser::CompactFormatter.write_null(out)
+    };
+}
+
+impl<'a> JsonObject<'a> {
+    /// Opens an object at the end of `out`.
+    pub(crate) fn new(out: &'a mut Vec<u8>) -> Self {
+        out.push(b'{');
+        Self { out, first: true }
+    }
+
+    fn key(&mut self, name: &str) {
+        if !self.first {
+            self.out.push(b',');
+        }
+        self.first = false;
+        self.out.push(b'"');
+        self.out.extend_from_slice(name.as_bytes());
+        self.out.extend_from_slice(b"\":");
+    }
+
+    /// A number member, left out unless finite.
+    pub(crate) fn number(&mut self, name: &str, value: f64) {
+        if value.is_finite() {
+            self.key(name);
+            json_number(self.out, value);
+        }
+    }
+
+    /// A number member, left out if absent or not finite.
+    pub(crate) fn opt_number(&mut self, name: &str, value: Option<f64>) {
+        if let Some(value) = value {
+            self.number(name, value);
+        }
+    }
+
+    /// An integer member.
+    pub(crate) fn integer(&mut self, name: &str, value: u64) {
+        use serde_json::ser::Formatter;
+        self.key(name);
+        // A Vec takes every byte.
+        let _ = serde_json::ser::CompactFormatter.write_u64(self.out, value);
+    }
+
+    /// A boolean member.
+    pub(crate) fn boolean(&mut self, name: &str, value: bool) {
+        self.key(name);
+        self.out.extend_from_slice(if value { b"true" } else { b"false" });
+    }
+
+    /// A string member, escaped as serde_json escapes it.
+    pub(crate) fn string(&mut self, name: &str, value: &str) {
+        self.key(name);
+        // A Vec takes every byte, and a str always serialises.
+        let _ = serde_json::to_writer(&mut *self.out, value);
+    }
+
+    /// A string member, left out if absent.
+    pub(crate) fn opt_string(&mut self, name: &str, value: Option<&str>) {
+        if let Some(value) = value {
+            self.string(name, value);
+        }
+    }
+
+    /// An array-of-numbers member (NaN and ±∞ as `null` items).
+    pub(crate) fn numbers(&mut self, name: &str, values: &[f64]) {
+        self.key(name);
+        self.out.push(b'[');
+        for (k, &value) in values.iter().enumerate() {
+            if k > 0 {
+                self.out.push(b',');
+            }
+            json_number(self.out, value);
+        }
+        self.out.push(b']');
+    }
+
+    /// An object member; written until the returned object is [ended](Self::end).
+    pub(crate) fn object(&mut self, name: &str) -> JsonObject<'_> {
+        self.key(name);
+        JsonObject::new(self.out)
+    }
+
+    /// Closes the object.
+    pub(crate) fn end(self) {
+        self.out.push(b'}');
+    }
+}
+
+impl BalloonGasState {
+    fn write_members(&self, o: &mut JsonObject<'_>) {
+        o.string("gas", &self.gas);
+        o.opt_number("altitude_m", self.altitude_m);
+        o.number("helium_kg", self.helium_kg);
+        o.number("leaked_kg", self.leaked_kg);
+        o.number("vented_kg", self.vented_kg);
+        o.number("vented_now_kg", self.vented_now_kg);
+        o.opt_number("fill_fraction", self.fill_fraction);
+        o.opt_number("superpressure_pa", self.superpressure_pa);
+        o.opt_number("superpressure_margin_pa", self.superpressure_margin_pa);
+        o.boolean("over_rating", self.over_rating);
+        o.opt_number("gas_temperature_k", self.gas_temperature_k);
+        o.opt_number("air_temperature_k", self.air_temperature_k);
+    }
+}
+
+impl MissionState {
+    fn write_members(&self, o: &mut JsonObject<'_>) {
+        o.string("time", &self.time);
+        o.integer("index", self.index);
+        o.string("status", &self.status);
+        o.opt_string("failure_reason", self.failure_reason.as_deref());
+        o.opt_string("failure_message", self.failure_message.as_deref());
+        o.opt_number("failure_altitude_m", self.failure_altitude_m);
+        o.number("elapsed_days", self.elapsed_days);
+        o.opt_number("tether_length_m", self.tether_length_m);
+        o.opt_number("payout_m", self.payout_m);
+        o.opt_number("payout_rate_m_per_h", self.payout_rate_m_per_h);
+        o.opt_number("max_tension_n", self.max_tension_n);
+        o.opt_number("max_tension_kgf", self.max_tension_kgf);
+        o.opt_number("max_tension_altitude_m", self.max_tension_altitude_m);
+        o.opt_number("max_tension_arc_length_m", self.max_tension_arc_length_m);
+        o.opt_number("ksf", self.ksf);
+        o.opt_number("theta_ground_deg", self.theta_ground_deg);
+        o.opt_number("ground_tension_east_n", self.ground_tension_east_n);
+        o.opt_number("ground_tension_north_n", self.ground_tension_north_n);
+        o.opt_number("ground_tension_up_n", self.ground_tension_up_n);
+        o.opt_number("middle_altitude_m", self.middle_altitude_m);
+        o.opt_number("top_offset_east_m", self.top_offset_east_m);
+        o.opt_number("top_offset_north_m", self.top_offset_north_m);
+        o.opt_number("middle_offset_east_m", self.middle_offset_east_m);
+        o.opt_number("middle_offset_north_m", self.middle_offset_north_m);
+        o.number("top_helium_kg", self.top_helium_kg);
+        o.opt_number("middle_helium_kg", self.middle_helium_kg);
+        o.number("top_net_lift_n", self.top_net_lift_n);
+        o.opt_number("middle_net_lift_n", self.middle_net_lift_n);
+        o.opt_number("sun_elevation_deg", self.sun_elevation_deg);
+        let mut top = o.object("top_balloon");
+        self.top_balloon.write_members(&mut top);
+        top.end();
+        if let Some(middle) = &self.middle_balloon {
+            let mut m = o.object("middle_balloon");
+            middle.write_members(&mut m);
+            m.end();
+        }
+    }
+}
+
+impl MissionStateMessage {
+    /// Appends the message's JSON to `out`: the bytes of [`crate::io::mcap_log::to_json`] of
+    /// it, without the `serde_json::Value` in between (checked against it in the tests).
+    pub fn write_json(&self, out: &mut Vec<u8>) {
+        let mut o = JsonObject::new(out);
+        self.state.write_members(&mut o);
+        o.opt_number("winch_speed_m_per_h", self.winch_speed_m_per_h);
+        o.opt_number("ksf_design", self.ksf_design);
+        o.opt_number("ksf_warning", self.ksf_warning);
+        o.number("theta_warning_deg", self.theta_warning_deg);
+        o.opt_number("max_winch_rate_m_per_h", self.max_winch_rate_m_per_h);
+        o.end();
+    }
+}
+
+impl TetherProfileMessage {
+    /// Appends the message's JSON to `out`: the bytes of [`crate::io::mcap_log::to_json`] of it.
+    pub fn write_json(&self, out: &mut Vec<u8>) {
+        let mut o = JsonObject::new(out);
+        o.string("time", &self.time);
+        o.numbers("arc_length_m", &self.arc_length_m);
+        o.numbers("altitude_m", &self.altitude_m);
+        o.numbers("east_m", &self.east_m);
+        o.numbers("north_m", &self.north_m);
+        o.numbers("tension_n", &self.tension_n);
+        o.numbers("tension_kgf", &self.tension_kgf);
+        o.end();
+    }
+}
+
+impl WindProfileMessage {
+    /// Appends the message's JSON to `out`: the bytes of [`crate::io::mcap_log::to_json`] of it.
+    pub fn write_json(&self, out: &mut Vec<u8>) {
+        let mut o = JsonObject::new(out);
+        o.string("time", &self.time);
+        o.numbers("altitude_m", &self.altitude_m);
+        o.numbers("u_m_s", &self.u_m_s);
+        o.numbers("v_m_s", &self.v_m_s);
+        o.numbers("speed_m_s", &self.speed_m_s);
+        o.numbers("direction_deg", &self.direction_deg);
+        if let Some(t) = &self.temperature_k {
+            o.numbers("temperature_k", t);
+        }
+        if let Some(p) = &self.pressure_pa {
+            o.numbers("pressure_pa", p);
+        }
+        o.end();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::mcap_log::to_json;
+
+    fn written(write: impl Fn(&mut Vec<u8>)) -> String {
+        let mut out = b"prefix ".to_vec();
+        write(&mut out);
+        String::from_utf8(out).unwrap().strip_prefix("prefix ").unwrap().to_string()
+    }
+
+    fn gas(altitude_m: Option<f64>, superpressure_pa: Option<f64>) -> BalloonGasState {
+        BalloonGasState {
+            gas: "superpressure".into(),
+            altitude_m,
+            helium_kg: 123.456_789_012_345,
+            leaked_kg: 0.0,
+            vented_kg: 1e-300,
+            vented_now_kg: -0.0,
+            fill_fraction: Some(f64::NAN),
+            superpressure_pa,
+            superpressure_margin_pa: Some(f64::INFINITY),
+            over_rating: true,
+            gas_temperature_k: Some(216.65),
+            air_temperature_k: None,
+        }
+    }
+
+    #[test]
+    fn written_json_is_byte_for_byte_the_serde_path_with_nulls_left_out() {
+        let state = MissionState {
+            time: "2019-07-01T00:00:00Z".into(),
+            index: 18_446_744_073_709_551_615,
+            status: "failed".into(),
+            failure_reason: Some("tether_horizontal".into()),
+            failure_message: Some("a \"quoted\" \\ message\nwith θ, a tab\t and \u{1}".into()),
+            failure_altitude_m: Some(12_345.678_9),
+            elapsed_days: 1.0 / 3.0,
+            tether_length_m: None,
+            payout_m: Some(f64::NAN),
+            payout_rate_m_per_h: Some(-1.5e21),
+            max_tension_n: Some(1e-7),
+            max_tension_kgf: Some(f64::NEG_INFINITY),
+            max_tension_altitude_m: Some(0.1 + 0.2),
+            max_tension_arc_length_m: Some(3.0),
+            ksf: Some(2.999_999_999_999_999_6),
+            theta_ground_deg: Some(-0.0),
+            ground_tension_east_n: Some(f64::MAX),
+            ground_tension_north_n: Some(f64::MIN_POSITIVE),
+            ground_tension_up_n: Some(5e-324),
+            middle_altitude_m: None,
+            top_offset_east_m: Some(1e16),
+            top_offset_north_m: Some(123_456_789.0),
+            middle_offset_east_m: None,
+            middle_offset_north_m: None,
+            top_helium_kg: f64::NAN,
+            middle_helium_kg: Some(42.0),
+            top_net_lift_n: 9.806_65,
+            middle_net_lift_n: None,
+            sun_elevation_deg: Some(-12.5),
+            top_balloon: gas(Some(20_000.0), Some(250.0)),
+            middle_balloon: None,
+        };
+        let with_middle = MissionState { middle_balloon: Some(gas(None, None)), ..state.clone() };
+        for state in [state, with_middle] {
+            for (ksf_design, theta) in [(Some(3.1), 30.0), (None, f64::NAN)] {
+                let message = MissionStateMessage {
+                    state: state.clone(),
+                    winch_speed_m_per_h: Some(600.25),
+                    ksf_design,
+                    ksf_warning: None,
+                    theta_warning_deg: theta,
+                    max_winch_rate_m_per_h: Some(1e3),
+                };
+                let expected = String::from_utf8(to_json(&message).unwrap()).unwrap();
+                assert_eq!(written(|out| message.write_json(out)), expected);
+            }
+        }
+        let numbers = vec![0.0, -0.0, f64::NAN, 1.0 / 3.0, 1e300, f64::INFINITY, 2.5e-8];
+        let profile = TetherProfileMessage {
+            time: "t".into(),
+            arc_length_m: numbers.clone(),
+            altitude_m: vec![],
+            east_m: vec![1.0],
+            north_m: numbers.clone(),
+            tension_n: vec![f64::NAN],
+            tension_kgf: numbers.clone(),
+        };
+        assert_eq!(written(|out| profile.write_json(out)), String::from_utf8(to_json(&profile).unwrap()).unwrap());
+        let mut wind = WindProfileMessage {
+            time: "2019-07-01T06:00:00.5Z".into(),
+            altitude_m: numbers.clone(),
+            u_m_s: vec![],
+            v_m_s: vec![7.0],
+            speed_m_s: numbers.clone(),
+            direction_deg: vec![359.999_999_999_9],
+            temperature_k: None,
+            pressure_pa: None,
+        };
+        assert_eq!(written(|out| wind.write_json(out)), String::from_utf8(to_json(&wind).unwrap()).unwrap());
+        wind.temperature_k = Some(numbers.clone());
+        wind.pressure_pa = Some(vec![101_325.0]);
+        assert_eq!(written(|out| wind.write_json(out)), String::from_utf8(to_json(&wind).unwrap()).unwrap());
+    }
+}

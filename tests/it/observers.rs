@@ -4,9 +4,10 @@
 
 use crate::common::scenario;
 use chrono::{TimeDelta, TimeZone, Utc};
-use std::io::Cursor;
+use std::io::{Cursor, Seek, SeekFrom, Write};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::io::wind_csv::read_wind_csv_path;
@@ -18,6 +19,32 @@ fn first_day() -> WindSeries {
     )
     .unwrap();
     month.between(None, Some(Utc.with_ymd_and_hms(2019, 7, 1, 18, 0, 0).unwrap())).unwrap()
+}
+
+/// An in-memory file that the test reads while the MCAP log's writer thread owns a handle on it
+/// (the log's writer must be `Send + 'static`, so it cannot borrow the test's buffer).
+#[derive(Clone, Default)]
+struct SharedFile(Arc<Mutex<Cursor<Vec<u8>>>>);
+
+impl SharedFile {
+    fn bytes(&self) -> Vec<u8> {
+        self.0.lock().unwrap().get_ref().clone()
+    }
+}
+
+impl Write for SharedFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.0.lock().unwrap().write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Seek for SharedFile {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        self.0.lock().unwrap().seek(pos)
+    }
 }
 
 /// Writes down every hook call; fails on the record `fail_at` if set.
@@ -104,21 +131,22 @@ fn sinks_complete_their_files_in_the_finish_hook() {
         design_safety_factor: Some(3.1),
         events: stratotether::mission::events::EventThresholds::default(),
     };
-    let mut mcap_bytes = Vec::new();
+    let mcap_file = SharedFile::default();
     let mut csv_bytes = Vec::new();
     let written;
     {
-        let mut log = McapLog::new(Cursor::new(&mut mcap_bytes), info).unwrap();
+        let mut log = McapLog::new(mcap_file.clone(), info).unwrap();
         let mut csv = ReplayCsv::new(&mut csv_bytes);
         let series = first_day();
         let settings = ReplaySettings::default();
         replay(&mission, &series, &settings, &mut [&mut log, &mut csv], &AtomicBool::new(false)).unwrap();
         // Neither is closed here, nor even dropped (a drop would finish or flush them too): the
-        // bytes read below are the ones the finish hooks wrote.
+        // bytes read below are the ones the finish hooks wrote (the MCAP's writer thread joined).
         written = log.messages();
         std::mem::forget(log);
         std::mem::forget(csv);
     }
+    let mcap_bytes = mcap_file.bytes();
     let summary = mcap::Summary::read(&mcap_bytes).unwrap().expect("a summary section");
     let stats = summary.stats.expect("statistics");
     assert_eq!(stats.message_count, written, "the summary counts every message written");
