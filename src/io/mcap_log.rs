@@ -180,16 +180,28 @@ pub fn to_json(value: &impl Serialize) -> Result<Vec<u8>, McapLogError> {
     serde_json::to_vec(&value).map_err(encode)
 }
 
-/// The bytes `write` appends to an empty buffer (a JSON message of [`super::mission_state`]).
-fn json_of(write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
-    let mut out = Vec::with_capacity(1024);
+/// The bytes `write` appends to a buffer of `capacity` (a JSON message of
+/// [`super::mission_state`]; a good guess spares the copies of a growing buffer).
+fn json_of(capacity: usize, write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    let mut out = Vec::with_capacity(capacity);
     write(&mut out);
     out
 }
 
+/// Bytes a JSON array of `n` numbers takes, as a buffer's first guess: most of ours print 17 or
+/// 18 characters and a comma.
+fn json_numbers_capacity(n: usize) -> usize {
+    20 * n
+}
+
 /// Encodes a Foxglove message as protobuf.
 pub fn encode(message: &impl Encode) -> Result<Vec<u8>, McapLogError> {
-    let mut buffer = Vec::with_capacity(message.encoded_len().unwrap_or(0));
+    encode_into(Vec::new(), message)
+}
+
+/// Encodes a Foxglove message as protobuf into `buffer` (given a capacity by its caller: asking
+/// the message its length would walk it twice).
+fn encode_into(mut buffer: Vec<u8>, message: &impl Encode) -> Result<Vec<u8>, McapLogError> {
     message.encode(&mut buffer).map_err(|e| McapLogError::Encode(e.to_string()))?;
     Ok(buffer)
 }
@@ -572,13 +584,15 @@ impl InstantEncoder {
         let sequence = Some(record.index as u32);
         let mut out: Encoded = Vec::with_capacity(6);
         let state = MissionStateMessage::new(record, info.design_safety_factor, &info.events);
-        out.push((channels.state, sequence, json_of(|o| state.write_json(o))));
+        out.push((channels.state, sequence, json_of(2048, |o| state.write_json(o))));
         let with_profile = record.index % self.profile_every == 0 || record.failure().is_some();
         if with_profile {
             let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
             let (system, ground, ksf) = (&info.system, info.ground_altitude_m, info.design_safety_factor);
             let scene = tether_scene(record.solution(), system, ground, ksf, ns, &text);
-            out.push((channels.scene, sequence, encode(&scene)?));
+            // About 80 bytes a tether node (a point and a colour of doubles) and 1 kB besides.
+            let nodes = record.solution().map_or(0, |s| s.nodes.len());
+            out.push((channels.scene, sequence, encode_into(Vec::with_capacity(1024 + 80 * nodes), &scene)?));
         }
         let tf = FrameTransforms {
             transforms: vec![frame(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, info.ground_altitude_m], ns)],
@@ -586,9 +600,11 @@ impl InstantEncoder {
         out.push((channels.tf, sequence, encode(&tf)?));
         if with_profile {
             let profile = TetherProfileMessage::new(record);
-            out.push((channels.profile, sequence, json_of(|o| profile.write_json(o))));
+            let capacity = 256 + 6 * json_numbers_capacity(profile.arc_length_m.len());
+            out.push((channels.profile, sequence, json_of(capacity, |o| profile.write_json(o))));
             let wind = WindProfileMessage::new(record, wind);
-            out.push((channels.wind, sequence, json_of(|o| wind.write_json(o))));
+            let capacity = 256 + 7 * json_numbers_capacity(wind.altitude_m.len());
+            out.push((channels.wind, sequence, json_of(capacity, |o| wind.write_json(o))));
         }
         for (level, message) in self.events(record) {
             out.push((channels.events, None, encode(&event_log(level, message, ns))?));
