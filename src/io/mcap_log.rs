@@ -13,7 +13,11 @@
 //! `parseJsonSchema`): every property has one `type` (no unions, no `null`, no `$ref`), and a
 //! value that does not exist is left out of the message instead of being written as `null`.
 //! Chunks are zstd-compressed and the summary and indexes are written, so Foxglove seeks at once.
-//! The writer must be finished ([`McapLog::finish`]) to be readable: the CLI does so on Ctrl-C.
+//! The replay log writes and compresses on a thread of its own while the replay solves on (issue
+//! #16); the file is readable once that thread has been joined — by the replay's finish hook, by
+//! [`McapLog::finish`] or by a drop —, which the CLI also does on Ctrl-C. The JSON messages are
+//! written straight into their buffers ([`MissionStateMessage::write_json`] and its siblings),
+//! byte for byte what [`to_json`] gives.
 
 use super::mission_state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
 use crate::mission::events::EventThresholds;

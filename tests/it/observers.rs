@@ -11,6 +11,7 @@ use std::sync::{Arc, Mutex};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::mission::replay::ReplayError;
 use stratotether::prelude::*;
 
 fn first_day() -> WindSeries {
@@ -44,6 +45,31 @@ impl Write for SharedFile {
 impl Seek for SharedFile {
     fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
         self.0.lock().unwrap().seek(pos)
+    }
+}
+
+/// A file that takes `room` bytes and then fails every write as a full disk would.
+struct FullAfter {
+    file: SharedFile,
+    room: usize,
+}
+
+impl Write for FullAfter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.room < buf.len() {
+            return Err(std::io::Error::new(std::io::ErrorKind::StorageFull, "the disk is full"));
+        }
+        self.room -= buf.len();
+        self.file.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Seek for FullAfter {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        self.file.seek(pos)
     }
 }
 
@@ -114,10 +140,8 @@ fn when_one_observer_fails_every_observer_is_finished_and_the_error_names_the_de
     assert_eq!(failing.calls, ["start 4", "record 0", "record 1", "finish failed"]);
 }
 
-#[test]
-fn sinks_complete_their_files_in_the_finish_hook() {
-    let mission = mission();
-    let info = McapInfo {
+fn mcap_info(mission: &Mission) -> McapInfo {
+    McapInfo {
         provenance: stratotether::io::mcap_log::Provenance {
             scenario_name: "T1".into(),
             scenario_path: "scenarios/t1.toml".into(),
@@ -130,7 +154,13 @@ fn sinks_complete_their_files_in_the_finish_hook() {
         ground_altitude_m: mission.ground_altitude_m,
         design_safety_factor: Some(3.1),
         events: stratotether::mission::events::EventThresholds::default(),
-    };
+    }
+}
+
+#[test]
+fn sinks_complete_their_files_in_the_finish_hook() {
+    let mission = mission();
+    let info = mcap_info(&mission);
     let mcap_file = SharedFile::default();
     let mut csv_bytes = Vec::new();
     let written;
@@ -237,4 +267,34 @@ fn launch_screen_hooks_run_in_time_order_and_finish_after_a_failure() {
     assert_eq!(error.to_string(), "disk full");
     assert_eq!(failing.calls, ["start 4", "record 01T00 without", "record 01T06 without", "finish failed"]);
     assert_eq!(other.calls.last().unwrap(), "finish failed");
+}
+
+#[test]
+fn a_full_disk_under_the_mcap_writer_thread_ends_the_replay_with_its_error() {
+    // The month's MCAP is about 1.1 MB in two chunks; 200 kB hold the header and the schemas,
+    // not the first chunk, which is written (on the writer thread) some 70 instants in.
+    let mission = mission();
+    let (month, _) = read_wind_csv_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"),
+    )
+    .unwrap();
+    let file = SharedFile::default();
+    let mut log = McapLog::new(FullAfter { file: file.clone(), room: 200_000 }, mcap_info(&mission)).unwrap();
+    let mut journal = Journal::default();
+    let settings = ReplaySettings { batch_size: 16, ..ReplaySettings::default() };
+    let result = replay(&mission, &month, &settings, &mut [&mut log, &mut journal], &AtomicBool::new(false));
+    let Err(ReplayError::Observer { delivered, error }) = result else { panic!("{result:?}") };
+    let mut chain = error.to_string();
+    let mut source = error.source();
+    while let Some(cause) = source {
+        chain += &format!(": {cause}");
+        source = cause.source();
+    }
+    assert!(chain.contains("the disk is full"), "{chain}");
+    // The error came back from the writer thread while the replay went on (the next hand-over
+    // found it gone), not only at the end, and every observer was still finished.
+    assert!((48..124).contains(&delivered), "stopped after {delivered} instants");
+    assert_eq!(journal.calls.last().map(String::as_str), Some("finish failed"), "{:?}", journal.calls);
+    assert!(log.finish().is_err(), "a failed log has no file to hand back");
+    assert!(file.bytes().len() <= 200_000);
 }
