@@ -457,7 +457,7 @@ enum Sink<W: Write + Seek> {
     /// On its thread, taking batches of messages in order.
     Running { batches: SyncSender<Vec<Outgoing>>, thread: JoinHandle<Result<Writer<W>, McapLogError>> },
     /// Back from its thread with the file complete.
-    Finished(Writer<W>),
+    Finished(Box<Writer<W>>),
     /// Its thread failed (the error was reported once), or the writer was handed back.
     Gone,
 }
@@ -559,7 +559,7 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
         };
         drop(batches);
         let writer = thread.join().map_err(|_| McapLogError::WriterThread("it panicked".into()))??;
-        self.sink = Sink::Finished(writer);
+        self.sink = Sink::Finished(Box::new(writer));
         Ok(())
     }
 }
@@ -682,7 +682,7 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
     pub fn finish(mut self) -> Result<W, McapLogError> {
         self.join()?;
         match std::mem::replace(&mut self.sink, Sink::Gone) {
-            Sink::Finished(writer) => Ok(writer.into_inner()),
+            Sink::Finished(writer) => Ok((*writer).into_inner()),
             _ => Err(McapLogError::WriterThread("it failed before (the error was reported then)".into())),
         }
     }
