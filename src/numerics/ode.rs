@@ -1,11 +1,15 @@
-//! Adaptive Dormand–Prince 5(4) steps with dense output, for event location.
+//! Adaptive Dormand–Prince 8(5,3) steps with a seventh-order dense output, for event location.
 //!
-//! The classic embedded pair of Dormand & Prince (1980) with Hairer's fourth-order continuous
-//! extension (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.6). The caller drives the
-//! integration one accepted step at a time, so that it can look for events inside each step on
-//! the dense output and then land exactly on them with [`Dopri5::exact_step`]. The first-same-as-
-//! last property is kept by passing the derivative at the step's end back in. The stepper knows
-//! nothing of tethers.
+//! DOP853 of Hairer, Nørsett & Wanner (*Solving ODEs I*, 2nd ed., §II.10): twelve stages per
+//! step (the derivative at the end is the next step's first stage), an eighth-order solution, an
+//! error estimate that blends a fifth- and a third-order embedded pair, and a continuous
+//! extension of order seven that costs three more stages. Those three are computed only when
+//! the caller asks for the dense output of a step ([`Dop853::dense`]), i.e. on the steps where
+//! it looks for an event. The caller drives the integration one accepted step at a time, so
+//! that it can locate events inside each step on the dense output and end the step there. The
+//! stepper keeps its stages in place (no copy of a step per attempt, no allocation) and knows
+//! nothing of tethers. The coefficients are the published ones; the unit tests check them
+//! against the order conditions and measure the orders of the solution and the dense output.
 
 use thiserror::Error;
 
@@ -37,7 +41,13 @@ pub enum OdeError {
     },
 }
 
-/// One accepted step with its continuous extension.
+/// Stages of one step: 0–11 of the method, 12 the derivative at the end, 13–15 the dense
+/// output's (computed on demand).
+const STAGES: usize = 16;
+/// The stage holding the derivative at the end of the step.
+const END: usize = 12;
+
+/// One accepted step, with the stages its dense output is built from.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<const N: usize> {
     /// Start of the step.
@@ -48,82 +58,100 @@ pub struct Step<const N: usize> {
     pub y0: [f64; N],
     /// State at the end.
     pub y1: [f64; N],
-    /// Derivative at the end (the next step's first stage).
-    pub dy1: [f64; N],
-    dense: [[f64; N]; 4],
+    k: [[f64; N]; STAGES],
 }
 
 impl<const N: usize> Step<N> {
+    /// Derivative at the end (the next step's first stage).
+    pub fn dy1(&self) -> &[f64; N] {
+        &self.k[END]
+    }
+}
+
+/// The continuous extension of one step: a polynomial of degree 7 in the fraction of the step.
+#[derive(Debug, Clone, Copy)]
+pub struct Dense<const N: usize> {
+    /// Start of the step.
+    pub s0: f64,
+    /// Length of the step.
+    pub h: f64,
+    y0: [f64; N],
+    r: [[f64; N]; 7],
+}
+
+impl<const N: usize> Dense<N> {
     /// Component `i` of the dense output at fraction `theta` ∈ [0, 1] of the step.
     #[inline]
-    pub fn dense_component(&self, i: usize, theta: f64) -> f64 {
-        let [r2, r3, r4, r5] = &self.dense;
+    pub fn component(&self, i: usize, theta: f64) -> f64 {
+        let r = &self.r;
         let t1 = 1.0 - theta;
-        self.y0[i] + theta * (r2[i] + t1 * (r3[i] + theta * (r4[i] + t1 * r5[i])))
+        let inner = r[4][i] + t1 * (r[5][i] + theta * r[6][i]);
+        self.y0[i] + theta * (r[0][i] + t1 * (r[1][i] + theta * (r[2][i] + t1 * (r[3][i] + theta * inner))))
     }
 
     /// The dense-output state at fraction `theta` ∈ [0, 1] of the step.
-    pub fn dense(&self, theta: f64) -> [f64; N] {
-        std::array::from_fn(|i| self.dense_component(i, theta))
+    pub fn state(&self, theta: f64) -> [f64; N] {
+        std::array::from_fn(|i| self.component(i, theta))
     }
 }
 
-// Butcher tableau of DOPRI5.
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
+/// y + h·Σ a_j·k_j over the sparse `row`.
+#[inline(always)]
+fn combine<const N: usize, const K: usize>(y: &[f64; N], h: f64, k: &[[f64; N]; K], row: &[(usize, f64)]) -> [f64; N] {
+    let mut sum = [0.0; N];
+    for &(j, a) in row {
+        for i in 0..N {
+            sum[i] += a * k[j][i];
+        }
+    }
+    std::array::from_fn(|i| y[i] + h * sum[i])
+}
+
+/// Σ a_j·k_j over the sparse `row`.
+#[inline(always)]
+fn weighted<const N: usize, const K: usize>(k: &[[f64; N]; K], row: &[(usize, f64)]) -> [f64; N] {
+    let mut sum = [0.0; N];
+    for &(j, a) in row {
+        for i in 0..N {
+            sum[i] += a * k[j][i];
+        }
+    }
+    sum
+}
 
 /// Safety factor of the step-size controller.
 const SAFETY: f64 = 0.9;
-/// Largest growth of the step in one go.
-const MAX_GROWTH: f64 = 10.0;
-/// Largest shrink of the step in one go.
-const MAX_SHRINK: f64 = 0.2;
+/// Largest growth of the step in one go (Hairer's default for DOP853).
+const MAX_GROWTH: f64 = 6.0;
+/// Largest shrink of the step in one go (Hairer's default for DOP853).
+const MAX_SHRINK: f64 = 1.0 / 3.0;
+/// Largest shrink after a rejected attempt: the eighth-order estimate is trusted further down
+/// than Hairer's 1/3, so that a step far too long (entering a rough piece) is not retried
+/// several times.
+const MAX_SHRINK_REJECTED: f64 = 0.1;
 
-/// The adaptive Dormand–Prince stepper: tolerances and the step size to try next.
-#[derive(Debug, Clone, Copy)]
-pub struct Dopri5 {
-    tolerances: Tolerances,
-    next_step: f64,
+/// err^(−1/8), the controller's factor for an eighth-order error: three square roots instead of
+/// a `powf`.
+#[inline]
+fn inverse_eighth_root(err: f64) -> f64 {
+    1.0 / err.sqrt().sqrt().sqrt()
 }
 
-impl Dopri5 {
+/// The adaptive DOP853 stepper: tolerances, the step size to try next and the last accepted
+/// step (kept in place for its dense output).
+#[derive(Debug, Clone)]
+pub struct Dop853<const N: usize> {
+    tolerances: Tolerances,
+    next_step: f64,
+    step: Step<N>,
+    evaluations: usize,
+}
+
+impl<const N: usize> Dop853<N> {
     /// A stepper with `tolerances`, trying `initial_step` first.
     pub fn new(tolerances: Tolerances, initial_step: f64) -> Self {
-        Self { tolerances, next_step: initial_step }
+        let step = Step { s0: 0.0, h: 0.0, y0: [0.0; N], y1: [0.0; N], k: [[0.0; N]; STAGES] };
+        Self { tolerances, next_step: initial_step, step, evaluations: 0 }
     }
 
     /// The step size the controller will try next.
@@ -131,27 +159,26 @@ impl Dopri5 {
         self.next_step
     }
 
-    /// One step of exactly `h` from (s, y) with derivative `dy`, without error control: used to
-    /// land on an event located inside an accepted (hence accurate) longer step.
-    pub fn exact_step<S: OdeSystem<N>, const N: usize>(
-        system: &S,
-        s: f64,
-        y: &[f64; N],
-        dy: &[f64; N],
-        h: f64,
-    ) -> Step<N> {
-        Self::attempt(system, s, y, dy, h).0
+    /// Derivative evaluations made so far (all attempts and dense outputs).
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
     }
 
-    /// Takes one accepted step from (s, y), where `dy` = f(s, y), of at most `max_step`.
-    pub fn advance<S: OdeSystem<N>, const N: usize>(
+    /// The last accepted step.
+    pub fn step(&self) -> &Step<N> {
+        &self.step
+    }
+
+    /// Takes one accepted step from (s, y), where `dy` = f(s, y), of at most `max_step`; it is
+    /// then [`step`](Self::step).
+    pub fn advance<S: OdeSystem<N>>(
         &mut self,
         system: &S,
         s: f64,
         y: &[f64; N],
         dy: &[f64; N],
         max_step: f64,
-    ) -> Result<Step<N>, OdeError> {
+    ) -> Result<&Step<N>, OdeError> {
         let mut h = self.next_step.min(max_step);
         let mut rejected = false;
         loop {
@@ -159,72 +186,322 @@ impl Dopri5 {
             if h.is_nan() || h <= min_step {
                 return Err(OdeError::StepUnderflow { s, step: h });
             }
-            let (step, error) = Self::attempt(system, s, y, dy, h);
-            let err = self.error_norm(&step, &error);
-            let finite = err.is_finite() && step.y1.iter().all(|v| v.is_finite());
+            let err = self.attempt(system, s, y, dy, h);
+            let finite = err.is_finite() && self.step.y1.iter().all(|v| v.is_finite());
             if finite && err <= 1.0 {
-                let growth =
-                    if err == 0.0 { MAX_GROWTH } else { (SAFETY * err.powf(-0.2)).clamp(MAX_SHRINK, MAX_GROWTH) };
+                let growth = if err == 0.0 {
+                    MAX_GROWTH
+                } else {
+                    (SAFETY * inverse_eighth_root(err)).clamp(MAX_SHRINK, MAX_GROWTH)
+                };
                 let growth = if rejected { growth.min(1.0) } else { growth };
                 // A step cut short by `max_step` says nothing about the step the controller wants.
                 self.next_step = if h < self.next_step { self.next_step.max(h * growth) } else { h * growth };
-                return Ok(step);
+                return Ok(&self.step);
             }
             rejected = true;
-            let shrink = if finite { (SAFETY * err.powf(-0.2)).clamp(MAX_SHRINK, 1.0) } else { MAX_SHRINK };
+            let shrink =
+                if finite { (SAFETY * inverse_eighth_root(err)).clamp(MAX_SHRINK_REJECTED, 1.0) } else { MAX_SHRINK };
             h *= shrink;
             self.next_step = h;
         }
     }
 
-    /// One Runge–Kutta step of `h`; returns the step and its local error estimate per component.
-    fn attempt<S: OdeSystem<N>, const N: usize>(
-        system: &S,
-        s: f64,
-        y: &[f64; N],
-        k1: &[f64; N],
-        h: f64,
-    ) -> (Step<N>, [f64; N]) {
-        let stage = |coeffs: &[(f64, &[f64; N])]| -> [f64; N] {
-            std::array::from_fn(|i| y[i] + h * coeffs.iter().map(|(a, k)| a * k[i]).sum::<f64>())
-        };
-        let k2 = system.derivative(s + C2 * h, &stage(&[(A21, k1)]));
-        let k3 = system.derivative(s + C3 * h, &stage(&[(A31, k1), (A32, &k2)]));
-        let k4 = system.derivative(s + C4 * h, &stage(&[(A41, k1), (A42, &k2), (A43, &k3)]));
-        let k5 = system.derivative(s + C5 * h, &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-        let k6 = system.derivative(s + h, &stage(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
-        let y1 = stage(&[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
-        let k7 = system.derivative(s + h, &y1);
+    /// One step of exactly `h` from (s, y) with derivative `dy`, without error control (for tests
+    /// of the method's order).
+    pub fn exact_step<S: OdeSystem<N>>(&mut self, system: &S, s: f64, y: &[f64; N], dy: &[f64; N], h: f64) -> &Step<N> {
+        self.attempt(system, s, y, dy, h);
+        &self.step
+    }
 
-        let mut error = [0.0; N];
-        let mut dense = [[0.0; N]; 4];
-        for i in 0..N {
-            error[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let r2 = y1[i] - y[i];
-            let r3 = h * k1[i] - r2;
-            dense[0][i] = r2;
-            dense[1][i] = r3;
-            dense[2][i] = r2 - h * k7[i] - r3;
-            dense[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+    /// One Runge–Kutta step of `h` into [`Self::step`]; returns its error norm (≤ 1: accepted).
+    fn attempt<S: OdeSystem<N>>(&mut self, system: &S, s: f64, y: &[f64; N], dy: &[f64; N], h: f64) -> f64 {
+        use tableau::{A, B3, C, E5};
+        let step = &mut self.step;
+        step.k[0] = *dy;
+        // Written out stage by stage so that every sparse row is a constant the compiler unrolls.
+        macro_rules! stages {
+            ($($i:literal)*) => {$(
+                let state = combine(y, h, &step.k, A[$i]);
+                step.k[$i] = system.derivative(s + C[$i] * h, &state);
+            )*};
         }
-        (Step { s0: s, h, y0: *y, y1, dy1: k7, dense }, error)
+        stages!(1 2 3 4 5 6 7 8 9 10 11);
+        let increment = weighted(&step.k, A[12]);
+        step.y1 = std::array::from_fn(|i| y[i] + h * increment[i]);
+        step.k[END] = system.derivative(s + h, &step.y1);
+        step.s0 = s;
+        step.h = h;
+        step.y0 = *y;
+        self.evaluations += 12;
+
+        // Hairer's estimate: the fifth-order difference, scaled down where the third-order one
+        // says the fifth overestimates (err₅²/√(err₅² + 0.01·err₃²)).
+        let fifth = weighted(&step.k, &E5);
+        let third = weighted(&step.k, &B3);
+        let (mut sum5, mut sum3) = (0.0, 0.0);
+        for i in 0..N {
+            let scale = self.tolerances.absolute + self.tolerances.relative * y[i].abs().max(step.y1[i].abs());
+            sum5 += (fifth[i] / scale).powi(2);
+            sum3 += ((increment[i] - third[i]) / scale).powi(2);
+        }
+        let denominator = sum5 + 0.01 * sum3;
+        let denominator = if denominator > 0.0 { denominator } else { 1.0 };
+        h.abs() * sum5 / (N as f64 * denominator).sqrt()
     }
 
-    /// RMS of the error relative to atol + rtol·max(|y0|, |y1|).
-    fn error_norm<const N: usize>(&self, step: &Step<N>, error: &[f64; N]) -> f64 {
-        let sum: f64 = (0..N)
-            .map(|i| {
-                let scale =
-                    self.tolerances.absolute + self.tolerances.relative * step.y0[i].abs().max(step.y1[i].abs());
-                (error[i] / scale).powi(2)
-            })
-            .sum();
-        (sum / N as f64).sqrt()
+    /// The dense output of the last accepted step (three more derivative evaluations).
+    pub fn dense<S: OdeSystem<N>>(&mut self, system: &S) -> Dense<N> {
+        use tableau::{A, C, D};
+        let step = &mut self.step;
+        let (s, h, y0) = (step.s0, step.h, step.y0);
+        macro_rules! stages {
+            ($($i:literal)*) => {$(
+                let state = combine(&y0, h, &step.k, A[$i]);
+                step.k[$i] = system.derivative(s + C[$i] * h, &state);
+            )*};
+        }
+        stages!(13 14 15);
+        self.evaluations += 3;
+        let (k, y1) = (&step.k, &step.y1);
+        let mut r = [[0.0; N]; 7];
+        for i in 0..N {
+            let difference = y1[i] - y0[i];
+            let start = h * k[0][i] - difference;
+            r[0][i] = difference;
+            r[1][i] = start;
+            r[2][i] = difference - h * k[END][i] - start;
+        }
+        macro_rules! rows {
+            ($($i:literal)*) => {$(
+                let sum = weighted(k, D[$i]);
+                r[3 + $i] = std::array::from_fn(|i| h * sum[i]);
+            )*};
+        }
+        rows!(0 1 2 3);
+        Dense { s0: s, h, y0, r }
     }
+}
+
+/// The DOP853 tableau (Hairer, Nørsett & Wanner; the constants of their `dop853` code), digit for
+/// digit as published. Stages are numbered from 0: stage 12 is f at the step's end, stages
+/// 13–15 serve the dense output only.
+#[allow(clippy::excessive_precision)]
+mod tableau {
+    /// Nodes c of the sixteen stages.
+    pub const C: [f64; 16] = [
+        0.0,
+        0.526001519587677318785587544488e-01,
+        0.789002279381515978178381316732e-01,
+        0.118350341907227396726757197510,
+        0.281649658092772603273242802490,
+        0.333333333333333333333333333333,
+        0.25,
+        0.307692307692307692307692307692,
+        0.651282051282051282051282051282,
+        0.6,
+        0.857142857142857142857142857142,
+        1.0,
+        1.0,
+        0.1,
+        0.2,
+        0.777777777777777777777777777778,
+    ];
+
+    /// Row i of the stage matrix: the (j, a_ij) with a_ij ≠ 0. Row 12 holds the weights b of the
+    /// eighth-order solution (its stage is f at the end of the step).
+    pub const A: [&[(usize, f64)]; 16] = [
+        &[],
+        &[(0, 5.26001519587677318785587544488e-2)],
+        &[(0, 1.97250569845378994544595329183e-2), (1, 5.91751709536136983633785987549e-2)],
+        &[(0, 2.95875854768068491816892993775e-2), (2, 8.87627564304205475450678981324e-2)],
+        &[
+            (0, 2.41365134159266685502369798665e-1),
+            (2, -8.84549479328286085344864962717e-1),
+            (3, 9.24834003261792003115737966543e-1),
+        ],
+        &[
+            (0, 3.7037037037037037037037037037e-2),
+            (3, 1.70828608729473871279604482173e-1),
+            (4, 1.25467687566822425016691814123e-1),
+        ],
+        &[
+            (0, 3.7109375e-2),
+            (3, 1.70252211019544039314978060272e-1),
+            (4, 6.02165389804559606850219397283e-2),
+            (5, -1.7578125e-2),
+        ],
+        &[
+            (0, 3.70920001185047927108779319836e-2),
+            (3, 1.70383925712239993810214054705e-1),
+            (4, 1.07262030446373284651809199168e-1),
+            (5, -1.53194377486244017527936158236e-2),
+            (6, 8.27378916381402288758473766002e-3),
+        ],
+        &[
+            (0, 6.24110958716075717114429577812e-1),
+            (3, -3.36089262944694129406857109825),
+            (4, -8.68219346841726006818189891453e-1),
+            (5, 2.75920996994467083049415600797e1),
+            (6, 2.01540675504778934086186788979e1),
+            (7, -4.34898841810699588477366255144e1),
+        ],
+        &[
+            (0, 4.77662536438264365890433908527e-1),
+            (3, -2.48811461997166764192642586468),
+            (4, -5.90290826836842996371446475743e-1),
+            (5, 2.12300514481811942347288949897e1),
+            (6, 1.52792336328824235832596922938e1),
+            (7, -3.32882109689848629194453265587e1),
+            (8, -2.03312017085086261358222928593e-2),
+        ],
+        &[
+            (0, -9.3714243008598732571704021658e-1),
+            (3, 5.18637242884406370830023853209),
+            (4, 1.09143734899672957818500254654),
+            (5, -8.14978701074692612513997267357),
+            (6, -1.85200656599969598641566180701e1),
+            (7, 2.27394870993505042818970056734e1),
+            (8, 2.49360555267965238987089396762),
+            (9, -3.0467644718982195003823669022),
+        ],
+        &[
+            (0, 2.27331014751653820792359768449),
+            (3, -1.05344954667372501984066689879e1),
+            (4, -2.00087205822486249909675718444),
+            (5, -1.79589318631187989172765950534e1),
+            (6, 2.79488845294199600508499808837e1),
+            (7, -2.85899827713502369474065508674),
+            (8, -8.87285693353062954433549289258),
+            (9, 1.23605671757943030647266201528e1),
+            (10, 6.43392746015763530355970484046e-1),
+        ],
+        &[
+            (0, 5.42937341165687622380535766363e-2),
+            (5, 4.45031289275240888144113950566),
+            (6, 1.89151789931450038304281599044),
+            (7, -5.8012039600105847814672114227),
+            (8, 3.1116436695781989440891606237e-1),
+            (9, -1.52160949662516078556178806805e-1),
+            (10, 2.01365400804030348374776537501e-1),
+            (11, 4.47106157277725905176885569043e-2),
+        ],
+        &[
+            (0, 5.61675022830479523392909219681e-2),
+            (6, 2.53500210216624811088794765333e-1),
+            (7, -2.46239037470802489917441475441e-1),
+            (8, -1.24191423263816360469010140626e-1),
+            (9, 1.5329179827876569731206322685e-1),
+            (10, 8.20105229563468988491666602057e-3),
+            (11, 7.56789766054569976138603589584e-3),
+            (12, -8.298e-3),
+        ],
+        &[
+            (0, 3.18346481635021405060768473261e-2),
+            (5, 2.83009096723667755288322961402e-2),
+            (6, 5.35419883074385676223797384372e-2),
+            (7, -5.49237485713909884646569340306e-2),
+            (10, -1.08347328697249322858509316994e-4),
+            (11, 3.82571090835658412954920192323e-4),
+            (12, -3.40465008687404560802977114492e-4),
+            (13, 1.41312443674632500278074618366e-1),
+        ],
+        &[
+            (0, -4.28896301583791923408573538692e-1),
+            (5, -4.69762141536116384314449447206),
+            (6, 7.68342119606259904184240953878),
+            (7, 4.06898981839711007970213554331),
+            (8, 3.56727187455281109270669543021e-1),
+            (12, -1.39902416515901462129418009734e-3),
+            (13, 2.9475147891527723389556272149),
+            (14, -9.15095847217987001081870187138),
+        ],
+    ];
+
+    /// Weights of the difference between the eighth- and the fifth-order solution.
+    pub const E5: [(usize, f64); 8] = [
+        (0, 0.1312004499419488073250102996e-1),
+        (5, -0.1225156446376204440720569753e1),
+        (6, -0.4957589496572501915214079952),
+        (7, 0.1664377182454986536961530415e1),
+        (8, -0.3503288487499736816886487290),
+        (9, 0.3341791187130174790297318841),
+        (10, 0.8192320648511571246570742613e-1),
+        (11, -0.2235530786388629525884427845e-1),
+    ];
+
+    /// Weights of the third-order solution (its difference to the eighth-order one is the second
+    /// error estimate).
+    pub const B3: [(usize, f64); 3] = [
+        (0, 0.244094488188976377952755905512),
+        (8, 0.733846688281611857341361741547),
+        (11, 0.220588235294117647058823529412e-1),
+    ];
+
+    /// The four highest coefficient rows of the dense output, over stages 0–15.
+    pub const D: [&[(usize, f64)]; 4] = [
+        &[
+            (0, -0.84289382761090128651353491142e1),
+            (5, 0.56671495351937776962531783590),
+            (6, -0.30689499459498916912797304727e1),
+            (7, 0.23846676565120698287728149680e1),
+            (8, 0.21170345824450282767155149946e1),
+            (9, -0.87139158377797299206789907490),
+            (10, 0.22404374302607882758541771650e1),
+            (11, 0.63157877876946881815570249290),
+            (12, -0.88990336451333310820698117400e-1),
+            (13, 0.18148505520854727256656404962e2),
+            (14, -0.91946323924783554000451984436e1),
+            (15, -0.44360363875948939664310572000e1),
+        ],
+        &[
+            (0, 0.10427508642579134603413151009e2),
+            (5, 0.24228349177525818288430175319e3),
+            (6, 0.16520045171727028198505394887e3),
+            (7, -0.37454675472269020279518312152e3),
+            (8, -0.22113666853125306036270938578e2),
+            (9, 0.77334326684722638389603898808e1),
+            (10, -0.30674084731089398182061213626e2),
+            (11, -0.93321305264302278729567221706e1),
+            (12, 0.15697238121770843886131091075e2),
+            (13, -0.31139403219565177677282850411e2),
+            (14, -0.93529243588444783865713862664e1),
+            (15, 0.35816841486394083752465898540e2),
+        ],
+        &[
+            (0, 0.19985053242002433820987653617e2),
+            (5, -0.38703730874935176555105901742e3),
+            (6, -0.18917813819516756882830838328e3),
+            (7, 0.52780815920542364900561016686e3),
+            (8, -0.11573902539959630126141871134e2),
+            (9, 0.68812326946963000169666922661e1),
+            (10, -0.10006050966910838403183860980e1),
+            (11, 0.77771377980534432092869265740),
+            (12, -0.27782057523535084065932004339e1),
+            (13, -0.60196695231264120758267380846e2),
+            (14, 0.84320405506677161018159903784e2),
+            (15, 0.11992291136182789328035130030e2),
+        ],
+        &[
+            (0, -0.25693933462703749003312586129e2),
+            (5, -0.15418974869023643374053993627e3),
+            (6, -0.23152937917604549567536039109e3),
+            (7, 0.35763911791061412378285349910e3),
+            (8, 0.93405324183624310003907691704e2),
+            (9, -0.37458323136451633156875139351e2),
+            (10, 0.10409964950896230045147246184e3),
+            (11, 0.29840293426660503123344363579e2),
+            (12, -0.43533456590011143754432175058e2),
+            (13, 0.96324553959188282948394950600e2),
+            (14, -0.39177261675615439165231486172e2),
+            (15, -0.14972683625798562581422125276e3),
+        ],
+    ];
 }
 
 #[cfg(test)]
 mod tests {
+    use super::tableau::{A, B3, C, D, E5};
     use super::*;
     use approx::assert_relative_eq;
 
@@ -236,8 +513,137 @@ mod tests {
         }
     }
 
+    /// A nonlinear, non-autonomous pair: y₀ = tan s (y₀' = 1 + y₀²), y₁ = exp(sin s) (y₁' = y₁·cos s).
+    struct Nonlinear;
+    impl OdeSystem<2> for Nonlinear {
+        fn derivative(&self, s: f64, y: &[f64; 2]) -> [f64; 2] {
+            [1.0 + y[0] * y[0], y[1] * s.cos()]
+        }
+    }
+    fn nonlinear_exact(s: f64) -> [f64; 2] {
+        [s.tan(), s.sin().exp()]
+    }
+
+    /// y' = p'(s) for the polynomial p(s) = Σ sᵈ, d ≤ `degree`.
+    struct Polynomial {
+        degree: i32,
+    }
+    impl Polynomial {
+        fn value(&self, s: f64) -> f64 {
+            (0..=self.degree).map(|d| s.powi(d)).sum()
+        }
+    }
+    impl OdeSystem<1> for Polynomial {
+        fn derivative(&self, s: f64, _y: &[f64; 1]) -> [f64; 1] {
+            [(1..=self.degree).map(|d| d as f64 * s.powi(d - 1)).sum()]
+        }
+    }
+
+    fn row_sum(row: &[(usize, f64)], power: i32) -> f64 {
+        row.iter().map(|&(j, a)| a * C[j].powi(power)).sum()
+    }
+
+    #[test]
+    fn tableau_satisfies_its_order_conditions() {
+        // Each stage's node is the sum of its row (c_i = Σ a_ij).
+        for (i, row) in A.iter().enumerate().skip(1) {
+            assert_relative_eq!(row_sum(row, 0), C[i], epsilon = 1e-14);
+        }
+        // The weights integrate sᵠ⁻¹ exactly up to q = 8 (quadrature conditions of order 8) …
+        for q in 1..=8 {
+            assert_relative_eq!(row_sum(A[12], q - 1), 1.0 / q as f64, epsilon = 1e-14);
+        }
+        // … and the first tree conditions beyond the bushy ones: Σ bᵢ aᵢⱼ cⱼ = 1/6, Σ bᵢ aᵢⱼ cⱼ² = 1/12,
+        // Σ bᵢ cᵢ aᵢⱼ cⱼ = 1/8, Σ bᵢ aᵢⱼ aⱼₖ cₖ = 1/24.
+        let inner = |power: i32| -> Vec<f64> { A.iter().map(|row| row_sum(row, power)).collect() };
+        let (ac, ac2) = (inner(1), inner(2));
+        let aac: Vec<f64> = A.iter().map(|row| row.iter().map(|&(j, a)| a * ac[j]).sum()).collect();
+        let b = A[12];
+        let sum = |f: &dyn Fn(usize) -> f64| -> f64 { b.iter().map(|&(i, w)| w * f(i)).sum() };
+        assert_relative_eq!(sum(&|i| ac[i]), 1.0 / 6.0, epsilon = 1e-14);
+        assert_relative_eq!(sum(&|i| ac2[i]), 1.0 / 12.0, epsilon = 1e-14);
+        assert_relative_eq!(sum(&|i| C[i] * ac[i]), 1.0 / 8.0, epsilon = 1e-14);
+        assert_relative_eq!(sum(&|i| aac[i]), 1.0 / 24.0, epsilon = 1e-14);
+        // The fifth-order estimate is the difference of two solutions of order ≥ 5, the third-order
+        // solution integrates up to s².
+        for q in 1..=5 {
+            assert!(row_sum(&E5, q - 1).abs() < 1e-14, "E5, q = {q}: {}", row_sum(&E5, q - 1));
+        }
+        for q in 1..=3 {
+            assert_relative_eq!(row_sum(&B3, q - 1), 1.0 / q as f64, epsilon = 1e-14);
+        }
+        assert!((row_sum(&E5, 5) - 0.0).abs() > 1e-6, "the fifth-order estimate must not vanish at q = 6");
+        assert_eq!(D.len(), 4);
+    }
+
+    #[test]
+    fn steps_and_dense_output_are_exact_on_polynomials() {
+        // Order 8: y' of degree 7 integrates exactly over a step; the dense output of order 7
+        // is exact for y' of degree 6 everywhere inside the step.
+        for (degree, dense_exact) in [(8, false), (7, true)] {
+            let system = Polynomial { degree };
+            let (s0, h) = (0.3, 0.7);
+            let y0 = [system.value(s0)];
+            let mut stepper = Dop853::new(Tolerances { relative: 1e-12, absolute: 1e-12 }, h);
+            let dy0 = system.derivative(s0, &y0);
+            let end = stepper.exact_step(&system, s0, &y0, &dy0, h).y1[0];
+            assert_relative_eq!(end, system.value(s0 + h), max_relative = 1e-14);
+            let dense = stepper.dense(&system);
+            if dense_exact {
+                for theta in [0.0, 0.13, 0.5, 0.77, 1.0] {
+                    assert_relative_eq!(dense.component(0, theta), system.value(s0 + theta * h), max_relative = 1e-14);
+                }
+            }
+        }
+    }
+
+    /// Largest error against the closed form after `n` fixed steps over [0, 1].
+    fn fixed_step_error(n: usize) -> f64 {
+        let h = 1.0 / n as f64;
+        let mut stepper = Dop853::new(Tolerances { relative: 1.0, absolute: 1.0 }, h);
+        let (mut s, mut y) = (0.0, nonlinear_exact(0.0));
+        for _ in 0..n {
+            let dy = Nonlinear.derivative(s, &y);
+            y = stepper.exact_step(&Nonlinear, s, &y, &dy, h).y1;
+            s += h;
+        }
+        let exact = nonlinear_exact(1.0);
+        (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs())
+    }
+
+    #[test]
+    fn global_error_is_eighth_order() {
+        // Halving the step divides the global error by about 2⁸ = 256.
+        let (coarse, fine) = (fixed_step_error(8), fixed_step_error(16));
+        assert!(fine < 1e-9, "error {fine}");
+        let ratio = coarse / fine;
+        assert!((180.0..360.0).contains(&ratio), "error ratio {ratio} ({coarse} → {fine})");
+    }
+
+    #[test]
+    fn dense_output_is_seventh_order_inside_a_step() {
+        let error = |h: f64| {
+            let (s0, y0) = (0.2, nonlinear_exact(0.2));
+            let mut stepper = Dop853::new(Tolerances { relative: 1.0, absolute: 1.0 }, h);
+            let dy0 = Nonlinear.derivative(s0, &y0);
+            stepper.exact_step(&Nonlinear, s0, &y0, &dy0, h);
+            let dense = stepper.dense(&Nonlinear);
+            [0.2, 0.5, 0.9]
+                .iter()
+                .map(|&theta| {
+                    let exact = nonlinear_exact(s0 + theta * h);
+                    (dense.component(0, theta) - exact[0]).abs().max((dense.state(theta)[1] - exact[1]).abs())
+                })
+                .fold(0.0, f64::max)
+        };
+        assert!(error(0.2) < 1e-9, "error {}", error(0.2));
+        // Local error O(h⁸): halving the step divides it by about 256.
+        let ratio = error(0.2) / error(0.1);
+        assert!((160.0..400.0).contains(&ratio), "error ratio {ratio}");
+    }
+
     fn integrate(relative: f64, end: f64) -> ([f64; 2], usize) {
-        let mut stepper = Dopri5::new(Tolerances { relative, absolute: relative }, 0.1);
+        let mut stepper = Dop853::new(Tolerances { relative, absolute: relative }, 0.1);
         let (mut s, mut y) = (0.0, [0.0, 1.0]);
         let mut dy = Oscillator.derivative(s, &y);
         let mut steps = 0;
@@ -245,7 +651,7 @@ mod tests {
             let step = stepper.advance(&Oscillator, s, &y, &dy, end - s).unwrap();
             s = step.s0 + step.h;
             y = step.y1;
-            dy = step.dy1;
+            dy = *step.dy1();
             steps += 1;
         }
         (y, steps)
@@ -255,37 +661,11 @@ mod tests {
     fn matches_closed_form_and_converges() {
         let end = 10.0;
         let (coarse, coarse_steps) = integrate(1e-6, end);
-        let (fine, fine_steps) = integrate(1e-10, end);
+        let (fine, fine_steps) = integrate(1e-11, end);
         assert!(fine_steps > coarse_steps);
         let error = |y: [f64; 2]| (y[0] - end.sin()).abs().max((y[1] - end.cos()).abs());
         assert!(error(coarse) < 1e-5, "coarse error {}", error(coarse));
-        assert!(error(fine) < 1e-9, "fine error {}", error(fine));
-    }
-
-    #[test]
-    fn dense_output_is_fourth_order_inside_a_step() {
-        let y0 = [0.0, 1.0];
-        let dy0 = Oscillator.derivative(0.0, &y0);
-        let error = |h: f64| {
-            let step = Dopri5::exact_step(&Oscillator, 0.0, &y0, &dy0, h);
-            [0.25, 0.5, 0.9]
-                .iter()
-                .map(|&theta| {
-                    (step.dense_component(0, theta) - (h * theta).sin())
-                        .abs()
-                        .max((step.dense(theta)[1] - (h * theta).cos()).abs())
-                })
-                .fold(0.0, f64::max)
-        };
-        assert_relative_eq!(
-            Dopri5::exact_step(&Oscillator, 0.0, &y0, &dy0, 0.2).dense(1.0)[0],
-            0.2f64.sin(),
-            epsilon = 1e-8
-        );
-        assert!(error(0.2) < 1e-6, "error {}", error(0.2));
-        // Local error O(h⁵): halving the step divides it by about 32.
-        let ratio = error(0.2) / error(0.1);
-        assert!((20.0..50.0).contains(&ratio), "error ratio {ratio}");
+        assert!(error(fine) < 1e-10, "fine error {}", error(fine));
     }
 
     #[test]
@@ -296,7 +676,7 @@ mod tests {
                 [y[0] * y[0]]
             }
         }
-        let mut stepper = Dopri5::new(Tolerances { relative: 1e-8, absolute: 1e-8 }, 0.1);
+        let mut stepper = Dop853::new(Tolerances { relative: 1e-8, absolute: 1e-8 }, 0.1);
         let (mut s, mut y) = (0.0, [1.0]);
         let mut dy = Blowup.derivative(s, &y);
         let result = loop {
@@ -304,7 +684,7 @@ mod tests {
                 Ok(step) => {
                     s = step.s0 + step.h;
                     y = step.y1;
-                    dy = step.dy1;
+                    dy = *step.dy1();
                 }
                 Err(e) => break e,
             }

@@ -74,8 +74,11 @@ pub fn paper_density_in_layer_kg_m3(layer: usize, altitude_m: f64) -> f64 {
     }
 }
 
-/// Terms kept of the local series of one density layer (degree `LOCAL_SERIES_TERMS` − 1).
-const LOCAL_SERIES_TERMS: usize = 21; // odd: the even chain ends on c₀
+/// Coefficients worked out of the local series of one density layer (degree up to
+/// `LOCAL_SERIES_TERMS` − 1, the last one bounding the truncation).
+const LOCAL_SERIES_TERMS: usize = 21;
+/// Highest degree used (odd, so that the even and the odd chain have the same length).
+const LOCAL_SERIES_DEGREE: usize = LOCAL_SERIES_TERMS - 2;
 /// Largest |x| the local series is used for, whatever its truncation bound says.
 const LOCAL_SERIES_MAX_X: f64 = 0.25;
 
@@ -85,7 +88,8 @@ const LOCAL_SERIES_MAX_X: f64 = 0.25;
 ///
 /// Layers 0 and 2 have the form c·(1 + β·(h − h₀))^k, so ρ(h) = ρ(h_r)·(1 + x)^k with
 /// x = β·(h − h_r)/(1 + β·(h_r − h₀)); layer 1 is c·exp(−(h − 11 km)/H), so ρ(h) = ρ(h_r)·eˣ with
-/// x = −(h − h_r)/H. The factor is the binomial (or exponential) series in x to degree 20,
+/// x = −(h − h_r)/H. The factor is the binomial (or exponential) series in x to an odd degree
+/// of at most 19, the lowest that is exact to 2⁻⁵³ over the piece ([`LayerDensity::within`]),
 /// evaluated in two interleaved Horner chains (even and odd powers). Where |x| exceeds the
 /// radius in which the first omitted term is below 2⁻⁵³ of the sum, or above 32 km, the layer's
 /// formula itself is evaluated. A tether integrator step spans one wind-profile piece (usually
@@ -99,6 +103,8 @@ pub struct LayerDensity {
     x_per_m: f64,
     /// |x| up to which the series is used.
     x_max: f64,
+    /// Degree of the series, odd.
+    degree: usize,
 }
 
 /// (base altitude h₀ m, β 1/m, exponent k) of c·(1 + β·(h − h₀))^k for layers 0 and 2; for the
@@ -123,30 +129,46 @@ const LOCAL_SERIES_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] = [
     series_coefficients(LAYER_FORMS[1].2),
     series_coefficients(LAYER_FORMS[2].2),
 ];
-/// The first omitted coefficient of each layer's series (it bounds the truncation error).
-const LOCAL_SERIES_OMITTED: [f64; 3] = [
-    LOCAL_SERIES_ALL[0][LOCAL_SERIES_TERMS],
-    LOCAL_SERIES_ALL[1][LOCAL_SERIES_TERMS],
-    LOCAL_SERIES_ALL[2][LOCAL_SERIES_TERMS],
-];
 
 impl LayerDensity {
-    /// Layer `layer` of the paper's form expanded about `reference_m`, m.
+    /// Layer `layer` of the paper's form expanded about `reference_m`, m, to the highest degree.
     pub fn new(layer: usize, reference_m: f64) -> Self {
+        Self::within(layer, reference_m, f64::INFINITY)
+    }
+
+    /// Layer `layer` expanded about `reference_m` for use within `span_m` of it: the lowest odd
+    /// degree whose truncation is below 2⁻⁵³ over that span (fewer terms for a short piece), or
+    /// the highest degree and its radius. Beyond the radius the formula itself is evaluated, so
+    /// the span only decides the speed, never the value.
+    pub fn within(layer: usize, reference_m: f64, span_m: f64) -> Self {
         let reference_kg_m3 = paper_density_in_layer_kg_m3(layer, reference_m);
-        let unused = Self { layer, reference_m, reference_kg_m3, x_per_m: 0.0, x_max: -1.0 };
+        let unused = Self { layer, reference_m, reference_kg_m3, x_per_m: 0.0, x_max: -1.0, degree: 1 };
         let Some(&(base_m, beta_per_m, exponent)) = LAYER_FORMS.get(layer) else {
             return unused;
         };
         let x_per_m =
             if exponent == 0.0 { beta_per_m } else { beta_per_m / (1.0 + beta_per_m * (reference_m - base_m)) };
-        let omitted = LOCAL_SERIES_OMITTED[layer].abs();
-        let radius = 0.8 * (f64::EPSILON / 2.0 / omitted).powf(1.0 / LOCAL_SERIES_TERMS as f64);
         // Where 1 + β·(h_r − h₀) is not positive (far outside the layer) use the formula.
         if !(x_per_m.is_finite() && reference_kg_m3.is_finite() && reference_kg_m3 > 0.0) {
             return unused;
         }
-        Self { x_per_m, x_max: radius.min(LOCAL_SERIES_MAX_X), ..unused }
+        let c = &LOCAL_SERIES_ALL[layer];
+        // The first omitted term c_{d+1}·(x/0.8)^{d+1} below 2⁻⁵³ (the 0.8 covers the tail).
+        let bound = f64::EPSILON / 2.0;
+        let x_span = (span_m * x_per_m).abs();
+        let ratio2 = (x_span / 0.8).powi(2);
+        let mut power = ratio2;
+        let mut degree = 1;
+        while degree < LOCAL_SERIES_DEGREE && c[degree + 1].abs() * power > bound {
+            degree += 2;
+            power *= ratio2;
+        }
+        let x_max = if c[degree + 1].abs() * power <= bound {
+            x_span
+        } else {
+            0.8 * (bound / c[degree + 1].abs()).powf(1.0 / (degree + 1) as f64)
+        };
+        Self { x_per_m, x_max: x_max.min(LOCAL_SERIES_MAX_X), degree, ..unused }
     }
 
     /// The layer expanded.
@@ -155,27 +177,20 @@ impl LayerDensity {
     }
 
     /// Air density of the layer's formula at `altitude_m`, kg/m³.
-    #[inline]
+    #[inline(always)]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
         let x = (altitude_m - self.reference_m) * self.x_per_m;
         if x.is_nan() || x.abs() > self.x_max {
             return paper_density_in_layer_kg_m3(self.layer, altitude_m);
         }
-        let c = &LOCAL_SERIES_ALL[self.layer];
+        let c = &LOCAL_SERIES_ALL[self.layer][..=self.degree];
         let x2 = x * x;
-        // Even powers c₂₀ … c₀ and odd powers c₁₉ … c₁ in x², two independent chains.
-        let mut even = c[LOCAL_SERIES_TERMS - 1];
-        let mut odd = c[LOCAL_SERIES_TERMS - 2];
-        let mut m = LOCAL_SERIES_TERMS - 4;
-        loop {
-            odd = odd * x2 + c[m];
-            even = even * x2 + c[m + 1];
-            if m == 1 {
-                break;
-            }
-            m -= 2;
+        // Even powers c_{d−1} … c₀ and odd powers c_d … c₁ in x², two independent chains.
+        let (mut even, mut odd) = (0.0, 0.0);
+        for pair in c.chunks_exact(2).rev() {
+            even = even * x2 + pair[0];
+            odd = odd * x2 + pair[1];
         }
-        even = even * x2 + c[0];
         self.reference_kg_m3 * (even + x * odd)
     }
 }
@@ -287,6 +302,22 @@ mod tests {
                 // The formula's own rounding: (1 + β·Δh)^−35.163 multiplies the base's 1e-16 by 35.
                 assert!(worst < 1e-14, "layer {layer} about {reference_m} m: {worst:e} relative");
             }
+        }
+        // Expanded for a short piece: a lower degree, the same values over the piece and (by the
+        // formula) beyond it.
+        for (layer, reference_m) in [(0, 5_000.0), (1, 19_000.0), (2, 30_000.0)] {
+            let full = LayerDensity::new(layer, reference_m);
+            for span_m in [300.0, 1_500.0, 5_000.0] {
+                let local = LayerDensity::within(layer, reference_m, span_m);
+                assert!(local.degree <= full.degree && local.degree % 2 == 1);
+                for k in -40..=40 {
+                    let h = reference_m + 0.05 * span_m * k as f64;
+                    let exact = paper_density_in_layer_kg_m3(layer, h);
+                    let error = (local.density_kg_m3(h) - exact).abs() / exact;
+                    assert!(error < 1e-14, "layer {layer}, span {span_m} m, {h} m: {error:e}");
+                }
+            }
+            assert!(LayerDensity::within(layer, reference_m, 300.0).degree < full.degree, "layer {layer}");
         }
         // Above 32 km the US-1976 value itself.
         let top = LayerDensity::new(3, 35_000.0);

@@ -79,7 +79,7 @@ impl PieceLaw {
     }
 
     /// Wind velocity (ENU, m/s) and air density (kg/m³) at `altitude_m`, extended beyond the piece.
-    #[inline]
+    #[inline(always)]
     pub fn wind_and_density(&self, altitude_m: f64) -> (Vector3<f64>, f64) {
         let dh = altitude_m - self.wind_base_m;
         let wind = Vector3::new(
@@ -212,9 +212,27 @@ impl<'a> Environment<'a> {
                     log_ratio: (p[i + 1] / p[i]).ln(),
                 }
             }
-            _ => DensityLaw::Standard(LayerDensity::new(piece.density_layer, reference_m)),
+            _ => DensityLaw::Standard(LayerDensity::within(
+                piece.density_layer,
+                reference_m,
+                self.span_m(piece, reference_m),
+            )),
         };
         PieceLaw { piece, wind_base_m, wind_base_m_s, wind_slope_per_s, density }
+    }
+
+    /// How far below `reference_m` the steps of `piece` reach: to its bottom (the wind sample or
+    /// density seam below), with a margin for the step that overshoots it; unbounded below the
+    /// lowest sample.
+    fn span_m(&self, piece: Piece, reference_m: f64) -> f64 {
+        let h = self.wind.altitudes_m();
+        let wind_bottom_m = if piece.wind >= 1 { h[(piece.wind - 1).min(h.len() - 1)] } else { f64::NEG_INFINITY };
+        let layer_bottom_m = match piece.density_layer {
+            0 => f64::NEG_INFINITY,
+            layer => atmosphere::DENSITY_BREAKPOINTS_M[(layer - 1).min(atmosphere::DENSITY_BREAKPOINTS_M.len() - 1)],
+        };
+        let depth_m = (reference_m - wind_bottom_m.max(layer_bottom_m)).max(0.0);
+        1.25 * depth_m + 100.0
     }
 
     fn profile_air(&self, altitude_m: f64) -> AirState {

@@ -9,7 +9,8 @@
 //! K_SF = F_break / max|T| (Eq. 16). If T_z falls to zero above the ground the system cannot hold
 //! the altitude (§3.2): a [`Failure`], never a panic or a loop.
 //!
-//! Numerics: adaptive Dormand–Prince 5(4) in s, with exact event location on the dense output.
+//! Numerics: adaptive Dormand–Prince 8(5,3) (DOP853) in s, with exact event location on its
+//! seventh-order dense output.
 //! Steps land on every altitude where the wind or density changes slope (profile samples and the
 //! density law's seams), on the middle balloon's arc length, on the ground, and on T_z = 0.
 //! Between the balloons |T| falls by exactly λ·g·Δz (the drag is normal to the tether), so the
@@ -24,7 +25,7 @@
 use super::balloon::{Balloon, BalloonLoad};
 use super::environment::{Environment, Piece, PieceLaw};
 use super::tether::Tether;
-use crate::numerics::ode::{Dopri5, OdeError, OdeSystem, Step, Tolerances};
+use crate::numerics::ode::{Dense, Dop853, OdeError, OdeSystem, Tolerances};
 use crate::numerics::roots::brent;
 use crate::numerics::text::grouped;
 use nalgebra::{Vector2, Vector3};
@@ -39,7 +40,8 @@ pub struct SolverSettings {
     pub relative_tolerance: f64,
     /// Absolute tolerance, m for positions and N for tensions (default 1e-6).
     pub absolute_tolerance: f64,
-    /// First step tried, m of arc length (default 100 m).
+    /// First step tried, m of arc length (default 5 km: the first step is aimed at the first seam
+    /// below the top anyway, and an eighth-order step of a few km is usually accurate).
     pub initial_step_m: f64,
     /// Longest tether considered, m (default 500 km): a longer one is a failure, not a hang.
     pub max_tether_length_m: f64,
@@ -60,7 +62,7 @@ impl Default for SolverSettings {
         Self {
             relative_tolerance: 1e-9,
             absolute_tolerance: 1e-6,
-            initial_step_m: 100.0,
+            initial_step_m: 5000.0,
             max_tether_length_m: 500_000.0,
             max_step_m: f64::INFINITY,
             max_steps: 100_000,
@@ -420,18 +422,44 @@ struct TetherOde<'a> {
     law: PieceLaw,
     /// 1/EA with the elastic option, else 0, 1/N: dr/ds = −t·(1 + |T|/EA).
     compliance_per_n: f64,
+    /// ½·C_n·d of Eq. 7, m: the drag per length is this × ρ·|w_n|·w_n.
+    half_drag_width_m: f64,
+    /// λ·g, N/m.
+    weight_n_m: f64,
+}
+
+impl<'a> TetherOde<'a> {
+    fn new(tether: &'a Tether, environment: &'a Environment<'a>, piece: Piece, law: PieceLaw, elastic: bool) -> Self {
+        Self {
+            tether,
+            environment,
+            piece: Cell::new(piece),
+            law,
+            compliance_per_n: if elastic { 1.0 / tether.axial_stiffness_n } else { 0.0 },
+            half_drag_width_m: 0.5 * tether.normal_drag_coefficient * tether.diameter_m,
+            weight_n_m: tether.weight_per_length_n_m(),
+        }
+    }
 }
 
 impl OdeSystem<6> for TetherOde<'_> {
-    #[inline]
+    /// [`Tether::load_per_length_n_m`] written out for the integrator: the tangent from one
+    /// square root and one reciprocal (the wind is horizontal). Inlined into every stage.
+    #[inline(always)]
     fn derivative(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
-        let tension = Vector3::new(y[3], y[4], y[5]);
-        let magnitude = tension.norm();
-        let tangent = if magnitude > 0.0 { tension / magnitude } else { Vector3::z() };
+        let magnitude = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5]).sqrt();
+        let (tx, ty, tz) = if magnitude > 0.0 {
+            let inverse = 1.0 / magnitude;
+            (y[3] * inverse, y[4] * inverse, y[5] * inverse)
+        } else {
+            (0.0, 0.0, 1.0)
+        };
         let (wind, density) = self.law.wind_and_density(y[2]);
-        let load = self.tether.load_per_length_n_m(&tangent, &wind, density);
+        let along = tx * wind.x + ty * wind.y;
+        let (nx, ny, nz) = (wind.x - tx * along, wind.y - ty * along, -tz * along);
+        let k = self.half_drag_width_m * density * (nx * nx + ny * ny + nz * nz).sqrt();
         let stretch = 1.0 + magnitude * self.compliance_per_n;
-        [-tangent.x * stretch, -tangent.y * stretch, -tangent.z * stretch, load.x, load.y, load.z]
+        [-tx * stretch, -ty * stretch, -tz * stretch, nx * k, ny * k, nz * k - self.weight_n_m]
     }
 }
 
@@ -489,7 +517,7 @@ const KINK_AIM_FACTOR: f64 = 1.02;
 /// ```
 pub struct TetherMarch<'a> {
     ode: TetherOde<'a>,
-    stepper: Dopri5,
+    stepper: Dop853<6>,
     settings: SolverSettings,
     /// Kink altitudes, descending.
     kinks_m: Vec<f64>,
@@ -504,6 +532,8 @@ pub struct TetherMarch<'a> {
     stretch_m: f64,
     /// Altitude of the top balloon (where the march starts), m.
     top_altitude_m: f64,
+    /// Derivative evaluations outside the stepper (start, landings, pieces, point forces).
+    restarts: usize,
 }
 
 impl<'a> TetherMarch<'a> {
@@ -518,17 +548,16 @@ impl<'a> TetherMarch<'a> {
     ) -> Self {
         let piece = environment.piece_at(top_altitude_m);
         let law = environment.piece_law(piece, top_altitude_m);
-        let compliance_per_n = if settings.elastic_tether { 1.0 / tether.axial_stiffness_n } else { 0.0 };
-        let ode = TetherOde { tether, environment, piece: Cell::new(piece), law, compliance_per_n };
+        let ode = TetherOde::new(tether, environment, piece, law, settings.elastic_tether);
         let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
         let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
         let kinks_m = environment.breakpoints_m();
-        // About two steps per smooth piece: no reallocation while recording.
+        // At most a few steps per smooth piece: no reallocation while recording.
         let nodes = if settings.record_profile { Vec::with_capacity(2 * kinks_m.len() + 32) } else { Vec::new() };
         let mut march = Self {
             ode,
-            stepper: Dopri5::new(tolerances, settings.initial_step_m),
+            stepper: Dop853::new(tolerances, settings.initial_step_m),
             settings,
             kinks_m,
             s: 0.0,
@@ -540,6 +569,7 @@ impl<'a> TetherMarch<'a> {
             max_tension_at: (0.0, top_altitude_m),
             stretch_m: 0.0,
             top_altitude_m,
+            restarts: 1,
         };
         march.record();
         march
@@ -548,6 +578,12 @@ impl<'a> TetherMarch<'a> {
     /// Tether integrated so far, from the top balloon, m.
     pub fn arc_length_m(&self) -> f64 {
         self.s
+    }
+
+    /// Integrator steps accepted so far, and right-hand-side evaluations made (all attempts,
+    /// dense outputs and restarts): the work of the march, for tests and benchmarks.
+    pub fn work(&self) -> (usize, usize) {
+        (self.steps, self.stepper.evaluations() + self.restarts)
     }
 
     /// Tension where the march stands, ENU, N (pointing up along the tether).
@@ -602,80 +638,122 @@ impl<'a> TetherMarch<'a> {
                 return Err(self.failure(FailureReason::TooManySteps { limit }, self.y[2], self.s));
             }
             // Each step integrates one smooth piece; entering a new one restarts the derivative.
-            let piece = self.ode.environment.piece_at(self.y[2]);
-            if piece != self.ode.piece.get() {
-                self.ode.piece.set(piece);
-                // Expanded about where the integration enters the piece (its top).
-                self.ode.law = self.ode.environment.piece_law(piece, self.y[2]);
-                self.dy = self.ode.derivative(self.s, &self.y);
+            if self.enter_piece() {
+                self.restart();
             }
             let (target_m, is_stop) = self.next_target_m(stop_altitude_m);
             // Aim the step just past the next landing altitude, so that the controller never
             // tries (and rejects) steps straddling a kink; the landing below makes it exact.
-            let tangent_z = -self.dy[2];
-            let to_target =
-                if tangent_z > 0.0 { KINK_AIM_FACTOR * (self.y[2] - target_m) / tangent_z } else { f64::INFINITY };
+            let to_target = KINK_AIM_FACTOR * self.arc_length_to_descend(self.y[2] - target_m);
             let max_step = remaining
                 .min(self.settings.max_tether_length_m - self.s)
                 .min(self.settings.max_step_m)
                 .min(to_target)
                 .max(1e-9);
+            let altitude_m = self.y[2];
             let step = self.stepper.advance(&self.ode, self.s, &self.y, &self.dy, max_step).map_err(
-                |OdeError::StepUnderflow { s, .. }| self.failure(FailureReason::IntegratorStalled, self.y[2], s),
+                |OdeError::StepUnderflow { s, .. }| Failure {
+                    reason: FailureReason::IntegratorStalled,
+                    altitude_m,
+                    arc_length_m: s,
+                },
             )?;
             self.steps += 1;
 
             let crosses_target = step.y1[2] <= target_m;
             let slack = step.y1[5] <= 0.0;
+            if !(crosses_target || slack || self.ode.compliance_per_n > 0.0) {
+                // The common step: nothing to locate, no stretch to integrate, no dense output.
+                let (s, y, dy) = (step.s0 + step.h, step.y1, *step.dy1());
+                (self.s, self.y, self.dy) = (s, y, dy);
+                self.record();
+                continue;
+            }
+            let dense = self.stepper.dense(&self.ode);
             // A crossing the root finder cannot locate is a failure of the solve, not a guess.
             let stalled = |_| self.failure(FailureReason::IntegratorStalled, self.y[2], self.s);
             let theta_target =
-                if crosses_target { crossing(&step, 2, target_m).map_err(stalled)? } else { f64::INFINITY };
-            let theta_slack = if slack { crossing(&step, 5, 0.0).map_err(stalled)? } else { f64::INFINITY };
+                if crosses_target { crossing(&dense, 2, target_m).map_err(stalled)? } else { f64::INFINITY };
+            let theta_slack = if slack { crossing(&dense, 5, 0.0).map_err(stalled)? } else { f64::INFINITY };
 
             if slack && theta_slack <= theta_target {
-                let at = step.dense(theta_slack);
-                return Err(self.failure(FailureReason::TetherHorizontal, at[2], step.s0 + theta_slack * step.h));
+                let at = dense.state(theta_slack);
+                return Err(self.failure(FailureReason::TetherHorizontal, at[2], dense.s0 + theta_slack * dense.h));
             }
             if crosses_target {
-                self.land(&step, theta_target);
+                self.land(&dense, theta_target);
                 if is_stop {
                     self.snap_to_altitude(stop_altitude_m);
                     self.record();
                     return Ok(SegmentEnd::Altitude);
                 }
             } else {
-                self.accept(&step);
+                self.add_stretch(&dense, 1.0);
+                let end = self.stepper.step();
+                (self.s, self.y, self.dy) = (end.s0 + end.h, end.y1, *end.dy1());
             }
             self.record();
         }
     }
 
-    /// Ends the march on the dense output at fraction `theta` of the accepted `step`: the
-    /// continuous extension is accurate to the step's tolerance, so the landing costs one
-    /// derivative evaluation instead of a repeated step.
-    fn land(&mut self, step: &Step<6>, theta: f64) {
-        self.add_stretch(step, theta, &step.dense(theta));
-        self.s = step.s0 + theta * step.h;
-        self.y = step.dense(theta);
-        self.dy = self.ode.derivative(self.s, &self.y);
+    /// Switches the right-hand side to the piece holding the current altitude; true if it changed.
+    fn enter_piece(&mut self) -> bool {
+        let piece = self.ode.environment.piece_at(self.y[2]);
+        if piece == self.ode.piece.get() {
+            return false;
+        }
+        self.ode.piece.set(piece);
+        // Expanded about where the integration enters the piece (its top).
+        self.ode.law = self.ode.environment.piece_law(piece, self.y[2]);
+        true
     }
 
-    /// With the elastic option, adds ∫|T|/EA ds over the first fraction `theta` of `step`
-    /// (Simpson's rule on the dense output), `end` being the state there.
-    fn add_stretch(&mut self, step: &Step<6>, theta: f64, end: &[f64; 6]) {
+    /// Arc length over which the tether descends by `drop_m` from here, from the slope and the
+    /// curvature of z(s) (the tangent's turn, dt_z/ds = (T_z' − t_z·(t·T'))/|T|); infinite if it
+    /// does not descend that far on this estimate.
+    fn arc_length_to_descend(&self, drop_m: f64) -> f64 {
+        let rate = -self.dy[2];
+        if rate <= 0.0 {
+            return f64::INFINITY;
+        }
+        let tension = self.tension_n();
+        let magnitude = tension.norm();
+        let load = Vector3::new(self.dy[3], self.dy[4], self.dy[5]);
+        let tangent = tension / magnitude;
+        let turn = rate * (load.z - tangent.z * tangent.dot(&load)) / (tangent.z * magnitude);
+        // rate·s + ½·turn·s² = drop, in the form without cancellation.
+        let discriminant = rate * rate + 2.0 * turn * drop_m;
+        if !(turn.is_finite() && discriminant > 0.0) {
+            return drop_m / rate;
+        }
+        2.0 * drop_m / (rate + discriminant.sqrt())
+    }
+
+    /// Ends the march on the dense output at fraction `theta` of the accepted step: the
+    /// continuous extension is accurate to the step's tolerance, so the landing costs one
+    /// derivative evaluation (in the piece below) instead of a repeated step.
+    fn land(&mut self, dense: &Dense<6>, theta: f64) {
+        self.add_stretch(dense, theta);
+        self.s = dense.s0 + theta * dense.h;
+        self.y = dense.state(theta);
+        self.enter_piece();
+        self.restart();
+    }
+
+    /// The derivative where the march stands (after a landing, a new piece or a point force).
+    fn restart(&mut self) {
+        self.dy = self.ode.derivative(self.s, &self.y);
+        self.restarts += 1;
+    }
+
+    /// With the elastic option, adds ∫|T|/EA ds over the first fraction `theta` of the step
+    /// (Simpson's rule on the dense output).
+    fn add_stretch(&mut self, dense: &Dense<6>, theta: f64) {
         if self.ode.compliance_per_n > 0.0 {
             let norm = |y: &[f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
-            let simpson = norm(&step.y0) + 4.0 * norm(&step.dense(0.5 * theta)) + norm(end);
-            self.stretch_m += theta * step.h / 6.0 * simpson * self.ode.compliance_per_n;
+            let simpson = norm(&dense.state(0.0)) + 4.0 * norm(&dense.state(0.5 * theta)) + norm(&dense.state(theta));
+            self.stretch_m += theta * dense.h / 6.0 * simpson * self.ode.compliance_per_n;
         }
-    }
-
-    fn accept(&mut self, step: &Step<6>) {
-        self.add_stretch(step, 1.0, &step.y1);
-        self.s = step.s0 + step.h;
-        self.y = step.y1;
-        self.dy = step.dy1;
     }
 
     /// Moves the end point along the local tangent onto `altitude_m` (a correction of the order
@@ -708,7 +786,7 @@ impl<'a> TetherMarch<'a> {
         for i in 0..3 {
             self.y[3 + i] += force_n[i];
         }
-        self.dy = self.ode.derivative(self.s, &self.y);
+        self.restart();
         let magnitude = self.tension_n().norm();
         if magnitude > self.max_tension_n {
             self.max_tension_n = magnitude;
@@ -745,7 +823,65 @@ impl<'a> TetherMarch<'a> {
     }
 }
 
-/// Fraction of `step` where component `i` of the dense output crosses `target` (from above).
-fn crossing(step: &Step<6>, i: usize, target: f64) -> Result<f64, crate::numerics::roots::RootError> {
-    brent(|theta| step.dense_component(i, theta) - target, 0.0, 1.0, 1e-14)
+/// Fraction of the step where component `i` of its dense output crosses `target` (from above).
+fn crossing(dense: &Dense<6>, i: usize, target: f64) -> Result<f64, crate::numerics::roots::RootError> {
+    brent(|theta| dense.component(i, theta) - target, 0.0, 1.0, 1e-14)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::envelope_csv::read_envelope_path;
+    use crate::scenario::load::Scenario;
+    use std::path::Path;
+
+    #[test]
+    fn right_hand_side_is_the_tether_load_of_eqs_6_and_7() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap();
+        let environment = Environment::standard(envelope.envelope.max_profile());
+        let tether = Tether::from_catalogue(12.0, 1.17).unwrap();
+        for (z, tension) in
+            [(25_000.0, [3.0e4, 50.0, 2.6e4]), (19_700.0, [-2.0e4, 9.0e3, 1.5e4]), (4_000.0, [0.0, 0.0, 1e4])]
+        {
+            let piece = environment.piece_at(z);
+            let ode = TetherOde::new(&tether, &environment, piece, environment.piece_law(piece, z), false);
+            let y = [10.0, -20.0, z, tension[0], tension[1], tension[2]];
+            let dy = ode.derivative(0.0, &y);
+            let t = Vector3::new(tension[0], tension[1], tension[2]);
+            let load =
+                tether.load_per_length_n_m(&t.normalize(), &environment.wind_m_s(z), environment.air_density_kg_m3(z));
+            let tangent = -t.normalize();
+            for i in 0..3 {
+                assert!((dy[i] - tangent[i]).abs() < 1e-15, "{z} m, dr/ds[{i}]");
+                assert!(
+                    (dy[3 + i] - load[i]).abs() <= 1e-13 * load.norm(),
+                    "{z} m, dT/ds[{i}]: {} vs {}",
+                    dy[3 + i],
+                    load[i]
+                );
+            }
+        }
+    }
+
+    /// The work of the T1 solve at the envelope maximum (issue #16): a guard against a change
+    /// that silently costs steps (before DOP853: 75 steps, about 540 evaluations).
+    #[test]
+    fn t1_solve_at_the_maximum_wind_takes_few_steps() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
+        let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap();
+        let flight = scenario.require_flight().unwrap();
+        let environment = Environment::standard(envelope.envelope.max_profile());
+        let system = &flight.system;
+        let top_load = start_load(&system.top, &environment, 30_000.0).unwrap();
+        let mut march = TetherMarch::new(&system.tether, &environment, 30_000.0, top_load.force_n, scenario.solver);
+        let middle = system.middle.as_ref().unwrap();
+        assert_eq!(march.run(1440.0, middle.tether_length_below_top_m), Ok(SegmentEnd::ArcLength));
+        march.attach(&middle.balloon);
+        assert_eq!(march.run(1440.0, f64::INFINITY), Ok(SegmentEnd::Altitude));
+        let (steps, evaluations) = march.work();
+        eprintln!("T1 at the maximum wind: {steps} steps, {evaluations} evaluations");
+        assert!(steps <= 40 && evaluations <= 600, "{steps} steps, {evaluations} evaluations");
+    }
 }
