@@ -68,30 +68,137 @@ impl<const N: usize> Step<N> {
     }
 }
 
-/// The continuous extension of one step: a polynomial of degree 7 in the fraction of the step.
+/// The continuous extension of the last accepted step ([`Dop853::dense`]): a polynomial of
+/// degree 7 in the fraction θ of the step, y(θ) = y₀ + θ·(r₀ + (1−θ)·(r₁ + θ·(r₂ + …))), each rₘ a
+/// combination of the sixteen stages. A state is taken as y₀ + h·Σ wⱼ(θ)·kⱼ with the stage weights
+/// at θ, and an event component gets its own coefficients: nothing is built for components or
+/// fractions never asked for.
 #[derive(Debug, Clone, Copy)]
-pub struct Dense<const N: usize> {
-    /// Start of the step.
-    pub s0: f64,
-    /// Length of the step.
-    pub h: f64,
-    y0: [f64; N],
-    r: [[f64; N]; 7],
+pub struct Dense<'a, const N: usize> {
+    step: &'a Step<N>,
 }
 
-impl<const N: usize> Dense<N> {
-    /// Component `i` of the dense output at fraction `theta` ∈ [0, 1] of the step.
-    #[inline]
-    pub fn component(&self, i: usize, theta: f64) -> f64 {
-        let r = &self.r;
-        let t1 = 1.0 - theta;
-        let inner = r[4][i] + t1 * (r[5][i] + theta * r[6][i]);
-        self.y0[i] + theta * (r[0][i] + t1 * (r[1][i] + theta * (r[2][i] + t1 * (r[3][i] + theta * inner))))
+/// θ·(1−θ)-products the coefficients r₀ … r₆ of the dense output are multiplied by.
+#[inline]
+fn dense_basis(theta: f64) -> [f64; 7] {
+    let t1 = 1.0 - theta;
+    let mut basis = [theta; 7];
+    for m in 1..7 {
+        basis[m] = basis[m - 1] * if m % 2 == 1 { t1 } else { theta };
+    }
+    basis
+}
+
+impl<const N: usize> Dense<'_, N> {
+    /// Start of the step.
+    pub fn s0(&self) -> f64 {
+        self.step.s0
+    }
+
+    /// Length of the step.
+    pub fn h(&self) -> f64 {
+        self.step.h
+    }
+
+    /// Weights wⱼ(θ) of the stages in y(θ) = y₀ + h·Σ wⱼ·kⱼ.
+    #[inline(always)]
+    fn weights(theta: f64) -> [f64; STAGES] {
+        use tableau::{A, D};
+        let phi = dense_basis(theta);
+        let mut w = [0.0; STAGES];
+        // r₀ = h·Σ bⱼkⱼ, r₁ = h·k₀ − r₀, r₂ = r₀ − h·k₁₂ − r₁ = 2·r₀ − h·(k₀ + k₁₂).
+        let on_b = phi[0] - phi[1] + 2.0 * phi[2];
+        for &(j, b) in A[END] {
+            w[j] += on_b * b;
+        }
+        w[0] += phi[1] - phi[2];
+        w[END] -= phi[2];
+        // Row by row with constant indices, so that the sparse rows unroll.
+        macro_rules! rows {
+            ($($m:literal)*) => {$(
+                for &(j, d) in D[$m] {
+                    w[j] += phi[3 + $m] * d;
+                }
+            )*};
+        }
+        rows!(0 1 2 3);
+        w
     }
 
     /// The dense-output state at fraction `theta` ∈ [0, 1] of the step.
     pub fn state(&self, theta: f64) -> [f64; N] {
-        std::array::from_fn(|i| self.component(i, theta))
+        let w = Self::weights(theta);
+        let step = self.step;
+        std::array::from_fn(|i| step.y0[i] + step.h * (0..STAGES).map(|j| w[j] * step.k[j][i]).sum::<f64>())
+    }
+
+    /// Component `i` of the dense output at fraction `theta` ∈ [0, 1] of the step.
+    pub fn component(&self, i: usize, theta: f64) -> f64 {
+        let r = self.coefficients(i);
+        self.step.y0[i] + dense_basis(theta).iter().zip(&r).map(|(p, r)| p * r).sum::<f64>()
+    }
+
+    /// The coefficients r₀ … r₆ of component `i`.
+    fn coefficients(&self, i: usize) -> [f64; 7] {
+        use tableau::D;
+        let (step, h) = (self.step, self.step.h);
+        let difference = step.y1[i] - step.y0[i];
+        let start = h * step.k[0][i] - difference;
+        let mut r = [difference, start, difference - h * step.k[END][i] - start, 0.0, 0.0, 0.0, 0.0];
+        macro_rules! rows {
+            ($($m:literal)*) => {$(
+                r[3 + $m] = h * D[$m].iter().map(|&(j, d)| d * step.k[j][i]).sum::<f64>();
+            )*};
+        }
+        rows!(0 1 2 3);
+        r
+    }
+
+    /// The fraction of the step where component `i` falls through `target` (it starts above and
+    /// ends at or below it): safeguarded Newton on the polynomial from the linear guess, to
+    /// 1e-14 in θ. `None` if the component does not cross or is not finite.
+    pub fn crossing(&self, i: usize, target: f64) -> Option<f64> {
+        let r = self.coefficients(i);
+        let start = self.step.y0[i] - target;
+        // Value and derivative in θ of the nested form, from the inside out.
+        let value = |theta: f64| -> (f64, f64) {
+            let t1 = 1.0 - theta;
+            let (mut v, mut dv) = (r[6], 0.0);
+            (v, dv) = (r[5] + theta * v, v + theta * dv);
+            (v, dv) = (r[4] + t1 * v, t1 * dv - v);
+            (v, dv) = (r[3] + theta * v, v + theta * dv);
+            (v, dv) = (r[2] + t1 * v, t1 * dv - v);
+            (v, dv) = (r[1] + theta * v, v + theta * dv);
+            (v, dv) = (r[0] + t1 * v, t1 * dv - v);
+            (start + theta * v, v + theta * dv)
+        };
+        let end = value(1.0).0;
+        if !(start > 0.0 && end <= 0.0 && end.is_finite()) {
+            return if start == 0.0 { Some(0.0) } else { None };
+        }
+        let (mut low, mut high) = (0.0, 1.0);
+        let mut theta = (start / (start - end)).clamp(0.0, 1.0);
+        for _ in 0..60 {
+            let (g, dg) = value(theta);
+            if !g.is_finite() {
+                return None;
+            }
+            if g == 0.0 {
+                return Some(theta);
+            }
+            if g > 0.0 {
+                low = theta;
+            } else {
+                high = theta;
+            }
+            let newton = theta - g / dg;
+            let next = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
+            if (next - theta).abs() <= 1e-14 || high - low <= 1e-14 {
+                return Some(next);
+            }
+            theta = next;
+        }
+        Some(0.5 * (low + high))
     }
 }
 
@@ -250,9 +357,10 @@ impl<const N: usize> Dop853<N> {
         h.abs() * sum5 / (N as f64 * denominator).sqrt()
     }
 
-    /// The dense output of the last accepted step (three more derivative evaluations).
-    pub fn dense<S: OdeSystem<N>>(&mut self, system: &S) -> Dense<N> {
-        use tableau::{A, C, D};
+    /// Computes the three stages of the last accepted step's dense output (three derivative
+    /// evaluations), after which [`dense`](Self::dense) may be called.
+    pub fn extend<S: OdeSystem<N>>(&mut self, system: &S) {
+        use tableau::{A, C};
         let step = &mut self.step;
         let (s, h, y0) = (step.s0, step.h, step.y0);
         macro_rules! stages {
@@ -263,23 +371,11 @@ impl<const N: usize> Dop853<N> {
         }
         stages!(13 14 15);
         self.evaluations += 3;
-        let (k, y1) = (&step.k, &step.y1);
-        let mut r = [[0.0; N]; 7];
-        for i in 0..N {
-            let difference = y1[i] - y0[i];
-            let start = h * k[0][i] - difference;
-            r[0][i] = difference;
-            r[1][i] = start;
-            r[2][i] = difference - h * k[END][i] - start;
-        }
-        macro_rules! rows {
-            ($($i:literal)*) => {$(
-                let sum = weighted(k, D[$i]);
-                r[3 + $i] = std::array::from_fn(|i| h * sum[i]);
-            )*};
-        }
-        rows!(0 1 2 3);
-        Dense { s0: s, h, y0, r }
+    }
+
+    /// The dense output of the last accepted step; call [`extend`](Self::extend) first.
+    pub fn dense(&self) -> Dense<'_, N> {
+        Dense { step: &self.step }
     }
 }
 
@@ -588,7 +684,8 @@ mod tests {
             let dy0 = system.derivative(s0, &y0);
             let end = stepper.exact_step(&system, s0, &y0, &dy0, h).y1[0];
             assert_relative_eq!(end, system.value(s0 + h), max_relative = 1e-14);
-            let dense = stepper.dense(&system);
+            stepper.extend(&system);
+            let dense = stepper.dense();
             if dense_exact {
                 for theta in [0.0, 0.13, 0.5, 0.77, 1.0] {
                     assert_relative_eq!(dense.component(0, theta), system.value(s0 + theta * h), max_relative = 1e-14);
@@ -627,7 +724,8 @@ mod tests {
             let mut stepper = Dop853::new(Tolerances { relative: 1.0, absolute: 1.0 }, h);
             let dy0 = Nonlinear.derivative(s0, &y0);
             stepper.exact_step(&Nonlinear, s0, &y0, &dy0, h);
-            let dense = stepper.dense(&Nonlinear);
+            stepper.extend(&Nonlinear);
+            let dense = stepper.dense();
             [0.2, 0.5, 0.9]
                 .iter()
                 .map(|&theta| {
@@ -637,9 +735,28 @@ mod tests {
                 .fold(0.0, f64::max)
         };
         assert!(error(0.2) < 1e-9, "error {}", error(0.2));
-        // Local error O(h⁸): halving the step divides it by about 256.
+        // Local error O(h⁸) (order 7): halving the step divides it by 2⁸ = 256 or more (here the
+        // h⁹ term still weighs in: about 570).
         let ratio = error(0.2) / error(0.1);
-        assert!((160.0..400.0).contains(&ratio), "error ratio {ratio}");
+        assert!((200.0..1200.0).contains(&ratio), "error ratio {ratio}");
+    }
+
+    #[test]
+    fn crossings_are_located_on_the_dense_output() {
+        // cos s falls through 0.5 at s = π/3 inside a step from 0.8 to 1.4.
+        let (s0, h) = (0.8f64, 0.6);
+        let y0 = [s0.sin(), s0.cos()];
+        let mut stepper = Dop853::new(Tolerances { relative: 1.0, absolute: 1.0 }, h);
+        stepper.exact_step(&Oscillator, s0, &y0, &Oscillator.derivative(s0, &y0), h);
+        stepper.extend(&Oscillator);
+        let dense = stepper.dense();
+        let theta = dense.crossing(1, 0.5).unwrap();
+        assert_relative_eq!(dense.s0() + theta * dense.h(), std::f64::consts::FRAC_PI_3, epsilon = 1e-9);
+        assert!((dense.component(1, theta) - 0.5).abs() < 1e-14);
+        assert_relative_eq!(dense.state(theta)[1], 0.5, epsilon = 1e-14);
+        // Rising, or not reaching the target: no crossing.
+        assert_eq!(dense.crossing(0, 0.5), None);
+        assert_eq!(dense.crossing(1, -0.5), None);
     }
 
     fn integrate(relative: f64, end: f64) -> ([f64; 2], usize) {

@@ -78,6 +78,15 @@ impl PieceLaw {
         self.piece
     }
 
+    /// Wind velocity (ENU, m/s) at `altitude_m` and its derivative in altitude (1/s), extended
+    /// beyond the piece.
+    pub fn wind_and_slope(&self, altitude_m: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let dh = altitude_m - self.wind_base_m;
+        let [u, v] = self.wind_base_m_s;
+        let [du, dv] = self.wind_slope_per_s;
+        (Vector3::new(u + dh * du, v + dh * dv, 0.0), Vector3::new(du, dv, 0.0))
+    }
+
     /// Wind velocity (ENU, m/s) and air density (kg/m³) at `altitude_m`, extended beyond the piece.
     #[inline(always)]
     pub fn wind_and_density(&self, altitude_m: f64) -> (Vector3<f64>, f64) {

@@ -26,7 +26,6 @@ use super::balloon::{Balloon, BalloonLoad};
 use super::environment::{Environment, Piece, PieceLaw};
 use super::tether::Tether;
 use crate::numerics::ode::{Dense, Dop853, OdeError, OdeSystem, Tolerances};
-use crate::numerics::roots::brent;
 use crate::numerics::text::grouped;
 use nalgebra::{Vector2, Vector3};
 use std::cell::Cell;
@@ -475,9 +474,16 @@ pub enum SegmentEnd {
 
 /// Steps land this far below a kink altitude, m, so the next step starts on the lower side.
 const KINK_LANDING_OFFSET_M: f64 = 1e-6;
-/// A step toward a kink is aimed this much past the straight-line distance to it, so that it
-/// crosses the kink (and lands on it) despite the tether's curvature.
+/// A step toward a kink is aimed this much past the estimated distance to it, so that it
+/// crosses the kink (and lands on it) despite the estimate's error.
 const KINK_AIM_FACTOR: f64 = 1.02;
+/// Fraction of the distance to the drag's nearest branch point a step may span
+/// ([`TetherMarch::smooth_reach_m`]; DOP853 at the default tolerance accepts about 0.77 of it
+/// where the wind turns between 19 and 20 km on the T1 envelope).
+const REACH_FRACTION: f64 = 0.7;
+/// The step cap of [`TetherMarch::smooth_reach_m`] never goes below this, m (a wind that really
+/// vanishes is a kink the controller steps over by itself).
+const MIN_REACH_M: f64 = 50.0;
 
 /// The integration of the tether from the top down, one segment at a time, so the design method
 /// can stop at the middle balloon's altitude and choose its volume before going on.
@@ -649,6 +655,7 @@ impl<'a> TetherMarch<'a> {
                 .min(self.settings.max_tether_length_m - self.s)
                 .min(self.settings.max_step_m)
                 .min(to_target)
+                .min(self.smooth_reach_m())
                 .max(1e-9);
             let altitude_m = self.y[2];
             let step = self.stepper.advance(&self.ode, self.s, &self.y, &self.dy, max_step).map_err(
@@ -669,26 +676,33 @@ impl<'a> TetherMarch<'a> {
                 self.record();
                 continue;
             }
-            let dense = self.stepper.dense(&self.ode);
-            // A crossing the root finder cannot locate is a failure of the solve, not a guess.
-            let stalled = |_| self.failure(FailureReason::IntegratorStalled, self.y[2], self.s);
-            let theta_target =
-                if crosses_target { crossing(&dense, 2, target_m).map_err(stalled)? } else { f64::INFINITY };
-            let theta_slack = if slack { crossing(&dense, 5, 0.0).map_err(stalled)? } else { f64::INFINITY };
+            self.stepper.extend(&self.ode);
+            let dense = self.stepper.dense();
+            // A crossing the dense output cannot locate is a failure of the solve, not a guess.
+            let stalled = self.failure(FailureReason::IntegratorStalled, self.y[2], self.s);
+            let theta_target = if crosses_target { dense.crossing(2, target_m).ok_or(stalled)? } else { f64::INFINITY };
+            let theta_slack = if slack { dense.crossing(5, 0.0).ok_or(stalled)? } else { f64::INFINITY };
 
             if slack && theta_slack <= theta_target {
                 let at = dense.state(theta_slack);
-                return Err(self.failure(FailureReason::TetherHorizontal, at[2], dense.s0 + theta_slack * dense.h));
+                return Err(self.failure(FailureReason::TetherHorizontal, at[2], dense.s0() + theta_slack * dense.h()));
             }
+            let theta = if crosses_target { theta_target } else { 1.0 };
+            let stretch_m = if self.ode.compliance_per_n > 0.0 {
+                self.ode.compliance_per_n * tension_integral(&dense, theta)
+            } else {
+                0.0
+            };
+            let (s, y) = (dense.s0() + theta * dense.h(), dense.state(theta));
+            self.stretch_m += stretch_m;
             if crosses_target {
-                self.land(&dense, theta_target);
+                self.land(s, y);
                 if is_stop {
                     self.snap_to_altitude(stop_altitude_m);
                     self.record();
                     return Ok(SegmentEnd::Altitude);
                 }
             } else {
-                self.add_stretch(&dense, 1.0);
                 let end = self.stepper.step();
                 (self.s, self.y, self.dy) = (end.s0 + end.h, end.y1, *end.dy1());
             }
@@ -729,13 +743,11 @@ impl<'a> TetherMarch<'a> {
         2.0 * drop_m / (rate + discriminant.sqrt())
     }
 
-    /// Ends the march on the dense output at fraction `theta` of the accepted step: the
-    /// continuous extension is accurate to the step's tolerance, so the landing costs one
-    /// derivative evaluation (in the piece below) instead of a repeated step.
-    fn land(&mut self, dense: &Dense<6>, theta: f64) {
-        self.add_stretch(dense, theta);
-        self.s = dense.s0 + theta * dense.h;
-        self.y = dense.state(theta);
+    /// Ends the march at (s, y), taken from an accepted step's dense output: the continuous
+    /// extension is accurate to the step's tolerance, so the landing costs one derivative
+    /// evaluation (in the piece below) instead of a repeated step.
+    fn land(&mut self, s: f64, y: [f64; 6]) {
+        (self.s, self.y) = (s, y);
         self.enter_piece();
         self.restart();
     }
@@ -746,14 +758,26 @@ impl<'a> TetherMarch<'a> {
         self.restarts += 1;
     }
 
-    /// With the elastic option, adds ∫|T|/EA ds over the first fraction `theta` of the step
-    /// (Simpson's rule on the dense output).
-    fn add_stretch(&mut self, dense: &Dense<6>, theta: f64) {
-        if self.ode.compliance_per_n > 0.0 {
-            let norm = |y: &[f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
-            let simpson = norm(&dense.state(0.0)) + 4.0 * norm(&dense.state(0.5 * theta)) + norm(&dense.state(theta));
-            self.stretch_m += theta * dense.h / 6.0 * simpson * self.ode.compliance_per_n;
+    /// How far the drag stays smooth enough for a full step, m of arc length: a fraction of
+    /// the distance to the nearest zero of |w_n(z)|, where w_n = w − (w·t)·t is linear in z over
+    /// the piece (t held). |w_n| is a square root of a quadratic in z, and its zeros (complex
+    /// where a weak wind turns, as between 18 and 20 km) are branch points no step of an
+    /// explicit method can reach past; capping the first attempt there saves rejected ones.
+    /// Only the step size depends on it, never the error control.
+    fn smooth_reach_m(&self) -> f64 {
+        // T_z > 0 (else the march has failed): |T| > 0 and t_z > 0.
+        if self.y[5] <= 0.0 {
+            return f64::INFINITY;
         }
+        let t = self.tension_n().normalize();
+        let (wind, slope) = self.ode.law.wind_and_slope(self.y[2]);
+        let normal = wind - t * t.dot(&wind);
+        let normal_slope = slope - t * t.dot(&slope);
+        let radius_m = normal.norm() / normal_slope.norm() / t.z;
+        if radius_m.is_nan() {
+            return f64::INFINITY;
+        }
+        (REACH_FRACTION * radius_m).max(MIN_REACH_M)
     }
 
     /// Moves the end point along the local tangent onto `altitude_m` (a correction of the order
@@ -823,9 +847,15 @@ impl<'a> TetherMarch<'a> {
     }
 }
 
-/// Fraction of the step where component `i` of its dense output crosses `target` (from above).
-fn crossing(dense: &Dense<6>, i: usize, target: f64) -> Result<f64, crate::numerics::roots::RootError> {
-    brent(|theta| dense.component(i, theta) - target, 0.0, 1.0, 1e-14)
+/// ∫|T| ds over the first fraction `theta` of the step (Simpson's rule on the dense output), N·m:
+/// the elastic stretch is this × 1/EA.
+fn tension_integral(dense: &Dense<'_, 6>, theta: f64) -> f64 {
+    if theta <= 0.0 {
+        return 0.0;
+    }
+    let norm = |y: [f64; 6]| Vector3::new(y[3], y[4], y[5]).norm();
+    let simpson = norm(dense.state(0.0)) + 4.0 * norm(dense.state(0.5 * theta)) + norm(dense.state(theta));
+    theta * dense.h() / 6.0 * simpson
 }
 
 #[cfg(test)]
