@@ -743,8 +743,8 @@ mod tests {
 
     #[test]
     fn crossings_are_located_on_the_dense_output() {
-        // cos s falls through 0.5 at s = π/3 inside a step from 0.8 to 1.4.
-        let (s0, h) = (0.8f64, 0.6);
+        // cos s falls through 0.5 at s = π/3 inside a step from 0.9 to 1.2.
+        let (s0, h) = (0.9f64, 0.3);
         let y0 = [s0.sin(), s0.cos()];
         let mut stepper = Dop853::new(Tolerances { relative: 1.0, absolute: 1.0 }, h);
         stepper.exact_step(&Oscillator, s0, &y0, &Oscillator.derivative(s0, &y0), h);
