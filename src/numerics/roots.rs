@@ -1,7 +1,8 @@
 //! Scalar root finding on a bracket: Brent's method (inverse quadratic interpolation, secant and
 //! bisection), as in Brent, *Algorithms for Minimization without Derivatives* (1973), ch. 4.
 //!
-//! Used for the design roots of Eqs. 18–19, for max K_SF and for events on the dense output.
+//! Used for the design roots of Eqs. 18–19, for max K_SF and for the pressure altitude (events on
+//! the solve's dense output are located by `numerics::ode::Dense::crossing`).
 
 use thiserror::Error;
 
