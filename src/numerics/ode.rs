@@ -47,6 +47,19 @@ const STAGES: usize = 16;
 /// The stage holding the derivative at the end of the step.
 const END: usize = 12;
 
+/// Row `$i` of a tableau `$rows` as a fixed-length array, so that the loops over it unroll
+/// completely into straight-line arithmetic with constant indices (over a slice they do not).
+macro_rules! fixed_row {
+    ($rows:ident[$i:expr]) => {{
+        const ROW: &[(usize, f64)] = $rows[$i];
+        let row: &[(usize, f64); ROW.len()] = match ROW.first_chunk() {
+            Some(row) => row,
+            None => unreachable!(),
+        };
+        row
+    }};
+}
+
 /// One accepted step, with the stages its dense output is built from.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<const N: usize> {
@@ -108,7 +121,7 @@ impl<const N: usize> Dense<'_, N> {
         let mut w = [0.0; STAGES];
         // r₀ = h·Σ bⱼkⱼ, r₁ = h·k₀ − r₀, r₂ = r₀ − h·k₁₂ − r₁ = 2·r₀ − h·(k₀ + k₁₂).
         let on_b = phi[0] - phi[1] + 2.0 * phi[2];
-        for &(j, b) in A[END] {
+        for &(j, b) in fixed_row!(A[END]) {
             w[j] += on_b * b;
         }
         w[0] += phi[1] - phi[2];
@@ -116,7 +129,7 @@ impl<const N: usize> Dense<'_, N> {
         // Row by row with constant indices, so that the sparse rows unroll.
         macro_rules! rows {
             ($($m:literal)*) => {$(
-                for &(j, d) in D[$m] {
+                for &(j, d) in fixed_row!(D[$m]) {
                     w[j] += phi[3 + $m] * d;
                 }
             )*};
@@ -129,7 +142,14 @@ impl<const N: usize> Dense<'_, N> {
     pub fn state(&self, theta: f64) -> [f64; N] {
         let w = Self::weights(theta);
         let step = self.step;
-        std::array::from_fn(|i| step.y0[i] + step.h * (0..STAGES).map(|j| w[j] * step.k[j][i]).sum::<f64>())
+        // Stages 1–4 carry no weight in the solution or the dense output (w = 0 there).
+        let mut sum = step.k[0].map(|k| w[0] * k);
+        for j in 5..STAGES {
+            for i in 0..N {
+                sum[i] += w[j] * step.k[j][i];
+            }
+        }
+        std::array::from_fn(|i| step.y0[i] + step.h * sum[i])
     }
 
     /// Component `i` of the dense output at fraction `theta` ∈ [0, 1] of the step.
@@ -147,7 +167,12 @@ impl<const N: usize> Dense<'_, N> {
         let mut r = [difference, start, difference - h * step.k[END][i] - start, 0.0, 0.0, 0.0, 0.0];
         macro_rules! rows {
             ($($m:literal)*) => {$(
-                r[3 + $m] = h * D[$m].iter().map(|&(j, d)| d * step.k[j][i]).sum::<f64>();
+                let row = fixed_row!(D[$m]);
+                let mut sum = row[0].1 * step.k[row[0].0][i];
+                for &(j, d) in &row[1..] {
+                    sum += d * step.k[j][i];
+                }
+                r[3 + $m] = h * sum;
             )*};
         }
         rows!(0 1 2 3);
@@ -204,19 +229,19 @@ impl<const N: usize> Dense<'_, N> {
 
 /// y + h·Σ a_j·k_j over the sparse `row`.
 #[inline(always)]
-fn combine<const N: usize, const K: usize>(y: &[f64; N], h: f64, k: &[[f64; N]; K], row: &[(usize, f64)]) -> [f64; N] {
-    let mut sum = [0.0; N];
-    for &(j, a) in row {
-        for i in 0..N {
-            sum[i] += a * k[j][i];
-        }
-    }
+fn combine<const N: usize, const K: usize, const M: usize>(
+    y: &[f64; N],
+    h: f64,
+    k: &[[f64; N]; K],
+    row: &[(usize, f64); M],
+) -> [f64; N] {
+    let sum = weighted(k, row);
     std::array::from_fn(|i| y[i] + h * sum[i])
 }
 
 /// Σ a_j·k_j over the sparse `row`.
 #[inline(always)]
-fn weighted<const N: usize, const K: usize>(k: &[[f64; N]; K], row: &[(usize, f64)]) -> [f64; N] {
+fn weighted<const N: usize, const K: usize, const M: usize>(k: &[[f64; N]; K], row: &[(usize, f64); M]) -> [f64; N] {
     let mut sum = [0.0; N];
     for &(j, a) in row {
         for i in 0..N {
@@ -329,12 +354,12 @@ impl<const N: usize> Dop853<N> {
         // Written out stage by stage so that every sparse row is a constant the compiler unrolls.
         macro_rules! stages {
             ($($i:literal)*) => {$(
-                let state = combine(y, h, &step.k, A[$i]);
+                let state = combine(y, h, &step.k, fixed_row!(A[$i]));
                 step.k[$i] = system.derivative(s + C[$i] * h, &state);
             )*};
         }
         stages!(1 2 3 4 5 6 7 8 9 10 11);
-        let increment = weighted(&step.k, A[12]);
+        let increment = weighted(&step.k, fixed_row!(A[END]));
         step.y1 = std::array::from_fn(|i| y[i] + h * increment[i]);
         step.k[END] = system.derivative(s + h, &step.y1);
         step.s0 = s;
@@ -365,7 +390,7 @@ impl<const N: usize> Dop853<N> {
         let (s, h, y0) = (step.s0, step.h, step.y0);
         macro_rules! stages {
             ($($i:literal)*) => {$(
-                let state = combine(&y0, h, &step.k, A[$i]);
+                let state = combine(&y0, h, &step.k, fixed_row!(A[$i]));
                 step.k[$i] = system.derivative(s + C[$i] * h, &state);
             )*};
         }

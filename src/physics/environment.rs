@@ -271,6 +271,15 @@ impl<'a> Environment<'a> {
         }
     }
 
+    /// The altitudes of [`breakpoints_m`](Self::breakpoints_m) as two ascending slices, the wind
+    /// samples and the density seams (empty for a profile's density), borrowed: what the tether
+    /// march searches, without building the merged list on every solve.
+    pub fn breakpoint_sets_m(&self) -> [&'a [f64]; 2] {
+        let seams: &'static [f64] =
+            if self.density == DensitySource::Standard { &atmosphere::DENSITY_BREAKPOINTS_M } else { &[] };
+        [self.wind.altitudes_m(), seams]
+    }
+
     /// Altitudes where wind or density change slope or jump, m, descending. The tether
     /// integration lands a step on each so that no step straddles a kink.
     pub fn breakpoints_m(&self) -> Vec<f64> {

@@ -525,8 +525,8 @@ pub struct TetherMarch<'a> {
     ode: TetherOde<'a>,
     stepper: Dop853<6>,
     settings: SolverSettings,
-    /// Kink altitudes, descending.
-    kinks_m: Vec<f64>,
+    /// Kink altitudes in two ascending sets (`Environment::breakpoint_sets_m`).
+    kinks_m: [&'a [f64]; 2],
     s: f64,
     y: [f64; 6],
     dy: [f64; 6],
@@ -558,9 +558,10 @@ impl<'a> TetherMarch<'a> {
         let y = [0.0, 0.0, top_altitude_m, top_force_n.x, top_force_n.y, top_force_n.z];
         let dy = ode.derivative(0.0, &y);
         let tolerances = Tolerances { relative: settings.relative_tolerance, absolute: settings.absolute_tolerance };
-        let kinks_m = environment.breakpoints_m();
+        let kinks_m = environment.breakpoint_sets_m();
         // At most a few steps per smooth piece: no reallocation while recording.
-        let nodes = if settings.record_profile { Vec::with_capacity(2 * kinks_m.len() + 32) } else { Vec::new() };
+        let kink_count = kinks_m[0].len() + kinks_m[1].len();
+        let nodes = if settings.record_profile { Vec::with_capacity(2 * kink_count + 32) } else { Vec::new() };
         let mut march = Self {
             ode,
             stepper: Dop853::new(tolerances, settings.initial_step_m),
@@ -614,9 +615,17 @@ impl<'a> TetherMarch<'a> {
     /// The highest landing altitude strictly below the current altitude and not below `stop_m`.
     fn next_target_m(&self, stop_m: f64) -> (f64, bool) {
         let z = self.y[2];
-        let below = self.kinks_m.partition_point(|&k| k - KINK_LANDING_OFFSET_M >= z - KINK_LANDING_OFFSET_M);
-        match self.kinks_m.get(below) {
-            Some(&k) if k - KINK_LANDING_OFFSET_M > stop_m => (k - KINK_LANDING_OFFSET_M, false),
+        // The highest kink of each ascending set not at or above z (as offset), then the higher.
+        let highest_below = |kinks: &[f64]| {
+            let below = kinks.partition_point(|&k| !(k - KINK_LANDING_OFFSET_M >= z - KINK_LANDING_OFFSET_M));
+            below.checked_sub(1).map(|i| kinks[i])
+        };
+        let next = match (highest_below(self.kinks_m[0]), highest_below(self.kinks_m[1])) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        match next {
+            Some(k) if k - KINK_LANDING_OFFSET_M > stop_m => (k - KINK_LANDING_OFFSET_M, false),
             _ => (stop_m, true),
         }
     }
