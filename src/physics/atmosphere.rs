@@ -183,16 +183,32 @@ impl LayerDensity {
         if x.is_nan() || x.abs() > self.x_max {
             return paper_density_in_layer_kg_m3(self.layer, altitude_m);
         }
-        let c = &LOCAL_SERIES_ALL[self.layer][..=self.degree];
+        let c = &LOCAL_SERIES_ALL[self.layer];
         let x2 = x * x;
-        // Even powers c_{d−1} … c₀ and odd powers c_d … c₁ in x², two independent chains.
-        let (mut even, mut odd) = (0.0, 0.0);
-        for pair in c.chunks_exact(2).rev() {
-            even = even * x2 + pair[0];
-            odd = odd * x2 + pair[1];
+        // One straight-line chain per degree (a jump on the degree instead of a loop over it).
+        macro_rules! by_degree {
+            ($($degree:literal)*) => {
+                match self.degree {
+                    $($degree => horner_pairs::<{ ($degree + 1) / 2 }>(c, x2),)*
+                    _ => horner_pairs::<{ (LOCAL_SERIES_DEGREE + 1) / 2 }>(c, x2),
+                }
+            };
         }
+        let (even, odd) = by_degree!(1 3 5 7 9 11 13 15 17);
         self.reference_kg_m3 * (even + x * odd)
     }
+}
+
+/// The even powers c_{2P−2} … c₀ and the odd powers c_{2P−1} … c₁ of a series in x², as two
+/// independent Horner chains over the first `P` pairs of coefficients, unrolled.
+#[inline(always)]
+fn horner_pairs<const P: usize>(c: &[f64; LOCAL_SERIES_TERMS + 1], x2: f64) -> (f64, f64) {
+    let (mut even, mut odd) = (0.0, 0.0);
+    for pair in (0..P).rev() {
+        even = even * x2 + c[2 * pair];
+        odd = odd * x2 + c[2 * pair + 1];
+    }
+    (even, odd)
 }
 
 /// Geopotential altitude of US-1976, m, for geometric altitude `altitude_m`.
