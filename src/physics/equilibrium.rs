@@ -35,7 +35,7 @@ use thiserror::Error;
 /// when the tolerances are tightened tenfold.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
-    /// Relative tolerance of the adaptive integrator, dimensionless (default 1e-9).
+    /// Relative tolerance of the adaptive integrator, dimensionless (default 1e-8).
     pub relative_tolerance: f64,
     /// Absolute tolerance, m for positions and N for tensions (default 1e-6).
     pub absolute_tolerance: f64,
@@ -59,7 +59,7 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            relative_tolerance: 1e-9,
+            relative_tolerance: 1e-8,
             absolute_tolerance: 1e-6,
             initial_step_m: 5000.0,
             max_tether_length_m: 500_000.0,

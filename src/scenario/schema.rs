@@ -147,7 +147,7 @@ fn default_cbl() -> f64 {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSection {
-    /// Relative tolerance (default 1e-9).
+    /// Relative tolerance (default 1e-8).
     #[serde(default)]
     pub relative_tolerance: Option<f64>,
     /// Absolute tolerance, m and N (default 1e-6).
