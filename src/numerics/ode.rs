@@ -139,6 +139,8 @@ impl<const N: usize> Dense<'_, N> {
     }
 
     /// The dense-output state at fraction `theta` ∈ [0, 1] of the step.
+    // Index loops: the zipped iterators cost ≈ 160 instructions more per call (callgrind).
+    #[allow(clippy::needless_range_loop)]
     pub fn state(&self, theta: f64) -> [f64; N] {
         let w = Self::weights(theta);
         let step = self.step;

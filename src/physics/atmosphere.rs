@@ -189,8 +189,8 @@ impl LayerDensity {
         macro_rules! by_degree {
             ($($degree:literal)*) => {
                 match self.degree {
-                    $($degree => horner_pairs::<{ ($degree + 1) / 2 }>(c, x2),)*
-                    _ => horner_pairs::<{ (LOCAL_SERIES_DEGREE + 1) / 2 }>(c, x2),
+                    $($degree => horner_pairs::<{ usize::div_ceil($degree, 2) }>(c, x2),)*
+                    _ => horner_pairs::<{ LOCAL_SERIES_DEGREE.div_ceil(2) }>(c, x2),
                 }
             };
         }

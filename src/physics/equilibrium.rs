@@ -615,7 +615,9 @@ impl<'a> TetherMarch<'a> {
     /// The highest landing altitude strictly below the current altitude and not below `stop_m`.
     fn next_target_m(&self, stop_m: f64) -> (f64, bool) {
         let z = self.y[2];
-        // The highest kink of each ascending set not at or above z (as offset), then the higher.
+        // The highest kink of each ascending set not at or above z (as offset), then the higher;
+        // "not at or above" so that a NaN altitude finds what the descending search found.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         let highest_below = |kinks: &[f64]| {
             let below = kinks.partition_point(|&k| !(k - KINK_LANDING_OFFSET_M >= z - KINK_LANDING_OFFSET_M));
             below.checked_sub(1).map(|i| kinks[i])
