@@ -1,5 +1,7 @@
 //! Speed of the main job: the T1 replay of the bundled month with MCAP output (in memory), and
-//! of a synthetic year of hourly profiles; the month again with zero-pressure balloons (venting).
+//! of a synthetic year of hourly profiles, from memory and streamed from its CSV text as the
+//! `replay` command reads a long file (issue #16); the month again with zero-pressure balloons
+//! (venting).
 
 use chrono::{TimeDelta, TimeZone, Utc};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -8,9 +10,9 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
-use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::io::wind_csv::{read_wind_csv_path, write_wind_csv, WindCsvReader};
 use stratotether::mission::flight::Mission;
-use stratotether::mission::replay::{replay, ReplayObserver, ReplaySettings};
+use stratotether::mission::replay::{replay, replay_stream, ReplayObserver, ReplaySettings};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::synth::{synthesize, SynthSettings};
@@ -19,6 +21,17 @@ fn run(mission: &Mission, series: &WindSeries, info: &McapInfo) -> usize {
     let mut log = McapLog::new(Cursor::new(Vec::new()), info.clone()).unwrap();
     let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log];
     let summary = replay(mission, series, &ReplaySettings::default(), &mut observers, &AtomicBool::new(false)).unwrap();
+    log.finish().unwrap().into_inner().len() + summary.delivered
+}
+
+/// The replay of `csv` read one profile at a time (one batch held), as the command streams a file.
+fn run_streamed(mission: &Mission, csv: &[u8], count: usize, info: &McapInfo) -> usize {
+    let mut log = McapLog::new(Cursor::new(Vec::new()), info.clone()).unwrap();
+    let mut instants = WindCsvReader::new(csv, "year.csv").unwrap().map(|i| i.map_err(|e| e.into()));
+    let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log];
+    let stop = AtomicBool::new(false);
+    let summary =
+        replay_stream(mission, &mut instants, count, &ReplaySettings::default(), &mut observers, &stop).unwrap();
     log.finish().unwrap().into_inner().len() + summary.delivered
 }
 
@@ -45,6 +58,8 @@ fn bench_replay(c: &mut Criterion) {
     let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap().envelope;
     let start = Utc.with_ymd_and_hms(2019, 1, 1, 0, 0, 0).unwrap();
     let year = synthesize(&envelope, &SynthSettings::new(start, 8_760, TimeDelta::hours(1), 1)).unwrap();
+    let mut year_csv = Vec::new();
+    write_wind_csv(&mut year_csv, &year, &[]).unwrap();
 
     // The same month with zero-pressure balloons: every new highest altitude vents, and the batch
     // after a venting instant is solved again (the gas state's cost, issue #13).
@@ -55,6 +70,9 @@ fn bench_replay(c: &mut Criterion) {
     group.bench_function("t1_month_124_with_mcap", |b| b.iter(|| run(&mission, &month, &info)));
     group.bench_function("t1_zero_pressure_month_124_with_mcap", |b| b.iter(|| run(&zero_pressure, &month, &info)));
     group.bench_function("t1_year_8760_hourly_with_mcap", |b| b.iter(|| run(&mission, &year, &info)));
+    group.bench_function("t1_year_8760_hourly_streamed_from_csv_with_mcap", |b| {
+        b.iter(|| run_streamed(&mission, &year_csv, year.len(), &info))
+    });
     group.finish();
 }
 
