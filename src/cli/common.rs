@@ -164,28 +164,23 @@ pub fn scenario_plan(args: &ScenarioArgs) -> Result<OutputPlan> {
     Ok(plan)
 }
 
-/// A scenario's flight system with the wind series it replays.
-pub struct FlightSeries {
+/// A scenario's flight system with its wind: the series itself ([`FlightSeries`]) or, for a
+/// `replay` that streams a long CSV, the file surveyed and checked ([`FlightWind`], issue #16).
+pub struct Flight<W> {
     pub scenario: Scenario,
     pub mission: Mission,
     pub design_safety_factor: Option<f64>,
     pub wind_path: PathBuf,
     pub wind_sha256: String,
-    pub series: WindSeries,
+    pub wind: W,
     pub notices: Vec<String>,
 }
 
-/// A scenario's flight system with its wind file surveyed and checked, the profiles not held
-/// (`replay`: a decade of hourly profiles streams from its CSV, issue #16).
-pub struct FlightWind {
-    pub scenario: Scenario,
-    pub mission: Mission,
-    pub design_safety_factor: Option<f64>,
-    pub wind_path: PathBuf,
-    pub wind_sha256: String,
-    pub wind: SurveyedWind,
-    pub notices: Vec<String>,
-}
+/// A scenario's flight system with the wind series it replays.
+pub type FlightSeries = Flight<WindSeries>;
+
+/// A scenario's flight system with its wind file surveyed and checked, the profiles not held.
+pub type FlightWind = Flight<SurveyedWind>;
 
 /// The SHA-256 of the file at `path`, hex, read in 1 MiB pieces.
 pub fn sha256_hex(path: &Path) -> Result<String> {
@@ -314,7 +309,7 @@ pub fn load_flight_series(args: &FlightArgs) -> Result<FlightSeries> {
     };
     let wind_sha256 = sha256_hex(&start.wind_path)?;
     let FlightStart { scenario, mission, design_safety_factor, wind_path, .. } = start;
-    Ok(FlightSeries { scenario, mission, design_safety_factor, wind_path, wind_sha256, series, notices })
+    Ok(Flight { scenario, mission, design_safety_factor, wind_path, wind_sha256, wind: series, notices })
 }
 
 /// Surveys the scenario's wind series (or `--wind`) in the range `--from`…`--to` and checks it as
@@ -330,28 +325,19 @@ pub fn survey_flight_wind(args: &FlightArgs) -> Result<FlightWind> {
             .with_context(|| start.wind_context())?;
     let notices = start.check(&wind.survey, &wind.comments)?;
     let FlightStart { scenario, mission, design_safety_factor, wind_path, .. } = start;
-    Ok(FlightWind { scenario, mission, design_safety_factor, wind_path, wind_sha256: hex(hasher), wind, notices })
+    Ok(Flight { scenario, mission, design_safety_factor, wind_path, wind_sha256: hex(hasher), wind, notices })
 }
 
-impl FlightWind {
-    /// Where the numbers come from, for the MCAP metadata.
+impl<W> Flight<W> {
+    /// Where a flight command's numbers come from, for the MCAP metadata.
     pub fn provenance(&self) -> Provenance {
-        provenance_of(&self.scenario, &self.wind_path, &self.wind_sha256, &self.notices)
-    }
-}
-
-/// Where a flight command's numbers come from, for the MCAP metadata.
-pub fn provenance(f: &FlightSeries) -> Provenance {
-    provenance_of(&f.scenario, &f.wind_path, &f.wind_sha256, &f.notices)
-}
-
-fn provenance_of(scenario: &Scenario, wind_path: &Path, wind_sha256: &str, notices: &[String]) -> Provenance {
-    Provenance {
-        scenario_name: scenario.name.clone(),
-        scenario_path: scenario.path.display().to_string(),
-        scenario_toml: std::fs::read_to_string(&scenario.path).unwrap_or_default(),
-        wind_path: wind_path.display().to_string(),
-        wind_sha256: wind_sha256.to_string(),
-        notices: notices.to_vec(),
+        Provenance {
+            scenario_name: self.scenario.name.clone(),
+            scenario_path: self.scenario.path.display().to_string(),
+            scenario_toml: std::fs::read_to_string(&self.scenario.path).unwrap_or_default(),
+            wind_path: self.wind_path.display().to_string(),
+            wind_sha256: self.wind_sha256.clone(),
+            notices: self.notices.clone(),
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! [`stratotether::mission::ensemble`], the log [`stratotether::io::mcap_ensemble`].
 
 use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
-use super::common::{load_flight_series, provenance, write_atomically, FlightSeries};
+use super::common::{load_flight_series, write_atomically, FlightSeries};
 use super::output::{num, outln, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
@@ -70,7 +70,7 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
         let mut flight = flight.clone();
         flight.read.member = Some(m);
         let loaded = load_flight_series(&flight).with_context(|| format!("ensemble member {m}"))?;
-        per_member.push((m, loaded.series.clone()));
+        per_member.push((m, loaded.wind.clone()));
         first.get_or_insert(loaded);
     }
     Ok((wind_path, first.expect("at least one member"), per_member))
@@ -78,7 +78,7 @@ fn load_members(flight: &FlightArgs) -> Result<(PathBuf, FlightSeries, MemberSer
 
 /// The ensemble log's provenance: the replay log's metadata and the members.
 fn mcap_metadata(loaded: &FlightSeries, members: &[i64]) -> BTreeMap<String, String> {
-    let mut metadata = provenance(loaded).metadata();
+    let mut metadata = loaded.provenance().metadata();
     metadata.insert("members".into(), members.iter().map(i64::to_string).collect::<Vec<_>>().join(","));
     metadata
 }

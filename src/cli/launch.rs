@@ -1,7 +1,7 @@
 //! `stratotether launch`: lift-off screening of launch windows over a wind series.
 
 use super::args::{Format, GlobalArgs, LaunchArgs};
-use super::common::{flight_plan, load_flight_series, parse_utc, provenance, FlightSeries};
+use super::common::{flight_plan, load_flight_series, parse_utc, FlightSeries};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::AtomicFile;
@@ -166,7 +166,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let settings = screen_settings(args, &f)?;
 
     let what = if settings.dynamic.is_some() { "dynamic lift-off" } else { "lift-off" };
-    let mut progress = ProgressObserver(bar(f.series.len() as u64, what, global.quiet));
+    let mut progress = ProgressObserver(bar(f.wind.len() as u64, what, global.quiet));
     let mut mcap = args.mcap.as_deref().map(|path| mcap_sink(path, &f, design_ksf)).transpose()?;
     let mut csv = args.csv.as_deref().map(|path| CsvSink::create(path, allowable_n)).transpose()?;
     let launches = {
@@ -177,7 +177,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         if let Some(csv) = csv.as_mut() {
             observers.push(csv);
         }
-        screen_launches_observed(&f.mission, &f.series, f.scenario.density, &settings, &thresholds, &mut observers)?
+        screen_launches_observed(&f.mission, &f.wind, f.scenario.density, &settings, &thresholds, &mut observers)?
     };
     // The sinks finished themselves (the screen's finish hooks); the files are committed whole.
     if let (Some((atomic, log)), Some(path)) = (mcap, &args.mcap) {
@@ -249,7 +249,7 @@ fn summarise(
 fn mcap_sink(path: &Path, f: &FlightSeries, design_ksf: f64) -> Result<(AtomicFile, LaunchLog<BufWriter<File>>)> {
     let (atomic, file) = AtomicFile::create(path)?;
     let log =
-        LaunchLog::new(BufWriter::new(file), provenance(f), f.mission.system, f.mission.ground_altitude_m, design_ksf)
+        LaunchLog::new(BufWriter::new(file), f.provenance(), f.mission.system, f.mission.ground_altitude_m, design_ksf)
             .with_context(|| format!("{}", path.display()))?;
     Ok((atomic, log))
 }

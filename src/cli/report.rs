@@ -75,7 +75,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
     let ascent_at = args.ascent.as_deref().map(parse_utc).transpose().context("--ascent")?;
     let input = ReportInput {
         mission: &f.mission,
-        series: &f.series,
+        series: &f.wind,
         envelope: &loaded.envelope.envelope,
         level_scales,
         density: f.scenario.density,
@@ -242,7 +242,7 @@ fn shown(q: MonthQuantity) -> Shown {
 
 /// Figs. 29–30: the month's time series, displacement envelopes and table.
 fn month_section(study: &ReportStudy, f: &FlightSeries) -> Result<Section> {
-    let start = f.series.start();
+    let start = f.wind.start();
     let mut month = Section {
         heading: "The month in flight (Figs. 29–30)".into(),
         paragraphs: vec![format!(
@@ -318,7 +318,7 @@ fn month_table(study: &ReportStudy) -> Table {
 
 /// Figs. 33–34: every profile's lift-off peak, one ascent, the screen's counts and window.
 fn launch_section(study: &ReportStudy, f: &FlightSeries) -> Result<Section> {
-    let start = f.series.start();
+    let start = f.wind.start();
     let allowable_kgf = study.allowable_tension_n / G;
     let bars: Vec<Bar> = study
         .launches
@@ -505,7 +505,7 @@ fn design_table(study: &ReportStudy, f: &FlightSeries, design: Option<&Design>) 
 
 fn provenance(f: &FlightSeries, envelope_path: &std::path::Path) -> Vec<(String, String)> {
     let span = |start: DateTime<Utc>, end: DateTime<Utc>| {
-        format!("{} … {} ({})", utc_text(start), utc_text(end), num(f.series.len() as f64, 0))
+        format!("{} … {} ({})", utc_text(start), utc_text(end), num(f.wind.len() as f64, 0))
     };
     vec![
         ("program".into(), format!("stratotether {}", env!("CARGO_PKG_VERSION"))),
@@ -516,7 +516,7 @@ fn provenance(f: &FlightSeries, envelope_path: &std::path::Path) -> Vec<(String,
         ("wind series".into(), f.wind_path.display().to_string()),
         ("wind series SHA-256".into(), f.wind_sha256.clone()),
         ("wind envelope".into(), envelope_path.display().to_string()),
-        ("profiles".into(), span(f.series.start(), f.series.end())),
+        ("profiles".into(), span(f.wind.start(), f.wind.end())),
     ]
 }
 
