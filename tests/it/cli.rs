@@ -18,6 +18,13 @@ pub fn json(output: &Output) -> Value {
         .unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {}", String::from_utf8_lossy(&output.stdout)))
 }
 
+/// The JSON on stdout of a run that must succeed (exit 0, else its stderr is shown).
+#[track_caller]
+pub fn succeeded_json(output: &Output) -> Value {
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(output));
+    json(output)
+}
+
 pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
@@ -36,8 +43,7 @@ fn path(p: &Path) -> &str {
 #[test]
 fn solve_json_contract() {
     let out = stratotether(&["solve", "scenarios/t1.toml", "--format", "json"]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     assert_eq!(v["status"], "ok");
     assert!(v["failure"].is_null());
     let theta = v["theta_ground_deg"].as_f64().unwrap();
@@ -116,8 +122,7 @@ fn solve_writes_the_profile_csv() {
 #[test]
 fn design_json_contract_and_max_ksf() {
     let out = stratotether(&["design", "scenarios/t1-design.toml", "--format", "json"]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     for key in [
         "top_volume_m3",
         "top_mass_kg",
@@ -150,8 +155,7 @@ fn design_json_contract_and_max_ksf() {
 #[test]
 fn compare_reproduces_the_reference_rows() {
     let out = stratotether(&["compare", "--format", "json"]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     let t1 = v["table_3"].as_array().unwrap().iter().find(|r| r["system"] == "T1").unwrap();
     let thetas: Vec<f64> =
         t1["theta_ground_deg"].as_array().unwrap().iter().map(|p| p[1]["model"].as_f64().unwrap()).collect();

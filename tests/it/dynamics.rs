@@ -255,7 +255,7 @@ fn a_step_beyond_the_courant_limit_is_a_named_divergence_not_a_panic() {
 
 #[test]
 fn simulate_json_contract_and_bad_gust() {
-    use crate::cli::{json, stderr, stratotether};
+    use crate::cli::{stderr, stratotether, succeeded_json};
     let out = stratotether(&[
         "simulate",
         "scenarios/t1.toml",
@@ -268,8 +268,7 @@ fn simulate_json_contract_and_bad_gust() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     let end = &v["end"];
     for key in ["max_tension_kgf", "theta_ground_deg", "top_altitude_m", "middle_altitude_m", "tether_length_m"] {
         assert!(end[key].as_f64().unwrap().is_finite(), "{key}");
@@ -497,7 +496,7 @@ const SERIES: &str = "scenarios/wind/siziwangqi-2019-07-synthetic.csv";
 
 #[test]
 fn simulate_takes_its_wind_from_a_series_at_a_valid_time() {
-    use crate::cli::{json, stderr, stratotether};
+    use crate::cli::{stratotether, succeeded_json};
     use stratotether::io::wind_file::read_wind_file;
     // The start is the elastic static solution in the series' profile at --at, as the library
     // computes it from the same file; released on it, the system stays within 0.5 % of it (the
@@ -511,8 +510,7 @@ fn simulate_takes_its_wind_from_a_series_at_a_valid_time() {
     let expected = solve(&t1_system(), profile, &settings);
     let args = ["simulate", "scenarios/t1.toml", "--wind", SERIES, "--at", "2019-07-10T00:00Z"];
     let out = stratotether(&[&args[..], &["--duration-s", "600", "--format", "json"]].concat());
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     assert_eq!(v["wind"], format!("{SERIES} at 2019-07-10T00:00Z"));
     assert!(v["envelope_level"].is_null());
     let quasi = v["quasi_static"][0]["max_tension_kgf"].as_f64().unwrap();
@@ -526,7 +524,7 @@ fn simulate_takes_its_wind_from_a_series_at_a_valid_time() {
 
 #[test]
 fn simulate_changes_between_two_profiles_of_a_series() {
-    use crate::cli::{json, stderr, stratotether};
+    use crate::cli::{stratotether, succeeded_json};
     // 10 July 00:00 to 18 July 12:00 over 60 s from t = 10 s, the winch holding: both static
     // references are listed and the dynamic peak lies above the start's static tension.
     let out = stratotether(&[
@@ -545,8 +543,7 @@ fn simulate_changes_between_two_profiles_of_a_series() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     assert_eq!(v["to_wind"], format!("{SERIES} at 2019-07-18T12:00Z"));
     let quasi = v["quasi_static"].as_array().unwrap();
     assert_eq!(quasi.len(), 2, "{quasi:?}");
@@ -596,7 +593,7 @@ fn simulate_wind_file_errors_name_the_flag_and_the_file() {
 
 #[test]
 fn simulate_mcap_logs_the_nodes_at_ten_hertz_in_simulation_time() {
-    use crate::cli::{json, scratch, stderr, stratotether};
+    use crate::cli::{scratch, stratotether, succeeded_json};
     use crate::replay::read_messages;
     let dir = scratch("simulate-mcap");
     let (mcap, csv) = (dir.join("motion.mcap"), dir.join("motion.csv"));
@@ -616,8 +613,7 @@ fn simulate_mcap_logs_the_nodes_at_ten_hertz_in_simulation_time() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     let messages = read_messages(&std::fs::read(&mcap).unwrap());
     let on = |topic: &str| messages.iter().filter(|m| m.0 == topic).collect::<Vec<_>>();
     let states = on("/mission/state");

@@ -1,7 +1,7 @@
 //! Lift-off and launch screening: physical monotonicity, the middle balloon's join, a failing
 //! ascent, the CLI contract and bad input.
 
-use crate::cli::{json, scratch, stderr, stratotether};
+use crate::cli::{json, scratch, stderr, stratotether, succeeded_json};
 use crate::common::{envelope, scenario, G};
 use chrono::{TimeDelta, TimeZone, Utc};
 use stratotether::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffSettings};
@@ -107,8 +107,7 @@ fn launch_command_json_contract_csv_mcap_and_detail() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     let instants = v["instants"].as_array().unwrap();
     assert_eq!(instants.len(), 9);
     for i in instants {

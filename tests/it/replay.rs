@@ -1,7 +1,7 @@
 //! The mission replay: the bundled T1 month, leakage, a failed instant, determinism across
 //! thread counts, the MCAP file read back, the CLI contract, and an interrupted run.
 
-use crate::cli::{json, scratch, stderr, stratotether};
+use crate::cli::{json, scratch, stderr, stratotether, succeeded_json};
 use crate::common::{envelope, scenario};
 use chrono::{TimeDelta, TimeZone, Utc};
 use foxglove::messages::SceneUpdate;
@@ -493,8 +493,7 @@ fn replay_command_json_contract_and_csv() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     let s = &v["summary"];
     assert_eq!(s["instants"], 124);
     assert_eq!(s["failed"], 0);

@@ -1,7 +1,7 @@
 //! The sensitivity studies: the paper's qualitative findings where the model shows them, the
 //! Fig. 15 range, infeasible points with reasons, and the sweep/table4 commands.
 
-use crate::cli::{json, scratch, stderr, stratotether};
+use crate::cli::{json, scratch, stderr, stratotether, succeeded_json};
 use crate::common::{envelope, scenario};
 use stratotether::design::sweep::{sweep, Stage, SweepBase, SweepParameter, SweepPoint, WindDirection};
 use stratotether::design::table4::{table4, table4_points, Trend};
@@ -174,8 +174,7 @@ fn sweep_and_table4_commands() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let v = json(&out);
+    let v = succeeded_json(&out);
     assert_eq!(v["value_column"], "cn");
     let points = v["points"].as_array().unwrap();
     assert_eq!(points.len(), 5);
