@@ -10,6 +10,9 @@
 //! stepper keeps its stages in place (no copy of a step per attempt, no allocation) and knows
 //! nothing of tethers. The coefficients are the published ones; the unit tests check them
 //! against the order conditions and measure the orders of the solution and the dense output.
+//! On x86-64 CPUs with AVX2 (detected at run time) a step is compiled for AVX2 and its stage
+//! sums, most of its arithmetic, run four and two components at a time: the same products and
+//! sums in the same order, so the results are bit for bit those of the scalar code (tested).
 
 use thiserror::Error;
 
@@ -231,24 +234,83 @@ impl<const N: usize> Dense<'_, N> {
 
 /// y + h·Σ a_j·k_j over the sparse `row`.
 #[inline(always)]
-fn combine<const N: usize, const K: usize, const M: usize>(
+fn combine<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
     y: &[f64; N],
     h: f64,
     k: &[[f64; N]; K],
     row: &[(usize, f64); M],
 ) -> [f64; N] {
-    let sum = weighted(k, row);
+    let sum = weighted::<WIDE, N, K, M>(k, row);
     std::array::from_fn(|i| y[i] + h * sum[i])
 }
 
-/// Σ a_j·k_j over the sparse `row`.
+/// Whether this CPU has AVX2, for the stage sums of [`weighted_avx2`] (detected once, cached by
+/// the standard library).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn weighted<const N: usize, const K: usize, const M: usize>(k: &[[f64; N]; K], row: &[(usize, f64); M]) -> [f64; N] {
+fn wide() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+/// Σ a_j·k_j over the sparse `row`; `WIDE`: in AVX2 lanes (only where the CPU has AVX2).
+#[inline(always)]
+fn weighted<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
+    k: &[[f64; N]; K],
+    row: &[(usize, f64); M],
+) -> [f64; N] {
+    #[cfg(target_arch = "x86_64")]
+    if WIDE {
+        // SAFETY: `WIDE` is set only in functions compiled for AVX2 and called where it was detected.
+        return unsafe { weighted_avx2(k, row) };
+    }
     let mut sum = [0.0; N];
     for &(j, a) in row {
         for i in 0..N {
             sum[i] += a * k[j][i];
         }
+    }
+    sum
+}
+
+/// [`weighted`] four and two components at a time: the same products and sums in the same
+/// order as the scalar loop (no fused multiply-add), so the results are bit for bit the same.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn weighted_avx2<const N: usize, const K: usize, const M: usize>(
+    k: &[[f64; N]; K],
+    row: &[(usize, f64); M],
+) -> [f64; N] {
+    use std::arch::x86_64::*;
+    let mut sum = [0.0; N];
+    let mut i = 0;
+    while i + 4 <= N {
+        let mut acc = _mm256_setzero_pd();
+        for &(j, a) in row {
+            // SAFETY: i + 4 ≤ N, so four values of the row k[j] are read.
+            let kj = unsafe { _mm256_loadu_pd(k[j].as_ptr().add(i)) };
+            acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_set1_pd(a), kj));
+        }
+        // SAFETY: as above, four values of `sum` written.
+        unsafe { _mm256_storeu_pd(sum.as_mut_ptr().add(i), acc) };
+        i += 4;
+    }
+    while i + 2 <= N {
+        let mut acc = _mm_setzero_pd();
+        for &(j, a) in row {
+            // SAFETY: i + 2 ≤ N.
+            let kj = unsafe { _mm_loadu_pd(k[j].as_ptr().add(i)) };
+            acc = _mm_add_pd(acc, _mm_mul_pd(_mm_set1_pd(a), kj));
+        }
+        // SAFETY: i + 2 ≤ N.
+        unsafe { _mm_storeu_pd(sum.as_mut_ptr().add(i), acc) };
+        i += 2;
+    }
+    while i < N {
+        for &(j, a) in row {
+            sum[i] += a * k[j][i];
+        }
+        i += 1;
     }
     sum
 }
@@ -349,19 +411,44 @@ impl<const N: usize> Dop853<N> {
     }
 
     /// One Runge–Kutta step of `h` into [`Self::step`]; returns its error norm (≤ 1: accepted).
+    /// On a CPU with AVX2 the stage sums run four and two components at a time ([`wide`]).
     fn attempt<S: OdeSystem<N>>(&mut self, system: &S, s: f64, y: &[f64; N], dy: &[f64; N], h: f64) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if wide() {
+            // SAFETY: the CPU has AVX2.
+            return unsafe { self.attempt_avx2(system, s, y, dy, h) };
+        }
+        self.attempt_body::<false, S>(system, s, y, dy, h)
+    }
+
+    /// [`attempt`](Self::attempt) compiled for AVX2 (the right-hand side inlined into it too).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn attempt_avx2<S: OdeSystem<N>>(&mut self, system: &S, s: f64, y: &[f64; N], dy: &[f64; N], h: f64) -> f64 {
+        self.attempt_body::<true, S>(system, s, y, dy, h)
+    }
+
+    #[inline(always)]
+    fn attempt_body<const WIDE: bool, S: OdeSystem<N>>(
+        &mut self,
+        system: &S,
+        s: f64,
+        y: &[f64; N],
+        dy: &[f64; N],
+        h: f64,
+    ) -> f64 {
         use tableau::{A, B3, C, E5};
         let step = &mut self.step;
         step.k[0] = *dy;
         // Written out stage by stage so that every sparse row is a constant the compiler unrolls.
         macro_rules! stages {
             ($($i:literal)*) => {$(
-                let state = combine(y, h, &step.k, fixed_row!(A[$i]));
+                let state = combine::<WIDE, N, STAGES, _>(y, h, &step.k, fixed_row!(A[$i]));
                 step.k[$i] = system.derivative(s + C[$i] * h, &state);
             )*};
         }
         stages!(1 2 3 4 5 6 7 8 9 10 11);
-        let increment = weighted(&step.k, fixed_row!(A[END]));
+        let increment = weighted::<WIDE, N, STAGES, _>(&step.k, fixed_row!(A[END]));
         step.y1 = std::array::from_fn(|i| y[i] + h * increment[i]);
         step.k[END] = system.derivative(s + h, &step.y1);
         step.s0 = s;
@@ -371,8 +458,8 @@ impl<const N: usize> Dop853<N> {
 
         // Hairer's estimate: the fifth-order difference, scaled down where the third-order one
         // says the fifth overestimates (err₅²/√(err₅² + 0.01·err₃²)).
-        let fifth = weighted(&step.k, &E5);
-        let third = weighted(&step.k, &B3);
+        let fifth = weighted::<WIDE, N, STAGES, _>(&step.k, &E5);
+        let third = weighted::<WIDE, N, STAGES, _>(&step.k, &B3);
         let (mut sum5, mut sum3) = (0.0, 0.0);
         for i in 0..N {
             let scale = self.tolerances.absolute + self.tolerances.relative * y[i].abs().max(step.y1[i].abs());
@@ -387,12 +474,29 @@ impl<const N: usize> Dop853<N> {
     /// Computes the three stages of the last accepted step's dense output (three derivative
     /// evaluations), after which [`dense`](Self::dense) may be called.
     pub fn extend<S: OdeSystem<N>>(&mut self, system: &S) {
+        #[cfg(target_arch = "x86_64")]
+        if wide() {
+            // SAFETY: the CPU has AVX2.
+            return unsafe { self.extend_avx2(system) };
+        }
+        self.extend_body::<false, S>(system)
+    }
+
+    /// [`extend`](Self::extend) compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn extend_avx2<S: OdeSystem<N>>(&mut self, system: &S) {
+        self.extend_body::<true, S>(system)
+    }
+
+    #[inline(always)]
+    fn extend_body<const WIDE: bool, S: OdeSystem<N>>(&mut self, system: &S) {
         use tableau::{A, C};
         let step = &mut self.step;
         let (s, h, y0) = (step.s0, step.h, step.y0);
         macro_rules! stages {
             ($($i:literal)*) => {$(
-                let state = combine(&y0, h, &step.k, fixed_row!(A[$i]));
+                let state = combine::<WIDE, N, STAGES, _>(&y0, h, &step.k, fixed_row!(A[$i]));
                 step.k[$i] = system.derivative(s + C[$i] * h, &state);
             )*};
         }
@@ -627,6 +731,45 @@ mod tests {
     use super::tableau::{A, B3, C, D, E5};
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The AVX2 stage sums equal the scalar ones bit for bit, for every row of the tableau and
+    /// state sizes with a four-lane, a two-lane and a one-lane tail.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn wide_stage_sums_are_bit_identical_to_the_scalar_ones() {
+        fn check<const N: usize>() {
+            // Values of many magnitudes and both signs (a fixed linear congruential sequence).
+            let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+            let k: [[f64; N]; STAGES] = std::array::from_fn(|_| {
+                std::array::from_fn(|_| {
+                    seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                    let unit = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                    unit * 10f64.powi((seed % 13) as i32 - 6)
+                })
+            });
+            macro_rules! compare {
+                ($row:expr, $name:expr) => {
+                    let row = $row;
+                    let scalar = weighted::<false, N, STAGES, _>(&k, row);
+                    // SAFETY: only where the CPU has AVX2 (checked below).
+                    let wide = unsafe { weighted_avx2(&k, row) };
+                    assert_eq!(wide.map(f64::to_bits), scalar.map(f64::to_bits), "row {}, N = {}", $name, N);
+                };
+            }
+            macro_rules! rows {
+                ($($i:literal)*) => {$( compare!(fixed_row!(A[$i]), $i); )*};
+            }
+            rows!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
+            compare!(&E5, "E5");
+            compare!(&B3, "B3");
+        }
+        if !wide() {
+            return;
+        }
+        check::<6>();
+        check::<7>();
+        check::<3>();
+    }
 
     /// y'' = −y as a first-order system: y = (sin s, cos s).
     struct Oscillator;
