@@ -9,10 +9,13 @@
 //! K_SF = F_break / max|T| (Eq. 16). If T_z falls to zero above the ground the system cannot hold
 //! the altitude (§3.2): a [`Failure`], never a panic or a loop.
 //!
-//! Numerics: adaptive Dormand–Prince 8(5,3) (DOP853) in s, with exact event location on its
-//! seventh-order dense output.
-//! Steps land on every altitude where the wind or density changes slope (profile samples and the
-//! density law's seams), on the middle balloon's arc length, on the ground, and on T_z = 0.
+//! Numerics: adaptive Dormand–Prince 8(5,3) (DOP853) in s. Steps land on every altitude where
+//! the wind or density changes slope (profile samples and the density law's seams), on the
+//! middle balloon's arc length, on the ground, and on T_z = 0. A step toward such an altitude is
+//! aimed just short of it and the few metres left are crossed by one classical Runge–Kutta step
+//! with the altitude as the independent variable, which ends exactly on it; where the tether is
+//! nearly flat (and with the elastic option) the step is aimed just past it instead and the
+//! crossing located on DOP853's seventh-order dense output, as T_z = 0 always is.
 //! Between the balloons |T| falls by exactly λ·g·Δz (the drag is normal to the tether), so the
 //! tension maximum is at the top balloon or just below the middle one.
 //!
@@ -475,8 +478,19 @@ pub enum SegmentEnd {
 /// Steps land this far below a kink altitude, m, so the next step starts on the lower side.
 const KINK_LANDING_OFFSET_M: f64 = 1e-6;
 /// A step toward a kink is aimed this much past the estimated distance to it, so that it
-/// crosses the kink (and lands on it) despite the estimate's error.
+/// crosses the kink (and lands on it on the dense output) despite the estimate's error: where
+/// the tether is too flat for the short landing of [`TetherMarch::land_across_gap`].
 const KINK_AIM_FACTOR: f64 = 1.02;
+/// Otherwise a step toward a kink is aimed this much short of the estimated distance (whose
+/// error is below 1e-3 where it matters: it over-estimates by ≤ 9.5e-4 and under-estimates by
+/// ≤ 4.5e-3 on the T1 solve), and the gap left is crossed by one short step in altitude.
+const KINK_AIM_SHORT: f64 = 0.998;
+/// The gap below an aimed step is crossed in one short step only when it is at most this
+/// fraction of the step's own descent (else another full step is aimed at the kink).
+const MAX_GAP_FRACTION: f64 = 0.05;
+/// The short step in altitude needs the tether this far from horizontal (t_z at least this):
+/// dz/ds = −t_z is its divisor.
+const MIN_GAP_TANGENT_Z: f64 = 0.05;
 /// Fraction of the distance to the drag's nearest branch point a step may span
 /// ([`TetherMarch::smooth_reach_m`]; DOP853 at the default tolerance accepts about 0.77 of it
 /// where the wind turns between 19 and 20 km on the T1 envelope).
@@ -659,9 +673,12 @@ impl<'a> TetherMarch<'a> {
                 self.restart();
             }
             let (target_m, is_stop) = self.next_target_m(stop_altitude_m);
-            // Aim the step just past the next landing altitude, so that the controller never
-            // tries (and rejects) steps straddling a kink; the landing below makes it exact.
-            let to_target = KINK_AIM_FACTOR * self.arc_length_to_descend(self.y[2] - target_m);
+            // Aim the step just short of the next landing altitude (so that the controller never
+            // tries, and rejects, steps straddling a kink), then cross the gap left in altitude;
+            // where the tether is nearly flat, just past it, and land on the dense output.
+            let short = self.compliance_free() && self.dy[2] <= -MIN_GAP_TANGENT_Z;
+            let aim = if short { KINK_AIM_SHORT } else { KINK_AIM_FACTOR };
+            let to_target = aim * self.arc_length_to_descend(self.y[2] - target_m);
             let max_step = remaining
                 .min(self.settings.max_tether_length_m - self.s)
                 .min(self.settings.max_step_m)
@@ -683,7 +700,26 @@ impl<'a> TetherMarch<'a> {
             if !(crosses_target || slack || self.ode.compliance_per_n > 0.0) {
                 // The common step: nothing to locate, no stretch to integrate, no dense output.
                 let (s, y, dy) = (step.s0 + step.h, step.y1, *step.dy1());
+                let descent_m = altitude_m - y[2];
                 (self.s, self.y, self.dy) = (s, y, dy);
+                let gap_m = y[2] - target_m;
+                // An aimed step (not cut by the controller or another limit) short of its kink,
+                // whose gap ends clearly before the stop arc length (else the next step is cut
+                // there).
+                let aimed = short && step.h >= to_target;
+                let gap_arc_m = gap_m / -dy[2];
+                if aimed
+                    && gap_m <= MAX_GAP_FRACTION * descent_m
+                    && -dy[2] >= MIN_GAP_TANGENT_Z
+                    && s + 1.01 * gap_arc_m < stop_arc_length_m
+                {
+                    self.land_across_gap(target_m);
+                    if is_stop {
+                        self.snap_to_altitude(stop_altitude_m);
+                        self.record();
+                        return Ok(SegmentEnd::Altitude);
+                    }
+                }
                 self.record();
                 continue;
             }
@@ -761,6 +797,38 @@ impl<'a> TetherMarch<'a> {
         (self.s, self.y) = (s, y);
         self.enter_piece();
         self.restart();
+    }
+
+    /// True without the elastic option (whose stretch integral is taken on the dense output).
+    fn compliance_free(&self) -> bool {
+        self.ode.compliance_per_n == 0.0
+    }
+
+    /// Lands on `altitude_m`, a little below the march (an aimed step's gap, at most a few
+    /// metres to tens of metres): one classical Runge–Kutta step with the altitude as the
+    /// independent variable, dy/dz = f/f_z (arc length included, ds/dz = 1/f_z), in the current
+    /// piece. Its error, ∝ gap⁵, is far below the tolerance; it costs three evaluations, as the
+    /// dense output would, without the crossing search. Then the derivative in the piece below.
+    fn land_across_gap(&mut self, altitude_m: f64) {
+        let dz = altitude_m - self.y[2];
+        // dy/dz and ds/dz from f = dy/ds.
+        let per_altitude = |f: &[f64; 6]| -> ([f64; 6], f64) {
+            let per_z = 1.0 / f[2];
+            (f.map(|v| v * per_z), per_z)
+        };
+        let at = |y: &[f64; 6], k: &[f64; 6], fraction: f64| -> [f64; 6] {
+            std::array::from_fn(|i| y[i] + fraction * dz * k[i])
+        };
+        let (y0, s0) = (self.y, self.s);
+        let (k1, q1) = per_altitude(&self.dy);
+        let (k2, q2) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k1, 0.5)));
+        let (k3, q3) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k2, 0.5)));
+        let (k4, q4) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k3, 1.0)));
+        self.restarts += 3;
+        let mut y: [f64; 6] = std::array::from_fn(|i| y0[i] + dz / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+        y[2] = altitude_m;
+        let s = s0 + dz / 6.0 * (q1 + 2.0 * (q2 + q3) + q4);
+        self.land(s, y);
     }
 
     /// The derivative where the march stands (after a landing, a new piece or a point force).
@@ -907,6 +975,46 @@ mod tests {
 
     /// The work of the T1 solve at the envelope maximum (issue #16): a guard against a change
     /// that silently costs steps (before DOP853: 75 steps, about 540 evaluations).
+    /// Every kink between the ground and the top is landed on exactly (the short step in
+    /// altitude across an aimed step's gap), and the state there agrees with a solve at a
+    /// thousandfold tighter tolerance: positions to 1 mm, tensions to 1e-8 of the largest.
+    #[test]
+    fn landings_on_the_kinks_are_exact_and_accurate() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
+        let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap();
+        let flight = scenario.require_flight().unwrap();
+        let environment = Environment::standard(envelope.envelope.max_profile());
+        let solve = |settings: SolverSettings| {
+            let outcome = solve_equilibrium(&flight.system, &environment, 30_000.0, 1440.0, &settings).unwrap();
+            outcome.solution().unwrap().clone()
+        };
+        let (default, tight) = (solve(scenario.solver), solve(scenario.solver.with_tolerance_scaled(1e-3)));
+        let at = |solution: &Solution, altitude_m: f64| {
+            *solution
+                .nodes
+                .iter()
+                .find(|n| n.position_enu_m.z == altitude_m)
+                .unwrap_or_else(|| panic!("no node at {altitude_m} m"))
+        };
+        let [samples, seams] = environment.breakpoint_sets_m();
+        let kinks: Vec<f64> = samples.iter().chain(seams).filter(|&&k| k > 1441.0 && k < 29_999.0).copied().collect();
+        assert!(kinks.len() >= 15, "{kinks:?}");
+        for kink in kinks {
+            let (a, b) = (at(&default, kink - KINK_LANDING_OFFSET_M), at(&tight, kink - KINK_LANDING_OFFSET_M));
+            // Positions are relative to the winch: compare them from the top balloon's offset.
+            let (pa, pb) = (a.position_enu_m.xy() - default.top_offset_m, b.position_enu_m.xy() - tight.top_offset_m);
+            assert!((pa - pb).norm() < 1e-3, "{kink} m: {pa} vs {pb}");
+            assert!(
+                (a.arc_length_m - b.arc_length_m).abs() < 1e-3,
+                "{kink} m: {} vs {}",
+                a.arc_length_m,
+                b.arc_length_m
+            );
+            assert!((a.tension_n - b.tension_n).norm() < 1e-8 * default.max_tension_n, "{kink} m");
+        }
+    }
+
     #[test]
     fn t1_solve_at_the_maximum_wind_takes_few_steps() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
