@@ -74,38 +74,51 @@ pub fn paper_density_in_layer_kg_m3(layer: usize, altitude_m: f64) -> f64 {
     }
 }
 
-/// Coefficients worked out of the local series of one density layer (degree up to
-/// `LOCAL_SERIES_TERMS` − 1, the last one bounding the truncation).
+/// Coefficients of the layer series worked out (degrees 0 … `LOCAL_SERIES_TERMS`).
 const LOCAL_SERIES_TERMS: usize = 21;
-/// Highest degree used (odd, so that the even and the odd chain have the same length).
-const LOCAL_SERIES_DEGREE: usize = LOCAL_SERIES_TERMS - 2;
-/// Largest |x| the local series is used for, whatever its truncation bound says.
-const LOCAL_SERIES_MAX_X: f64 = 0.25;
+/// Most coefficient pairs of a piece's polynomial: degree up to 2·8 − 1 = 15 (a wider piece is
+/// shortened from below until it fits). A power of two: the evaluation's jump on the pair count
+/// masks it instead of checking its range.
+const PIECE_MAX_PAIRS: usize = 8;
+/// Largest |x| over a piece (the binomial series converges for |x| < 1).
+const LOCAL_SERIES_MAX_X: f64 = 0.5;
+/// Widest altitude range one polynomial is built for, m (an unbounded piece is cut to it).
+const PIECE_MAX_SPAN_M: f64 = 8_000.0;
+/// Halvings of the range tried before the formula is used throughout.
+const PIECE_SHRINKS: usize = 12;
 
-/// One layer of the paper's density form expanded about a reference altitude h_r, for the
-/// integrator's right-hand side: the same function as [`paper_density_in_layer_kg_m3`] (to within
-/// a few units in the last place), without a `powf` or `exp` per evaluation.
+/// One layer of the paper's density form as a polynomial in altitude over one piece of the
+/// tether integration, for the integrator's right-hand side: the same function as
+/// [`paper_density_in_layer_kg_m3`] (to within a few units in the last place) over the piece,
+/// without a `powf` or `exp` per evaluation.
 ///
-/// Layers 0 and 2 have the form c·(1 + β·(h − h₀))^k, so ρ(h) = ρ(h_r)·(1 + x)^k with
-/// x = β·(h − h_r)/(1 + β·(h_r − h₀)); layer 1 is c·exp(−(h − 11 km)/H), so ρ(h) = ρ(h_r)·eˣ with
-/// x = −(h − h_r)/H. The factor is the binomial (or exponential) series in x to an odd degree
-/// of at most 19, the lowest that is exact to 2⁻⁵³ over the piece ([`LayerDensity::within`]),
-/// evaluated in two interleaved Horner chains (even and odd powers). Where |x| exceeds the
-/// radius in which the first omitted term is below 2⁻⁵³ of the sum, or above 32 km, the layer's
-/// formula itself is evaluated. A tether integrator step spans one wind-profile piece (usually
-/// ≲ 5 km, |x| ≲ 0.03), so the formula is evaluated about once per piece.
+/// Layers 0 and 2 have the form c·(1 + β·(h − h₀))^k, so ρ(h) = ρ(h_c)·(1 + x)^k with
+/// x = β·(h − h_c)/(1 + β·(h_c − h₀)); layer 1 is c·exp(−(h − 11 km)/H), so ρ(h) = ρ(h_c)·eˣ with
+/// x = −(h − h_c)/H. The expansion point h_c is the middle of the altitude range [h_c − r, h_c + r]
+/// the polynomial is built for ([`LayerDensity::over`]), so |x| ≤ s = |dx/dh|·r. The factor is
+/// the binomial (or exponential) series in x to the lowest odd degree 2P − 1 ≤ 15 whose
+/// remainder is below 2⁻⁵³ of the smallest value over the range; its terms, times ρ(h_c), are
+/// stored as the coefficients of a polynomial in t = h − h_c, m, in P aligned pairs
+/// (c₂ⱼ, c₂ⱼ₊₁), and evaluated as one Horner chain in t² over the pairs (the even and the odd
+/// powers side by side, one packed multiply and add per pair), unrolled per P, then
+/// even + t·odd. Outside the range, or above 32 km, the layer's formula itself is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LayerDensity {
+    /// (c₂ⱼ, c₂ⱼ₊₁), coefficients of t²ʲ and t²ʲ⁺¹, kg/m³/mⁿ (zero above the degree).
+    pairs: [CoefficientPair; PIECE_MAX_PAIRS],
+    /// h_c, m.
+    center_m: f64,
+    /// r², m²: the polynomial is used where (h − h_c)² ≤ r² (negative: never).
+    radius_squared_m2: f64,
+    /// Number of pairs used less one, P − 1.
+    top_pair: usize,
     layer: usize,
-    reference_m: f64,
-    reference_kg_m3: f64,
-    /// dx/dh, 1/m.
-    x_per_m: f64,
-    /// |x| up to which the series is used.
-    x_max: f64,
-    /// Degree of the series, odd.
-    degree: usize,
 }
+
+/// Two coefficients side by side, aligned for a packed load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
+struct CoefficientPair([f64; 2]);
 
 /// (base altitude h₀ m, β 1/m, exponent k) of c·(1 + β·(h − h₀))^k for layers 0 and 2; for the
 /// exponential layer 1, k = 0 marks the form c·exp(β·(h − h₀)).
@@ -124,51 +137,97 @@ const fn series_coefficients(exponent: f64) -> [f64; LOCAL_SERIES_TERMS + 1] {
     c
 }
 
+/// Entry `m` bounds the ratio |c_{j+1}/c_j| of consecutive series coefficients for every j ≥ m:
+/// |k − j|/(j + 1) is largest at j = m or tends to 1 (binomial), and 1/(j + 1) ≤ 1/(m + 1)
+/// (exponential). The remainder after degree n is then at most
+/// |c_{n+1}|·s^{n+1}/(1 − s·g_{n+1}).
+const fn tail_ratios(exponent: f64) -> [f64; LOCAL_SERIES_TERMS + 1] {
+    let mut g = [0.0; LOCAL_SERIES_TERMS + 1];
+    let mut m = 0;
+    while m <= LOCAL_SERIES_TERMS {
+        let difference = exponent - m as f64;
+        let first = if difference < 0.0 { -difference } else { difference } / (m + 1) as f64;
+        let limit = if exponent == 0.0 { 0.0 } else { 1.0 };
+        g[m] = if first > limit { first } else { limit };
+        m += 1;
+    }
+    g
+}
+
 const LOCAL_SERIES_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] = [
     series_coefficients(LAYER_FORMS[0].2),
     series_coefficients(LAYER_FORMS[1].2),
     series_coefficients(LAYER_FORMS[2].2),
 ];
 
-impl LayerDensity {
-    /// Layer `layer` of the paper's form expanded about `reference_m`, m, to the highest degree.
-    pub fn new(layer: usize, reference_m: f64) -> Self {
-        Self::within(layer, reference_m, f64::INFINITY)
-    }
+const TAIL_RATIOS_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] =
+    [tail_ratios(LAYER_FORMS[0].2), tail_ratios(LAYER_FORMS[1].2), tail_ratios(LAYER_FORMS[2].2)];
 
-    /// Layer `layer` expanded about `reference_m` for use within `span_m` of it: the lowest odd
-    /// degree whose truncation is below 2⁻⁵³ over that span (fewer terms for a short piece), or
-    /// the highest degree and its radius. Beyond the radius the formula itself is evaluated, so
-    /// the span only decides the speed, never the value.
-    pub fn within(layer: usize, reference_m: f64, span_m: f64) -> Self {
-        let reference_kg_m3 = paper_density_in_layer_kg_m3(layer, reference_m);
-        let unused = Self { layer, reference_m, reference_kg_m3, x_per_m: 0.0, x_max: -1.0, degree: 1 };
+impl LayerDensity {
+    /// Layer `layer` as a polynomial over the altitudes `low_m` … `high_m`, m (the range a piece's
+    /// steps evaluate), expanded about its middle to the lowest odd degree exact to 2⁻⁵³ there.
+    /// A range too wide for degree 15 (or unbounded below) is shortened from below, so that the
+    /// polynomial covers its top, where the integration enters. Outside the range covered the
+    /// formula itself is evaluated, so the range only decides the speed, never the value; for an
+    /// empty or NaN range, or above 32 km, the formula is used throughout.
+    pub fn over(layer: usize, low_m: f64, high_m: f64) -> Self {
+        let unused = Self {
+            pairs: [CoefficientPair([0.0; 2]); PIECE_MAX_PAIRS],
+            center_m: high_m,
+            radius_squared_m2: -1.0,
+            top_pair: 0,
+            layer,
+        };
         let Some(&(base_m, beta_per_m, exponent)) = LAYER_FORMS.get(layer) else {
             return unused;
         };
-        let x_per_m =
-            if exponent == 0.0 { beta_per_m } else { beta_per_m / (1.0 + beta_per_m * (reference_m - base_m)) };
-        // Where 1 + β·(h_r − h₀) is not positive (far outside the layer) use the formula.
-        if !(x_per_m.is_finite() && reference_kg_m3.is_finite() && reference_kg_m3 > 0.0) {
-            return unused;
+        let series = &LOCAL_SERIES_ALL[layer];
+        let tail = &TAIL_RATIOS_ALL[layer];
+        // The factor stays above 1 − κ·s/(1 − s) over the range (κ = |k|, or 1 for eˣ).
+        let kappa = if exponent == 0.0 { 1.0 } else { exponent.abs() };
+        let mut low_m = low_m.max(high_m - PIECE_MAX_SPAN_M);
+        for _ in 0..PIECE_SHRINKS {
+            let center_m = 0.5 * (low_m + high_m);
+            let radius_m = 0.5 * (high_m - low_m);
+            if radius_m.is_nan() || radius_m < 0.0 {
+                return unused;
+            }
+            let x_per_m =
+                if exponent == 0.0 { beta_per_m } else { beta_per_m / (1.0 + beta_per_m * (center_m - base_m)) };
+            let s = (x_per_m * radius_m).abs();
+            let least = 1.0 - kappa * s / (1.0 - s);
+            if s <= LOCAL_SERIES_MAX_X && least >= 0.25 {
+                // The fewest pairs P whose remainder after degree 2P − 1 is below 2⁻⁵³ of the
+                // least value.
+                let bound = least * (f64::EPSILON / 2.0);
+                let s2 = s * s;
+                let mut power = s2;
+                let mut found = None;
+                for pairs in 1..=PIECE_MAX_PAIRS {
+                    if series[2 * pairs].abs() * power <= bound * (1.0 - s * tail[2 * pairs]) {
+                        found = Some(pairs);
+                        break;
+                    }
+                    power *= s2;
+                }
+                if let Some(pair_count) = found {
+                    let center_kg_m3 = paper_density_in_layer_kg_m3(layer, center_m);
+                    if !(center_kg_m3.is_finite() && center_kg_m3 > 0.0) {
+                        return unused;
+                    }
+                    let mut pairs = unused.pairs;
+                    let (mut scale, x2_per_m2) = (center_kg_m3, x_per_m * x_per_m);
+                    for (pair, c) in pairs.iter_mut().zip(series.chunks_exact(2)).take(pair_count) {
+                        *pair = CoefficientPair([c[0] * scale, c[1] * scale * x_per_m]);
+                        scale *= x2_per_m2;
+                    }
+                    let top_pair = pair_count - 1;
+                    return Self { pairs, center_m, radius_squared_m2: radius_m * radius_m, top_pair, layer };
+                }
+            }
+            low_m = high_m - radius_m;
         }
-        let c = &LOCAL_SERIES_ALL[layer];
-        // The first omitted term c_{d+1}·(x/0.8)^{d+1} below 2⁻⁵³ (the 0.8 covers the tail).
-        let bound = f64::EPSILON / 2.0;
-        let x_span = (span_m * x_per_m).abs();
-        let ratio2 = (x_span / 0.8).powi(2);
-        let mut power = ratio2;
-        let mut degree = 1;
-        while degree < LOCAL_SERIES_DEGREE && c[degree + 1].abs() * power > bound {
-            degree += 2;
-            power *= ratio2;
-        }
-        let x_max = if c[degree + 1].abs() * power <= bound {
-            x_span
-        } else {
-            0.8 * (bound / c[degree + 1].abs()).powf(1.0 / (degree + 1) as f64)
-        };
-        Self { x_per_m, x_max: x_max.min(LOCAL_SERIES_MAX_X), degree, ..unused }
+        unused
     }
 
     /// The layer expanded.
@@ -176,39 +235,56 @@ impl LayerDensity {
         self.layer
     }
 
+    /// Degree of the polynomial, odd (0 when the formula is used throughout).
+    pub fn degree(&self) -> usize {
+        if self.range_m().is_some() {
+            2 * self.top_pair + 1
+        } else {
+            0
+        }
+    }
+
+    /// The altitudes where the polynomial is used, m (`None` where the formula is used throughout).
+    pub fn range_m(&self) -> Option<(f64, f64)> {
+        let radius_m = self.radius_squared_m2.sqrt();
+        (radius_m >= 0.0).then_some((self.center_m - radius_m, self.center_m + radius_m))
+    }
+
     /// Air density of the layer's formula at `altitude_m`, kg/m³.
     #[inline(always)]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
-        let x = (altitude_m - self.reference_m) * self.x_per_m;
-        if x.is_nan() || x.abs() > self.x_max {
+        let t = altitude_m - self.center_m;
+        let t2 = t * t;
+        // One comparison, false for a NaN altitude too (`is_nan() ||` would be a second).
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(t2 <= self.radius_squared_m2) {
             return paper_density_in_layer_kg_m3(self.layer, altitude_m);
         }
-        let c = &LOCAL_SERIES_ALL[self.layer];
-        let x2 = x * x;
-        // One straight-line chain per degree (a jump on the degree instead of a loop over it).
-        macro_rules! by_degree {
-            ($($degree:literal)*) => {
-                match self.degree {
-                    $($degree => horner_pairs::<{ usize::div_ceil($degree, 2) }>(c, x2),)*
-                    _ => horner_pairs::<{ LOCAL_SERIES_DEGREE.div_ceil(2) }>(c, x2),
+        let c = &self.pairs;
+        // One straight-line chain per pair count (a jump on it instead of a loop).
+        macro_rules! by_pairs {
+            ($($top:literal)*) => {
+                match self.top_pair % PIECE_MAX_PAIRS {
+                    $($top => pair_chain::<{ $top + 1 }>(c, t2),)*
+                    _ => pair_chain::<PIECE_MAX_PAIRS>(c, t2),
                 }
             };
         }
-        let (even, odd) = by_degree!(1 3 5 7 9 11 13 15 17);
-        self.reference_kg_m3 * (even + x * odd)
+        let [even, odd] = by_pairs!(0 1 2 3 4 5 6);
+        even + t * odd
     }
 }
 
-/// The even powers c_{2P−2} … c₀ and the odd powers c_{2P−1} … c₁ of a series in x², as two
-/// independent Horner chains over the first `P` pairs of coefficients, unrolled.
+/// The even and the odd coefficients of the first `P` pairs as two Horner chains in t², side by
+/// side (a packed multiply and add per pair), unrolled.
 #[inline(always)]
-fn horner_pairs<const P: usize>(c: &[f64; LOCAL_SERIES_TERMS + 1], x2: f64) -> (f64, f64) {
-    let (mut even, mut odd) = (0.0, 0.0);
-    for pair in (0..P).rev() {
-        even = even * x2 + c[2 * pair];
-        odd = odd * x2 + c[2 * pair + 1];
+fn pair_chain<const P: usize>(c: &[CoefficientPair; PIECE_MAX_PAIRS], t2: f64) -> [f64; 2] {
+    let mut sum = c[P - 1].0;
+    for pair in (0..P - 1).rev() {
+        let [even, odd] = c[pair].0;
+        sum = [sum[0] * t2 + even, sum[1] * t2 + odd];
     }
-    (even, odd)
+    sum
 }
 
 /// Geopotential altitude of US-1976, m, for geometric altitude `altitude_m`.
@@ -303,41 +379,75 @@ mod tests {
         assert_eq!(paper_density_layer(-100.0), 0);
     }
 
+    /// Largest relative difference between `local` and the layer's formula at `count` + 1 points
+    /// evenly spread over `low_m` … `high_m`.
+    fn worst_relative_error(local: &LayerDensity, low_m: f64, high_m: f64, count: usize) -> f64 {
+        let mut worst: f64 = 0.0;
+        for i in 0..=count {
+            let h = low_m + (high_m - low_m) * i as f64 / count as f64;
+            let exact = paper_density_in_layer_kg_m3(local.layer(), h);
+            worst = worst.max((local.density_kg_m3(h) - exact).abs() / exact);
+        }
+        worst
+    }
+
     #[test]
-    fn local_series_equals_the_layer_formula() {
-        // Every layer, references across it, points up to several km away and beyond its seams.
-        for (layer, low_m, high_m) in [(0, 0.0, 11_000.0), (1, 11_000.0, 20_000.0), (2, 20_000.0, 32_000.0)] {
-            for reference_m in [low_m, 0.5 * (low_m + high_m), high_m] {
-                let local = LayerDensity::new(layer, reference_m);
-                let mut worst: f64 = 0.0;
-                for k in -120..=120 {
-                    let h = reference_m + 50.0 * k as f64;
-                    let exact = paper_density_in_layer_kg_m3(layer, h);
-                    worst = worst.max((local.density_kg_m3(h) - exact).abs() / exact);
-                }
-                // The formula's own rounding: (1 + β·Δh)^−35.163 multiplies the base's 1e-16 by 35.
-                assert!(worst < 1e-14, "layer {layer} about {reference_m} m: {worst:e} relative");
-            }
-        }
-        // Expanded for a short piece: a lower degree, the same values over the piece and (by the
-        // formula) beyond it.
-        for (layer, reference_m) in [(0, 5_000.0), (1, 19_000.0), (2, 30_000.0)] {
-            let full = LayerDensity::new(layer, reference_m);
-            for span_m in [300.0, 1_500.0, 5_000.0] {
-                let local = LayerDensity::within(layer, reference_m, span_m);
-                assert!(local.degree <= full.degree && local.degree % 2 == 1);
-                for k in -40..=40 {
-                    let h = reference_m + 0.05 * span_m * k as f64;
-                    let exact = paper_density_in_layer_kg_m3(layer, h);
-                    let error = (local.density_kg_m3(h) - exact).abs() / exact;
-                    assert!(error < 1e-14, "layer {layer}, span {span_m} m, {h} m: {error:e}");
+    fn piece_polynomial_equals_the_layer_formula() {
+        // Every layer, ranges from 1 m to the widest across it and beyond its seams, points over
+        // the range and (by the formula) several km beyond it.
+        for (layer, low_m, high_m) in [(0, -500.0, 11_000.0), (1, 11_000.0, 20_000.0), (2, 20_000.0, 32_000.0)] {
+            for top_m in [low_m, 0.3 * low_m + 0.7 * high_m, high_m] {
+                for depth_m in [1.0, 250.0, 1_000.0, 2_500.0, 4_400.0, 8_000.0, 20_000.0] {
+                    let local = LayerDensity::over(layer, top_m - depth_m, top_m);
+                    let (from_m, to_m) = local.range_m().expect("a polynomial");
+                    assert!(local.degree() < 2 * PIECE_MAX_PAIRS, "layer {layer}: degree {}", local.degree());
+                    // The top is covered; the bottom unless the range was too wide for the degree.
+                    assert!(from_m <= to_m && to_m == top_m && from_m >= top_m - depth_m - 1e-9);
+                    let over = worst_relative_error(&local, from_m, to_m, 400);
+                    let around = worst_relative_error(&local, top_m - depth_m - 6_000.0, top_m + 6_000.0, 400);
+                    // The formula's own rounding: (1 + β·Δh)^−35.163 multiplies the base's 1e-16 by 35.
+                    assert!(
+                        over.max(around) < 1e-14,
+                        "layer {layer}, {depth_m} m below {top_m} m: {over:e} {around:e}"
+                    );
                 }
             }
-            assert!(LayerDensity::within(layer, reference_m, 300.0).degree < full.degree, "layer {layer}");
         }
-        // Above 32 km the US-1976 value itself.
-        let top = LayerDensity::new(3, 35_000.0);
-        assert_eq!(top.density_kg_m3(36_000.0), paper_density_in_layer_kg_m3(3, 36_000.0));
+        // A short range needs a lower degree than a long one; the T1 pieces (≤ 4.4 km with the
+        // overshoot margin) all fit without shortening.
+        for (layer, top_m) in [(0, 5_000.0), (1, 19_000.0), (2, 30_000.0)] {
+            let short = LayerDensity::over(layer, top_m - 300.0, top_m);
+            let long = LayerDensity::over(layer, top_m - 4_400.0, top_m);
+            assert!(short.degree() < long.degree(), "layer {layer}: {} vs {}", short.degree(), long.degree());
+            assert_eq!(long.range_m(), Some((top_m - 4_400.0, top_m)), "layer {layer}");
+        }
+    }
+
+    #[test]
+    fn piece_polynomial_falls_back_to_the_formula() {
+        // Above 32 km, an empty, reversed, NaN or infinite range: the formula itself.
+        let top = LayerDensity::over(3, 33_000.0, 36_000.0);
+        assert_eq!(top.range_m(), None);
+        assert_eq!(top.density_kg_m3(34_000.0), paper_density_in_layer_kg_m3(3, 34_000.0));
+        // Unbounded (or NaN) below: cut to the widest range the degree allows, below the top.
+        for low_m in [f64::NEG_INFINITY, f64::NAN] {
+            let unbounded = LayerDensity::over(1, low_m, 15_000.0);
+            let (from_m, to_m) = unbounded.range_m().expect("a polynomial");
+            assert!(to_m == 15_000.0 && from_m < 12_000.0, "{low_m}: {from_m}..{to_m}");
+            assert!(worst_relative_error(&unbounded, from_m, to_m, 400) < 1e-14);
+        }
+        for (low_m, high_m) in [(5_000.0, 4_000.0), (4_000.0, f64::NAN), (0.0, f64::INFINITY), (f64::NAN, f64::NAN)] {
+            let local = LayerDensity::over(0, low_m, high_m);
+            assert_eq!(local.range_m(), None, "{low_m}..{high_m}");
+            for h in [-1_000.0, 0.0, 3_000.0, 4_500.0, 10_000.0] {
+                assert_eq!(local.density_kg_m3(h), paper_density_in_layer_kg_m3(0, h));
+            }
+        }
+        // A NaN altitude gives NaN, never a panic; an infinite one the formula's limit.
+        let local = LayerDensity::over(2, 26_000.0, 30_000.0);
+        assert!(local.density_kg_m3(f64::NAN).is_nan());
+        assert_eq!(local.density_kg_m3(f64::INFINITY), paper_density_in_layer_kg_m3(2, f64::INFINITY));
+        assert_eq!(LayerDensity::over(7, 0.0, 1.0).density_kg_m3(0.5), paper_density_in_layer_kg_m3(7, 0.5));
     }
 
     #[test]

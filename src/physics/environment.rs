@@ -44,8 +44,8 @@ pub struct Piece {
 
 /// The formulas of one [`Piece`] with their coefficients worked out once, for the right-hand
 /// side of the tether integration: wind u, v = u_b + (h − h_b)·du/dh, and density from a
-/// [`LayerDensity`] series (standard air) or ρ = p/(R_d·T) with p = p_i·exp(f·ln(p_{i+1}/p_i))
-/// (profile air, one `exp` instead of a `powf`). Same values as
+/// [`LayerDensity`] polynomial over the piece (standard air) or ρ = p/(R_d·T) with
+/// p = p_i·exp(f·ln(p_{i+1}/p_i)) (profile air, one `exp` instead of a `powf`). Same values as
 /// [`Environment::wind_and_density_in`] to within rounding.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PieceLaw {
@@ -191,8 +191,9 @@ impl<'a> Environment<'a> {
         (self.wind.wind_in_piece(piece.wind, altitude_m), density)
     }
 
-    /// The formulas of `piece` with their coefficients, the density series expanded about
-    /// `reference_m` (where the integration enters the piece).
+    /// The formulas of `piece` with their coefficients, the density polynomial built over the
+    /// altitudes a downward integration entering the piece at `reference_m` evaluates
+    /// (from there to a little below the piece's bottom, expanded about the middle).
     pub fn piece_law(&self, piece: Piece, reference_m: f64) -> PieceLaw {
         let h = self.wind.altitudes_m();
         let (u, v) = (self.wind.u_m_s(), self.wind.v_m_s());
@@ -221,27 +222,28 @@ impl<'a> Environment<'a> {
                     log_ratio: (p[i + 1] / p[i]).ln(),
                 }
             }
-            _ => DensityLaw::Standard(LayerDensity::within(
-                piece.density_layer,
-                reference_m,
-                self.span_m(piece, reference_m),
-            )),
+            _ => {
+                let (low_m, high_m) = self.density_range_m(piece, reference_m);
+                DensityLaw::Standard(LayerDensity::over(piece.density_layer, low_m, high_m))
+            }
         };
         PieceLaw { piece, wind_base_m, wind_base_m_s, wind_slope_per_s, density }
     }
 
-    /// How far below `reference_m` the steps of `piece` reach: to its bottom (the wind sample or
-    /// density seam below), with a margin for the step that overshoots it; unbounded below the
-    /// lowest sample.
-    fn span_m(&self, piece: Piece, reference_m: f64) -> f64 {
+    /// The altitudes the steps of `piece` entered at `reference_m` evaluate, m: from its bottom
+    /// (the wind sample or density seam below; unbounded below the lowest sample), less a
+    /// margin of a tenth of its depth and 10 m for the step that overshoots it (KINK_AIM_FACTOR
+    /// of the march: 2 % of the last step), up to 1 m above `reference_m`.
+    fn density_range_m(&self, piece: Piece, reference_m: f64) -> (f64, f64) {
         let h = self.wind.altitudes_m();
         let wind_bottom_m = if piece.wind >= 1 { h[(piece.wind - 1).min(h.len() - 1)] } else { f64::NEG_INFINITY };
         let layer_bottom_m = match piece.density_layer {
             0 => f64::NEG_INFINITY,
             layer => atmosphere::DENSITY_BREAKPOINTS_M[(layer - 1).min(atmosphere::DENSITY_BREAKPOINTS_M.len() - 1)],
         };
-        let depth_m = (reference_m - wind_bottom_m.max(layer_bottom_m)).max(0.0);
-        1.25 * depth_m + 100.0
+        let bottom_m = wind_bottom_m.max(layer_bottom_m);
+        let depth_m = (reference_m - bottom_m).max(0.0);
+        (bottom_m - (0.1 * depth_m + 10.0), reference_m + 1.0)
     }
 
     fn profile_air(&self, altitude_m: f64) -> AirState {
