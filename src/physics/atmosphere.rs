@@ -160,6 +160,22 @@ const LOCAL_SERIES_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] = [
     series_coefficients(LAYER_FORMS[2].2),
 ];
 
+/// |c_n|.
+const fn magnitudes(series: [f64; LOCAL_SERIES_TERMS + 1]) -> [f64; LOCAL_SERIES_TERMS + 1] {
+    let mut magnitudes = series;
+    let mut n = 0;
+    while n <= LOCAL_SERIES_TERMS {
+        if magnitudes[n] < 0.0 {
+            magnitudes[n] = -magnitudes[n];
+        }
+        n += 1;
+    }
+    magnitudes
+}
+
+const SERIES_MAGNITUDES_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] =
+    [magnitudes(LOCAL_SERIES_ALL[0]), magnitudes(LOCAL_SERIES_ALL[1]), magnitudes(LOCAL_SERIES_ALL[2])];
+
 const TAIL_RATIOS_ALL: [[f64; LOCAL_SERIES_TERMS + 1]; 3] =
     [tail_ratios(LAYER_FORMS[0].2), tail_ratios(LAYER_FORMS[1].2), tail_ratios(LAYER_FORMS[2].2)];
 
@@ -171,7 +187,7 @@ impl LayerDensity {
     /// formula itself is evaluated, so the range only decides the speed, never the value; for an
     /// empty or NaN range, or above 32 km, the formula is used throughout.
     pub fn over(layer: usize, low_m: f64, high_m: f64) -> Self {
-        let unused = Self {
+        let mut density = Self {
             pairs: [CoefficientPair([0.0; 2]); PIECE_MAX_PAIRS],
             center_m: high_m,
             radius_squared_m2: -1.0,
@@ -179,10 +195,10 @@ impl LayerDensity {
             layer,
         };
         let Some(&(base_m, beta_per_m, exponent)) = LAYER_FORMS.get(layer) else {
-            return unused;
+            return density;
         };
-        let series = &LOCAL_SERIES_ALL[layer];
-        let tail = &TAIL_RATIOS_ALL[layer];
+        let (series, magnitudes, tail) =
+            (&LOCAL_SERIES_ALL[layer], &SERIES_MAGNITUDES_ALL[layer], &TAIL_RATIOS_ALL[layer]);
         // The factor stays above 1 − κ·s/(1 − s) over the range (κ = |k|, or 1 for eˣ).
         let kappa = if exponent == 0.0 { 1.0 } else { exponent.abs() };
         let mut low_m = low_m.max(high_m - PIECE_MAX_SPAN_M);
@@ -190,44 +206,45 @@ impl LayerDensity {
             let center_m = 0.5 * (low_m + high_m);
             let radius_m = 0.5 * (high_m - low_m);
             if radius_m.is_nan() || radius_m < 0.0 {
-                return unused;
+                return density;
             }
             let x_per_m =
                 if exponent == 0.0 { beta_per_m } else { beta_per_m / (1.0 + beta_per_m * (center_m - base_m)) };
             let s = (x_per_m * radius_m).abs();
             let least = 1.0 - kappa * s / (1.0 - s);
             if s <= LOCAL_SERIES_MAX_X && least >= 0.25 {
-                // The fewest pairs P whose remainder after degree 2P − 1 is below 2⁻⁵³ of the
-                // least value.
+                // The fewest pairs P whose remainder after degree 2P − 1,
+                // |c_2P|·s^2P/(1 − s·g_2P), is below 2⁻⁵³ of the least value.
                 let bound = least * (f64::EPSILON / 2.0);
-                let s2 = s * s;
+                let (bound_s, s2) = (bound * s, s * s);
                 let mut power = s2;
-                let mut found = None;
+                let mut pair_count = 0;
                 for pairs in 1..=PIECE_MAX_PAIRS {
-                    if series[2 * pairs].abs() * power <= bound * (1.0 - s * tail[2 * pairs]) {
-                        found = Some(pairs);
+                    if magnitudes[2 * pairs] * power + bound_s * tail[2 * pairs] <= bound {
+                        pair_count = pairs;
                         break;
                     }
                     power *= s2;
                 }
-                if let Some(pair_count) = found {
+                if pair_count > 0 {
                     let center_kg_m3 = paper_density_in_layer_kg_m3(layer, center_m);
                     if !(center_kg_m3.is_finite() && center_kg_m3 > 0.0) {
-                        return unused;
+                        return density;
                     }
-                    let mut pairs = unused.pairs;
                     let (mut scale, x2_per_m2) = (center_kg_m3, x_per_m * x_per_m);
-                    for (pair, c) in pairs.iter_mut().zip(series.chunks_exact(2)).take(pair_count) {
-                        *pair = CoefficientPair([c[0] * scale, c[1] * scale * x_per_m]);
+                    for (j, pair) in density.pairs.iter_mut().enumerate().take(pair_count) {
+                        *pair = CoefficientPair([series[2 * j] * scale, series[2 * j + 1] * scale * x_per_m]);
                         scale *= x2_per_m2;
                     }
-                    let top_pair = pair_count - 1;
-                    return Self { pairs, center_m, radius_squared_m2: radius_m * radius_m, top_pair, layer };
+                    density.center_m = center_m;
+                    density.radius_squared_m2 = radius_m * radius_m;
+                    density.top_pair = pair_count - 1;
+                    return density;
                 }
             }
             low_m = high_m - radius_m;
         }
-        unused
+        density
     }
 
     /// The layer expanded.
