@@ -419,7 +419,7 @@ mod tests {
                     let (from_m, to_m) = local.range_m().expect("a polynomial");
                     assert!(local.degree() < 2 * PIECE_MAX_PAIRS, "layer {layer}: degree {}", local.degree());
                     // The top is covered; the bottom unless the range was too wide for the degree.
-                    assert!(from_m <= to_m && to_m == top_m && from_m >= top_m - depth_m - 1e-9);
+                    assert!(from_m <= to_m && (to_m - top_m).abs() <= 1e-9 && from_m >= top_m - depth_m - 1e-9);
                     let over = worst_relative_error(&local, from_m, to_m, 400);
                     let around = worst_relative_error(&local, top_m - depth_m - 6_000.0, top_m + 6_000.0, 400);
                     // The formula's own rounding: (1 + β·Δh)^−35.163 multiplies the base's 1e-16 by 35.
@@ -436,7 +436,8 @@ mod tests {
             let short = LayerDensity::over(layer, top_m - 300.0, top_m);
             let long = LayerDensity::over(layer, top_m - 4_400.0, top_m);
             assert!(short.degree() < long.degree(), "layer {layer}: {} vs {}", short.degree(), long.degree());
-            assert_eq!(long.range_m(), Some((top_m - 4_400.0, top_m)), "layer {layer}");
+            let (from_m, to_m) = long.range_m().expect("a polynomial");
+            assert!((from_m - (top_m - 4_400.0)).abs() <= 1e-9 && (to_m - top_m).abs() <= 1e-9, "layer {layer}");
         }
     }
 

@@ -343,6 +343,39 @@ mod tests {
     }
 
     #[test]
+    fn density_polynomial_covers_each_piece_with_its_overshoot() {
+        // The altitudes of the envelope of docs/model.md §9: every piece entered at its top gets
+        // a polynomial from 1 m above it to 10 % + 10 m below its bottom (the march overshoots a
+        // bottom by ≲ 2.5 % of the piece), so no step of T1 evaluates the formula itself.
+        let h = vec![
+            1440.0, 3000.0, 5000.0, 8000.0, 10_000.0, 12_000.0, 13_000.0, 15_000.0, 17_000.0, 18_000.0, 19_000.0,
+            19_500.0, 20_000.0, 21_000.0, 23_000.0, 26_000.0, 30_000.0, 32_000.0,
+        ];
+        let n = h.len();
+        let p = WindProfile::new(h.clone(), vec![5.0; n], vec![0.0; n]).unwrap();
+        let env = Environment::standard(&p);
+        let mut tops: Vec<f64> = h[1..].to_vec();
+        tops.extend_from_slice(&atmosphere::DENSITY_BREAKPOINTS_M);
+        for top in tops {
+            let top_m = top - 1e-6;
+            let piece = env.piece_at(top_m);
+            let bottom_m = h.iter().chain(&atmosphere::DENSITY_BREAKPOINTS_M).fold(f64::NEG_INFINITY, |b, &x| {
+                if x < top_m {
+                    b.max(x)
+                } else {
+                    b
+                }
+            });
+            let DensityLaw::Standard(local) = env.piece_law(piece, top_m).density else {
+                panic!("standard air");
+            };
+            let (low_m, high_m) = local.range_m().expect("a polynomial");
+            assert_relative_eq!(high_m, top_m + 1.0, max_relative = 1e-12);
+            assert_relative_eq!(low_m, bottom_m - (0.1 * (top_m - bottom_m) + 10.0), max_relative = 1e-12);
+        }
+    }
+
+    #[test]
     fn profile_density_requires_thermo() {
         let p = WindProfile::new(vec![0.0, 1.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
         assert_eq!(Environment::new(&p, DensitySource::Profile).unwrap_err(), EnvironmentError::NoProfileThermo);
