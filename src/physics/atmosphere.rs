@@ -89,8 +89,9 @@ const PIECE_SHRINKS: usize = 12;
 
 /// One layer of the paper's density form as a polynomial in altitude over one piece of the
 /// tether integration, for the integrator's right-hand side: the same function as
-/// [`paper_density_in_layer_kg_m3`] (to within a few units in the last place) over the piece,
-/// without a `powf` or `exp` per evaluation.
+/// [`paper_density_in_layer_kg_m3`] over the piece (to within a few units in the last place:
+/// ≤ 1e-15 relative in layers 0 and 1, ≤ 6e-15 in layer 2, where the formula's own rounding is
+/// amplified by its exponent −35), without a `powf` or `exp` per evaluation.
 ///
 /// Layers 0 and 2 have the form c·(1 + β·(h − h₀))^k, so ρ(h) = ρ(h_c)·(1 + x)^k with
 /// x = β·(h − h_c)/(1 + β·(h_c − h₀)); layer 1 is c·exp(−(h − 11 km)/H), so ρ(h) = ρ(h_c)·eˣ with
@@ -100,8 +101,9 @@ const PIECE_SHRINKS: usize = 12;
 /// remainder is below 2⁻⁵³ of the smallest value over the range; its terms, times ρ(h_c), are
 /// stored as the coefficients of a polynomial in t = h − h_c, m, in P aligned pairs
 /// (c₂ⱼ, c₂ⱼ₊₁), and evaluated as one Horner chain in t² over the pairs (the even and the odd
-/// powers side by side, one packed multiply and add per pair), unrolled per P, then
-/// even + t·odd. Outside the range, or above 32 km, the layer's formula itself is evaluated.
+/// powers side by side: the compiler makes it one two-lane SSE2 multiply and add per pair),
+/// unrolled per P (a jump on P), then even + t·odd. Outside the range, or above 32 km, the
+/// layer's formula itself is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LayerDensity {
     /// (c₂ⱼ, c₂ⱼ₊₁), coefficients of t²ʲ and t²ʲ⁺¹, kg/m³/mⁿ (zero above the degree).
@@ -212,6 +214,7 @@ impl LayerDensity {
                 if exponent == 0.0 { beta_per_m } else { beta_per_m / (1.0 + beta_per_m * (center_m - base_m)) };
             let s = (x_per_m * radius_m).abs();
             let least = 1.0 - kappa * s / (1.0 - s);
+            // Else (or if no degree up to 15 suffices) the range is halved, keeping its top.
             if s <= LOCAL_SERIES_MAX_X && least >= 0.25 {
                 // The fewest pairs P whose remainder after degree 2P − 1,
                 // |c_2P|·s^2P/(1 − s·g_2P), is below 2⁻⁵³ of the least value.
