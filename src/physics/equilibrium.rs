@@ -38,9 +38,11 @@ use thiserror::Error;
 /// when the tolerances are tightened tenfold.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
-    /// Relative tolerance of the adaptive integrator, dimensionless (default 1e-8).
+    /// Relative tolerance of the adaptive integrator, dimensionless (default 5e-9: at 1e-8, one
+    /// random profile in about a thousand changed by 1.1e-6 when tightened tenfold, past the
+    /// convergence contract; at 5e-9 none of 982 did, the largest 3.1e-7).
     pub relative_tolerance: f64,
-    /// Absolute tolerance, m for positions and N for tensions (default 1e-6).
+    /// Absolute tolerance, m for positions and N for tensions (default 5e-7).
     pub absolute_tolerance: f64,
     /// First step tried, m of arc length (default 5 km: the first step is aimed at the first seam
     /// below the top anyway, and an eighth-order step of a few km is usually accurate).
@@ -62,8 +64,8 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            relative_tolerance: 1e-8,
-            absolute_tolerance: 1e-6,
+            relative_tolerance: 5e-9,
+            absolute_tolerance: 5e-7,
             initial_step_m: 5000.0,
             max_tether_length_m: 500_000.0,
             max_step_m: f64::INFINITY,

@@ -147,10 +147,10 @@ fn default_cbl() -> f64 {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSection {
-    /// Relative tolerance (default 1e-8).
+    /// Relative tolerance (default 5e-9).
     #[serde(default)]
     pub relative_tolerance: Option<f64>,
-    /// Absolute tolerance, m and N (default 1e-6).
+    /// Absolute tolerance, m and N (default 5e-7).
     #[serde(default)]
     pub absolute_tolerance: Option<f64>,
 }
