@@ -272,6 +272,44 @@ fn weighted<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
     sum
 }
 
+/// Stores a derivative into its stage row; `WIDE`: as 4- and 2-lane vector stores built from
+/// registers, so that the vector loads of the stage sums forward from them (a vector load of
+/// four separate scalar stores waits for them to reach the cache).
+#[inline(always)]
+fn store<const WIDE: bool, const N: usize>(row: &mut [f64; N], d: [f64; N]) {
+    #[cfg(target_arch = "x86_64")]
+    if WIDE {
+        // SAFETY: as in `weighted`.
+        unsafe { store_avx2(row, d) };
+        return;
+    }
+    *row = d;
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn store_avx2<const N: usize>(row: &mut [f64; N], d: [f64; N]) {
+    use std::arch::x86_64::*;
+    let mut i = 0;
+    while i + 4 <= N {
+        let v = _mm256_set_pd(d[i + 3], d[i + 2], d[i + 1], d[i]);
+        // SAFETY: i + 4 ≤ N.
+        unsafe { _mm256_storeu_pd(row.as_mut_ptr().add(i), v) };
+        i += 4;
+    }
+    while i + 2 <= N {
+        let v = _mm_set_pd(d[i + 1], d[i]);
+        // SAFETY: i + 2 ≤ N.
+        unsafe { _mm_storeu_pd(row.as_mut_ptr().add(i), v) };
+        i += 2;
+    }
+    while i < N {
+        row[i] = d[i];
+        i += 1;
+    }
+}
+
 /// [`weighted`] four and two components at a time: the same products and sums in the same
 /// order as the scalar loop (no fused multiply-add), so the results are bit for bit the same.
 #[cfg(target_arch = "x86_64")]
@@ -439,18 +477,18 @@ impl<const N: usize> Dop853<N> {
     ) -> f64 {
         use tableau::{A, B3, C, E5};
         let step = &mut self.step;
-        step.k[0] = *dy;
+        store::<WIDE, N>(&mut step.k[0], *dy);
         // Written out stage by stage so that every sparse row is a constant the compiler unrolls.
         macro_rules! stages {
             ($($i:literal)*) => {$(
                 let state = combine::<WIDE, N, STAGES, _>(y, h, &step.k, fixed_row!(A[$i]));
-                step.k[$i] = system.derivative(s + C[$i] * h, &state);
+                store::<WIDE, N>(&mut step.k[$i], system.derivative(s + C[$i] * h, &state));
             )*};
         }
         stages!(1 2 3 4 5 6 7 8 9 10 11);
         let increment = weighted::<WIDE, N, STAGES, _>(&step.k, fixed_row!(A[END]));
         step.y1 = std::array::from_fn(|i| y[i] + h * increment[i]);
-        step.k[END] = system.derivative(s + h, &step.y1);
+        store::<WIDE, N>(&mut step.k[END], system.derivative(s + h, &step.y1));
         step.s0 = s;
         step.h = h;
         step.y0 = *y;
