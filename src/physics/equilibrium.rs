@@ -942,14 +942,20 @@ fn tension_integral(dense: &Dense<'_, 6>, theta: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::envelope_csv::read_envelope_path;
+    use crate::io::envelope_csv::{read_envelope_path, EnvelopeFile};
     use crate::scenario::load::Scenario;
     use std::path::Path;
 
+    /// The T1 scenario and the bundled envelope (whose maximum profile the tests fly).
+    fn t1_and_envelope() -> (Scenario, EnvelopeFile) {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
+        (scenario, read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap())
+    }
+
     #[test]
     fn right_hand_side_is_the_tether_load_of_eqs_6_and_7() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap();
+        let (_, envelope) = t1_and_envelope();
         let environment = Environment::standard(envelope.envelope.max_profile());
         let tether = Tether::from_catalogue(12.0, 1.17).unwrap();
         for (z, tension) in
@@ -982,9 +988,7 @@ mod tests {
     /// thousandfold tighter tolerance: positions to 1 mm, tensions to 1e-8 of the largest.
     #[test]
     fn landings_on_the_kinks_are_exact_and_accurate() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
-        let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap();
+        let (scenario, envelope) = t1_and_envelope();
         let flight = scenario.require_flight().unwrap();
         let environment = Environment::standard(envelope.envelope.max_profile());
         let solve = |settings: SolverSettings| {
@@ -1019,9 +1023,7 @@ mod tests {
 
     #[test]
     fn t1_solve_at_the_maximum_wind_takes_few_steps() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let scenario = Scenario::load(&root.join("scenarios/t1.toml")).unwrap();
-        let envelope = read_envelope_path(&root.join("scenarios/wind/siziwangqi-2019-07-envelope.csv")).unwrap();
+        let (scenario, envelope) = t1_and_envelope();
         let flight = scenario.require_flight().unwrap();
         let environment = Environment::standard(envelope.envelope.max_profile());
         let system = &flight.system;
