@@ -556,6 +556,9 @@ pub struct TetherMarch<'a> {
     top_altitude_m: f64,
     /// Derivative evaluations outside the stepper (start, landings, pieces, point forces).
     restarts: usize,
+    /// The next step toward a kink is aimed past it (a gap step was refused: its tether turned
+    /// slack or its result was not finite).
+    aim_past: bool,
 }
 
 impl<'a> TetherMarch<'a> {
@@ -593,6 +596,7 @@ impl<'a> TetherMarch<'a> {
             stretch_m: 0.0,
             top_altitude_m,
             restarts: 1,
+            aim_past: false,
         };
         march.record();
         march
@@ -678,7 +682,8 @@ impl<'a> TetherMarch<'a> {
             // Aim the step just short of the next landing altitude (so that the controller never
             // tries, and rejects, steps straddling a kink), then cross the gap left in altitude;
             // where the tether is nearly flat, just past it, and land on the dense output.
-            let short = self.compliance_free() && self.dy[2] <= -MIN_GAP_TANGENT_Z;
+            let short = self.compliance_free() && self.dy[2] <= -MIN_GAP_TANGENT_Z && !self.aim_past;
+            self.aim_past = false;
             let aim = if short { KINK_AIM_SHORT } else { KINK_AIM_FACTOR };
             let to_target = aim * self.arc_length_to_descend(self.y[2] - target_m);
             let max_step = remaining
@@ -715,7 +720,11 @@ impl<'a> TetherMarch<'a> {
                     && -dy[2] >= MIN_GAP_TANGENT_Z
                     && s + 1.01 * gap_arc_m < stop_arc_length_m
                 {
-                    self.land_across_gap(target_m);
+                    if !self.land_across_gap(target_m) {
+                        self.aim_past = true;
+                        self.record();
+                        continue;
+                    }
                     if is_stop {
                         self.snap_to_altitude(stop_altitude_m);
                         self.record();
@@ -811,7 +820,9 @@ impl<'a> TetherMarch<'a> {
     /// independent variable, dy/dz = f/f_z (arc length included, ds/dz = 1/f_z), in the current
     /// piece. Its error, ∝ gap⁵, is far below the tolerance; it costs three evaluations, as the
     /// dense output would, without the crossing search. Then the derivative in the piece below.
-    fn land_across_gap(&mut self, altitude_m: f64) {
+    /// False, and nothing changed, if the result is not finite or the tether turns slack in the
+    /// gap (the dense output locates that).
+    fn land_across_gap(&mut self, altitude_m: f64) -> bool {
         let dz = altitude_m - self.y[2];
         // dy/dz and ds/dz from f = dy/ds.
         let per_altitude = |f: &[f64; 6]| -> ([f64; 6], f64) {
@@ -830,7 +841,11 @@ impl<'a> TetherMarch<'a> {
         let mut y: [f64; 6] = std::array::from_fn(|i| y0[i] + dz / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
         y[2] = altitude_m;
         let s = s0 + dz / 6.0 * (q1 + 2.0 * (q2 + q3) + q4);
+        if !(y.iter().all(|v| v.is_finite()) && y[5] > 0.0 && s >= s0) {
+            return false;
+        }
         self.land(s, y);
+        true
     }
 
     /// The derivative where the march stands (after a landing, a new piece or a point force).
@@ -1019,6 +1034,20 @@ mod tests {
             );
             assert!((a.tension_n - b.tension_n).norm() < 1e-8 * default.max_tension_n, "{kink} m");
         }
+    }
+
+    /// A gap step across which the tether would turn slack is refused and changes nothing (the
+    /// march then aims past the kink and locates T_z = 0 on the dense output).
+    #[test]
+    fn a_gap_step_that_turns_slack_is_refused() {
+        let (scenario, envelope) = t1_and_envelope();
+        let flight = scenario.require_flight().unwrap();
+        let environment = Environment::standard(envelope.envelope.max_profile());
+        // Nearly horizontal at the top: 50 N up against 30 kN east, a tether weight of ~1 N/m.
+        let top = Vector3::new(3.0e4, 0.0, 50.0);
+        let mut march = TetherMarch::new(&flight.system.tether, &environment, 30_000.0, top, scenario.solver);
+        assert!(!march.land_across_gap(29_000.0));
+        assert_eq!((march.arc_length_m(), march.tension_n(), march.y[2]), (0.0, top, 30_000.0));
     }
 
     #[test]
