@@ -535,7 +535,7 @@ impl<const N: usize> Dop853<N> {
         macro_rules! stages {
             ($($i:literal)*) => {$(
                 let state = combine::<WIDE, N, STAGES, _>(&y0, h, &step.k, fixed_row!(A[$i]));
-                step.k[$i] = system.derivative(s + C[$i] * h, &state);
+                store::<WIDE, N>(&mut step.k[$i], system.derivative(s + C[$i] * h, &state));
             )*};
         }
         stages!(13 14 15);

@@ -147,8 +147,7 @@ const fn tail_ratios(exponent: f64) -> [f64; LOCAL_SERIES_TERMS + 1] {
     let mut g = [0.0; LOCAL_SERIES_TERMS + 1];
     let mut m = 0;
     while m <= LOCAL_SERIES_TERMS {
-        let difference = exponent - m as f64;
-        let first = if difference < 0.0 { -difference } else { difference } / (m + 1) as f64;
+        let first = (exponent - m as f64).abs() / (m + 1) as f64;
         let limit = if exponent == 0.0 { 0.0 } else { 1.0 };
         g[m] = if first > limit { first } else { limit };
         m += 1;
@@ -167,9 +166,7 @@ const fn magnitudes(series: [f64; LOCAL_SERIES_TERMS + 1]) -> [f64; LOCAL_SERIES
     let mut magnitudes = series;
     let mut n = 0;
     while n <= LOCAL_SERIES_TERMS {
-        if magnitudes[n] < 0.0 {
-            magnitudes[n] = -magnitudes[n];
-        }
+        magnitudes[n] = magnitudes[n].abs();
         n += 1;
     }
     magnitudes

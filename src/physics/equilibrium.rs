@@ -682,7 +682,7 @@ impl<'a> TetherMarch<'a> {
             // Aim the step just short of the next landing altitude (so that the controller never
             // tries, and rejects, steps straddling a kink), then cross the gap left in altitude;
             // where the tether is nearly flat, just past it, and land on the dense output.
-            let short = self.compliance_free() && self.dy[2] <= -MIN_GAP_TANGENT_Z && !self.aim_past;
+            let short = self.ode.compliance_per_n == 0.0 && self.dy[2] <= -MIN_GAP_TANGENT_Z && !self.aim_past;
             self.aim_past = false;
             let aim = if short { KINK_AIM_SHORT } else { KINK_AIM_FACTOR };
             let to_target = aim * self.arc_length_to_descend(self.y[2] - target_m);
@@ -808,11 +808,6 @@ impl<'a> TetherMarch<'a> {
         (self.s, self.y) = (s, y);
         self.enter_piece();
         self.restart();
-    }
-
-    /// True without the elastic option (whose stretch integral is taken on the dense output).
-    fn compliance_free(&self) -> bool {
-        self.ode.compliance_per_n == 0.0
     }
 
     /// Lands on `altitude_m`, a little below the march (an aimed step's gap, at most a few
