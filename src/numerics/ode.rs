@@ -63,6 +63,23 @@ macro_rules! fixed_row {
     }};
 }
 
+/// Row `$i` of a tableau `$rows` split into its fixed-length head and its last entry (the stage
+/// just computed, which every row of DOP853 ends with), as [`fixed_row`] does.
+macro_rules! split_row {
+    ($rows:ident[$i:expr]) => {{
+        const SPLIT: (&(usize, f64), &[(usize, f64)]) = match $rows[$i].split_last() {
+            Some(split) => split,
+            None => unreachable!(),
+        };
+        const HEAD: &[(usize, f64)] = SPLIT.1;
+        let head: &[(usize, f64); HEAD.len()] = match HEAD.first_chunk() {
+            Some(head) => head,
+            None => unreachable!(),
+        };
+        (head, SPLIT.0 .1)
+    }};
+}
+
 /// One accepted step, with the stages its dense output is built from.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<const N: usize> {
@@ -232,16 +249,20 @@ impl<const N: usize> Dense<'_, N> {
     }
 }
 
-/// y + h·Σ a_j·k_j over the sparse `row`.
+/// y + h·Σ a_j·k_j over a row whose last entry is the stage `last` just computed, as
+/// (y + h·Σ_head a_j·k_j) + (h·a_last)·last: the head's sum is ready while `last` is being
+/// computed, so only one multiply and add wait for it (the solve is bound by that chain).
 #[inline(always)]
 fn combine<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
     y: &[f64; N],
     h: f64,
     k: &[[f64; N]; K],
-    row: &[(usize, f64); M],
+    (head, a_last): (&[(usize, f64); M], f64),
+    last: &[f64; N],
 ) -> [f64; N] {
-    let sum = weighted::<WIDE, N, K, M>(k, row);
-    std::array::from_fn(|i| y[i] + h * sum[i])
+    let sum = weighted::<WIDE, N, K, M>(k, head);
+    let h_last = h * a_last;
+    std::array::from_fn(|i| (y[i] + h * sum[i]) + h_last * last[i])
 }
 
 /// Whether this CPU has AVX2, for the stage sums of [`weighted_avx2`] (detected once, cached by
@@ -478,16 +499,17 @@ impl<const N: usize> Dop853<N> {
         use tableau::{A, B3, C, E5};
         let step = &mut self.step;
         store::<WIDE, N>(&mut step.k[0], *dy);
+        let mut last = *dy;
         // Written out stage by stage so that every sparse row is a constant the compiler unrolls.
         macro_rules! stages {
             ($($i:literal)*) => {$(
-                let state = combine::<WIDE, N, STAGES, _>(y, h, &step.k, fixed_row!(A[$i]));
-                store::<WIDE, N>(&mut step.k[$i], system.derivative(s + C[$i] * h, &state));
+                let state = combine::<WIDE, N, STAGES, _>(y, h, &step.k, split_row!(A[$i]), &last);
+                last = system.derivative(s + C[$i] * h, &state);
+                store::<WIDE, N>(&mut step.k[$i], last);
             )*};
         }
         stages!(1 2 3 4 5 6 7 8 9 10 11);
-        let increment = weighted::<WIDE, N, STAGES, _>(&step.k, fixed_row!(A[END]));
-        step.y1 = std::array::from_fn(|i| y[i] + h * increment[i]);
+        step.y1 = combine::<WIDE, N, STAGES, _>(y, h, &step.k, split_row!(A[END]), &last);
         store::<WIDE, N>(&mut step.k[END], system.derivative(s + h, &step.y1));
         step.s0 = s;
         step.h = h;
@@ -496,6 +518,7 @@ impl<const N: usize> Dop853<N> {
 
         // Hairer's estimate: the fifth-order difference, scaled down where the third-order one
         // says the fifth overestimates (err₅²/√(err₅² + 0.01·err₃²)).
+        let increment = weighted::<WIDE, N, STAGES, _>(&step.k, fixed_row!(A[END]));
         let fifth = weighted::<WIDE, N, STAGES, _>(&step.k, &E5);
         let third = weighted::<WIDE, N, STAGES, _>(&step.k, &B3);
         let (mut sum5, mut sum3) = (0.0, 0.0);
@@ -532,10 +555,12 @@ impl<const N: usize> Dop853<N> {
         use tableau::{A, C};
         let step = &mut self.step;
         let (s, h, y0) = (step.s0, step.h, step.y0);
+        let mut last = step.k[END];
         macro_rules! stages {
             ($($i:literal)*) => {$(
-                let state = combine::<WIDE, N, STAGES, _>(&y0, h, &step.k, fixed_row!(A[$i]));
-                store::<WIDE, N>(&mut step.k[$i], system.derivative(s + C[$i] * h, &state));
+                let state = combine::<WIDE, N, STAGES, _>(&y0, h, &step.k, split_row!(A[$i]), &last);
+                last = system.derivative(s + C[$i] * h, &state);
+                store::<WIDE, N>(&mut step.k[$i], last);
             )*};
         }
         stages!(13 14 15);
@@ -795,7 +820,7 @@ mod tests {
                 };
             }
             macro_rules! rows {
-                ($($i:literal)*) => {$( compare!(fixed_row!(A[$i]), $i); )*};
+                ($($i:literal)*) => {$( compare!(fixed_row!(A[$i]), $i); compare!(split_row!(A[$i]).0, $i); )*};
             }
             rows!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
             compare!(&E5, "E5");

@@ -277,31 +277,26 @@ impl LayerDensity {
         if !(t2 <= self.radius_squared_m2) {
             return paper_density_in_layer_kg_m3(self.layer, altitude_m);
         }
-        let c = &self.pairs;
-        // One straight-line chain per pair count (a jump on it instead of a loop).
-        macro_rules! by_pairs {
-            ($($top:literal)*) => {
-                match self.top_pair % PIECE_MAX_PAIRS {
-                    $($top => pair_chain::<{ $top + 1 }>(c, t2),)*
-                    _ => pair_chain::<PIECE_MAX_PAIRS>(c, t2),
-                }
-            };
-        }
-        let [even, odd] = by_pairs!(0 1 2 3 4 5 6);
+        let [even, odd] = pairs_estrin(&self.pairs, t2);
         even + t * odd
     }
 }
 
-/// The even and the odd coefficients of the first `P` pairs as two Horner chains in t², side by
-/// side (a packed multiply and add per pair), unrolled.
+/// The even and the odd coefficients as two polynomials in u = t², side by side (a packed
+/// multiply and add per pair), by Estrin's scheme over all eight pairs (those above the degree
+/// are zero): three levels of independent products instead of a chain of seven, so the
+/// density is ready early in the right-hand side, and no jump on the degree.
 #[inline(always)]
-fn pair_chain<const P: usize>(c: &[CoefficientPair; PIECE_MAX_PAIRS], t2: f64) -> [f64; 2] {
-    let mut sum = c[P - 1].0;
-    for pair in (0..P - 1).rev() {
-        let [even, odd] = c[pair].0;
-        sum = [sum[0] * t2 + even, sum[1] * t2 + odd];
+fn pairs_estrin(c: &[CoefficientPair; PIECE_MAX_PAIRS], u: f64) -> [f64; 2] {
+    const _: () = assert!(PIECE_MAX_PAIRS == 8, "the scheme below is written out for eight pairs");
+    #[inline(always)]
+    fn fold([low_even, low_odd]: [f64; 2], [high_even, high_odd]: [f64; 2], x: f64) -> [f64; 2] {
+        [low_even + x * high_even, low_odd + x * high_odd]
     }
-    sum
+    let (u2, c) = (u * u, c.map(|pair| pair.0));
+    let u4 = u2 * u2;
+    let (q0, q1, q2, q3) = (fold(c[0], c[1], u), fold(c[2], c[3], u), fold(c[4], c[5], u), fold(c[6], c[7], u));
+    fold(fold(q0, q1, u2), fold(q2, q3, u2), u4)
 }
 
 /// Geopotential altitude of US-1976, m, for geometric altitude `altitude_m`.

@@ -447,23 +447,49 @@ impl<'a> TetherOde<'a> {
 }
 
 impl OdeSystem<6> for TetherOde<'_> {
-    /// [`Tether::load_per_length_n_m`] written out for the integrator: the tangent from one
-    /// square root and one reciprocal (the wind is horizontal). Inlined into every stage.
+    /// [`Tether::load_per_length_n_m`] written out for the integrator in the tension T itself,
+    /// so that the few long operations run side by side rather than one after another (the
+    /// solve is bound by the latency of this chain, 12 times per step). With the wind w
+    /// horizontal and t = T/|T|:
+    /// - t = T/|T|, and beside it the reciprocal of |T|²;
+    /// - w_n = w − T·(T·w)/|T|²;
+    /// - |w_n| = √(T_z²·|w|² + (T_x·w_y − T_y·w_x)²)/|T| (= |t × w|, a sum of squares: no
+    ///   cancellation where t is nearly along w), its root again beside the others.
+    ///
+    /// Inlined into every stage.
     #[inline(always)]
     fn derivative(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
-        let magnitude = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5]).sqrt();
-        let (tx, ty, tz) = if magnitude > 0.0 {
-            let inverse = 1.0 / magnitude;
-            (y[3] * inverse, y[4] * inverse, y[5] * inverse)
-        } else {
-            (0.0, 0.0, 1.0)
-        };
         let (wind, density) = self.law.wind_and_density(y[2]);
-        let along = tx * wind.x + ty * wind.y;
-        let (nx, ny, nz) = (wind.x - tx * along, wind.y - ty * along, -tz * along);
-        let k = self.half_drag_width_m * density * (nx * nx + ny * ny + nz * nz).sqrt();
-        let stretch = 1.0 + magnitude * self.compliance_per_n;
-        [-tx * stretch, -ty * stretch, -tz * stretch, nx * k, ny * k, nz * k - self.weight_n_m]
+        let (wx, wy) = (wind.x, wind.y);
+        let squared = y[3] * y[3] + y[4] * y[4] + y[5] * y[5];
+        if !(squared > 0.0) {
+            return self.derivative_at_zero_tension(squared, wind, density);
+        }
+        let inverse_squared = 1.0 / squared;
+        let magnitude = squared.sqrt();
+        // 1/|T| itself, not |T|·|T|⁻²: a vertical tension then has t_z = 1 exactly.
+        let inverse = 1.0 / magnitude;
+        let along = (y[3] * wx + y[4] * wy) * inverse_squared;
+        let (nx, ny, nz) = (wx - y[3] * along, wy - y[4] * along, -y[5] * along);
+        let cross = y[3] * wy - y[4] * wx;
+        let normal_times_magnitude = (y[5] * y[5] * (wx * wx + wy * wy) + cross * cross).sqrt();
+        let k = self.half_drag_width_m * density * normal_times_magnitude * inverse;
+        let scale = inverse * (1.0 + magnitude * self.compliance_per_n);
+        [-y[3] * scale, -y[4] * scale, -y[5] * scale, nx * k, ny * k, nz * k - self.weight_n_m]
+    }
+}
+
+impl TetherOde<'_> {
+    /// The derivative where T = 0, the tangent taken vertical (or NaN where |T|² is NaN, so
+    /// that the step is refused).
+    #[cold]
+    #[inline(never)]
+    fn derivative_at_zero_tension(&self, squared: f64, wind: Vector3<f64>, density: f64) -> [f64; 6] {
+        if squared.is_nan() {
+            return [f64::NAN; 6];
+        }
+        let k = self.half_drag_width_m * density * wind.norm();
+        [0.0, 0.0, -1.0, wind.x * k, wind.y * k, -self.weight_n_m]
     }
 }
 
