@@ -462,6 +462,8 @@ impl OdeSystem<6> for TetherOde<'_> {
         let (wind, density) = self.law.wind_and_density(y[2]);
         let (wx, wy) = (wind.x, wind.y);
         let squared = y[3] * y[3] + y[4] * y[4] + y[5] * y[5];
+        // Not "> 0": a NaN goes to the cold path too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(squared > 0.0) {
             return self.derivative_at_zero_tension(squared, wind, density);
         }
