@@ -10,9 +10,14 @@
 //! stepper keeps its stages in place (no copy of a step per attempt, no allocation) and knows
 //! nothing of tethers. The coefficients are the published ones; the unit tests check them
 //! against the order conditions and measure the orders of the solution and the dense output.
-//! On x86-64 CPUs with AVX2 (detected at run time) a step is compiled for AVX2 and its stage
-//! sums, most of its arithmetic, run four and two components at a time: the same products and
-//! sums in the same order, so the results are bit for bit those of the scalar code (tested).
+//! On x86-64 CPUs with AVX2 and FMA (detected at run time) a step is compiled for them: its
+//! stage sums, most of its arithmetic, run four and two components at a time, in the same
+//! products and sums in the same order as the scalar code (bit for bit the same, tested); the
+//! newest stage enters each sum in one fused multiply-add, and the system's right-hand side is
+//! [`OdeSystem::derivative_fused`]. Such a step rounds differently from the scalar one in the
+//! last bits (it agrees to 1e-14, tested), so a solve on a CPU without them may differ from
+//! one on a CPU with them: by about the rounding, or within the tolerance where the rounding
+//! tips a step's acceptance.
 
 use thiserror::Error;
 
@@ -20,6 +25,14 @@ use thiserror::Error;
 pub trait OdeSystem<const N: usize> {
     /// The derivative f(s, y).
     fn derivative(&self, s: f64, y: &[f64; N]) -> [f64; N];
+
+    /// The same derivative, called instead of [`derivative`](Self::derivative) by the steps of
+    /// a CPU with fused multiply-add (compiled for it): it may use `f64::mul_add`, so it may
+    /// differ from `derivative` in the last bits.
+    #[inline(always)]
+    fn derivative_fused(&self, s: f64, y: &[f64; N]) -> [f64; N] {
+        self.derivative(s, y)
+    }
 }
 
 /// Error tolerances of the step-size control.
@@ -251,7 +264,8 @@ impl<const N: usize> Dense<'_, N> {
 
 /// y + h·Σ a_j·k_j over a row whose last entry is the stage `last` just computed, as
 /// (y + h·Σ_head a_j·k_j) + (h·a_last)·last: the head's sum is ready while `last` is being
-/// computed, so only one multiply and add wait for it (the solve is bound by that chain).
+/// computed, so only one multiply and add wait for it (the solve is bound by that chain); with
+/// `WIDE`, one fused multiply-add.
 #[inline(always)]
 fn combine<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
     y: &[f64; N],
@@ -262,15 +276,26 @@ fn combine<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
 ) -> [f64; N] {
     let sum = weighted::<WIDE, N, K, M>(k, head);
     let h_last = h * a_last;
-    std::array::from_fn(|i| (y[i] + h * sum[i]) + h_last * last[i])
+    std::array::from_fn(|i| crate::numerics::mul_add::<WIDE>(h_last, last[i], y[i] + h * sum[i]))
 }
 
-/// Whether this CPU has AVX2, for the stage sums of [`weighted_avx2`] (detected once, cached by
-/// the standard library).
+/// Whether this CPU has AVX2 and FMA, for the stage sums of [`weighted_avx2`] and the fused
+/// multiply-adds of the steps (detected once, cached by the standard library).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn wide() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+/// f(s, y) by [`OdeSystem::derivative_fused`] in a `WIDE` step, else by
+/// [`OdeSystem::derivative`].
+#[inline(always)]
+fn evaluate<const WIDE: bool, const N: usize, S: OdeSystem<N>>(system: &S, s: f64, y: &[f64; N]) -> [f64; N] {
+    if WIDE {
+        system.derivative_fused(s, y)
+    } else {
+        system.derivative(s, y)
+    }
 }
 
 /// Σ a_j·k_j over the sparse `row`; `WIDE`: in AVX2 lanes (only where the CPU has AVX2).
@@ -482,7 +507,7 @@ impl<const N: usize> Dop853<N> {
 
     /// [`attempt`](Self::attempt) compiled for AVX2 (the right-hand side inlined into it too).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn attempt_avx2<S: OdeSystem<N>>(&mut self, system: &S, s: f64, y: &[f64; N], dy: &[f64; N], h: f64) -> f64 {
         self.attempt_body::<true, S>(system, s, y, dy, h)
     }
@@ -504,13 +529,13 @@ impl<const N: usize> Dop853<N> {
         macro_rules! stages {
             ($($i:literal)*) => {$(
                 let state = combine::<WIDE, N, STAGES, _>(y, h, &step.k, split_row!(A[$i]), &last);
-                last = system.derivative(s + C[$i] * h, &state);
+                last = evaluate::<WIDE, N, S>(system, s + C[$i] * h, &state);
                 store::<WIDE, N>(&mut step.k[$i], last);
             )*};
         }
         stages!(1 2 3 4 5 6 7 8 9 10 11);
         step.y1 = combine::<WIDE, N, STAGES, _>(y, h, &step.k, split_row!(A[END]), &last);
-        store::<WIDE, N>(&mut step.k[END], system.derivative(s + h, &step.y1));
+        store::<WIDE, N>(&mut step.k[END], evaluate::<WIDE, N, S>(system, s + h, &step.y1));
         step.s0 = s;
         step.h = h;
         step.y0 = *y;
@@ -545,7 +570,7 @@ impl<const N: usize> Dop853<N> {
 
     /// [`extend`](Self::extend) compiled for AVX2.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn extend_avx2<S: OdeSystem<N>>(&mut self, system: &S) {
         self.extend_body::<true, S>(system)
     }
@@ -559,7 +584,7 @@ impl<const N: usize> Dop853<N> {
         macro_rules! stages {
             ($($i:literal)*) => {$(
                 let state = combine::<WIDE, N, STAGES, _>(&y0, h, &step.k, split_row!(A[$i]), &last);
-                last = system.derivative(s + C[$i] * h, &state);
+                last = evaluate::<WIDE, N, S>(system, s + C[$i] * h, &state);
                 store::<WIDE, N>(&mut step.k[$i], last);
             )*};
         }
@@ -832,6 +857,44 @@ mod tests {
         check::<6>();
         check::<7>();
         check::<3>();
+    }
+
+    /// A step on a CPU with AVX2 and FMA (fused newest stage, `derivative_fused`) and the
+    /// scalar step agree to rounding: on the nonlinear pair over a long step, to 1e-14 of the
+    /// state, error estimate included; and the fused derivative is the one called.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn a_wide_step_agrees_with_the_scalar_step_to_rounding() {
+        /// Nonlinear, with a fused derivative that says it was called.
+        struct Fused(std::cell::Cell<usize>);
+        impl OdeSystem<2> for Fused {
+            fn derivative(&self, s: f64, y: &[f64; 2]) -> [f64; 2] {
+                Nonlinear.derivative(s, y)
+            }
+            fn derivative_fused(&self, s: f64, y: &[f64; 2]) -> [f64; 2] {
+                self.0.set(self.0.get() + 1);
+                [y[0].mul_add(y[0], 1.0), y[1] * s.cos()]
+            }
+        }
+        if !wide() {
+            return;
+        }
+        let system = Fused(std::cell::Cell::new(0));
+        let (s0, y0) = (0.1, nonlinear_exact(0.1));
+        let dy0 = system.derivative(s0, &y0);
+        let tolerances = Tolerances { relative: 1e-10, absolute: 1e-12 };
+        let mut scalar = Dop853::<2>::new(tolerances, 0.3);
+        let mut wide_stepper = scalar.clone();
+        let scalar_err = scalar.attempt_body::<false, _>(&system, s0, &y0, &dy0, 0.3);
+        assert_eq!(system.0.get(), 0);
+        // SAFETY: the CPU has AVX2 and FMA (checked above).
+        let wide_err = unsafe { wide_stepper.attempt_avx2(&system, s0, &y0, &dy0, 0.3) };
+        assert_eq!(system.0.get(), 12);
+        for i in 0..2 {
+            let (a, b) = (scalar.step.y1[i], wide_stepper.step.y1[i]);
+            assert!((a - b).abs() <= 1e-14 * a.abs(), "y1[{i}]: {a} vs {b}");
+        }
+        assert!((scalar_err - wide_err).abs() <= 1e-6 * scalar_err, "{scalar_err} vs {wide_err}");
     }
 
     /// y'' = −y as a first-order system: y = (sin s, cos s).

@@ -8,6 +8,8 @@
 //! taken from them as p/(R·T). A wind profile that carries its own temperature and pressure may
 //! replace this model (see [`crate::physics::environment`]).
 
+use crate::numerics::mul_add;
+
 /// Standard gravity, m/s² (docs/model.md §1).
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 /// Specific gas constant of dry air, J/(kg·K) (docs/model.md §2).
@@ -270,15 +272,30 @@ impl LayerDensity {
     /// Air density of the layer's formula at `altitude_m`, kg/m³.
     #[inline(always)]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        self.density_with::<false>(altitude_m)
+    }
+
+    /// [`density_kg_m3`](Self::density_kg_m3); `FUSED`: with fused multiply-adds (only in code
+    /// compiled for a CPU with FMA, [`mul_add`]).
+    #[inline(always)]
+    pub fn density_with<const FUSED: bool>(&self, altitude_m: f64) -> f64 {
         let t = altitude_m - self.center_m;
         let t2 = t * t;
         // One comparison, false for a NaN altitude too (`is_nan() ||` would be a second).
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(t2 <= self.radius_squared_m2) {
-            return paper_density_in_layer_kg_m3(self.layer, altitude_m);
+            return self.formula_kg_m3(altitude_m);
         }
-        let [even, odd] = pairs_estrin(&self.pairs, t2);
-        even + t * odd
+        let [even, odd] = pairs_estrin::<FUSED>(&self.pairs, t2);
+        mul_add::<FUSED>(t, odd, even)
+    }
+
+    /// The layer's formula, outside the polynomial's range: out of line and cold, so that the
+    /// stages that inline [`density_with`](Self::density_with) stay small.
+    #[cold]
+    #[inline(never)]
+    fn formula_kg_m3(&self, altitude_m: f64) -> f64 {
+        paper_density_in_layer_kg_m3(self.layer, altitude_m)
     }
 }
 
@@ -287,12 +304,11 @@ impl LayerDensity {
 /// are zero): three levels of independent products instead of a chain of seven, so the
 /// density is ready early in the right-hand side, and no jump on the degree.
 #[inline(always)]
-fn pairs_estrin(c: &[CoefficientPair; PIECE_MAX_PAIRS], u: f64) -> [f64; 2] {
+fn pairs_estrin<const FUSED: bool>(c: &[CoefficientPair; PIECE_MAX_PAIRS], u: f64) -> [f64; 2] {
     const _: () = assert!(PIECE_MAX_PAIRS == 8, "the scheme below is written out for eight pairs");
-    #[inline(always)]
-    fn fold([low_even, low_odd]: [f64; 2], [high_even, high_odd]: [f64; 2], x: f64) -> [f64; 2] {
-        [low_even + x * high_even, low_odd + x * high_odd]
-    }
+    let fold = |[low_even, low_odd]: [f64; 2], [high_even, high_odd]: [f64; 2], x: f64| {
+        [mul_add::<FUSED>(x, high_even, low_even), mul_add::<FUSED>(x, high_odd, low_odd)]
+    };
     let (u2, c) = (u * u, c.map(|pair| pair.0));
     let u4 = u2 * u2;
     let (q0, q1, q2, q3) = (fold(c[0], c[1], u), fold(c[2], c[3], u), fold(c[4], c[5], u), fold(c[6], c[7], u));

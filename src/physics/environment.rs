@@ -8,6 +8,7 @@
 
 use super::atmosphere::{self, AirState, LayerDensity, DRY_AIR_GAS_CONSTANT_J_KG_K};
 use super::wind::WindProfile;
+use crate::numerics::mul_add;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -59,17 +60,38 @@ pub struct PieceLaw {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum DensityLaw {
     Standard(LayerDensity),
-    Profile {
-        base_m: f64,
-        per_m: f64,
-        /// Below/above these the temperature is held (the profile's ends).
-        first_m: f64,
-        last_m: f64,
-        temperature_k: [f64; 2],
-        held_k: [f64; 2],
-        base_pa: f64,
-        log_ratio: f64,
-    },
+    Profile(ProfileDensity),
+}
+
+/// ρ = p/(R_d·T) over one interval of a profile's temperature and pressure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ProfileDensity {
+    base_m: f64,
+    per_m: f64,
+    /// Below/above these the temperature is held (the profile's ends).
+    first_m: f64,
+    last_m: f64,
+    temperature_k: [f64; 2],
+    held_k: [f64; 2],
+    base_pa: f64,
+    log_ratio: f64,
+}
+
+impl ProfileDensity {
+    /// Out of line: its `exp` dwarfs a call, and every stage of a step inlines the right-hand
+    /// side, whose code stays small without it.
+    #[inline(never)]
+    fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        let fraction = (altitude_m - self.base_m) * self.per_m;
+        let t = if altitude_m <= self.first_m {
+            self.held_k[0]
+        } else if altitude_m >= self.last_m {
+            self.held_k[1]
+        } else {
+            self.temperature_k[0] + fraction * (self.temperature_k[1] - self.temperature_k[0])
+        };
+        self.base_pa * (fraction * self.log_ratio).exp() / (DRY_AIR_GAS_CONSTANT_J_KG_K * t)
+    }
 }
 
 impl PieceLaw {
@@ -90,25 +112,22 @@ impl PieceLaw {
     /// Wind velocity (ENU, m/s) and air density (kg/m³) at `altitude_m`, extended beyond the piece.
     #[inline(always)]
     pub fn wind_and_density(&self, altitude_m: f64) -> (Vector3<f64>, f64) {
+        self.wind_and_density_with::<false>(altitude_m)
+    }
+
+    /// [`wind_and_density`](Self::wind_and_density); `FUSED`: with fused multiply-adds (only in
+    /// code compiled for a CPU with FMA, [`mul_add`]).
+    #[inline(always)]
+    pub fn wind_and_density_with<const FUSED: bool>(&self, altitude_m: f64) -> (Vector3<f64>, f64) {
         let dh = altitude_m - self.wind_base_m;
         let wind = Vector3::new(
-            self.wind_base_m_s[0] + dh * self.wind_slope_per_s[0],
-            self.wind_base_m_s[1] + dh * self.wind_slope_per_s[1],
+            mul_add::<FUSED>(dh, self.wind_slope_per_s[0], self.wind_base_m_s[0]),
+            mul_add::<FUSED>(dh, self.wind_slope_per_s[1], self.wind_base_m_s[1]),
             0.0,
         );
         let density = match &self.density {
-            DensityLaw::Standard(layer) => layer.density_kg_m3(altitude_m),
-            DensityLaw::Profile { base_m, per_m, first_m, last_m, temperature_k, held_k, base_pa, log_ratio } => {
-                let fraction = (altitude_m - base_m) * per_m;
-                let t = if altitude_m <= *first_m {
-                    held_k[0]
-                } else if altitude_m >= *last_m {
-                    held_k[1]
-                } else {
-                    temperature_k[0] + fraction * (temperature_k[1] - temperature_k[0])
-                };
-                base_pa * (fraction * log_ratio).exp() / (DRY_AIR_GAS_CONSTANT_J_KG_K * t)
-            }
+            DensityLaw::Standard(layer) => layer.density_with::<FUSED>(altitude_m),
+            DensityLaw::Profile(profile) => profile.density_kg_m3(altitude_m),
         };
         (wind, density)
     }
@@ -211,7 +230,7 @@ impl<'a> Environment<'a> {
             (DensitySource::Profile, Some(thermo)) => {
                 let i = piece.wind.clamp(1, n - 1) - 1;
                 let (t, p) = (&thermo.temperature_k, &thermo.pressure_pa);
-                DensityLaw::Profile {
+                DensityLaw::Profile(ProfileDensity {
                     base_m: h[i],
                     per_m: 1.0 / (h[i + 1] - h[i]),
                     first_m: h[0],
@@ -220,7 +239,7 @@ impl<'a> Environment<'a> {
                     held_k: [t[0], t[n - 1]],
                     base_pa: p[i],
                     log_ratio: (p[i + 1] / p[i]).ln(),
-                }
+                })
             }
             _ => {
                 let (low_m, high_m) = self.density_range_m(piece, reference_m);

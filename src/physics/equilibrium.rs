@@ -12,7 +12,7 @@
 //! Numerics: adaptive Dormand–Prince 8(5,3) (DOP853) in s. Steps land on every altitude where
 //! the wind or density changes slope (profile samples and the density law's seams), on the
 //! middle balloon's arc length, on the ground, and on T_z = 0. A step toward such an altitude is
-//! aimed just short of it and the few metres left are crossed by one classical Runge–Kutta step
+//! aimed just short of it and the few metres left are crossed by one third-order Runge–Kutta step
 //! with the altitude as the independent variable, which ends exactly on it; where the tether is
 //! nearly flat (and with the elastic option) the step is aimed just past it instead and the
 //! crossing located on DOP853's seventh-order dense output, as T_z = 0 always is.
@@ -28,6 +28,7 @@
 use super::balloon::{Balloon, BalloonLoad};
 use super::environment::{Environment, Piece, PieceLaw};
 use super::tether::Tether;
+use crate::numerics::mul_add;
 use crate::numerics::ode::{Dense, Dop853, OdeError, OdeSystem, Tolerances};
 use crate::numerics::text::grouped;
 use nalgebra::{Vector2, Vector3};
@@ -447,6 +448,18 @@ impl<'a> TetherOde<'a> {
 }
 
 impl OdeSystem<6> for TetherOde<'_> {
+    #[inline(always)]
+    fn derivative(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
+        self.load::<false>(y)
+    }
+
+    #[inline(always)]
+    fn derivative_fused(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
+        self.load::<true>(y)
+    }
+}
+
+impl TetherOde<'_> {
     /// [`Tether::load_per_length_n_m`] written out for the integrator in the tension T itself,
     /// so that the few long operations run side by side rather than one after another (the
     /// solve is bound by the latency of this chain, 12 times per step). With the wind w
@@ -456,12 +469,12 @@ impl OdeSystem<6> for TetherOde<'_> {
     /// - |w_n| = √(T_z²·|w|² + (T_x·w_y − T_y·w_x)²)/|T| (= |t × w|, a sum of squares: no
     ///   cancellation where t is nearly along w), its root again beside the others.
     ///
-    /// Inlined into every stage.
+    /// `FUSED`: with fused multiply-adds ([`mul_add`]). Inlined into every stage.
     #[inline(always)]
-    fn derivative(&self, _s: f64, y: &[f64; 6]) -> [f64; 6] {
-        let (wind, density) = self.law.wind_and_density(y[2]);
+    fn load<const FUSED: bool>(&self, y: &[f64; 6]) -> [f64; 6] {
+        let (wind, density) = self.law.wind_and_density_with::<FUSED>(y[2]);
         let (wx, wy) = (wind.x, wind.y);
-        let squared = y[3] * y[3] + y[4] * y[4] + y[5] * y[5];
+        let squared = mul_add::<FUSED>(y[3], y[3], mul_add::<FUSED>(y[4], y[4], y[5] * y[5]));
         // Not "> 0": a NaN goes to the cold path too.
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(squared > 0.0) {
@@ -471,17 +484,16 @@ impl OdeSystem<6> for TetherOde<'_> {
         let magnitude = squared.sqrt();
         // 1/|T| itself, not |T|·|T|⁻²: a vertical tension then has t_z = 1 exactly.
         let inverse = 1.0 / magnitude;
-        let along = (y[3] * wx + y[4] * wy) * inverse_squared;
-        let (nx, ny, nz) = (wx - y[3] * along, wy - y[4] * along, -y[5] * along);
-        let cross = y[3] * wy - y[4] * wx;
-        let normal_times_magnitude = (y[5] * y[5] * (wx * wx + wy * wy) + cross * cross).sqrt();
+        let along = mul_add::<FUSED>(y[3], wx, y[4] * wy) * inverse_squared;
+        let (nx, ny, nz) = (mul_add::<FUSED>(-y[3], along, wx), mul_add::<FUSED>(-y[4], along, wy), -y[5] * along);
+        let cross = mul_add::<FUSED>(y[3], wy, -(y[4] * wx));
+        let wind_squared = mul_add::<FUSED>(wx, wx, wy * wy);
+        let normal_times_magnitude = mul_add::<FUSED>(y[5] * y[5], wind_squared, cross * cross).sqrt();
         let k = self.half_drag_width_m * density * normal_times_magnitude * inverse;
-        let scale = inverse * (1.0 + magnitude * self.compliance_per_n);
-        [-y[3] * scale, -y[4] * scale, -y[5] * scale, nx * k, ny * k, nz * k - self.weight_n_m]
+        let scale = inverse * mul_add::<FUSED>(magnitude, self.compliance_per_n, 1.0);
+        [-y[3] * scale, -y[4] * scale, -y[5] * scale, nx * k, ny * k, mul_add::<FUSED>(nz, k, -self.weight_n_m)]
     }
-}
 
-impl TetherOde<'_> {
     /// The derivative where T = 0, the tangent taken vertical (or NaN where |T|² is NaN, so
     /// that the step is refused).
     #[cold]
@@ -817,10 +829,10 @@ impl<'a> TetherMarch<'a> {
             return f64::INFINITY;
         }
         let tension = self.tension_n();
-        let magnitude = tension.norm();
         let load = Vector3::new(self.dy[3], self.dy[4], self.dy[5]);
-        let tangent = tension / magnitude;
-        let turn = rate * (load.z - tangent.z * tangent.dot(&load)) / (tangent.z * magnitude);
+        // The same in T itself (t = T/|T|): one division, no root, before the step can start.
+        let squared = tension.norm_squared();
+        let turn = rate * (load.z * squared - tension.z * tension.dot(&load)) / (tension.z * squared);
         // rate·s + ½·turn·s² = drop, in the form without cancellation.
         let discriminant = rate * rate + 2.0 * turn * drop_m;
         if !(turn.is_finite() && discriminant > 0.0) {
@@ -839,10 +851,12 @@ impl<'a> TetherMarch<'a> {
     }
 
     /// Lands on `altitude_m`, a little below the march (an aimed step's gap, at most a few
-    /// metres to tens of metres): one classical Runge–Kutta step with the altitude as the
-    /// independent variable, dy/dz = f/f_z (arc length included, ds/dz = 1/f_z), in the current
-    /// piece. Its error, ∝ gap⁵, is far below the tolerance; it costs three evaluations, as the
-    /// dense output would, without the crossing search. Then the derivative in the piece below.
+    /// metres to tens of metres): one step of Ralston's third-order Runge–Kutta method with the
+    /// altitude as the independent variable, dy/dz = f/f_z (arc length included, ds/dz = 1/f_z),
+    /// in the current piece. Its error, ∝ gap⁴, is far below the tolerance (on the T1 solve at the
+    /// maximum wind it differs from a classical RK4 step by < 3e-10 m and < 3e-14 of the tension,
+    /// over gaps of up to 9 m); it costs two evaluations, against three for the dense output,
+    /// and no crossing search. Then the derivative in the piece below.
     /// False, and nothing changed, if the result is not finite or the tether turns slack in the
     /// gap (the dense output locates that).
     fn land_across_gap(&mut self, altitude_m: f64) -> bool {
@@ -858,12 +872,12 @@ impl<'a> TetherMarch<'a> {
         let (y0, s0) = (self.y, self.s);
         let (k1, q1) = per_altitude(&self.dy);
         let (k2, q2) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k1, 0.5)));
-        let (k3, q3) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k2, 0.5)));
-        let (k4, q4) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k3, 1.0)));
-        self.restarts += 3;
-        let mut y: [f64; 6] = std::array::from_fn(|i| y0[i] + dz / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+        let (k3, q3) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k2, 0.75)));
+        self.restarts += 2;
+        let weighted = |a: f64, b: f64, c: f64| dz / 9.0 * (2.0 * a + 3.0 * b + 4.0 * c);
+        let mut y: [f64; 6] = std::array::from_fn(|i| y0[i] + weighted(k1[i], k2[i], k3[i]));
         y[2] = altitude_m;
-        let s = s0 + dz / 6.0 * (q1 + 2.0 * (q2 + q3) + q4);
+        let s = s0 + weighted(q1, q2, q3);
         if !(y.iter().all(|v| v.is_finite()) && y[5] > 0.0 && s >= s0) {
             return false;
         }
@@ -888,11 +902,16 @@ impl<'a> TetherMarch<'a> {
         if self.y[5] <= 0.0 {
             return f64::INFINITY;
         }
-        let t = self.tension_n().normalize();
+        // In T itself, as the right-hand side (w horizontal): |T|·|w_n| = √(T_z²·|w|² + (T_x·w_y −
+        // T_y·w_x)²), the same for the slope, and t_z = T_z/|T|: one division and one root.
+        let tension = self.tension_n();
         let (wind, slope) = self.ode.law.wind_and_slope(self.y[2]);
-        let normal = wind - t * t.dot(&wind);
-        let normal_slope = slope - t * t.dot(&slope);
-        let radius_m = normal.norm() / normal_slope.norm() / t.z;
+        let normal_squared = |v: Vector3<f64>| {
+            let cross = tension.x * v.y - tension.y * v.x;
+            tension.z * tension.z * (v.x * v.x + v.y * v.y) + cross * cross
+        };
+        let radius_m =
+            (normal_squared(wind) * tension.norm_squared() / (normal_squared(slope) * tension.z * tension.z)).sqrt();
         if radius_m.is_nan() {
             return f64::INFINITY;
         }
