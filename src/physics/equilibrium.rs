@@ -12,7 +12,7 @@
 //! Numerics: adaptive Dormand–Prince 8(5,3) (DOP853) in s. Steps land on every altitude where
 //! the wind or density changes slope (profile samples and the density law's seams), on the
 //! middle balloon's arc length, on the ground, and on T_z = 0. A step toward such an altitude is
-//! aimed just short of it and the few metres left are crossed by one third-order Runge–Kutta step
+//! aimed just short of it and the few metres left are crossed by one classical Runge–Kutta step
 //! with the altitude as the independent variable, which ends exactly on it; where the tether is
 //! nearly flat (and with the elastic option) the step is aimed just past it instead and the
 //! crossing located on DOP853's seventh-order dense output, as T_z = 0 always is.
@@ -851,12 +851,10 @@ impl<'a> TetherMarch<'a> {
     }
 
     /// Lands on `altitude_m`, a little below the march (an aimed step's gap, at most a few
-    /// metres to tens of metres): one step of Ralston's third-order Runge–Kutta method with the
-    /// altitude as the independent variable, dy/dz = f/f_z (arc length included, ds/dz = 1/f_z),
-    /// in the current piece. Its error, ∝ gap⁴, is far below the tolerance (on the T1 solve at the
-    /// maximum wind it differs from a classical RK4 step by < 3e-10 m and < 3e-14 of the tension,
-    /// over gaps of up to 9 m); it costs two evaluations, against three for the dense output,
-    /// and no crossing search. Then the derivative in the piece below.
+    /// metres to tens of metres): one classical Runge–Kutta step with the altitude as the
+    /// independent variable, dy/dz = f/f_z (arc length included, ds/dz = 1/f_z), in the current
+    /// piece. Its error, ∝ gap⁵, is far below the tolerance; it costs three evaluations, as the
+    /// dense output would, without the crossing search. Then the derivative in the piece below.
     /// False, and nothing changed, if the result is not finite or the tether turns slack in the
     /// gap (the dense output locates that).
     fn land_across_gap(&mut self, altitude_m: f64) -> bool {
@@ -872,12 +870,12 @@ impl<'a> TetherMarch<'a> {
         let (y0, s0) = (self.y, self.s);
         let (k1, q1) = per_altitude(&self.dy);
         let (k2, q2) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k1, 0.5)));
-        let (k3, q3) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k2, 0.75)));
-        self.restarts += 2;
-        let weighted = |a: f64, b: f64, c: f64| dz / 9.0 * (2.0 * a + 3.0 * b + 4.0 * c);
-        let mut y: [f64; 6] = std::array::from_fn(|i| y0[i] + weighted(k1[i], k2[i], k3[i]));
+        let (k3, q3) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k2, 0.5)));
+        let (k4, q4) = per_altitude(&self.ode.derivative(s0, &at(&y0, &k3, 1.0)));
+        self.restarts += 3;
+        let mut y: [f64; 6] = std::array::from_fn(|i| y0[i] + dz / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
         y[2] = altitude_m;
-        let s = s0 + weighted(q1, q2, q3);
+        let s = s0 + dz / 6.0 * (q1 + 2.0 * (q2 + q3) + q4);
         if !(y.iter().all(|v| v.is_finite()) && y[5] > 0.0 && s >= s0) {
             return false;
         }
