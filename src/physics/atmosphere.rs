@@ -79,8 +79,8 @@ pub fn paper_density_in_layer_kg_m3(layer: usize, altitude_m: f64) -> f64 {
 /// Coefficients of the layer series worked out (degrees 0 … `LOCAL_SERIES_TERMS`).
 const LOCAL_SERIES_TERMS: usize = 21;
 /// Most coefficient pairs of a piece's polynomial: degree up to 2·8 − 1 = 15 (a wider piece is
-/// shortened from below until it fits). A power of two: the evaluation's jump on the pair count
-/// masks it instead of checking its range.
+/// shortened from below until it fits). Eight: the evaluation's Estrin scheme is written out for
+/// it.
 const PIECE_MAX_PAIRS: usize = 8;
 /// Largest |x| over a piece (the binomial series converges for |x| < 1).
 const LOCAL_SERIES_MAX_X: f64 = 0.5;
@@ -102,10 +102,9 @@ const PIECE_SHRINKS: usize = 12;
 /// the binomial (or exponential) series in x to the lowest odd degree 2P − 1 ≤ 15 whose
 /// remainder is below 2⁻⁵³ of the smallest value over the range; its terms, times ρ(h_c), are
 /// stored as the coefficients of a polynomial in t = h − h_c, m, in P aligned pairs
-/// (c₂ⱼ, c₂ⱼ₊₁), and evaluated as one Horner chain in t² over the pairs (the even and the odd
-/// powers side by side: the compiler makes it one two-lane SSE2 multiply and add per pair),
-/// unrolled per P (a jump on P), then even + t·odd. Outside the range, or above 32 km, the
-/// layer's formula itself is evaluated.
+/// (c₂ⱼ, c₂ⱼ₊₁), zero above the degree, and evaluated in t² by Estrin's scheme over all eight
+/// pairs (the even and the odd powers side by side, a two-lane multiply and add per pair), then
+/// even + t·odd. Outside the range, or above 32 km, the layer's formula itself is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LayerDensity {
     /// (c₂ⱼ, c₂ⱼ₊₁), coefficients of t²ʲ and t²ʲ⁺¹, kg/m³/mⁿ (zero above the degree).
