@@ -466,8 +466,7 @@ impl TetherOde<'_> {
     /// horizontal and t = T/|T|:
     /// - t = T/|T|, and beside it the reciprocal of |T|²;
     /// - w_n = w − T·(T·w)/|T|²;
-    /// - |w_n| = √(T_z²·|w|² + (T_x·w_y − T_y·w_x)²)/|T| (= |t × w|, a sum of squares: no
-    ///   cancellation where t is nearly along w), its root again beside the others.
+    /// - |w_n| = √([`normal_part_squared`])/|T|, its root again beside the others.
     ///
     /// `FUSED`: with fused multiply-adds ([`mul_add`]). Inlined into every stage.
     #[inline(always)]
@@ -486,9 +485,7 @@ impl TetherOde<'_> {
         let inverse = 1.0 / magnitude;
         let along = mul_add::<FUSED>(y[3], wx, y[4] * wy) * inverse_squared;
         let (nx, ny, nz) = (mul_add::<FUSED>(-y[3], along, wx), mul_add::<FUSED>(-y[4], along, wy), -y[5] * along);
-        let cross = mul_add::<FUSED>(y[3], wy, -(y[4] * wx));
-        let wind_squared = mul_add::<FUSED>(wx, wx, wy * wy);
-        let normal_times_magnitude = mul_add::<FUSED>(y[5] * y[5], wind_squared, cross * cross).sqrt();
+        let normal_times_magnitude = normal_part_squared::<FUSED>([y[3], y[4], y[5]], wx, wy).sqrt();
         let k = self.half_drag_width_m * density * normal_times_magnitude * inverse;
         let scale = inverse * mul_add::<FUSED>(magnitude, self.compliance_per_n, 1.0);
         [-y[3] * scale, -y[4] * scale, -y[5] * scale, nx * k, ny * k, mul_add::<FUSED>(nz, k, -self.weight_n_m)]
@@ -502,9 +499,18 @@ impl TetherOde<'_> {
         if squared.is_nan() {
             return [f64::NAN; 6];
         }
-        let k = self.half_drag_width_m * density * wind.norm();
-        [0.0, 0.0, -1.0, wind.x * k, wind.y * k, -self.weight_n_m]
+        let load = self.tether.load_per_length_n_m(&Vector3::z(), &wind, density);
+        [0.0, 0.0, -1.0, load.x, load.y, load.z]
     }
+}
+
+/// |T|²·|v_n|² for a horizontal v = (v_x, v_y, 0), where v_n = v − t·(t·v) is its part normal to
+/// t = T/|T|: T_z²·|v|² + (T_x·v_y − T_y·v_x)² (|T × v|², a sum of squares: no cancellation where
+/// t is nearly along v). `FUSED`: with fused multiply-adds ([`mul_add`]).
+#[inline(always)]
+fn normal_part_squared<const FUSED: bool>([tx, ty, tz]: [f64; 3], vx: f64, vy: f64) -> f64 {
+    let cross = mul_add::<FUSED>(tx, vy, -(ty * vx));
+    mul_add::<FUSED>(tz * tz, mul_add::<FUSED>(vx, vx, vy * vy), cross * cross)
 }
 
 /// Why [`TetherMarch::run`] stopped (it stops at the first of its two limits; a failure is an
@@ -900,14 +906,11 @@ impl<'a> TetherMarch<'a> {
         if self.y[5] <= 0.0 {
             return f64::INFINITY;
         }
-        // In T itself, as the right-hand side (w horizontal): |T|·|w_n| = √(T_z²·|w|² + (T_x·w_y −
-        // T_y·w_x)²), the same for the slope, and t_z = T_z/|T|: one division and one root.
+        // In T itself, as the right-hand side: |T|·|w_n| and |T|·|w_n'| from
+        // `normal_part_squared`, and t_z = T_z/|T|: one division and one root.
         let tension = self.tension_n();
         let (wind, slope) = self.ode.law.wind_and_slope(self.y[2]);
-        let normal_squared = |v: Vector3<f64>| {
-            let cross = tension.x * v.y - tension.y * v.x;
-            tension.z * tension.z * (v.x * v.x + v.y * v.y) + cross * cross
-        };
+        let normal_squared = |v: Vector3<f64>| normal_part_squared::<false>(tension.into(), v.x, v.y);
         let radius_m =
             (normal_squared(wind) * tension.norm_squared() / (normal_squared(slope) * tension.z * tension.z)).sqrt();
         if radius_m.is_nan() {
