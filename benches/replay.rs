@@ -12,15 +12,14 @@ use stratotether::io::envelope_csv::read_envelope_path;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::{read_wind_csv_path, write_wind_csv, WindCsvReader};
 use stratotether::mission::flight::Mission;
-use stratotether::mission::replay::{replay, replay_stream, ReplayObserver, ReplaySettings};
+use stratotether::mission::replay::{replay, replay_stream, ReplaySettings};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
 use stratotether::weather::synth::{synthesize, SynthSettings};
 
 fn run(mission: &Mission, series: &WindSeries, info: &McapInfo) -> usize {
     let mut log = McapLog::new(Cursor::new(Vec::new()), info.clone()).unwrap();
-    let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log];
-    let summary = replay(mission, series, &ReplaySettings::default(), &mut observers, &AtomicBool::new(false)).unwrap();
+    let summary = replay(mission, series, &ReplaySettings::default(), &mut log, &AtomicBool::new(false)).unwrap();
     log.finish().unwrap().into_inner().len() + summary.delivered
 }
 
@@ -28,10 +27,9 @@ fn run(mission: &Mission, series: &WindSeries, info: &McapInfo) -> usize {
 fn run_streamed(mission: &Mission, csv: &[u8], count: usize, info: &McapInfo) -> usize {
     let mut log = McapLog::new(Cursor::new(Vec::new()), info.clone()).unwrap();
     let mut instants = WindCsvReader::new(csv, "year.csv").unwrap().map(|i| i.map_err(|e| e.into()));
-    let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log];
+
     let stop = AtomicBool::new(false);
-    let summary =
-        replay_stream(mission, &mut instants, count, &ReplaySettings::default(), &mut observers, &stop).unwrap();
+    let summary = replay_stream(mission, &mut instants, count, &ReplaySettings::default(), &mut log, &stop).unwrap();
     log.finish().unwrap().into_inner().len() + summary.delivered
 }
 

@@ -6,6 +6,7 @@
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
+use stratotether::observe::{Observer, ObserverError};
 use stratotether::prelude::*;
 
 /// Keeps the lowest θ(h_gnd) of the run and when it happened.
@@ -15,13 +16,13 @@ struct LowestGroundAngle {
     lowest: Option<(chrono::DateTime<chrono::Utc>, f64)>,
 }
 
-impl ReplayObserver for LowestGroundAngle {
+impl Observer<Replay> for LowestGroundAngle {
     fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
         println!("replaying {} profiles from {} to {}", series.len(), series.start(), series.end());
         Ok(())
     }
 
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.instants += 1;
         if let Some(s) = record.solution() {
             let theta_deg = s.ground_angle_deg();
@@ -51,7 +52,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let week = month.between(None, Some(month.start() + chrono::TimeDelta::days(7)))?;
     let mut observer = LowestGroundAngle::default();
     let settings = ReplaySettings { density: scenario.density, solver: scenario.solver, ..ReplaySettings::default() };
-    let summary = replay(&mission, &week, &settings, &mut [&mut observer], &AtomicBool::new(false))?;
+    let summary = replay(&mission, &week, &settings, &mut observer, &AtomicBool::new(false))?;
     if let Some(ksf) = summary.ksf.get() {
         println!("K_SF between {:.3} and {:.3}", ksf.min, ksf.max);
     }

@@ -15,6 +15,7 @@ pub mod io;
 pub mod launch;
 pub mod mission;
 pub mod numerics;
+pub mod observe;
 pub mod physics;
 pub mod prelude;
 pub mod report;

@@ -32,7 +32,8 @@ pub use crate::io::wind_file::read_wind_series;
 pub use crate::launch::liftoff::{lift_off, LiftoffSettings};
 pub use crate::launch::screen::{launch_windows, screen_launches, LaunchClass, Thresholds};
 pub use crate::mission::flight::Mission;
-pub use crate::mission::replay::{replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary};
+pub use crate::mission::replay::{replay, InstantRecord, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
+pub use crate::observe::{Observer, ObserverError, ObserverMode, Observers};
 pub use crate::physics::balloon::Balloon;
 pub use crate::physics::environment::{DensitySource, Environment};
 pub use crate::physics::equilibrium::{

@@ -15,9 +15,9 @@ use std::path::Path;
 use stratotether::dynamics::liftoff::DynamicLiftoffSettings;
 use stratotether::io::mcap_launch::LaunchLog;
 use stratotether::launch::liftoff::{AscentStep, LiftoffSettings};
-use stratotether::launch::observer::{screen_launches_observed, LaunchObserver};
+use stratotether::launch::observer::{screen_launches_observed, LaunchScreen};
 use stratotether::launch::screen::{launch_windows, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds};
-use stratotether::mission::replay::ObserverError;
+use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::weather::time::utc_text;
 
@@ -170,7 +170,8 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let mut mcap = args.mcap.as_deref().map(|path| mcap_sink(path, &f, design_ksf)).transpose()?;
     let mut csv = args.csv.as_deref().map(|path| CsvSink::create(path, allowable_n)).transpose()?;
     let launches = {
-        let mut observers: Vec<&mut dyn LaunchObserver> = vec![&mut progress];
+        let mut observers = Observers::new();
+        observers.push(&mut progress);
         if let Some((_, log)) = mcap.as_mut() {
             observers.push(log);
         }
@@ -273,7 +274,7 @@ impl CsvSink {
     }
 }
 
-impl LaunchObserver for CsvSink {
+impl Observer<LaunchScreen> for CsvSink {
     fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
         Ok(self.writer.serialize(to_json(launch, self.allowable_n))?)
     }

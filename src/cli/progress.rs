@@ -2,10 +2,10 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use stratotether::launch::observer::LaunchObserver;
+use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
-use stratotether::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
-use stratotether::physics::wind::WindProfile;
+use stratotether::mission::replay::{Replay, ReplayInstant, ReplaySummary};
+use stratotether::observe::{Observer, ObserverError};
 
 /// A bar over `total` items labelled `what`.
 pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
@@ -23,8 +23,8 @@ pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
 /// A replay or launch-screen observer that advances a bar.
 pub struct ProgressObserver(pub ProgressBar);
 
-impl ReplayObserver for ProgressObserver {
-    fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for ProgressObserver {
+    fn record(&mut self, _: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.0.inc(1);
         Ok(())
     }
@@ -35,7 +35,7 @@ impl ReplayObserver for ProgressObserver {
     }
 }
 
-impl LaunchObserver for ProgressObserver {
+impl Observer<LaunchScreen> for ProgressObserver {
     fn record(&mut self, _launch: &ScreenedLaunch) -> Result<(), ObserverError> {
         self.0.inc(1);
         Ok(())

@@ -15,10 +15,8 @@ use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::mission::flight::Mission;
-use stratotether::mission::replay::{
-    replay_stream, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,
-};
-use stratotether::physics::wind::WindProfile;
+use stratotether::mission::replay::{replay_stream, Range, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
+use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::SeriesSurvey;
 use stratotether::weather::time::utc_text;
@@ -26,8 +24,8 @@ use stratotether::weather::time::utc_text;
 /// Keeps every state for `--format json`.
 struct Collect(Vec<MissionState>);
 
-impl ReplayObserver for Collect {
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for Collect {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.0.push(MissionState::new(record));
         Ok(())
     }
@@ -146,7 +144,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let mut progress = ProgressObserver(bar(survey.selected as u64, "replay", global.quiet));
 
     let result = {
-        let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut mcap, &mut progress];
+        let mut observers = Observers::new();
+        observers.push(&mut mcap).push(&mut progress);
         if let Some(csv) = csv.as_mut() {
             observers.push(csv);
         }
@@ -395,8 +394,8 @@ impl PauseForTest {
     }
 }
 
-impl ReplayObserver for PauseForTest {
-    fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for PauseForTest {
+    fn record(&mut self, _: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.seen += 1;
         if self.seen == self.after {
             eprintln!("test: paused after {} instants", self.after);

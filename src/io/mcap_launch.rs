@@ -15,9 +15,9 @@ use super::mcap_log::{
     McapLogError, Provenance, SITE_FRAME, WORLD_FRAME,
 };
 use crate::launch::liftoff::Ascent;
-use crate::launch::observer::LaunchObserver;
+use crate::launch::observer::LaunchScreen;
 use crate::launch::screen::{LaunchClass, ScreenedLaunch};
-use crate::mission::replay::ObserverError;
+use crate::observe::{Observer, ObserverError};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
 use chrono::{DateTime, SecondsFormat, Utc};
@@ -179,9 +179,9 @@ impl<W: Write + Seek> LaunchLog<W> {
     }
 }
 
-impl<W: Write + Seek> LaunchObserver for LaunchLog<W> {
+impl<W: Write + Seek> Observer<LaunchScreen> for LaunchLog<W> {
     /// The scene draws every step's tether.
-    fn wants_solutions(&self) -> bool {
+    fn wants_detail(&self) -> bool {
         true
     }
 

@@ -21,7 +21,8 @@
 
 use super::mission_state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
 use crate::mission::events::EventThresholds;
-use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
+use crate::mission::replay::{InstantRecord, Replay, ReplayInstant, ReplaySummary};
+use crate::observe::{Observer, ObserverError};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
@@ -695,20 +696,20 @@ impl<W: Write + Seek + Send + 'static> Drop for McapLog<W> {
     }
 }
 
-impl<W: Write + Seek + Send + 'static> ReplayObserver for McapLog<W> {
-    fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError> {
+impl<W: Write + Seek + Send + 'static> Observer<Replay> for McapLog<W> {
+    fn record(&mut self, ReplayInstant { record, wind }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         Ok(self.write_instant(record, wind)?)
     }
 
     /// Encodes the batch's instants in parallel (rayon) and hands them to the writer thread,
     /// which writes them (zstd compressing the chunks on its own workers) while the replay goes
     /// on to the next batch.
-    fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
+    fn records(&mut self, records: &[ReplayInstant<'_>]) -> Result<(), ObserverError> {
         use rayon::prelude::*;
         let encoder = &self.encoder;
         let encoded = records
             .par_iter()
-            .map(|(r, wind)| Ok((unix_ns(r.time), encoder.encode(r, wind)?)))
+            .map(|ReplayInstant { record, wind }| Ok((unix_ns(record.time), encoder.encode(record, wind)?)))
             .collect::<Result<Vec<_>, McapLogError>>()?;
         Ok(self.hand_over(encoded)?)
     }

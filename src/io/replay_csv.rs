@@ -4,8 +4,8 @@
 //! it flushes itself when the replay finishes.
 
 use super::mission_state::MissionState;
-use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
-use crate::physics::wind::WindProfile;
+use crate::mission::replay::{Replay, ReplayInstant, ReplaySummary};
+use crate::observe::{Observer, ObserverError};
 use std::io::Write;
 
 /// The CSV observer of a replay.
@@ -31,8 +31,8 @@ impl<W: Write> ReplayCsv<W> {
     }
 }
 
-impl<W: Write> ReplayObserver for ReplayCsv<W> {
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl<W: Write> Observer<Replay> for ReplayCsv<W> {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         let mut columns = Vec::new();
         flatten("", &serde_json::to_value(MissionState::new(record))?, &mut columns);
         if !self.header_written {

@@ -8,7 +8,8 @@
 use super::era5::{read_era5_path_with, Era5Error, Era5Options, Era5Site, WindFileInfo};
 use super::grib::{read_grib_path, GribError};
 use super::wind_csv::{read_wind_csv_path, survey_wind_csv, WindCsvError, WindCsvReader};
-use crate::mission::replay::{InstantStream, ObserverError};
+use crate::mission::replay::InstantStream;
+use crate::observe::ObserverError;
 use crate::weather::series::{SeriesSurvey, WindInstant, WindSeries};
 use std::io::Read;
 use std::path::{Path, PathBuf};

@@ -10,33 +10,21 @@
 use super::liftoff::LiftoffSettings;
 use super::screen::{screen_batch, ScreenError, ScreenSettings, ScreenedLaunch, Thresholds};
 use crate::mission::flight::Mission;
-use crate::mission::replay::ObserverError;
+use crate::observe::{Observer, RunKind};
 use crate::physics::environment::DensitySource;
 use crate::weather::series::WindSeries;
 
-/// A sink of the launch screen.
-pub trait LaunchObserver {
-    /// Before the first record, with the series about to be screened.
-    fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
-        let _ = series;
-        Ok(())
-    }
+/// The launch screen as a kind of run ([`crate::observe`]): observers start with the series,
+/// see every [`ScreenedLaunch`] in time order, and finish with all of them. An observer that
+/// draws the ascents asks for every step's tether solution with
+/// [`Observer::wants_detail`](crate::observe::Observer::wants_detail).
+#[derive(Debug, Clone, Copy)]
+pub struct LaunchScreen;
 
-    /// Whether [`LaunchObserver::record`] needs every ascent step's tether solution
-    /// (`Ascent::steps[k].solution`); default no.
-    fn wants_solutions(&self) -> bool {
-        false
-    }
-
-    /// One more screened instant, in time order.
-    fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError>;
-
-    /// After the last record: every screened instant, or `None` when the screen failed (the
-    /// instants before the failing batch were delivered).
-    fn finish(&mut self, launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
-        let _ = launches;
-        Ok(())
-    }
+impl RunKind for LaunchScreen {
+    type Start<'a> = WindSeries;
+    type Record<'a> = ScreenedLaunch;
+    type Summary<'a> = [ScreenedLaunch];
 }
 
 /// Screens every profile of `series` under `settings` and delivers each instant to every
@@ -49,18 +37,12 @@ pub fn screen_launches_observed(
     density: DensitySource,
     settings: &ScreenSettings,
     thresholds: &Thresholds,
-    observers: &mut [&mut dyn LaunchObserver],
+    observer: &mut dyn Observer<LaunchScreen>,
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
-    let result = deliver(mission, series, density, settings, thresholds, observers);
-    let mut finished = Ok(());
-    for observer in observers.iter_mut() {
-        let done = observer.finish(result.as_ref().ok().map(Vec::as_slice));
-        if finished.is_ok() {
-            finished = done.map_err(ScreenError::Observer);
-        }
-    }
+    let result = deliver(mission, series, density, settings, thresholds, observer);
+    let finished = observer.finish(result.as_ref().ok().map(Vec::as_slice));
     let launches = result?;
-    finished?;
+    finished.map_err(ScreenError::Observer)?;
     Ok(launches)
 }
 
@@ -70,13 +52,11 @@ fn deliver(
     density: DensitySource,
     settings: &ScreenSettings,
     thresholds: &Thresholds,
-    observers: &mut [&mut dyn LaunchObserver],
+    observer: &mut dyn Observer<LaunchScreen>,
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
-    for observer in observers.iter_mut() {
-        observer.start(series).map_err(ScreenError::Observer)?;
-    }
+    observer.start(series).map_err(ScreenError::Observer)?;
     let asked = settings.liftoff.keep_solutions;
-    let keep_for_observers = !asked && observers.iter().any(|o| o.wants_solutions());
+    let keep_for_observers = !asked && observer.wants_detail();
     let settings = ScreenSettings {
         liftoff: LiftoffSettings { keep_solutions: asked || keep_for_observers, ..settings.liftoff },
         ..*settings
@@ -90,10 +70,8 @@ fn deliver(
     let mut launches = Vec::with_capacity(series.len());
     for instants in series.instants().chunks(batch) {
         let mut screened = screen_batch(mission, instants, density, &settings, thresholds, &|| {})?;
+        observer.records(&screened).map_err(ScreenError::Observer)?;
         for launch in &mut screened {
-            for observer in observers.iter_mut() {
-                observer.record(launch).map_err(ScreenError::Observer)?;
-            }
             if keep_for_observers {
                 launch
                     .ascent

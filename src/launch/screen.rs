@@ -273,7 +273,7 @@ pub enum ScreenError {
     Dynamic(#[from] DynamicLiftoffError),
     /// A sink of the screen failed ([`super::observer::LaunchObserver`]).
     #[error("{0}")]
-    Observer(crate::mission::replay::ObserverError),
+    Observer(crate::observe::ObserverError),
 }
 
 /// Screens every profile of `series` quasi-statically by tension alone; `progress` is called once

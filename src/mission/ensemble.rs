@@ -10,11 +10,9 @@
 //! share their valid times (ERA5 ensembles do); a member with other times is an error.
 
 use crate::mission::flight::Mission;
-use crate::mission::replay::{
-    replay, InstantRecord, ObserverError, ReplayError, ReplayObserver, ReplaySettings, ReplaySummary,
-};
+use crate::mission::replay::{replay, Replay, ReplayError, ReplayInstant, ReplaySettings, ReplaySummary};
+use crate::observe::{Observer, ObserverError};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
-use crate::physics::wind::WindProfile;
 use crate::weather::series::WindSeries;
 use chrono::{DateTime, Utc};
 use std::sync::atomic::AtomicBool;
@@ -124,8 +122,8 @@ pub struct EnsembleReplay {
 
 struct Values(Vec<(DateTime<Utc>, Option<MemberInstant>)>);
 
-impl ReplayObserver for Values {
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for Values {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         let v = record.solution().map(|s| MemberInstant {
             max_tension_kgf: s.max_tension_n / STANDARD_GRAVITY_M_S2,
             ksf: s.safety_factor(),
@@ -165,7 +163,7 @@ pub fn replay_ensemble(
             });
         }
         let mut values = Values(Vec::with_capacity(times.len()));
-        let summary = replay(mission, series, settings, &mut [&mut values], stop)
+        let summary = replay(mission, series, settings, &mut values, stop)
             .map_err(|source| EnsembleError::Replay { member: *member, source })?;
         out.interrupted |= summary.interrupted;
         out.members.push(*member);

@@ -24,6 +24,7 @@
 //! counts the work).
 
 use super::flight::Mission;
+use crate::observe::{Observer, ObserverError, RunKind};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};
@@ -122,53 +123,29 @@ pub struct BalloonGas {
     pub state: Option<GasState>,
 }
 
-/// An observer's error, boxed: the driver only passes it on.
-pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+/// The replay as a kind of run ([`crate::observe`]): observers start with the series (for a
+/// streamed file, a series of its first instant), see every [`ReplayInstant`] in time order, and
+/// finish with the [`ReplaySummary`]. An instant that cannot hold is notable: an observer that
+/// sees only every N-th instant sees it too.
+#[derive(Debug, Clone, Copy)]
+pub struct Replay;
 
-/// Observes a replay from outside (argmin's observer seam): `start` once before the first
-/// record, `record` for every record in time order with the wind profile it was solved in, and
-/// `finish` once at the end — after the last record, after an interruption, and also when the
-/// run failed — so that a sink completes its file itself. `start` and `finish` default to doing
-/// nothing.
-///
-/// # Example
-/// ```
-/// use stratotether::prelude::*;
-///
-/// /// Counts the instants the system held.
-/// #[derive(Default)]
-/// struct Held(usize);
-///
-/// impl ReplayObserver for Held {
-///     fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
-///         self.0 += usize::from(record.solution().is_some());
-///         Ok(())
-///     }
-/// }
-/// # let _ = Held::default();
-/// ```
-pub trait ReplayObserver {
-    /// Before the first record, with the series about to be replayed.
-    fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
-        let _ = series;
-        Ok(())
-    }
+/// One instant as observers see it: the record and the wind profile it was solved in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplayInstant<'a> {
+    /// The record.
+    pub record: InstantRecord,
+    /// The wind profile of the instant.
+    pub wind: &'a WindProfile,
+}
 
-    /// One more record.
-    fn record(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), ObserverError>;
+impl RunKind for Replay {
+    type Start<'a> = WindSeries;
+    type Record<'a> = ReplayInstant<'a>;
+    type Summary<'a> = ReplaySummary;
 
-    /// The records of one solved batch, in time order, each with its wind profile: by default
-    /// [`Self::record`] for each. A sink that can use both cores overrides it (the MCAP log
-    /// encodes a batch's messages in parallel).
-    fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
-        records.iter().try_for_each(|(record, wind)| self.record(record, wind))
-    }
-
-    /// After the last delivered record: the summary of the run, or `None` when it failed (the
-    /// records before the failure were delivered).
-    fn finish(&mut self, summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
-        let _ = summary;
-        Ok(())
+    fn is_notable(instant: &ReplayInstant<'_>) -> bool {
+        instant.record.failure().is_some()
     }
 }
 
@@ -281,7 +258,7 @@ pub struct ReplaySummary {
 /// let mission = scenario.mission()?;
 /// let (month, _notices) = read_wind_series("scenarios/wind/siziwangqi-2019-07-synthetic.csv".as_ref(), None)?;
 /// let first_day = month.between(None, Some(month.start() + chrono::TimeDelta::hours(18)))?;
-/// let summary = replay(&mission, &first_day, &ReplaySettings::default(), &mut [], &AtomicBool::new(false))?;
+/// let summary = replay(&mission, &first_day, &ReplaySettings::default(), &mut (), &AtomicBool::new(false))?;
 /// assert_eq!(summary.delivered, 4);
 /// assert!(summary.failed.is_empty());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -290,30 +267,24 @@ pub fn replay(
     mission: &Mission,
     series: &WindSeries,
     settings: &ReplaySettings,
-    observers: &mut [&mut dyn ReplayObserver],
+    observer: &mut dyn Observer<Replay>,
     stop: &AtomicBool,
 ) -> Result<ReplaySummary, ReplayError> {
-    for observer in observers.iter_mut() {
-        observer.start(series).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
-    }
-    let result = replay_records(mission, Source::Series(series.instants()), settings, observers, stop);
-    finish_all(observers, result)
+    observer.start(series).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
+    let result = replay_records(mission, Source::Series(series.instants()), settings, observer, stop);
+    finish(observer, result)
 }
 
-/// Finishes every observer, even after a failure; the first error is the one reported.
-fn finish_all(
-    observers: &mut [&mut dyn ReplayObserver],
+/// Finishes the observer, even after a failure; the run's error comes before the observer's.
+fn finish(
+    observer: &mut dyn Observer<Replay>,
     result: Result<ReplaySummary, ReplayError>,
 ) -> Result<ReplaySummary, ReplayError> {
-    let mut finished: Result<(), ReplayError> = Ok(());
-    for observer in observers.iter_mut() {
-        if let Err(error) = observer.finish(result.as_ref().ok()) {
-            let delivered = result.as_ref().map_or(0, |s| s.delivered);
-            finished = finished.and(Err(ReplayError::Observer { delivered, error }));
-        }
-    }
+    let finished = observer.finish(result.as_ref().ok());
     let summary = result?;
-    finished.map(|()| summary)
+    let delivered = summary.delivered;
+    finished.map_err(|error| ReplayError::Observer { delivered, error })?;
+    Ok(summary)
 }
 
 /// A wind source read as the replay goes: a file streamed in batches, so that a decade of hourly
@@ -339,7 +310,7 @@ pub fn replay_stream<'a>(
     instants: &'a mut InstantStream<'a>,
     expected: usize,
     settings: &ReplaySettings,
-    observers: &mut [&mut dyn ReplayObserver],
+    observer: &mut dyn Observer<Replay>,
     stop: &AtomicBool,
 ) -> Result<ReplaySummary, ReplayError> {
     let first = match instants.next() {
@@ -349,12 +320,10 @@ pub fn replay_stream<'a>(
     };
     let head =
         WindSeries::new(vec![first.clone()]).map_err(|e| ReplayError::Source { delivered: 0, error: e.into() })?;
-    for observer in observers.iter_mut() {
-        observer.start(&head).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
-    }
+    observer.start(&head).map_err(|error| ReplayError::Observer { delivered: 0, error })?;
     let source = Source::Stream { first: vec![first], rest: instants, expected };
-    let result = replay_records(mission, source, settings, observers, stop);
-    finish_all(observers, result)
+    let result = replay_records(mission, source, settings, observer, stop);
+    finish(observer, result)
 }
 
 /// The driver loop: solves the instants batch by batch and delivers their records.
@@ -362,7 +331,7 @@ fn replay_records(
     mission: &Mission,
     mut source: Source<'_>,
     settings: &ReplaySettings,
-    observers: &mut [&mut dyn ReplayObserver],
+    observer: &mut dyn Observer<Replay>,
     stop: &AtomicBool,
 ) -> Result<ReplaySummary, ReplayError> {
     let (first, instants) = match &source {
@@ -436,7 +405,7 @@ fn replay_records(
                 .collect();
             summary.solves += solved.len();
             let mut new_venting = false;
-            let mut deliver: Vec<(InstantRecord, &WindProfile)> = Vec::with_capacity(solved.len());
+            let mut deliver: Vec<ReplayInstant<'_>> = Vec::with_capacity(solved.len());
             let mut failure = None;
             for (record, instant) in solved.into_iter().zip(&chunk[done..end]) {
                 let mut record = match record {
@@ -462,20 +431,18 @@ fn replay_records(
                         middle_kg: record.middle_gas.map_or(0.0, |g| g.vented_kg),
                     };
                 }
-                deliver.push((record, &instant.profile));
+                deliver.push(ReplayInstant { record, wind: &instant.profile });
                 if vents {
                     new_venting = true;
                     break;
                 }
             }
-            // Each observer takes the window's records at once (in time order).
-            for observer in observers.iter_mut() {
-                observer
-                    .records(&deliver)
-                    .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
-            }
-            for (record, _) in &deliver {
-                summarise(&mut summary, mission, record);
+            // The observer takes the window's records at once (in time order).
+            observer
+                .records(&deliver)
+                .map_err(|error| ReplayError::Observer { delivered: summary.delivered, error })?;
+            for instant in &deliver {
+                summarise(&mut summary, mission, &instant.record);
             }
             if let Some(e) = failure {
                 return Err(e);

@@ -15,9 +15,8 @@ use crate::launch::screen::{
     launch_windows, screen_launches, LaunchClass, LaunchWindow, ScreenError, ScreenedLaunch, Thresholds,
 };
 use crate::mission::flight::Mission;
-use crate::mission::replay::{
-    replay, InstantRecord, ObserverError, Range, ReplayError, ReplayObserver, ReplaySettings,
-};
+use crate::mission::replay::{replay, InstantRecord, Range, Replay, ReplayError, ReplayInstant, ReplaySettings};
+use crate::observe::{Observer, ObserverError};
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::physics::equilibrium::{
     solve_equilibrium, Solution, SolveError, SolveOutcome, SolverSettings, TetherSystem,
@@ -163,8 +162,8 @@ pub struct ReportStudy {
 /// Keeps every record of a replay.
 struct Keep(Vec<InstantRecord>);
 
-impl ReplayObserver for Keep {
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for Keep {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.0.push(record.clone());
         Ok(())
     }
@@ -222,8 +221,7 @@ fn solve_levels(input: &ReportInput<'_>) -> Result<Vec<LevelResult>, ReportError
 fn replay_month(input: &ReportInput<'_>) -> Result<Vec<InstantRecord>, ReportError> {
     let mut keep = Keep(Vec::new());
     let settings = ReplaySettings { density: input.density, solver: input.solver, ..ReplaySettings::default() };
-    let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut keep];
-    replay(input.mission, input.series, &settings, &mut observers, &AtomicBool::new(false))?;
+    replay(input.mission, input.series, &settings, &mut keep, &AtomicBool::new(false))?;
     Ok(keep.0)
 }
 

@@ -10,9 +10,8 @@ use std::sync::atomic::AtomicBool;
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::launch::liftoff::{lift_off, Ascent, LiftoffSettings};
 use stratotether::mission::flight::Mission;
-use stratotether::mission::replay::{
-    replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
-};
+use stratotether::mission::replay::{replay, InstantRecord, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
+use stratotether::observe::{Observer, ObserverError};
 use stratotether::physics::atmosphere::{paper_density_kg_m3, us1976_pressure_pa, us1976_temperature_k};
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::solve_equilibrium;
@@ -28,8 +27,8 @@ const R_HE: f64 = 8.314_462_618 / 0.004_002_602;
 
 struct Keep(Vec<InstantRecord>);
 
-impl ReplayObserver for Keep {
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for Keep {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.0.push(record.clone());
         Ok(())
     }
@@ -44,7 +43,7 @@ fn month() -> WindSeries {
 fn run(mission: &Mission, series: &WindSeries, batch_size: usize) -> (ReplaySummary, Vec<InstantRecord>) {
     let mut keep = Keep(Vec::new());
     let settings = ReplaySettings { batch_size, ..ReplaySettings::default() };
-    let summary = replay(mission, series, &settings, &mut [&mut keep], &AtomicBool::new(false)).unwrap();
+    let summary = replay(mission, series, &settings, &mut keep, &AtomicBool::new(false)).unwrap();
     (summary, keep.0)
 }
 

@@ -12,6 +12,7 @@ use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::mission::replay::ReplayError;
+use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::prelude::*;
 
 fn first_day() -> WindSeries {
@@ -80,13 +81,13 @@ struct Journal {
     fail_at: Option<usize>,
 }
 
-impl ReplayObserver for Journal {
+impl Observer<Replay> for Journal {
     fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
         self.calls.push(format!("start {}", series.len()));
         Ok(())
     }
 
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         if self.fail_at == Some(record.index) {
             return Err("disk full".into());
         }
@@ -112,7 +113,7 @@ fn hooks_run_start_then_each_record_then_finish() {
     let series = first_day();
     assert_eq!(series.len(), 4);
     let mut journal = Journal::default();
-    replay(&mission(), &series, &ReplaySettings::default(), &mut [&mut journal], &AtomicBool::new(false)).unwrap();
+    replay(&mission(), &series, &ReplaySettings::default(), &mut journal, &AtomicBool::new(false)).unwrap();
     let expected = ["start 4", "record 0", "record 1", "record 2", "record 3", "finish 4 of 4, interrupted false"];
     assert_eq!(journal.calls, expected);
 }
@@ -121,8 +122,7 @@ fn hooks_run_start_then_each_record_then_finish() {
 fn a_stopped_replay_still_finishes_its_observers() {
     let mut journal = Journal::default();
     let summary =
-        replay(&mission(), &first_day(), &ReplaySettings::default(), &mut [&mut journal], &AtomicBool::new(true))
-            .unwrap();
+        replay(&mission(), &first_day(), &ReplaySettings::default(), &mut journal, &AtomicBool::new(true)).unwrap();
     assert!(summary.interrupted);
     assert_eq!(journal.calls, ["start 4", "finish 0 of 4, interrupted true"]);
 }
@@ -132,8 +132,14 @@ fn when_one_observer_fails_every_observer_is_finished_and_the_error_names_the_de
     let mut failing = Journal { fail_at: Some(2), ..Journal::default() };
     let mut other = Journal::default();
     let settings = ReplaySettings { batch_size: 1, ..ReplaySettings::default() };
-    let error = replay(&mission(), &first_day(), &settings, &mut [&mut other, &mut failing], &AtomicBool::new(false))
-        .unwrap_err();
+    let error = replay(
+        &mission(),
+        &first_day(),
+        &settings,
+        &mut Observers::of(vec![&mut other, &mut failing]),
+        &AtomicBool::new(false),
+    )
+    .unwrap_err();
     assert_eq!(error.to_string(), "after 2 instants: disk full");
     // `other` saw record 2 before `failing` refused it; both are finished.
     assert_eq!(other.calls, ["start 4", "record 0", "record 1", "record 2", "finish failed"]);
@@ -169,7 +175,8 @@ fn sinks_complete_their_files_in_the_finish_hook() {
         let mut csv = ReplayCsv::new(&mut csv_bytes);
         let series = first_day();
         let settings = ReplaySettings::default();
-        replay(&mission, &series, &settings, &mut [&mut log, &mut csv], &AtomicBool::new(false)).unwrap();
+        replay(&mission, &series, &settings, &mut Observers::of(vec![&mut log, &mut csv]), &AtomicBool::new(false))
+            .unwrap();
         // Neither is closed here, nor even dropped (a drop would finish or flush them too): the
         // bytes read below are the ones the finish hooks wrote (the MCAP's writer thread joined).
         written = log.messages();
@@ -197,13 +204,13 @@ struct LaunchJournal {
     solutions: bool,
 }
 
-impl stratotether::launch::observer::LaunchObserver for LaunchJournal {
+impl Observer<stratotether::launch::observer::LaunchScreen> for LaunchJournal {
     fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
         self.calls.push(format!("start {}", series.len()));
         Ok(())
     }
 
-    fn wants_solutions(&self) -> bool {
+    fn wants_detail(&self) -> bool {
         self.solutions
     }
 
@@ -244,7 +251,7 @@ fn launch_screen_hooks_run_in_time_order_and_finish_after_a_failure() {
         density,
         &settings,
         &thresholds,
-        &mut [&mut drawing, &mut counting],
+        &mut Observers::of(vec![&mut drawing, &mut counting]),
     )
     .unwrap();
     let records = |with: &str| -> Vec<String> {
@@ -261,9 +268,15 @@ fn launch_screen_hooks_run_in_time_order_and_finish_after_a_failure() {
     // A sink that fails stops the screen; every sink is finished, and the error is the sink's.
     let mut failing = LaunchJournal { fail_at: Some(2), ..LaunchJournal::default() };
     let mut other = LaunchJournal::default();
-    let error =
-        screen_launches_observed(&mission, &series, density, &settings, &thresholds, &mut [&mut other, &mut failing])
-            .unwrap_err();
+    let error = screen_launches_observed(
+        &mission,
+        &series,
+        density,
+        &settings,
+        &thresholds,
+        &mut Observers::of(vec![&mut other, &mut failing]),
+    )
+    .unwrap_err();
     assert_eq!(error.to_string(), "disk full");
     assert_eq!(failing.calls, ["start 4", "record 01T00 without", "record 01T06 without", "finish failed"]);
     assert_eq!(other.calls.last().unwrap(), "finish failed");
@@ -282,7 +295,8 @@ fn a_full_disk_under_the_mcap_writer_thread_ends_the_replay_with_its_error() {
     let mut log = McapLog::new(FullAfter { file: file.clone(), room: 200_000 }, mcap_info(&mission)).unwrap();
     let mut journal = Journal::default();
     let settings = ReplaySettings { batch_size: 16, ..ReplaySettings::default() };
-    let result = replay(&mission, &month, &settings, &mut [&mut log, &mut journal], &AtomicBool::new(false));
+    let result =
+        replay(&mission, &month, &settings, &mut Observers::of(vec![&mut log, &mut journal]), &AtomicBool::new(false));
     let Err(ReplayError::Observer { delivered, error }) = result else { panic!("{result:?}") };
     let mut chain = error.to_string();
     let mut source = error.source();

@@ -14,10 +14,8 @@ use std::sync::atomic::AtomicBool;
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::mission::flight::Mission;
-use stratotether::mission::replay::{
-    replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
-};
-use stratotether::physics::wind::WindProfile;
+use stratotether::mission::replay::{replay, InstantRecord, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
+use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::weather::series::{WindInstant, WindSeries};
 
 fn t1_mission() -> (Mission, Option<f64>) {
@@ -33,8 +31,8 @@ fn month() -> WindSeries {
 
 struct Keep(Vec<InstantRecord>);
 
-impl ReplayObserver for Keep {
-    fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+impl Observer<Replay> for Keep {
+    fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.0.push(record.clone());
         Ok(())
     }
@@ -72,7 +70,8 @@ fn run_logging_profiles_every(
     let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap().with_profile_every(profile_every);
     let mut keep = Keep(Vec::new());
     let summary = {
-        let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut log, &mut keep];
+        let mut observers = Observers::new();
+        observers.push(&mut log).push(&mut keep);
         replay(mission, series, settings, &mut observers, &AtomicBool::new(false)).unwrap()
     };
     (summary, keep.0, log.finish().unwrap().into_inner())
@@ -180,8 +179,8 @@ fn a_streamed_series_replays_to_the_same_records_batch_by_batch() {
     let read = std::cell::Cell::new(0usize);
     let mut stream = reader.map(|i| i.map_err(|e| e.into())).inspect(|_| read.set(read.get() + 1));
     struct Ahead<'a>(&'a std::cell::Cell<usize>, usize);
-    impl ReplayObserver for Ahead<'_> {
-        fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+    impl Observer<Replay> for Ahead<'_> {
+        fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
             assert!(self.0.get() <= (record.index / 16 + 1) * 16, "read {} at record {}", self.0.get(), record.index);
             self.1 += 1;
             Ok(())
@@ -190,7 +189,8 @@ fn a_streamed_series_replays_to_the_same_records_batch_by_batch() {
     let mut keep = Keep(Vec::new());
     let mut ahead = Ahead(&read, 0);
     let streamed = {
-        let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut keep, &mut ahead];
+        let mut observers = Observers::new();
+        observers.push(&mut keep).push(&mut ahead);
         stratotether::mission::replay::replay_stream(
             &mission,
             &mut stream,
@@ -275,8 +275,8 @@ fn the_replay_commands_surveyed_csv_streams_a_batch_and_a_prefetch_ahead_and_sto
     // At a record of batch b: the batch's profiles, the prefetch's queue, the one its thread
     // holds and the one whose first row ended the last, and the 64 KiB read buffer.
     struct Ahead<'a>(&'a AtomicUsize, &'a [usize], usize);
-    impl ReplayObserver for Ahead<'_> {
-        fn record(&mut self, record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
+    impl Observer<Replay> for Ahead<'_> {
+        fn record(&mut self, ReplayInstant { record, .. }: &ReplayInstant<'_>) -> Result<(), ObserverError> {
             let profiles = (record.index / 16 + 1) * 16 + PREFETCH_PROFILES + 2;
             let bound = self.1[profiles.min(self.1.len() - 1)] + (1 << 16);
             let read = self.0.load(Ordering::SeqCst);
@@ -290,7 +290,8 @@ fn the_replay_commands_surveyed_csv_streams_a_batch_and_a_prefetch_ahead_and_sto
     let mut keep = Keep(Vec::new());
     let mut ahead = Ahead(&read, &ends, 0);
     let streamed = {
-        let mut observers: Vec<&mut dyn ReplayObserver> = vec![&mut keep, &mut ahead];
+        let mut observers = Observers::new();
+        observers.push(&mut keep).push(&mut ahead);
         stratotether::mission::replay::replay_stream(
             &mission,
             &mut *stream,

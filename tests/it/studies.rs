@@ -309,7 +309,7 @@ fn the_report_study_agrees_with_the_solve_the_replay_and_the_screen() {
 
     // The month: the study's ranges are the replay summary's own.
     let settings = ReplaySettings { density: s.density, solver: s.solver, ..ReplaySettings::default() };
-    let summary = replay(&mission, &series, &settings, &mut [], &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    let summary = replay(&mission, &series, &settings, &mut (), &std::sync::atomic::AtomicBool::new(false)).unwrap();
     assert_eq!(study.records.len(), series.len());
     assert_eq!(study.failed_instants(), summary.failed.len());
     let ksf = study.month_range(MonthQuantity::SafetyFactor).unwrap();
