@@ -17,6 +17,7 @@ pub mod mission;
 pub mod numerics;
 pub mod observe;
 pub mod physics;
+pub mod plan;
 pub mod prelude;
 pub mod report;
 pub mod scenario;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every subcommand with --format json on the bundled scenarios and writes each command's
 # stdout (and the CSV, HTML and SVG files it writes) into one folder, so that two builds can be
-# compared byte for byte (issue #15: a refactor must not change any output).
+# compared byte for byte (a refactor must not change any output).
 #
 #   tools/check-outputs-unchanged.sh run BIN DIR      # record the outputs of binary BIN in DIR
 #   tools/check-outputs-unchanged.sh diff BASE NEW    # compare two recorded folders
@@ -57,6 +57,16 @@ record() {
     c sweep-ksf-grid sweep scenarios/t1.toml --param ksf --diameters 6,8
     c sweep-constant-dir sweep scenarios/t1.toml --param cn --direction constant:90
     c sweep-values sweep scenarios/t1.toml --param altitude --values 28000,30000,32000
+    c replay-ensemble replay scenarios/euroc.toml --wind tests/data/era5/euroc-ensemble.nc --members all \
+        -o "$out/replay-ensemble.mcap" --csv "$out/replay-ensemble.csv"
+    c launch-ensemble launch scenarios/euroc.toml --wind tests/data/era5/euroc-ensemble.nc --members all
+    c launch-member launch scenarios/euroc.toml --wind tests/data/era5/euroc-ensemble.nc --member 1
+    c launch-dynamic launch scenarios/t1.toml --dynamic --from 2019-07-03T12:00Z --to 2019-07-04T00:00Z
+    c simulate-gust simulate scenarios/t1.toml --duration-s 60 --gust 10,20,12000,14000 --segments 40 \
+        --csv "$out/simulate-gust.csv"
+    c replay-err-theta replay scenarios/t1.toml --theta-warning-deg 95 -o "$out/never.mcap"
+    c launch-err-factors launch scenarios/t1.toml --safe-factor 2 --marginal-factor 1.5
+    c launch-err-nodetail launch scenarios/t1.toml --detail 2019-08-01T00:00Z --to 2019-07-01T12:00Z
     c table4 table4
     c report-t1 report scenarios/t1.toml -o "$out/report-t1.html" --svg-dir "$out/report-t1-svg"
     c wind-info wind info scenarios/wind/siziwangqi-2019-07-synthetic.csv

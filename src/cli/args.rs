@@ -213,15 +213,18 @@ pub struct WindReadArgs {
 }
 
 impl WindReadArgs {
-    /// The reader's options: these flags over the scenario's `[wind]` keys `keys` (a flag
-    /// switches on what the scenario leaves off; `--member` replaces its member).
-    pub fn options(&self, keys: stratotether::scenario::load::WindReading) -> stratotether::io::era5::Era5Options {
-        stratotether::io::era5::Era5Options {
-            nearest: self.nearest || keys.nearest,
-            altitude_from_pressure: self.altitude_from_pressure || keys.altitude_from_pressure,
-            member: self.member.or(keys.member),
-            first_member: false,
+    /// These flags as the plan's reading overrides.
+    pub fn overrides(&self) -> stratotether::plan::flight::ReadOverrides {
+        stratotether::plan::flight::ReadOverrides {
+            nearest: self.nearest,
+            altitude_from_pressure: self.altitude_from_pressure,
+            member: self.member,
         }
+    }
+
+    /// The reader's options: these flags over the scenario's `[wind]` keys `keys`.
+    pub fn options(&self, keys: stratotether::scenario::load::WindReading) -> stratotether::io::era5::Era5Options {
+        self.overrides().options(keys)
     }
 }
 

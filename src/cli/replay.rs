@@ -1,24 +1,23 @@
 //! `stratotether replay`: a wind time series against a fixed system, logged to MCAP and CSV.
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::{flight_plan, survey_flight_wind, FlightWind};
+use super::common::{flight_overrides, flight_plan};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile, STOP};
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use serde::Serialize;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
 use stratotether::io::replay_csv::ReplayCsv;
-use stratotether::mission::flight::Mission;
-use stratotether::mission::replay::{replay_stream, Range, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
+use stratotether::mission::replay::{Range, Replay, ReplayInstant};
 use stratotether::observe::{Observer, ObserverError, Observers};
+use stratotether::plan::replay::{ReplayDone, ReplayOverrides, ReplayPlan, ReplayReport};
 use stratotether::scenario::load::Scenario;
-use stratotether::weather::series::SeriesSurvey;
 use stratotether::weather::time::utc_text;
 
 /// Keeps every state for `--format json`.
@@ -32,51 +31,9 @@ impl Observer<Replay> for Collect {
 }
 
 #[derive(Serialize)]
-struct FailedJson {
-    time: String,
-    reason: &'static str,
-    message: String,
-    altitude_m: f64,
-}
-
-#[derive(Serialize)]
-struct OverRatingJson {
-    time: String,
-    balloon: &'static str,
-    superpressure_pa: f64,
-}
-
-#[derive(Serialize)]
 struct SummaryJson {
-    scenario: String,
-    wind: String,
-    wind_sha256: String,
-    notices: Vec<String>,
-    instants: usize,
-    delivered: usize,
-    held: usize,
-    interrupted: bool,
-    failed: usize,
-    failed_instants: Vec<FailedJson>,
-    max_tension_kgf: Option<Range>,
-    ksf: Option<Range>,
-    theta_ground_deg: Option<Range>,
-    tether_length_m: Option<Range>,
-    stretched_tether_length_m: Option<Range>,
-    middle_altitude_m: Option<Range>,
-    max_payout_rate_m_per_h: Option<f64>,
-    top_helium_lost_kg: f64,
-    middle_helium_lost_kg: f64,
-    top_net_lift_first_kgf: f64,
-    top_net_lift_last_kgf: f64,
-    top_gas: &'static str,
-    middle_gas: Option<&'static str>,
-    top_helium_vented_kg: f64,
-    middle_helium_vented_kg: f64,
-    top_superpressure_pa: Option<Range>,
-    middle_superpressure_pa: Option<Range>,
-    over_rating_instants: Vec<OverRatingJson>,
-    solves: usize,
+    #[serde(flatten)]
+    report: ReplayReport,
     mcap: String,
     mcap_messages: u64,
     csv: Option<String>,
@@ -95,53 +52,53 @@ fn default_output(scenario: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(format!("{stem}{suffix}"))
 }
 
-/// The replay's settings: leakage unless `--no-leak`, the scenario's density source and solver.
-pub(super) fn replay_settings(args: &ReplayArgs, scenario: &Scenario) -> ReplaySettings {
-    let (density, solver) = (scenario.density, scenario.solver);
-    ReplaySettings { leakage: !args.no_leak, density, solver, ..ReplaySettings::default() }
+/// The replay's overrides from the flags.
+pub(super) fn overrides(args: &ReplayArgs) -> Result<ReplayOverrides> {
+    Ok(ReplayOverrides {
+        flight: flight_overrides(&args.flight)?,
+        leak: !args.no_leak,
+        theta_warning_deg: args.theta_warning_deg,
+        profile_every: usize::try_from(args.profile_every).unwrap_or(usize::MAX),
+    })
 }
 
 pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     // Every output checked before any work and before any file is touched.
     let suffix = if args.members.is_some() { "-ensemble.mcap" } else { ".mcap" };
     let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario, suffix));
-    let mut plan = flight_plan(&args.flight)?;
-    plan.output("-o", &output);
+    let mut outputs = flight_plan(&args.flight)?;
+    outputs.output("-o", &output);
     if let Some(csv) = &args.csv {
-        plan.output("--csv", csv);
+        outputs.output("--csv", csv);
     }
-    plan.check()?;
+    outputs.check()?;
     if args.members.is_some() {
         return super::ensemble::replay_members(args, &output, global);
     }
-    if let Some(theta) = args.theta_warning_deg.filter(|t| !(t.is_finite() && (0.0..=90.0).contains(t))) {
-        bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
-    }
+    let scenario = Scenario::load(&args.flight.scenario)?;
+    let overrides = overrides(args)?;
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
     let stop = stop_gracefully();
-    // A first pass checks the series and keeps only what the checks and the summary need; the
-    // replay reads the profiles again as it goes (a CSV file is never held, issue #16).
-    let loaded = survey_flight_wind(&args.flight)?;
-    let provenance = loaded.provenance();
-    let FlightWind { scenario, mission, design_safety_factor, wind_path, wind_sha256, wind, notices } = loaded;
-    let survey = wind.survey.clone();
-    let mut instants = wind.instants()?;
-    let settings = replay_settings(args, &scenario);
-    let mut events = scenario.events;
-    if let Some(theta) = args.theta_warning_deg {
-        events.theta_warning_deg = theta;
-    }
-    let (system, ground_altitude_m) = (mission.system, mission.ground_altitude_m);
-    let info = McapInfo { provenance, system, ground_altitude_m, design_safety_factor, events };
+    // The plan surveys the series and keeps only what the checks and the summary need; the
+    // replay reads the profiles again as it goes (a CSV file is never held).
+    let plan = ReplayPlan::new(&scenario, overrides)?;
+    let flight = plan.flight();
+    let info = McapInfo {
+        provenance: flight.provenance(),
+        system: flight.mission.system,
+        ground_altitude_m: flight.mission.ground_altitude_m,
+        design_safety_factor: flight.design_safety_factor,
+        events: plan.events(),
+    };
     let (mcap_file, file) = AtomicFile::create(&output)?;
     let mut mcap = McapLog::new(BufWriter::new(file), info)
         .with_context(|| format!("{}", output.display()))?
-        .with_profile_every(args.profile_every as usize);
+        .with_profile_every(plan.profile_every());
     let (csv_file, mut csv) = open_csv(args.csv.as_deref())?.unzip();
     let mut pause = PauseForTest::from_env();
     let mut collect = Collect(Vec::new());
-    let mut progress = ProgressObserver(bar(survey.selected as u64, "replay", global.quiet));
+    let mut progress = ProgressObserver(bar(plan.instants() as u64, "replay", global.quiet));
 
     let result = {
         let mut observers = Observers::new();
@@ -155,13 +112,13 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         if let Some(pause) = pause.as_mut() {
             observers.push(pause);
         }
-        replay_stream(&mission, &mut *instants, survey.selected, &settings, &mut observers, stop)
+        plan.run(&mut observers, stop)
     };
     // The sinks finished themselves (the replay's finish hooks: chunks, summary and footer of the
     // MCAP, every CSV row) and the progress bar cleared itself. A replay that failed with an error
     // leaves the previous files as they were (the temporary files are dropped); an interrupted one
     // commits them: every delivered instant stays readable.
-    let summary = result?;
+    let done = result?;
     let messages = mcap.messages();
     let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
     if let (Some(atomic), Some(csv)) = (csv_file, csv) {
@@ -169,109 +126,40 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         atomic.commit_buffered(writer)?;
     }
     mcap_file.commit_buffered(writer)?;
-    let held = summary.delivered - summary.failed.len();
-    let sources = Sources { scenario: &scenario.name, wind_path: &wind_path, wind_sha256, notices };
-    let outputs = Outputs { mcap: &output, mcap_messages: messages, csv: args.csv.as_deref() };
     // The table names the first five failed instants; only the JSON lists every one (a decade
     // can fail at tens of thousands, 18 MB of text for a table that shows five).
-    let failed_shown = if global.format == Format::Json { usize::MAX } else { FAILED_IN_TABLE };
-    let report = summary_json(&summary, &mission, sources, outputs, failed_shown);
-    match global.format {
-        Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
-        Format::Table => print_summary(&report, &series_span(&summary, &survey))?,
-    }
-    Ok(if summary.interrupted {
+    let failed_shown = if global.format == Format::Json { None } else { Some(FAILED_IN_TABLE) };
+    let report = SummaryJson {
+        report: done.report(failed_shown),
+        mcap: output.display().to_string(),
+        mcap_messages: messages,
+        csv: args.csv.as_ref().map(|p| p.display().to_string()),
+    };
+    let r = &report.report;
+    let outcome = if r.interrupted {
         Outcome::Interrupted
-    } else if held == 0 {
+    } else if r.held == 0 {
         Outcome::NoGo
     } else {
         Outcome::Done
-    })
-}
-
-/// Where the replay's numbers came from, for its summary.
-struct Sources<'a> {
-    scenario: &'a str,
-    wind_path: &'a Path,
-    wind_sha256: String,
-    notices: Vec<String>,
-}
-
-/// The files the replay wrote, for its summary.
-struct Outputs<'a> {
-    mcap: &'a Path,
-    mcap_messages: u64,
-    csv: Option<&'a Path>,
+    };
+    match global.format {
+        Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
+        Format::Table => print_summary(&report, &series_span(&done))?,
+    }
+    Ok(outcome)
 }
 
 /// Failed instants the summary table names.
 const FAILED_IN_TABLE: usize = 5;
 
-/// The summary's JSON form (and what the table prints): the replay's summary in display units,
-/// with the first `failed_shown` failed instants.
-fn summary_json(
-    summary: &ReplaySummary,
-    mission: &Mission,
-    sources: Sources<'_>,
-    outputs: Outputs<'_>,
-    failed_shown: usize,
-) -> SummaryJson {
-    SummaryJson {
-        scenario: sources.scenario.to_string(),
-        wind: sources.wind_path.display().to_string(),
-        wind_sha256: sources.wind_sha256,
-        notices: sources.notices,
-        instants: summary.instants,
-        delivered: summary.delivered,
-        held: summary.delivered - summary.failed.len(),
-        interrupted: summary.interrupted,
-        failed: summary.failed.len(),
-        failed_instants: summary
-            .failed
-            .iter()
-            .take(failed_shown)
-            .map(|(t, f)| FailedJson {
-                time: utc_text(*t),
-                reason: f.reason.code(),
-                message: f.to_string(),
-                altitude_m: f.altitude_m,
-            })
-            .collect(),
-        max_tension_kgf: summary.max_tension_kgf.get(),
-        ksf: summary.ksf.get(),
-        theta_ground_deg: summary.theta_ground_deg.get(),
-        tether_length_m: summary.tether_length_m.get(),
-        stretched_tether_length_m: summary.stretched_tether_length_m.get(),
-        middle_altitude_m: summary.middle_altitude_m.get(),
-        max_payout_rate_m_per_h: summary.max_payout_rate_m_per_h,
-        top_helium_lost_kg: summary.helium_lost_kg.0,
-        middle_helium_lost_kg: summary.helium_lost_kg.1,
-        top_net_lift_first_kgf: summary.top_net_lift_n.0 / 9.80665,
-        top_net_lift_last_kgf: summary.top_net_lift_n.1 / 9.80665,
-        top_gas: mission.system.top.gas.name(),
-        middle_gas: mission.system.middle.map(|m| m.balloon.gas.name()),
-        top_helium_vented_kg: summary.helium_vented_kg.0,
-        middle_helium_vented_kg: summary.helium_vented_kg.1,
-        top_superpressure_pa: summary.top_superpressure_pa.get(),
-        middle_superpressure_pa: summary.middle_superpressure_pa.get(),
-        over_rating_instants: summary
-            .over_rating
-            .iter()
-            .map(|(t, balloon, dp)| OverRatingJson { time: t.to_rfc3339(), balloon, superpressure_pa: *dp })
-            .collect(),
-        solves: summary.solves,
-        mcap: outputs.mcap.display().to_string(),
-        mcap_messages: outputs.mcap_messages,
-        csv: outputs.csv.map(|p| p.display().to_string()),
-    }
+fn series_span(done: &ReplayDone) -> String {
+    let (start, end) = done.span.map_or((String::new(), String::new()), |(a, b)| (utc_text(a), utc_text(b)));
+    format!("{} profiles, {start} … {end}", num(done.summary.instants as f64, 0))
 }
 
-fn series_span(summary: &ReplaySummary, survey: &SeriesSurvey) -> String {
-    let (start, end) = survey.span.map_or((String::new(), String::new()), |(a, b)| (utc_text(a), utc_text(b)));
-    format!("{} profiles, {start} … {end}", num(summary.instants as f64, 0))
-}
-
-fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {
+fn print_summary(summary: &SummaryJson, span: &str) -> Result<()> {
+    let r = &summary.report;
     outln!("{} replayed over {}: {span}", r.scenario, r.wind);
     for n in &r.notices {
         outln!("note: {n}");
@@ -297,7 +185,7 @@ fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {
     row("middle overpressure, Pa", r.middle_superpressure_pa, 1);
     outln!("{}", t.render());
     outln!();
-    outln!("{}", key_values(&summary_pairs(r)));
+    outln!("{}", key_values(&summary_pairs(summary)));
     if r.held == 0 && !r.interrupted {
         outln!();
         outln!("NO-GO: the system held its altitude at none of the {} solved instants", num(r.delivered as f64, 0));
@@ -306,7 +194,8 @@ fn print_summary(r: &SummaryJson, span: &str) -> Result<()> {
 }
 
 /// The key-value lines under the summary's table.
-fn summary_pairs(r: &SummaryJson) -> Vec<(&'static str, String)> {
+fn summary_pairs(summary: &SummaryJson) -> Vec<(&'static str, String)> {
+    let r = &summary.report;
     let failed = if r.failed == 0 {
         "none".to_string()
     } else {
@@ -363,8 +252,8 @@ fn summary_pairs(r: &SummaryJson) -> Vec<(&'static str, String)> {
                 num(r.top_net_lift_last_kgf - r.top_net_lift_first_kgf, 1)
             ),
         ),
-        ("MCAP for Foxglove", format!("{} ({} messages)", r.mcap, r.mcap_messages)),
-        ("CSV", r.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
+        ("MCAP for Foxglove", format!("{} ({} messages)", summary.mcap, summary.mcap_messages)),
+        ("CSV", summary.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
     ]
 }
 

@@ -5,8 +5,10 @@
 //! This is the one entry point of every wind-series file the program reads: a scenario's series,
 //! an override of it, and the files inspected or converted.
 
-use super::era5::{read_era5_path_with, Era5Error, Era5Options, Era5Site, WindFileInfo};
-use super::grib::{read_grib_path, GribError};
+use super::era5::{
+    read_era5_bytes_with, read_era5_path_with, Era5Error, Era5Options, Era5Site, SiteRead, WindFileInfo,
+};
+use super::grib::{read_grib_bytes, read_grib_path, GribError};
 use super::wind_csv::{read_wind_csv_path, survey_wind_csv, WindCsvError, WindCsvReader};
 use crate::mission::replay::InstantStream;
 use crate::observe::ObserverError;
@@ -140,9 +142,42 @@ pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Option
         WindFormat::NetCdf3 | WindFormat::NetCdf4 => read_era5_path_with(path, &gridded(site)?, options)?,
         WindFormat::Grib => read_grib_path(path, &gridded(site)?, options)?,
     };
+    Ok(gridded_read(read, &source))
+}
+
+/// A gridded file's reading with its comment lines.
+fn gridded_read(read: SiteRead, source: &str) -> WindRead {
     let mut comments = vec![format!("ERA5 pressure levels ({}, {}) from {source}", read.info.format, read.info.layout)];
     comments.extend(read.notices.iter().map(|n| format!("notice: {n}")));
-    Ok(WindRead { series: read.series, comments, info: Some(read.info) })
+    WindRead { series: read.series, comments, info: Some(read.info) }
+}
+
+/// Every ensemble member of the gridded file at `path` at `site`, each read as
+/// `options.member = N` would read it, the file read from disk once; empty for a file without
+/// members (and for CSV).
+pub fn read_wind_members(
+    path: &Path,
+    site: Option<&Era5Site>,
+    options: &Era5Options,
+) -> Result<Vec<(i64, WindRead)>, WindFileError> {
+    let format = detect_format(path)?;
+    if !format.is_gridded() {
+        return Ok(Vec::new());
+    }
+    let source = path.display().to_string();
+    let site = site.copied().ok_or(WindFileError::NoSite(source.clone(), format.name()))?;
+    let bytes = std::fs::read(path).map_err(|e| WindFileError::Io { path: source.clone(), message: e.to_string() })?;
+    let read = |options: &Era5Options| -> Result<SiteRead, WindFileError> {
+        Ok(match format {
+            WindFormat::Grib => read_grib_bytes(&bytes, &source, &site, options)?,
+            _ => read_era5_bytes_with(&bytes, &source, &site, options)?,
+        })
+    };
+    let members = read(&Era5Options { member: None, first_member: true, ..*options })?.info.members;
+    members
+        .into_iter()
+        .map(|member| Ok((member, gridded_read(read(&Era5Options { member: Some(member), ..*options })?, &source))))
+        .collect()
 }
 
 /// A wind file surveyed for a replay (issue #16): what its checks need ([`SeriesSurvey`]), its

@@ -105,8 +105,11 @@ pub struct Flight {
 /// A validated scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
-    /// The file it came from.
+    /// The file it came from (for messages and relative paths).
     pub path: PathBuf,
+    /// The TOML text it was read from (recorded in the provenance of every log; a scenario
+    /// travels to other processes as this text).
+    pub source_toml: String,
     /// Short name.
     pub name: String,
     /// Description.
@@ -348,6 +351,7 @@ impl Scenario {
         let base = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             path: path.to_path_buf(),
+            source_toml: text.to_string(),
             name: file.name,
             description: file.description,
             site: Site {
