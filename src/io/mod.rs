@@ -2,6 +2,7 @@
 
 pub mod envelope_csv;
 pub mod era5;
+pub mod era5_grid;
 pub mod grib;
 pub mod mcap_ensemble;
 pub mod mcap_launch;

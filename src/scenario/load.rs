@@ -376,6 +376,41 @@ impl Scenario {
         })
     }
 
+    /// The scenario with each of `overrides` set — a dotted key (`mission.target_altitude_m`,
+    /// `top_balloon.volume_m3`) and its value as TOML text (`29000.0`, `"zero-pressure"`, `true`) —
+    /// and validated as a file with those values would be (same messages, same path).
+    ///
+    /// # Example
+    /// ```
+    /// let t1 = stratotether::scenario::load::Scenario::load("scenarios/t1.toml".as_ref())?;
+    /// let lower = t1.with_overrides(&[("mission.target_altitude_m".into(), "29000.0".into())])?;
+    /// assert_eq!(lower.require_flight()?.target_altitude_m, 29_000.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_overrides(&self, overrides: &[(String, String)]) -> Result<Self, ScenarioError> {
+        let syntax = |message: String| ScenarioError::Syntax { path: self.path.clone(), message };
+        let mut table: toml::Table = toml::from_str(&self.source_toml).map_err(|e| syntax(e.to_string()))?;
+        for (key, literal) in overrides {
+            let value = toml::from_str::<toml::Table>(&format!("value = {literal}"))
+                .ok()
+                .and_then(|mut t| t.remove("value"))
+                .ok_or_else(|| syntax(format!("override `{key}`: `{literal}` is not a TOML value")))?;
+            let mut parts: Vec<&str> = key.split('.').collect();
+            let last =
+                parts.pop().filter(|k| !k.is_empty()).ok_or_else(|| syntax(format!("override `{key}`: empty key")))?;
+            let mut at = &mut table;
+            for part in parts {
+                let entry = at.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                at = entry
+                    .as_table_mut()
+                    .ok_or_else(|| syntax(format!("override `{key}`: `{part}` is not a section")))?;
+            }
+            at.insert(last.to_string(), value);
+        }
+        let text = toml::to_string(&table).map_err(|e| syntax(e.to_string()))?;
+        Self::from_toml(&text, &self.path)
+    }
+
     /// The flight system, or an error naming what the file lacks.
     pub fn require_flight(&self) -> Result<&Flight, ScenarioError> {
         self.flight.as_ref().ok_or_else(|| ScenarioError::Missing {
