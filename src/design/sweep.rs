@@ -10,13 +10,13 @@
 //! tension, length, θ(h_gnd) and the tether profile. Infeasible points carry their reason.
 
 use super::method::{design_system, max_safety_factor, DesignOutcome, DesignSpec};
+use crate::numerics::parallel::*;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::environment::{DensitySource, Environment};
 use crate::physics::equilibrium::{solve_equilibrium, SolveOutcome, SolverSettings, TetherSystem};
 use crate::physics::tether::{Tether, UnknownCable};
 use crate::physics::wind::{wind_components_m_s, WindProfile};
 use crate::weather::envelope::WindEnvelope;
-use rayon::prelude::*;
 use serde::Serialize;
 use thiserror::Error;
 

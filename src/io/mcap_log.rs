@@ -705,7 +705,7 @@ impl<W: Write + Seek + Send + 'static> Observer<Replay> for McapLog<W> {
     /// which writes them (zstd compressing the chunks on its own workers) while the replay goes
     /// on to the next batch.
     fn records(&mut self, records: &[ReplayInstant<'_>]) -> Result<(), ObserverError> {
-        use rayon::prelude::*;
+        use crate::numerics::parallel::*;
         let encoder = &self.encoder;
         let encoded = records
             .par_iter()

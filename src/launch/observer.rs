@@ -66,7 +66,7 @@ fn deliver(
     // finishes, and the progress still moves every batch (16 per thread: four batches for the
     // bundled month on two threads, instead of sixteen).
     let per_thread = if keep_for_observers { 4 } else { 16 };
-    let batch = per_thread * rayon::current_num_threads().max(1);
+    let batch = per_thread * crate::numerics::parallel::current_num_threads().max(1);
     let mut launches = Vec::with_capacity(series.len());
     for instants in series.instants().chunks(batch) {
         let mut screened = screen_batch(mission, instants, density, &settings, thresholds, &|| {})?;

@@ -13,10 +13,10 @@
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
 use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
 use crate::mission::flight::Mission;
+use crate::numerics::parallel::*;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, Utc};
-use rayon::prelude::*;
 use serde::Serialize;
 use thiserror::Error;
 

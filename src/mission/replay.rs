@@ -24,6 +24,7 @@
 //! counts the work).
 
 use super::flight::Mission;
+use crate::numerics::parallel::*;
 use crate::observe::{Observer, ObserverError, RunKind};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
@@ -33,7 +34,6 @@ use crate::physics::solar::sun_position;
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, Utc};
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
@@ -362,7 +362,7 @@ fn replay_records(
     };
     let mut previous: Option<(DateTime<Utc>, f64)> = None;
     let batch = settings.batch_size.max(1);
-    let after_vent_window = (2 * rayon::current_num_threads()).clamp(1, batch);
+    let after_vent_window = (2 * crate::numerics::parallel::current_num_threads()).clamp(1, batch);
     let mut vented = Vented::default();
     let mut buffer: Vec<WindInstant> = Vec::new();
     for batch_index in 0.. {

@@ -1,6 +1,8 @@
-//! General numerical methods the physics stands on: ODE stepping, scalar root finding, and numbers as text.
+//! General numerical methods the physics stands on: ODE stepping, scalar root finding, numbers as
+//! text, and parallel loops (rayon with the `parallel` feature, in order without).
 
 pub mod ode;
+pub mod parallel;
 pub mod roots;
 pub mod text;
 
