@@ -279,12 +279,22 @@ fn combine<const WIDE: bool, const N: usize, const K: usize, const M: usize>(
     std::array::from_fn(|i| crate::numerics::mul_add::<WIDE>(h_last, last[i], y[i] + h * sum[i]))
 }
 
-/// Whether this CPU has AVX2 and FMA, for the stage sums of [`weighted_avx2`] and the fused
-/// multiply-adds of the steps (detected once, cached by the standard library).
+/// Whether the steps take the AVX2 stage sums of [`weighted_avx2`] and fused multiply-adds: the
+/// CPU has AVX2 and FMA (detected once, cached by the standard library) and the scalar path is
+/// not forced ([`scalar_forced`]).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn wide() -> bool {
-    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") && !scalar_forced()
+}
+
+/// Whether the environment variable `STRATOTETHER_SCALAR` is set to `1` (read once): every step
+/// then takes the scalar path whatever the CPU, so results on any machine can be compared with
+/// those of a CPU without AVX2 and FMA, which agree only to rounding with the wide path. CI runs
+/// the docs/model.md §10 reference tests both ways.
+pub fn scalar_forced() -> bool {
+    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FORCED.get_or_init(|| std::env::var("STRATOTETHER_SCALAR").is_ok_and(|v| v.trim() == "1"))
 }
 
 /// f(s, y) by [`OdeSystem::derivative_fused`] in a `WIDE` step, else by
