@@ -1,5 +1,6 @@
 //! File formats at the edge: envelope CSV, wind-series CSV and ERA5 NetCDF readers, profile CSV.
 
+pub mod ensemble_csv;
 pub mod envelope_csv;
 pub mod era5;
 pub mod grib;
@@ -10,5 +11,7 @@ pub mod mcap_motion;
 pub mod mission_state;
 pub mod profile_csv;
 pub mod replay_csv;
+pub mod simulate_csv;
+pub mod sweep_csv;
 pub mod wind_csv;
 pub mod wind_file;

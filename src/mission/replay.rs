@@ -95,10 +95,7 @@ impl InstantRecord {
 
     /// The failure, if it did not.
     pub fn failure(&self) -> Option<&Failure> {
-        match &self.outcome {
-            SolveOutcome::CannotHold(f) => Some(f),
-            SolveOutcome::Held(_) => None,
-        }
+        self.outcome.failure()
     }
 }
 

@@ -303,6 +303,14 @@ impl SolveOutcome {
             Self::CannotHold(_) => None,
         }
     }
+
+    /// Why it cannot hold, if it cannot.
+    pub fn failure(&self) -> Option<&Failure> {
+        match self {
+            Self::Held(_) => None,
+            Self::CannotHold(f) => Some(f),
+        }
+    }
 }
 
 /// Solves the static equilibrium of `system` in `environment` with the top balloon at

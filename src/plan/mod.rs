@@ -10,9 +10,22 @@
 //! command line spells it (`--step-m`), the scenario key (`launch.payout_rate_m_s`) or the file,
 //! with the value.
 
+pub mod compare;
+pub mod design;
+mod document;
+pub mod envelope;
 mod error;
 pub mod flight;
 pub mod replay;
+pub mod report;
 pub mod screen;
+pub mod simulate;
+pub mod solve;
+pub mod sweep;
+pub mod wind;
 
 pub use error::PlanError;
+
+/// A number with thousands separators and `decimals` decimals (`33,502.7`), as the plans' messages
+/// and reports write them: a front's tables format with it to match.
+pub use crate::numerics::text::grouped;

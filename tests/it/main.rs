@@ -12,6 +12,7 @@ mod launch;
 mod layouts;
 mod limits;
 mod observers;
+mod plans;
 mod reference;
 mod replay;
 mod report;
