@@ -221,11 +221,6 @@ impl WindReadArgs {
             member: self.member,
         }
     }
-
-    /// The reader's options: these flags over the scenario's `[wind]` keys `keys`.
-    pub fn options(&self, keys: stratotether::scenario::load::WindReading) -> stratotether::io::era5::Era5Options {
-        self.overrides().options(keys)
-    }
 }
 
 /// `replay`.

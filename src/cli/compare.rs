@@ -1,63 +1,18 @@
-//! `stratotether compare`: the paper's Tables 2 and 3 beside this model.
-//!
-//! Loads the scenario files, calls `stratotether::studies::compare` (which holds the paper's
-//! numbers and computes the "model" columns), and prints the tables or the JSON.
+//! `stratotether compare`: the paper's Tables 2 and 3 beside this model
+//! ([`stratotether::plan::compare`]), printed as tables or JSON.
 
 use super::args::{CompareArgs, Format, GlobalArgs};
-use super::common::load_scenario;
 use super::output::outln;
 use super::output::{num, print_json, Table};
-use super::solve::flight_system;
 use super::Outcome;
-use anyhow::{bail, Result};
-use serde::Serialize;
-use stratotether::studies::compare::{
-    design_row, system_row, CompareError, DesignRow, FlownSystem, Pair, SystemRow, LEVELS, PAPER_TABLE_2, PAPER_TABLE_3,
-};
-
-#[derive(Serialize)]
-struct CompareJson {
-    table_3: Vec<SystemRow>,
-    table_2: Vec<DesignRow>,
-    notices: Vec<String>,
-}
+use anyhow::Result;
+use stratotether::plan::compare::{CompareOverrides, ComparePlan, CompareReport};
+use stratotether::studies::compare::Pair;
 
 pub fn run(args: &CompareArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let mut notices = Vec::new();
-    let mut table_3 = Vec::new();
-    for (name, paper_tension, paper_theta) in PAPER_TABLE_3 {
-        let loaded = load_scenario(&args.scenario_dir.join(format!("{name}.toml")), args.wind_envelope.as_deref())?;
-        notices.extend(loaded.envelope.notices.iter().cloned());
-        let scenario = &loaded.scenario;
-        let (system, top_m) = flight_system(&loaded)?;
-        let winds = LEVELS.iter().map(|level| Ok(loaded.level(level)?.profile)).collect::<Result<Vec<_>>>()?;
-        let flown = FlownSystem {
-            name: &scenario.name,
-            system: &system,
-            top_altitude_m: top_m,
-            ground_altitude_m: scenario.site.ground_altitude_m,
-            density: scenario.density,
-            solver: &scenario.solver,
-        };
-        table_3.push(system_row(&flown, &winds, paper_tension, paper_theta)?);
-    }
-
-    let mut table_2 = Vec::new();
-    for (name, v1, m1, middle) in PAPER_TABLE_2 {
-        let loaded = load_scenario(&args.scenario_dir.join(format!("{name}.toml")), args.wind_envelope.as_deref())?;
-        let scenario = &loaded.scenario;
-        let spec = scenario.require_design()?;
-        let max_wind = loaded.envelope.envelope.max_profile();
-        match design_row(&scenario.name, spec, max_wind, scenario.density, &scenario.solver, (v1, m1, middle)) {
-            Err(CompareError::Infeasible(_)) => {
-                bail!("{}: the design is infeasible in this envelope", scenario.path.display())
-            }
-            row => table_2.push(row?),
-        }
-    }
-    notices.sort();
-    notices.dedup();
-    let report = CompareJson { table_3, table_2, notices };
+    let overrides =
+        CompareOverrides { scenario_dir: args.scenario_dir.clone(), envelope_file: args.wind_envelope.clone() };
+    let report = ComparePlan::new(overrides)?.run()?;
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => print_tables(&report)?,
@@ -70,7 +25,7 @@ fn cell(pair: &Pair, decimals: usize) -> String {
     format!("{} | {}", show(pair.model), show(pair.paper))
 }
 
-fn print_tables(report: &CompareJson) -> Result<()> {
+fn print_tables(report: &CompareReport) -> Result<()> {
     outln!("Table 3 — θ(h_gnd) in degrees and max tension in kgf; each cell: model | paper");
     let mut t = Table::new(&["system", "70 % wind", "80 % wind", "90 % wind", "max wind", "max tension (max wind)"]);
     for row in &report.table_3 {

@@ -1,124 +1,30 @@
-//! `stratotether design`: the constant-K_SF design method on a scenario's [design] section.
+//! `stratotether design`: the constant-K_SF design method on a scenario's [design] section
+//! ([`stratotether::plan::design`]), a table or JSON.
 
 use super::args::{DesignArgs, Format, GlobalArgs};
-use super::common::Loaded;
 use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
-use anyhow::{bail, Result};
-use serde::Serialize;
-use stratotether::design::method::{design_system, max_safety_factor, Design, DesignOutcome};
-use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
-use stratotether::physics::balloon::{diameter_m, height_m};
-use stratotether::physics::environment::Environment;
-
-/// The JSON form of a design.
-#[derive(Serialize)]
-pub struct DesignJson {
-    pub scenario: String,
-    pub status: &'static str,
-    pub reason: Option<String>,
-    pub safety_factor_design: f64,
-    pub max_ksf: Option<f64>,
-    pub allowed_tension_kgf: f64,
-    pub top_volume_m3: Option<f64>,
-    pub top_diameter_m: Option<f64>,
-    pub top_height_m: Option<f64>,
-    pub top_envelope_mass_kg: Option<f64>,
-    /// Envelope plus payload, kg.
-    pub top_mass_kg: Option<f64>,
-    pub top_helium_mass_kg: Option<f64>,
-    pub middle_volume_m3: Option<f64>,
-    pub middle_diameter_m: Option<f64>,
-    pub middle_height_m: Option<f64>,
-    pub middle_mass_kg: Option<f64>,
-    pub middle_helium_mass_kg: Option<f64>,
-    pub middle_tether_length_m: Option<f64>,
-    pub tether_length_m: Option<f64>,
-    pub theta_ground_deg: Option<f64>,
-    pub max_tension_kgf: Option<f64>,
-    pub ksf: Option<f64>,
-    pub notices: Vec<String>,
-}
-
-impl DesignJson {
-    pub fn new(
-        scenario: &str,
-        safety_factor: f64,
-        allowed_tension_kgf: f64,
-        design: Option<&Design>,
-        notices: Vec<String>,
-    ) -> Self {
-        let top = design.map(|d| d.system.top);
-        let middle = design.and_then(|d| d.system.middle);
-        let solution = design.map(|d| &d.solution);
-        Self {
-            scenario: scenario.to_string(),
-            status: if design.is_some() { "ok" } else { "infeasible" },
-            reason: None,
-            safety_factor_design: safety_factor,
-            max_ksf: None,
-            allowed_tension_kgf,
-            top_volume_m3: top.map(|b| b.volume_m3),
-            top_diameter_m: top.map(|b| diameter_m(b.volume_m3)),
-            top_height_m: top.map(|b| height_m(b.volume_m3)),
-            top_envelope_mass_kg: top.map(|b| b.envelope_mass_kg),
-            top_mass_kg: top.map(|b| b.structural_mass_kg()),
-            top_helium_mass_kg: top.map(|b| b.helium_mass_kg),
-            middle_volume_m3: middle.map(|m| m.balloon.volume_m3),
-            middle_diameter_m: middle.map(|m| diameter_m(m.balloon.volume_m3)),
-            middle_height_m: middle.map(|m| height_m(m.balloon.volume_m3)),
-            middle_mass_kg: middle.map(|m| m.balloon.envelope_mass_kg),
-            middle_helium_mass_kg: middle.map(|m| m.balloon.helium_mass_kg),
-            middle_tether_length_m: middle.map(|m| m.tether_length_below_top_m),
-            tether_length_m: solution.map(|s| s.tether_length_m),
-            theta_ground_deg: solution.map(|s| s.ground_angle_deg()),
-            max_tension_kgf: solution.map(|s| s.max_tension_n / G),
-            ksf: solution.map(|s| s.safety_factor()),
-            notices,
-        }
-    }
-}
+use anyhow::Result;
+use stratotether::plan::design::{DesignOverrides, DesignPlan, DesignReport};
+use stratotether::scenario::load::Scenario;
 
 pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let loaded = Loaded::from_args(&args.scenario)?;
-    let scenario = &loaded.scenario;
-    let mut spec = *scenario.require_design()?;
-    if let Some(k) = args.ksf {
-        if !(k.is_finite() && k > 1.0) {
-            bail!("--ksf {k}: K_SF must be a number above 1 (at or below 1 the tether's working tension reaches its breaking force)");
-        }
-        spec.safety_factor = k;
-    }
-    let wind = loaded.level(&args.envelope)?;
-    let environment = Environment::new(&wind.profile, scenario.density)?;
-    let notices = loaded.envelope.notices.clone();
-
-    let (report, design) = if args.max_ksf {
-        let max = max_safety_factor(&spec, &environment, scenario.max_ksf_ground_angle_deg, &scenario.solver)?;
-        let allowed = max.design.allowed_tension_n / G;
-        let mut report = DesignJson::new(&scenario.name, max.safety_factor, allowed, Some(&max.design), notices);
-        report.max_ksf = Some(max.safety_factor);
-        (report, Some(max.design))
-    } else {
-        let allowed = spec.tether.breaking_force_n / spec.safety_factor / G;
-        match design_system(&spec, &environment, &scenario.solver)? {
-            DesignOutcome::Feasible(d) => {
-                (DesignJson::new(&scenario.name, spec.safety_factor, allowed, Some(&d), notices), Some(d))
-            }
-            DesignOutcome::Infeasible(why) => {
-                let mut report = DesignJson::new(&scenario.name, spec.safety_factor, allowed, None, notices);
-                report.reason = Some(why.to_string());
-                (report, None)
-            }
-        }
+    let overrides = DesignOverrides {
+        envelope_file: args.scenario.wind_envelope.clone(),
+        level: args.envelope.clone(),
+        ksf: args.ksf,
+        max_ksf: args.max_ksf,
     };
-
+    let done = DesignPlan::new(&Scenario::load(&args.scenario.scenario)?, overrides)?.run()?;
+    let report = done.report();
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
+            let scenario = &done.envelope.scenario;
             outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-            outln!("design wind: envelope {} (×{:.3}) from {}", wind.level, wind.scale, loaded.envelope_path.display());
+            let (level, scale, path) = (&done.wind.level, done.wind.scale, done.envelope.envelope_path.display());
+            outln!("design wind: envelope {level} (×{scale:.3}) from {path}");
             for notice in &report.notices {
                 outln!("note: {notice}");
             }
@@ -126,14 +32,14 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
             outln!("{}", design_table(&report));
         }
     }
-    Ok(if design.is_some() { Outcome::Done } else { Outcome::NoGo })
+    Ok(if done.design.is_some() { Outcome::Done } else { Outcome::NoGo })
 }
 
 fn opt(value: Option<f64>, decimals: usize, unit: &str) -> String {
     value.map_or("—".into(), |v| format!("{} {unit}", num(v, decimals)).trim_end().to_string())
 }
 
-fn design_table(r: &DesignJson) -> String {
+fn design_table(r: &DesignReport) -> String {
     let mut pairs = vec![(
         "status",
         if r.status == "ok" {

@@ -10,10 +10,11 @@ use super::Outcome;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::Path;
+use stratotether::io::ensemble_csv::write_ensemble_csv;
 use stratotether::io::mcap_ensemble::write_ensemble_mcap;
-use stratotether::mission::ensemble::{InstantSpread, Spread};
+use stratotether::mission::ensemble::Spread;
 use stratotether::plan::flight::Flight;
 use stratotether::plan::replay::{EnsembleReplayPlan, EnsembleReport};
 use stratotether::plan::screen::{EnsembleScreenPlan, EnsembleScreenReport};
@@ -44,7 +45,7 @@ pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> 
     let plan = EnsembleReplayPlan::new(&scenario, overrides)?;
     let done = plan.run(stop)?;
     if let Some(path) = &args.csv {
-        write_atomically(path, |w| write_csv(w, &done.ensemble.spread))?;
+        write_atomically(path, |w| Ok(write_ensemble_csv(w, &done.ensemble.spread)?))?;
     }
     let (mcap_file, file) = AtomicFile::create(output)?;
     let metadata = mcap_metadata(&done.flight, &done.ensemble.members);
@@ -117,26 +118,6 @@ fn print_table(files: &ReportJson) -> Result<()> {
         files.mcap_messages
     );
     outln!("CSV: {}", files.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into()));
-    Ok(())
-}
-
-fn write_csv(w: &mut impl Write, spread: &[InstantSpread]) -> Result<()> {
-    let names = ["max_tension_kgf", "ksf", "theta_ground_deg", "middle_altitude_m"];
-    let mut header = vec!["time_utc".to_string(), "members".into(), "held".into()];
-    for n in names {
-        header.extend(["min", "median", "max"].map(|k| format!("{n}_{k}")));
-    }
-    writeln!(w, "{}", header.join(","))?;
-    for s in spread {
-        let mut row = vec![utc_text(s.time), s.members.to_string(), s.held.to_string()];
-        for q in [s.max_tension_kgf, s.ksf, s.theta_ground_deg, s.middle_altitude_m] {
-            match q {
-                Some(q) => row.extend([q.min, q.median, q.max].map(|v| format!("{v}"))),
-                None => row.extend(["", "", ""].map(String::from)),
-            }
-        }
-        writeln!(w, "{}", row.join(","))?;
-    }
     Ok(())
 }
 

@@ -5,14 +5,22 @@
 use stratotether::io::era5::Era5Error;
 use stratotether::io::grib::GribError;
 use stratotether::io::wind_file::WindFileError;
+use stratotether::plan::PlanError;
+
+/// The reader's site error inside a wind file's error.
+fn era5(error: &WindFileError) -> Option<&Era5Error> {
+    match error {
+        WindFileError::Era5(e) | WindFileError::Grib(GribError::Site(e)) => Some(e),
+        _ => None,
+    }
+}
 
 /// The hint for `error`, if the command line has one.
 pub fn hint(error: &anyhow::Error) -> Option<&'static str> {
     let era5 = error.chain().find_map(|e| {
-        e.downcast_ref::<Era5Error>().or_else(|| match e.downcast_ref::<WindFileError>()? {
-            WindFileError::Era5(e) | WindFileError::Grib(GribError::Site(e)) => Some(e),
-            _ => None,
-        })
+        e.downcast_ref::<Era5Error>()
+            .or_else(|| era5(e.downcast_ref::<WindFileError>()?))
+            .or_else(|| era5(e.downcast_ref::<PlanError>()?.wind_file_error()?))
     })?;
     match era5 {
         Era5Error::MemberNeeded { .. } => {

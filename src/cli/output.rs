@@ -24,7 +24,7 @@ pub fn print_json(value: &impl Serialize) -> anyhow::Result<()> {
 
 /// `value` with `decimals` decimals and thousands separators: 33502.71 → "33,502.7".
 pub fn num(value: f64, decimals: usize) -> String {
-    stratotether::numerics::text::grouped(value, decimals)
+    stratotether::plan::grouped(value, decimals)
 }
 
 /// A table with a header row; the first column is left-aligned, the others right-aligned.

@@ -5,7 +5,8 @@ use std::io::IsTerminal;
 use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
 use stratotether::mission::replay::{Replay, ReplayInstant, ReplaySummary};
-use stratotether::observe::{Observer, ObserverError};
+use stratotether::observe::{Observer, ObserverError, RunKind};
+use stratotether::plan::simulate::{Motion, MotionFrame};
 
 /// A bar over `total` items labelled `what`.
 pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
@@ -20,7 +21,7 @@ pub fn bar(total: u64, what: &str, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// A replay or launch-screen observer that advances a bar.
+/// A replay, launch-screen or motion observer that advances a bar.
 pub struct ProgressObserver(pub ProgressBar);
 
 impl Observer<Replay> for ProgressObserver {
@@ -42,6 +43,18 @@ impl Observer<LaunchScreen> for ProgressObserver {
     }
 
     fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
+        self.0.finish_and_clear();
+        Ok(())
+    }
+}
+
+impl Observer<Motion> for ProgressObserver {
+    fn record(&mut self, frame: &MotionFrame<'_>) -> Result<(), ObserverError> {
+        self.0.set_position(frame.time_s() as u64);
+        Ok(())
+    }
+
+    fn finish(&mut self, _result: Option<&<Motion as RunKind>::Summary<'_>>) -> Result<(), ObserverError> {
         self.0.finish_and_clear();
         Ok(())
     }

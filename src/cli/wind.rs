@@ -6,21 +6,12 @@ use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::OutputPlan;
 use super::Outcome;
-use anyhow::{anyhow, bail, Context, Result};
-use chrono::Datelike;
-use serde::Serialize;
-use stratotether::io::envelope_csv::read_envelope_path;
-use stratotether::io::era5::{Era5Site, WindFileInfo};
-use stratotether::io::wind_csv::write_wind_csv;
-use stratotether::io::wind_file::{is_gridded, read_wind_file};
-use stratotether::scenario::load::{Scenario, WindReading};
-use stratotether::weather::series::WindSeries;
-use stratotether::weather::stats::{altitude_stats, report_altitudes_m, AltitudeStats};
-use stratotether::weather::synth::{synthesize, SynthSettings};
-use stratotether::weather::time::utc_text;
-
-/// The most profiles `wind synth` writes (a 6-hourly series of 137 years).
-const MAX_SYNTH_COUNT: usize = 200_000;
+use anyhow::{Context, Result};
+use stratotether::io::era5::WindFileInfo;
+use stratotether::plan::wind::{
+    SiteOverrides, SynthOverrides, SynthPlan, WindConvertPlan, WindInfoPlan, WindInfoReport,
+};
+use stratotether::scenario::load::Scenario;
 
 pub fn run(command: &WindCommand, global: &GlobalArgs) -> Result<Outcome> {
     match command {
@@ -30,74 +21,26 @@ pub fn run(command: &WindCommand, global: &GlobalArgs) -> Result<Outcome> {
     }
 }
 
-/// The `# notice:` lines among a file's comments.
-pub fn notices(comments: &[String]) -> Vec<String> {
-    comments.iter().filter_map(|c| c.strip_prefix("notice:")).map(|n| n.trim().to_string()).collect()
-}
-
-/// A site and, from a scenario, its top altitude.
-struct ResolvedSite {
-    site: Option<Era5Site>,
-    top_altitude_m: Option<f64>,
-    /// The scenario's `[wind]` reading keys (none without a scenario).
-    reading: WindReading,
-}
-
-fn resolve_site(args: &SiteArgs, needed: bool) -> Result<ResolvedSite> {
-    if let Some(path) = &args.scenario {
-        let scenario = Scenario::load(path)?;
-        let top = scenario
-            .flight
-            .as_ref()
-            .map(|f| f.target_altitude_m)
-            .or(scenario.design.as_ref().map(|d| d.target_altitude_m));
-        let site = scenario.era5_site();
-        if needed && site.is_none() {
-            bail!("{}: [site] needs latitude_deg and longitude_deg to read a NetCDF or GRIB file", path.display());
-        }
-        return Ok(ResolvedSite { site, top_altitude_m: top, reading: scenario.wind_reading });
-    }
-    let site = match (args.lat, args.lon, args.ground_altitude_m) {
-        (Some(latitude_deg), Some(longitude_deg), Some(ground_altitude_m)) => {
-            for (name, v, range) in [("--lat", latitude_deg, -90.0..=90.0), ("--lon", longitude_deg, -180.0..=360.0)] {
-                if !range.contains(&v) {
-                    bail!("{name} {v}: out of range");
-                }
-            }
-            Some(Era5Site { latitude_deg, longitude_deg, ground_altitude_m })
-        }
-        (None, None, None) if !needed => None,
-        _ => {
-            bail!("a NetCDF or GRIB file is read at a site: give --scenario S, or all of --lat, --lon and --ground-altitude-m")
-        }
-    };
-    Ok(ResolvedSite { site, top_altitude_m: None, reading: WindReading::default() })
+/// The site flags as the plan's overrides (the scenario loaded).
+fn site(args: &SiteArgs) -> Result<SiteOverrides> {
+    Ok(SiteOverrides {
+        scenario: args.scenario.as_deref().map(Scenario::load).transpose()?,
+        latitude_deg: args.lat,
+        longitude_deg: args.lon,
+        ground_altitude_m: args.ground_altitude_m,
+        read: args.read.overrides(),
+    })
 }
 
 fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
     OutputPlan::new().input("ENVELOPE", &args.envelope).output("-o", &args.output).check()?;
-    let envelope_file = read_envelope_path(&args.envelope)?;
-    let start = parse_utc(&args.start).context("--start")?;
-    let every = parse_span(&args.every).context("--every")?;
-    if !(2..=MAX_SYNTH_COUNT).contains(&args.count) {
-        bail!("--count {}: a synthetic series has from 2 to {} profiles", args.count, num(MAX_SYNTH_COUNT as f64, 0));
-    }
-    let last = i32::try_from(args.count - 1)
-        .ok()
-        .and_then(|n| every.checked_mul(n))
-        .and_then(|span| start.checked_add_signed(span))
-        .filter(|t| t.year() <= 9999)
-        .ok_or_else(|| {
-            anyhow!(
-                "--start {} --count {} --every {}: the last profile would fall after the year 9999",
-                args.start,
-                args.count,
-                args.every
-            )
-        })?;
-    let _ = last;
-    let settings = SynthSettings::new(start, args.count, every, args.seed);
-    let series = synthesize(&envelope_file.envelope, &settings)?;
+    let overrides = SynthOverrides {
+        start: parse_utc(&args.start).context("--start")?,
+        count: args.count,
+        every: parse_span(&args.every).context("--every")?,
+        seed: args.seed,
+    };
+    let done = SynthPlan::new(&args.envelope, overrides)?.run()?;
     let command = format!(
         "stratotether wind synth {} --start {} --count {} --every {} --seed {} -o {}",
         args.envelope.display(),
@@ -107,47 +50,13 @@ fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
         args.seed,
         args.output.display()
     );
-    let mut comments = vec![
-        format!("SYNTHETIC wind series, generated by stratotether {} with:", env!("CARGO_PKG_VERSION")),
-        format!("  {command}"),
-        format!("from the envelope {} (its header says where that comes from).", args.envelope.display()),
-        "Method: a Gaussian copula. A latent Gaussian field, autoregressive in time (lag-one 0.85) and".into(),
-        "along altitude (correlation length 6 km), is mapped level by level through its ranks onto the".into(),
-        "envelope's quantile function, so each altitude's maximum and quantiles are the envelope's;".into(),
-        "directions follow the envelope's mean profile shifted by -400..+900 m (the reversal layer".into(),
-        "moving) plus an 8-degree scatter. These are not measurements.".into(),
-        "notice: synthetic wind series generated from the envelope; not ECMWF data".into(),
-    ];
-    comments.extend(envelope_file.notices.iter().map(|n| format!("envelope notice: {n}")));
-    write_atomically(&args.output, |w| Ok(write_wind_csv(w, &series, &comments)?))?;
+    write_atomically(&args.output, |w| Ok(done.write_csv(w, &command)?))?;
     if global.format == Format::Json {
-        print_json(&serde_json::json!({ "output": args.output, "instants": series.len(), "command": command }))?;
+        print_json(&done.report(&args.output, &command))?;
     } else if !global.quiet {
-        eprintln!("wrote {} profiles to {}", series.len(), args.output.display());
+        eprintln!("wrote {} profiles to {}", done.series.len(), args.output.display());
     }
     Ok(Outcome::Done)
-}
-
-#[derive(Serialize)]
-struct InfoJson {
-    file: String,
-    notices: Vec<String>,
-    instants: usize,
-    first: String,
-    last: String,
-    spacing_s: [i64; 2],
-    bottom_m: [f64; 2],
-    top_m: [f64; 2],
-    altitudes: Vec<AltitudeStats>,
-    warnings: Vec<String>,
-    /// What a NetCDF or GRIB file holds (absent for CSV).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    grid_file: Option<WindFileInfo>,
-}
-
-fn spacing_s(series: &WindSeries) -> [i64; 2] {
-    let gaps: Vec<i64> = series.instants().windows(2).map(|w| (w[1].time - w[0].time).num_seconds()).collect();
-    [gaps.iter().copied().min().unwrap_or(0), gaps.iter().copied().max().unwrap_or(0)]
 }
 
 fn span_text(seconds: i64) -> String {
@@ -160,41 +69,7 @@ fn span_text(seconds: i64) -> String {
 }
 
 fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let resolved = resolve_site(&args.site, is_gridded(&args.file))?;
-    let read = read_wind_file(&args.file, resolved.site.as_ref(), &args.site.read.options(resolved.reading))?;
-    let (series, comments) = (read.series, read.comments);
-    let bottoms: Vec<f64> = series.instants().iter().map(|i| i.profile.bottom_altitude_m()).collect();
-    let tops: Vec<f64> = series.instants().iter().map(|i| i.profile.top_altitude_m()).collect();
-    let range = |v: &[f64]| {
-        [v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max)]
-    };
-    let mut warnings = Vec::new();
-    if let Some(top) = resolved.top_altitude_m {
-        let short: Vec<_> = series.instants().iter().filter(|i| i.profile.top_altitude_m() < top).collect();
-        if let Some(first) = short.first() {
-            warnings.push(format!(
-                "{} of {} profiles end below the scenario's top altitude {} m (first: {} ends at {} m)",
-                short.len(),
-                series.len(),
-                num(top, 0),
-                utc_text(first.time),
-                num(first.profile.top_altitude_m(), 0)
-            ));
-        }
-    }
-    let report = InfoJson {
-        file: args.file.display().to_string(),
-        notices: notices(&comments),
-        instants: series.len(),
-        first: utc_text(series.start()),
-        last: utc_text(series.end()),
-        spacing_s: spacing_s(&series),
-        bottom_m: range(&bottoms),
-        top_m: range(&tops),
-        altitudes: altitude_stats(&series, &report_altitudes_m(&series, 1000.0)),
-        warnings,
-        grid_file: read.info,
-    };
+    let report = WindInfoPlan::new(&args.file, site(&args.site)?)?.run().report();
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => print_info(&report)?,
@@ -202,7 +77,7 @@ fn info(args: &InfoArgs, global: &GlobalArgs) -> Result<Outcome> {
     Ok(Outcome::Done)
 }
 
-fn print_info(report: &InfoJson) -> Result<()> {
+fn print_info(report: &WindInfoReport) -> Result<()> {
     outln!("{}", report.file);
     for n in &report.notices {
         outln!("note: {n}");
@@ -293,42 +168,12 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.input("--scenario", scenario);
     }
     plan.output("-o", &args.output).check()?;
-    let resolved = resolve_site(&args.site, true)?;
-    let site = resolved.site.ok_or_else(|| anyhow!("no site"))?;
-    if !is_gridded(&args.input) {
-        bail!(
-            "{}: not a NetCDF or GRIB file (by its first bytes); `wind convert` reads ERA5 NetCDF or GRIB",
-            args.input.display()
-        );
-    }
-    let read = read_wind_file(&args.input, Some(&site), &args.site.read.options(resolved.reading))?;
-    let series = read.series;
-    let info = read.info.ok_or_else(|| anyhow!("no grid information"))?;
-    let altitude = if info.variables.iter().any(|v| v == "z") {
-        "altitude = geometric from geopotential (R = 6371 km)"
-    } else {
-        "altitude = from the pressure levels (see the notice)"
-    };
-    let mut comments = vec![
-        format!(
-            "ERA5 pressure levels from {} ({}, {}), converted by stratotether {}",
-            args.input.display(),
-            info.format,
-            info.layout,
-            env!("CARGO_PKG_VERSION")
-        ),
-        format!(
-            "at {}° N, {}° E, levels above the ground at {} m; {altitude}; {}",
-            site.latitude_deg, site.longitude_deg, site.ground_altitude_m, info.cell
-        ),
-        "Contains modified Copernicus Climate Change Service information; neither the European Commission nor ECMWF is responsible for any use of it.".into(),
-    ];
-    comments.extend(read.comments.iter().filter(|c| c.starts_with("notice:")).cloned());
-    write_atomically(&args.output, |w| Ok(write_wind_csv(w, &series, &comments)?))?;
+    let done = WindConvertPlan::new(&args.input, site(&args.site)?)?.run();
+    write_atomically(&args.output, |w| Ok(done.write_csv(w)?))?;
     if global.format == Format::Json {
-        print_json(&serde_json::json!({ "output": args.output, "instants": series.len() }))?;
+        print_json(&done.report(&args.output))?;
     } else if !global.quiet {
-        eprintln!("wrote {} profiles to {}", series.len(), args.output.display());
+        eprintln!("wrote {} profiles to {}", done.series().len(), args.output.display());
     }
     Ok(Outcome::Done)
 }
