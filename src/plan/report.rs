@@ -1,7 +1,7 @@
 //! The report plan: every input of `stratotether report` gathered and checked — the scenario's
 //! flight system and wind series, its envelope and the levels 70 … 100 %, the design K_SF of the
 //! launch screen, the ascent shown — then the study run ([`crate::studies::report`]) and drawn as
-//! one self-contained XHTML document ([`super::document`]).
+//! one self-contained XHTML document (its figures and tables drawn in `plan::document`).
 //!
 //! The files (the HTML, the figures as SVG and PNG) are the caller's to write: the document
 //! renders itself ([`Report::render`]) and holds each figure's SVG.

@@ -276,6 +276,19 @@ pub struct Table4Overrides {
 }
 
 /// Table 4 ready to run: a scenario with both a flight system and a design, and its envelope.
+///
+/// # Example
+/// ```
+/// use stratotether::plan::sweep::{Table4Overrides, Table4Plan};
+/// use stratotether::scenario::load::Scenario;
+///
+/// let scenario = Scenario::load("scenarios/t1.toml".as_ref())?;
+/// let report = Table4Plan::new(&scenario, Table4Overrides::default())?.run(&|| ())?;
+/// // Table 4's columns (the design and the flight stage): each effect's direction is the paper's.
+/// let table_4: Vec<_> = report.rows.iter().filter(|row| row.source.ends_with("stage")).collect();
+/// assert!(!table_4.is_empty() && table_4.iter().all(|row| row.agrees));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct Table4Plan {
     envelope: EnvelopeScenario,

@@ -79,6 +79,20 @@ fn span_text(span: TimeDelta) -> String {
 }
 
 /// A synthetic series ready to generate.
+///
+/// # Example
+/// ```
+/// use stratotether::plan::wind::{SynthOverrides, SynthPlan};
+///
+/// let envelope = "scenarios/wind/siziwangqi-2019-07-envelope.csv";
+/// let overrides = SynthOverrides { count: 8, ..SynthOverrides::default() };
+/// let done = SynthPlan::new(envelope.as_ref(), overrides)?.run()?;
+/// let mut csv = Vec::new();
+/// done.write_csv(&mut csv, "my notebook")?;
+/// assert!(String::from_utf8(csv)?.starts_with("# SYNTHETIC wind series"));
+/// assert_eq!(done.series.len(), 8);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct SynthPlan {
     envelope_path: PathBuf,
@@ -166,13 +180,16 @@ pub struct SiteOverrides {
     /// The site (latitude, longitude, ground altitude), top altitude and `[wind]` reading keys
     /// of this scenario (`--scenario S`; default none).
     pub scenario: Option<Scenario>,
-    /// Site latitude, degrees north, −90 to 90 (`--lat`; with `--lon` and `--ground-altitude-m`).
+    /// Site latitude, degrees north, −90 to 90 (`--lat`; given with `--lon` and
+    /// `--ground-altitude-m`; default none).
     pub latitude_deg: Option<f64>,
-    /// Site longitude, degrees east, −180 to 360 (`--lon`).
+    /// Site longitude, degrees east, −180 to 360 (`--lon`; default none).
     pub longitude_deg: Option<f64>,
-    /// Ground (winch) altitude, m: levels at or below it are dropped (`--ground-altitude-m`).
+    /// Ground (winch) altitude, m: levels at or below it are dropped (`--ground-altitude-m`;
+    /// default none).
     pub ground_altitude_m: Option<f64>,
-    /// How the file is read (`--nearest`, `--altitude-from-pressure`, `--member N`).
+    /// How the file is read (`--nearest`, `--altitude-from-pressure`, `--member N`; default:
+    /// as the scenario's `[wind]` keys say, bilinear otherwise).
     pub read: ReadOverrides,
 }
 
@@ -330,6 +347,22 @@ impl WindInfoDone {
 }
 
 /// An ERA5 file read at a site, ready to write as CSV.
+///
+/// # Example
+/// ```
+/// use stratotether::plan::wind::{SiteOverrides, WindConvertPlan};
+///
+/// let site = SiteOverrides {
+///     latitude_deg: Some(39.389),
+///     longitude_deg: Some(-8.288),
+///     ground_altitude_m: Some(100.0),
+///     ..SiteOverrides::default()
+/// };
+/// let done = WindConvertPlan::new("tests/data/era5/euroc-2022-10-new-cds.nc".as_ref(), site)?.run();
+/// assert_eq!(done.series().len(), 40);
+/// assert!(done.comments()[0].starts_with("ERA5 pressure levels from tests/data/era5/euroc-2022-10-new-cds.nc"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct WindConvertPlan {
     input: PathBuf,
