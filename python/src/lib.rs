@@ -9,6 +9,7 @@ mod columns;
 mod errors;
 mod jobs;
 mod scenario;
+mod studies;
 mod wind;
 
 use pyo3::prelude::*;
@@ -25,5 +26,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(jobs::replay, m)?)?;
     m.add_function(wrap_pyfunction!(jobs::launch, m)?)?;
     m.add_function(wrap_pyfunction!(jobs::replay_fields, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::solve, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::design, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::simulate, m)?)?;
     Ok(())
 }

@@ -16,15 +16,19 @@ Every job is the command line's (same checks, messages and numbers); see docs/gu
 
 from ._core import __version__
 from ._errors import OptionError, OutputError, RunError, ScenarioError, StratotetherError, WindFileError
+from ._results import Equilibrium, Report, Simulation
 from ._scenario import Scenario
 from ._wind import read_wind
 
 __all__ = [
+    "Equilibrium",
     "OptionError",
     "OutputError",
+    "Report",
     "RunError",
     "Scenario",
     "ScenarioError",
+    "Simulation",
     "StratotetherError",
     "WindFileError",
     "__version__",

@@ -17,6 +17,7 @@ import pandas as pd
 import xarray as xr
 
 from . import _core
+from ._results import Equilibrium, Report, Simulation
 from ._units import units_of
 from ._wind import as_wind
 
@@ -295,6 +296,108 @@ class Scenario:
         frame.attrs["windows"] = summary.pop("windows")
         frame.attrs["summary"] = summary
         return frame
+
+
+    def solve(self, envelope="max", wind=None, time=None, elastic=False, envelope_file=None) -> Equilibrium:
+        """One static equilibrium (``stratotether solve``): the winch holds the top balloon at the
+        target altitude in an envelope level (``"max"``, ``"p90"`` or a scale factor such as
+        ``0.85``), or in a wind profile: ``wind=`` a Dataset at one time (or a path or Dataset
+        with ``time=``). A scenario with only a ``[design]`` is designed first."""
+        if wind is not None:
+            wind = self._wind(wind)
+            if isinstance(wind, str):
+                wind = _core.read_wind(wind, *self.site[:2], ground_altitude_m=self.site[2])
+        report, nodes = _core.solve(
+            self._core,
+            envelope=str(envelope),
+            wind=wind,
+            time_ns=_ns(time),
+            elastic=elastic,
+            envelope_file=None if envelope_file is None else os.fspath(envelope_file),
+        )
+        return Equilibrium(json.loads(report), nodes)
+
+    def design(self, ksf=None, max_ksf=False, envelope="max", envelope_file=None) -> Report:
+        """Sizes the balloons by the constant-K_SF method (``stratotether design``): for the
+        scenario's ``design.safety_factor`` or ``ksf=``; ``max_ksf=True`` finds the K_SF whose
+        design has θ(h_gnd) at ``design.max_ksf_ground_angle_deg``. ``status`` is ``"ok"`` or
+        ``"infeasible"`` (``reason`` says why)."""
+        return Report(
+            json.loads(
+                _core.design(
+                    self._core,
+                    ksf=ksf,
+                    max_ksf=max_ksf,
+                    envelope=str(envelope),
+                    envelope_file=None if envelope_file is None else os.fspath(envelope_file),
+                )
+            )
+        )
+
+    def sweep(self, param, values=None, stage="design", direction="actual", diameters_mm=(), envelope_file=None) -> pd.DataFrame:
+        """A sensitivity sweep (``stratotether sweep``) of ``param`` (``diameter``, ``ksf``,
+        ``cn``, ``cbd``, ``cbl``, ``altitude``) over ``values`` (default: the paper's), at the
+        design stage (the design re-run) or the flight stage (the fixed system re-solved). One
+        row per point; infeasible points carry their reason. ``direction``: ``"actual"`` or a
+        constant wind direction in degrees."""
+        report = json.loads(
+            _core.sweep(
+                self._core,
+                param,
+                values=None if values is None else [float(v) for v in values],
+                stage=stage,
+                direction=None if direction == "actual" else float(direction),
+                diameters_mm=[float(d) for d in diameters_mm],
+                envelope_file=None if envelope_file is None else os.fspath(envelope_file),
+            )
+        )
+        frame = pd.DataFrame(report.pop("points"))
+        frame.attrs.update(report)
+        return frame
+
+    def simulate(
+        self,
+        envelope="max",
+        to_envelope=None,
+        wind=None,
+        at=None,
+        to_at=None,
+        change_at_s=10.0,
+        change_over_s=60.0,
+        gust=None,
+        duration_s=600.0,
+        segments=100,
+        time_step_s=None,
+        payout_m=0.0,
+        winch_rate_m_s=2.0,
+        winch_acceleration_m_s2=0.1,
+        every_s=1.0,
+        envelope_file=None,
+    ) -> Simulation:
+        """The tether dynamics in time (``stratotether simulate``): the system released at rest
+        from its elastic static solution in ``envelope`` (or the profile of the file ``wind`` at
+        ``at``), while the wind changes to ``to_envelope`` (``to_at``) or a 1-cosine ``gust``
+        (``"AMPLITUDE_M_S,DURATION_S,BOTTOM_M,TOP_M[,START_S[,FROM_DEG]]"``) passes."""
+        report, failure, motion = _core.simulate(
+            self._core,
+            envelope=str(envelope),
+            to_envelope=None if to_envelope is None else str(to_envelope),
+            wind=None if wind is None else os.fspath(wind),
+            at_ns=_ns(at),
+            to_at_ns=_ns(to_at),
+            change_at_s=change_at_s,
+            change_over_s=change_over_s,
+            gust=gust,
+            duration_s=duration_s,
+            segments=segments,
+            time_step_s=time_step_s,
+            payout_m=payout_m,
+            winch_rate_m_s=winch_rate_m_s,
+            winch_acceleration_m_s2=winch_acceleration_m_s2,
+            every_s=every_s,
+            envelope_file=None if envelope_file is None else os.fspath(envelope_file),
+        )
+        return Simulation(None if report is None else json.loads(report), failure, motion)
 
 
 def _members(members):

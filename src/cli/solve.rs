@@ -21,6 +21,7 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
         envelope_file: args.scenario.wind_envelope.clone(),
         level: args.envelope.clone(),
         elastic: args.elastic,
+        profile: None,
     };
     let done = SolvePlan::new(&Scenario::load(&args.scenario.scenario)?, overrides)?.run()?;
     if let (Some(path), Some(solution)) = (&args.profile_csv, done.solution()) {
@@ -35,10 +36,15 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
 }
 
 fn print_solve(done: &SolveDone, report: &SolveReport) -> Result<()> {
-    let scenario = &done.envelope.scenario;
+    let scenario = &done.scenario;
     outln!("{} — {}", scenario.name, scenario.description.as_deref().unwrap_or(""));
-    let (level, scale, path) = (&done.wind.level, done.wind.scale, done.envelope.envelope_path.display());
-    outln!("wind: envelope {level} (×{scale:.3} of the maximum) from {path}");
+    match (&done.envelope, done.wind.scale) {
+        (Some(e), Some(scale)) => {
+            let (level, path) = (&done.wind.label, e.envelope_path.display());
+            outln!("wind: envelope {level} (×{scale:.3} of the maximum) from {path}");
+        }
+        _ => outln!("wind: {}", done.wind.label),
+    }
     for notice in &report.notices {
         outln!("note: {notice}");
     }

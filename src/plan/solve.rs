@@ -19,7 +19,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use super::envelope::{EnvelopeScenario, LevelWind};
+use super::envelope::EnvelopeScenario;
 use super::PlanError;
 use crate::numerics::text::grouped;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
@@ -32,8 +32,18 @@ use crate::studies::solve::middle_off_tether;
 use serde::Serialize;
 use std::path::PathBuf;
 
+/// A wind profile to solve in instead of an envelope level (a Python caller's Dataset at one
+/// time, a profile of a series), with the name the report gives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedProfile {
+    /// What the report calls it (`envelope_level`).
+    pub name: String,
+    /// The profile.
+    pub profile: crate::physics::wind::WindProfile,
+}
+
 /// What a solve takes besides the scenario.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SolveOverrides {
     /// An envelope file instead of the scenario's `[wind] envelope` (`--wind-envelope FILE`;
     /// default none).
@@ -44,19 +54,34 @@ pub struct SolveOverrides {
     /// Stretch the tether by |T|/EA even if the scenario's `[tether] elastic` is off (`--elastic`;
     /// default false).
     pub elastic: bool,
+    /// A profile to solve in instead of the envelope level (default none). The envelope is then
+    /// read only if the scenario names one or needs it to design its system.
+    pub profile: Option<NamedProfile>,
 }
 
 impl Default for SolveOverrides {
     fn default() -> Self {
-        Self { envelope_file: None, level: "max".into(), elastic: false }
+        Self { envelope_file: None, level: "max".into(), elastic: false, profile: None }
     }
+}
+
+/// The wind a solve is made in: an envelope level or a profile given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveWind {
+    /// The envelope level (`max`, `p90`, `0.85`) or the profile's name.
+    pub label: String,
+    /// The level's scale on the envelope's maximum curve (none for a profile given).
+    pub scale: Option<f64>,
+    /// The profile.
+    pub profile: crate::physics::wind::WindProfile,
 }
 
 /// A solve ready to run.
 #[derive(Debug, Clone)]
 pub struct SolvePlan {
-    envelope: EnvelopeScenario,
-    wind: LevelWind,
+    scenario: Scenario,
+    envelope: Option<EnvelopeScenario>,
+    wind: SolveWind,
     system: TetherSystem,
     top_altitude_m: f64,
     settings: SolverSettings,
@@ -66,49 +91,72 @@ impl SolvePlan {
     /// Reads the envelope, resolves the level and the system flown, and checks that the wind
     /// reaches the top balloon.
     pub fn new(scenario: &Scenario, overrides: SolveOverrides) -> Result<Self, PlanError> {
-        let envelope = EnvelopeScenario::load(scenario, overrides.envelope_file.as_deref())?;
-        let wind = envelope.level(&overrides.level)?;
-        let (system, top_altitude_m) = envelope.flown_system()?;
+        let needs_envelope = overrides.profile.is_none()
+            || overrides.envelope_file.is_some()
+            || scenario.envelope_path.is_some()
+            || scenario.flight.is_none();
+        let envelope = needs_envelope
+            .then(|| EnvelopeScenario::load(scenario, overrides.envelope_file.as_deref()))
+            .transpose()?;
+        let (wind, (system, top_altitude_m)) = match (overrides.profile, &envelope) {
+            (Some(p), envelope) => {
+                let flown = match envelope {
+                    Some(e) => e.flown_system()?,
+                    None => {
+                        let flight = scenario.require_flight()?;
+                        (flight.system, flight.target_altitude_m)
+                    }
+                };
+                (SolveWind { label: p.name, scale: None, profile: p.profile }, flown)
+            }
+            (None, Some(e)) => {
+                let level = e.level(&overrides.level)?;
+                (SolveWind { label: level.level.to_string(), scale: Some(level.scale), profile: level.profile }, e.flown_system()?)
+            }
+            (None, None) => unreachable!("an envelope level needs the envelope"),
+        };
         let environment = Environment::new(&wind.profile, scenario.density)?;
         // The solver's own rule for a profile that ends below the top (its first step).
         if let Err(Failure { reason: FailureReason::ProfileTooLow { profile_top_m }, .. }) =
             start_load(&system.top, &environment, top_altitude_m)
         {
-            return Err(PlanError::EnvelopeTooLow {
-                envelope: envelope.envelope_path.clone(),
-                profile_top_m,
-                top_altitude_m,
-            });
+            let envelope = match (&envelope, wind.scale) {
+                (Some(e), Some(_)) => e.envelope_path.clone(),
+                _ => PathBuf::from(&wind.label),
+            };
+            return Err(PlanError::EnvelopeTooLow { envelope, profile_top_m, top_altitude_m });
         }
         let settings =
             SolverSettings { elastic_tether: scenario.solver.elastic_tether || overrides.elastic, ..scenario.solver };
-        Ok(Self { envelope, wind, system, top_altitude_m, settings })
+        Ok(Self { scenario: scenario.clone(), envelope, wind, system, top_altitude_m, settings })
     }
 
-    /// The scenario and its envelope.
-    pub fn envelope(&self) -> &EnvelopeScenario {
-        &self.envelope
+    /// The scenario's envelope (none when a profile was given and the scenario needs none).
+    pub fn envelope(&self) -> Option<&EnvelopeScenario> {
+        self.envelope.as_ref()
     }
 
     /// Solves the equilibrium.
     pub fn run(self) -> Result<SolveDone, PlanError> {
-        let Self { envelope, wind, system, top_altitude_m, settings } = self;
-        let scenario = &envelope.scenario;
+        let Self { scenario, envelope, wind, system, top_altitude_m, settings } = self;
         let environment = Environment::new(&wind.profile, scenario.density)?;
         let ground_m = scenario.site.ground_altitude_m;
         let outcome = solve_equilibrium(&system, &environment, top_altitude_m, ground_m, &settings)
             .map_err(|source| PlanError::Solve { context: scenario.path.display().to_string(), source })?;
-        Ok(SolveDone { envelope, wind, system, top_altitude_m, elastic_tether: settings.elastic_tether, outcome })
+        let elastic_tether = settings.elastic_tether;
+        Ok(SolveDone { scenario, envelope, wind, system, top_altitude_m, elastic_tether, outcome })
     }
 }
 
 /// A finished solve.
 #[derive(Debug, Clone)]
 pub struct SolveDone {
-    /// The scenario and its envelope.
-    pub envelope: EnvelopeScenario,
-    /// The level solved in.
-    pub wind: LevelWind,
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its envelope, if read.
+    pub envelope: Option<EnvelopeScenario>,
+    /// The wind solved in.
+    pub wind: SolveWind,
     /// The system solved.
     pub system: TetherSystem,
     /// The top balloon's altitude, m.
@@ -148,10 +196,10 @@ impl From<&Failure> for FailureReport {
 pub struct SolveReport {
     /// Scenario name.
     pub scenario: String,
-    /// The envelope level (`max`, `p90`, `0.85`).
+    /// The envelope level (`max`, `p90`, `0.85`), or the name of the profile given.
     pub envelope_level: String,
-    /// Its scale on the maximum curve.
-    pub envelope_scale: f64,
+    /// Its scale on the maximum curve (none for a profile given).
+    pub envelope_scale: Option<f64>,
     /// The top balloon's altitude, m.
     pub top_altitude_m: f64,
     /// `ok` or `failed`.
@@ -207,7 +255,7 @@ impl SolveDone {
     /// The report.
     pub fn report(&self) -> SolveReport {
         let solution = self.solution();
-        let mut notices = self.envelope.notices().to_vec();
+        let mut notices = self.envelope.as_ref().map_or_else(Vec::new, |e| e.notices().to_vec());
         if let Some((l12, paid_out)) = solution.and_then(|s| middle_off_tether(&self.system, s)) {
             notices.push(format!(
                 "the middle balloon is not on the tether: L₁₂ = {} m is longer than the {} m paid out",
@@ -216,8 +264,8 @@ impl SolveDone {
             ));
         }
         SolveReport {
-            scenario: self.envelope.scenario.name.clone(),
-            envelope_level: self.wind.level.to_string(),
+            scenario: self.scenario.name.clone(),
+            envelope_level: self.wind.label.clone(),
             envelope_scale: self.wind.scale,
             top_altitude_m: self.top_altitude_m,
             status: if solution.is_some() { "ok" } else { "failed" },
