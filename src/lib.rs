@@ -9,6 +9,7 @@
 //! points; `examples/` shows them at work.
 #![warn(missing_docs)]
 
+pub mod climatology;
 pub mod design;
 pub mod dynamics;
 pub mod io;

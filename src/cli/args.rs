@@ -111,6 +111,114 @@ pub enum Command {
     /// level (--to-envelope) or a 1-cosine gust passes (--gust). Prints the state at the end
     /// (settled or not) and the peaks over the run, beside the quasi-static solutions.
     Simulate(SimulateArgs),
+    /// Launch and operability climatology: every profile of decades of wind at many sites.
+    ///
+    /// Each profile is screened as `launch` screens it (quasi-static, or --dynamic) and checked
+    /// for a hold at the target with a fresh fill; the results are aggregated per site × month ×
+    /// hour of day (safe-launch and hold fractions, K_SF and θ(h_gnd) percentiles, days with a
+    /// launch window, the longest window) into a Parquet file, with an HTML heatmap on request.
+    /// Work is split into site × year units, each written as its own part file: a killed run
+    /// resumes where it stopped, and --shard K/N runs every N-th unit (a Slurm array task);
+    /// `climatology merge` combines the parts.
+    Climatology(ClimatologyArgs),
+}
+
+/// `climatology`: a run, or `merge`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct ClimatologyArgs {
+    /// `merge PARTS… -o FILE.parquet`: combine part files into the aggregate.
+    #[command(subcommand)]
+    pub command: Option<ClimatologyCommand>,
+    #[command(flatten)]
+    pub run: ClimatologyRunArgs,
+}
+
+/// `climatology` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum ClimatologyCommand {
+    /// Combine part files (or folders of them) into the aggregate Parquet file.
+    Merge(ClimatologyMergeArgs),
+}
+
+/// `climatology SCENARIO --wind PATH…`.
+#[derive(Debug, Args)]
+pub struct ClimatologyRunArgs {
+    /// Scenario TOML file with a flight system (its site gives the defaults).
+    #[arg(required = true)]
+    pub scenario: Option<PathBuf>,
+    /// Wind input: ERA5 NetCDF/GRIB files (a list or a quoted glob, one a month over a region),
+    /// one Zarr store (v2 or v3), or CSV series (one site each, named by the file's stem).
+    #[arg(long, value_name = "PATH", num_args = 1.., required = true)]
+    pub wind: Vec<PathBuf>,
+    /// Every grid point in this box of a gridded input: LAT0:LAT1,LON0:LON1 in degrees.
+    #[arg(long, value_name = "BOX", allow_hyphen_values = true, conflicts_with = "sites")]
+    pub region: Option<String>,
+    /// Named sites: CSV with name,latitude_deg,longitude_deg[,ground_altitude_m].
+    #[arg(long, value_name = "FILE")]
+    pub sites: Option<PathBuf>,
+    /// The aggregate Parquet file (one row per site × month × hour); written when every unit's
+    /// part is there.
+    #[arg(short, long, value_name = "FILE.parquet")]
+    pub output: Option<PathBuf>,
+    /// Folder of the part files (default: OUTPUT with `.parts` appended; created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub parts: Option<PathBuf>,
+    /// Run every N-th unit only, starting with the K-th (K from 1): a Slurm array's task.
+    #[arg(long, value_name = "K/N", default_value = "1/1")]
+    pub shard: String,
+    /// Also write every profile's row (class, reason, hold, K_SF, θ) to this Parquet file.
+    #[arg(long, value_name = "FILE.parquet")]
+    pub per_profile: Option<PathBuf>,
+    /// Also write the HTML page (month × hour heatmaps, the region's map).
+    #[arg(long, value_name = "FILE.html")]
+    pub html: Option<PathBuf>,
+    /// Shortest safe window a day must offer to count in days_with_window, hours.
+    #[arg(long, default_value_t = 6.0, value_name = "H")]
+    pub window_h: f64,
+    /// Percentiles of K_SF and θ(h_gnd), per cent, comma-separated.
+    #[arg(long, default_value = "5,50,95", value_name = "P,P,P", value_delimiter = ',')]
+    pub percentiles: Vec<f64>,
+    /// Class each profile by the dynamic lift-off (about a hundred times the work).
+    #[arg(long)]
+    pub dynamic: bool,
+    /// Payout speed limit of the dynamic lift-off, m/s (default: the scenario's `[launch]`).
+    #[arg(long, value_name = "M_S", requires = "dynamic")]
+    pub payout_rate_m_s: Option<f64>,
+    /// Longest tether segment of the dynamic lift-off, m.
+    #[arg(long, default_value_t = 1000.0, value_name = "M", requires = "dynamic")]
+    pub max_segment_m: f64,
+    /// Altitude step of the lift-off's coarse scan, m (as `launch`).
+    #[arg(long, default_value_t = 500.0, value_name = "M")]
+    pub step_m: f64,
+    /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
+    #[arg(long, value_name = "K")]
+    pub design_ksf: Option<f64>,
+    /// Safe up to this factor on the allowable tension.
+    #[arg(long, default_value_t = 1.0, value_name = "F")]
+    pub safe_factor: f64,
+    /// Marginal up to this factor on the allowable tension.
+    #[arg(long, default_value_t = 1.2, value_name = "F")]
+    pub marginal_factor: f64,
+    #[command(flatten)]
+    pub read: WindReadArgs,
+}
+
+/// `climatology merge`.
+#[derive(Debug, Args)]
+pub struct ClimatologyMergeArgs {
+    /// Part files, or folders holding them (every `*.parquet` inside).
+    #[arg(required = true, value_name = "PARTS")]
+    pub parts: Vec<PathBuf>,
+    /// The aggregate Parquet file.
+    #[arg(short, long, value_name = "FILE.parquet")]
+    pub output: PathBuf,
+    /// Also write every profile's row to this Parquet file.
+    #[arg(long, value_name = "FILE.parquet")]
+    pub per_profile: Option<PathBuf>,
+    /// Also write the HTML page.
+    #[arg(long, value_name = "FILE.html")]
+    pub html: Option<PathBuf>,
 }
 
 /// `simulate`.

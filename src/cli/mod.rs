@@ -1,6 +1,7 @@
 //! The command line: clap definitions, one file per subcommand, and the output helpers.
 
 mod args;
+mod climatology;
 mod common;
 mod compare;
 mod design;
@@ -48,5 +49,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Table4(args) => sweep::table4(&args, &global),
         Command::Report(args) => report::run(&args, &global),
         Command::Simulate(args) => simulate::run(&args, &global),
+        Command::Climatology(args) => climatology::run(&args, &global),
     }
 }

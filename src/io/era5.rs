@@ -976,8 +976,9 @@ pub fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64> {
     TIME_YEARS.contains(&time.year()).then_some(ms)
 }
 
-/// Parses CF time units `<unit> since <date>[ <time>]`: (milliseconds per unit, epoch).
-fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
+/// Parses CF time units `<unit> since <date>[ <time>]`: (milliseconds per unit, epoch). Also the
+/// Zarr reader's (`io::zarr`).
+pub fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
     let (unit, reference) = units.trim().split_once(" since ")?;
     let ms = span_unit_ms(unit)?;
     let reference = reference.trim().trim_end_matches(" UTC").trim_end_matches('Z').replace('T', " ");

@@ -1,6 +1,7 @@
 //! The integration tests: one binary, one module per theme.
 
 mod cli;
+mod climatology;
 mod common;
 mod dynamics;
 mod ensemble;
