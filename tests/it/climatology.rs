@@ -204,7 +204,8 @@ fn the_aggregate_is_the_per_profile_rows_counted_by_hand() {
     assert_eq!(f64s(&a, "days_with_window")[0], Some(days.len() as f64));
     assert_eq!(f64s(&a, "longest_window_h")[0], Some(6.0 * longest as f64));
     let page = std::fs::read_to_string(&html).unwrap();
-    let doc = roxmltree::Document::parse(&page).unwrap();
+    let options = roxmltree::ParsingOptions { allow_dtd: true, ..roxmltree::ParsingOptions::default() };
+    let doc = roxmltree::Document::parse_with_options(&page, options).unwrap();
     assert!(doc.descendants().any(|n| n.attribute("id") == Some("heatmap-Siziwangqi Scientific Balloon Station")));
     assert!(page.contains("SYNTHETIC"), "the synthetic input is marked");
     // The Rust reader of the aggregate gives the same numbers.
