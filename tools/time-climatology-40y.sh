@@ -24,3 +24,9 @@ grep -E "Elapsed|Maximum resident|User time|System time" "$work/run.time"
     -o "$work/agg.parquet" --quiet 2> "$work/resume.time"
 grep -E "Elapsed|Maximum resident" "$work/resume.time"
 cargo bench --bench climatology
+# Reading the 40-year series from a Zarr store (written by xarray; needs the venv of
+# tools/climatology_zarr_fixtures.py).
+if [ -x /tmp/clim-venv/bin/python ]; then
+    (cd "$work" && rm -rf wind-40y-synthetic.zarr && /tmp/clim-venv/bin/python "$OLDPWD/tools/climatology_40y_zarr.py" >/dev/null)
+    STRATOTETHER_ZARR_40Y="$work/wind-40y-synthetic.zarr" cargo bench --bench climatology -- "40-year Zarr"
+fi

@@ -50,7 +50,8 @@ pub fn heatmap_svg(site: &str, rows: &[&AggregateRow]) -> Result<String, FigureE
             .x_desc("hour of day, UTC")
             .y_desc("month")
             .x_labels(12)
-            .y_labels(12)
+            .y_labels(13)
+            .y_label_formatter(&|m| if *m <= 12 { m.to_string() } else { String::new() })
             .draw()
             .map_err(|e| error(&title, e))?;
         chart
@@ -122,7 +123,13 @@ pub fn region_map_svg(best: &[(String, f64, f64, u32, f64)]) -> Result<String, F
             .y_label_area_size(50)
             .build_cartesian_2d(lon0..lon1, lat0..lat1)
             .map_err(|e| error(title, e))?;
-        chart.configure_mesh().x_desc("longitude, ° E").y_desc("latitude, ° N").draw().map_err(|e| error(title, e))?;
+        chart
+            .configure_mesh()
+            .light_line_style(RGBColor(245, 245, 245))
+            .x_desc("longitude, ° E")
+            .y_desc("latitude, ° N")
+            .draw()
+            .map_err(|e| error(title, e))?;
         chart
             .draw_series(best.iter().map(|b| Circle::new((b.2, b.1), 8, fraction_colour(Some(b.4)).filled())))
             .map_err(|e| error(title, e))?;
