@@ -61,7 +61,13 @@ fn zarr(c: &mut Criterion) {
     let mut group = c.benchmark_group("climatology");
     group.sample_size(10);
     group.bench_function(format!("read one site's {n} profiles from the synthetic Zarr store"), |b| {
-        b.iter(|| store.site_stream(&at, &Era5Options::default(), 2019..=2021).unwrap().map(|r| r.unwrap()).count())
+        b.iter(|| {
+            store
+                .site_stream(&at, &Era5Options::default(), 2019..=2021)
+                .unwrap()
+                .try_fold(0usize, |n, r| r.map(|_| n + 1))
+                .unwrap()
+        })
     });
     // A 40-year hourly store (not committed: tools/time-climatology-40y.sh writes it) when named.
     if let Ok(path) = std::env::var("STRATOTETHER_ZARR_40Y") {
@@ -69,7 +75,12 @@ fn zarr(c: &mut Criterion) {
         let at = Era5Site { latitude_deg: 41.78, longitude_deg: 111.9, ground_altitude_m: 1439.0 };
         let n = long.times().len();
         group.bench_function(format!("read one site's {n} profiles from a 40-year Zarr store"), |b| {
-            b.iter(|| long.site_stream(&at, &Era5Options::default(), 1980..=2019).unwrap().map(|r| r.unwrap()).count())
+            b.iter(|| {
+                long.site_stream(&at, &Era5Options::default(), 1980..=2019)
+                    .unwrap()
+                    .try_fold(0usize, |n, r| r.map(|_| n + 1))
+                    .unwrap()
+            })
         });
     }
     group.finish();

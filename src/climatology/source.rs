@@ -138,7 +138,7 @@ enum Kind {
     },
     #[cfg(feature = "zarr")]
     Zarr {
-        store: crate::io::zarr::ZarrStore,
+        store: Box<crate::io::zarr::ZarrStore>,
         options: Era5Options,
         identity: String,
     },
@@ -299,7 +299,7 @@ impl WindSource {
             let (a, b) = first_last.ok_or_else(|| input_error(&path.display().to_string(), "no profiles"))?;
             years = Some(years.map_or(a..=b, |y| (*y.start()).min(a)..=(*y.end()).max(b)));
         }
-        let years = years.unwrap_or(0..=-1);
+        let years = years.ok_or_else(|| ClimatologyError::Input("no wind input given".into()))?;
         Ok(Self { kind: Kind::Csv(paths), sites, years })
     }
 
@@ -373,7 +373,7 @@ impl WindSource {
         };
         let years = first.year()..=last.year();
         let identity = store.identity();
-        Ok(Self { kind: Kind::Zarr { store, options, identity }, sites, years })
+        Ok(Self { kind: Kind::Zarr { store: Box::new(store), options, identity }, sites, years })
     }
 
     #[cfg(not(feature = "zarr"))]
@@ -417,7 +417,7 @@ impl WindSource {
         };
         let year_range = years.clone();
         let past = move |i: &Result<WindInstant, ClimatologyError>| {
-            i.as_ref().map_or(false, |i| i.time.year() > *year_range.end())
+            i.as_ref().is_ok_and(|i| i.time.year() > *year_range.end())
         };
         match &self.kind {
             Kind::Csv(paths) => {

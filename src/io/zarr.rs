@@ -192,7 +192,7 @@ impl ZarrStore {
         let time_chunk = u
             .array
             .chunk_grid()
-            .chunk_shape(&vec![0; 4])
+            .chunk_shape(&[0; 4])
             .ok()
             .flatten()
             .map_or(24, |shape| shape[u.axes[0]].get() as usize)

@@ -67,35 +67,57 @@ pub fn heatmap_svg(site: &str, rows: &[&AggregateRow]) -> Result<String, FigureE
     Ok(svg)
 }
 
-/// Each site's best month: (site, latitude, longitude, month, its safe-launch fraction over all
-/// hours, profile-weighted).
-pub fn best_months(aggregate: &Aggregate) -> Vec<(String, f64, f64, u32, f64)> {
-    let mut sites: Vec<(String, f64, f64, BTreeMap<u32, (u64, f64)>)> = Vec::new();
+/// A site's best month.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BestMonth {
+    /// The site.
+    pub site: String,
+    /// Latitude, degrees north.
+    pub latitude_deg: f64,
+    /// Longitude, degrees east.
+    pub longitude_deg: f64,
+    /// The month, 1 … 12 (the earliest of equal ones).
+    pub month: u32,
+    /// Its safe-launch fraction over all hours (profile-weighted).
+    pub safe_launch_fraction: f64,
+}
+
+/// Each site's best month, sites in the aggregate's order.
+pub fn best_months(aggregate: &Aggregate) -> Vec<BestMonth> {
+    // Per site (its first row): month → (profiles, safe profiles).
+    type Months = BTreeMap<u32, (u64, f64)>;
+    let mut sites: Vec<(&AggregateRow, Months)> = Vec::new();
     for r in &aggregate.rows {
-        if sites.last().is_none_or(|s| s.0 != r.site) {
-            sites.push((r.site.clone(), r.latitude_deg, r.longitude_deg, BTreeMap::new()));
+        if sites.last().is_none_or(|s| s.0.site != r.site) {
+            sites.push((r, BTreeMap::new()));
         }
         if let Some(site) = sites.last_mut() {
-            let m = site.3.entry(r.month).or_insert((0, 0.0));
+            let m = site.1.entry(r.month).or_insert((0, 0.0));
             m.0 += r.profiles;
             m.1 += r.safe_launch_fraction * r.profiles as f64;
         }
     }
     sites
         .into_iter()
-        .filter_map(|(name, lat, lon, months)| {
+        .filter_map(|(first, months)| {
             let fraction = |(n, safe): (u64, f64)| if n > 0 { safe / n as f64 } else { 0.0 };
             let (month, best) = months
                 .into_iter()
                 .map(|(m, v)| (m, fraction(v)))
                 .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))?;
-            Some((name, lat, lon, month, best))
+            Some(BestMonth {
+                site: first.site.clone(),
+                latitude_deg: first.latitude_deg,
+                longitude_deg: first.longitude_deg,
+                month,
+                safe_launch_fraction: best,
+            })
         })
         .collect()
 }
 
 /// The region map: every site at its coordinates, coloured by its best month's fraction.
-pub fn region_map_svg(best: &[(String, f64, f64, u32, f64)]) -> Result<String, FigureError> {
+pub fn region_map_svg(best: &[BestMonth]) -> Result<String, FigureError> {
     let title = "Sites by the safe-launch fraction of their best month";
     let pad = |lo: f64, hi: f64| {
         if hi - lo < 0.5 {
@@ -105,12 +127,12 @@ pub fn region_map_svg(best: &[(String, f64, f64, u32, f64)]) -> Result<String, F
         }
     };
     let (lat0, lat1) = pad(
-        best.iter().map(|b| b.1).fold(f64::INFINITY, f64::min),
-        best.iter().map(|b| b.1).fold(f64::NEG_INFINITY, f64::max),
+        best.iter().map(|b| b.latitude_deg).fold(f64::INFINITY, f64::min),
+        best.iter().map(|b| b.latitude_deg).fold(f64::NEG_INFINITY, f64::max),
     );
     let (lon0, lon1) = pad(
-        best.iter().map(|b| b.2).fold(f64::INFINITY, f64::min),
-        best.iter().map(|b| b.2).fold(f64::NEG_INFINITY, f64::max),
+        best.iter().map(|b| b.longitude_deg).fold(f64::INFINITY, f64::min),
+        best.iter().map(|b| b.longitude_deg).fold(f64::NEG_INFINITY, f64::max),
     );
     let mut svg = String::new();
     {
@@ -131,7 +153,13 @@ pub fn region_map_svg(best: &[(String, f64, f64, u32, f64)]) -> Result<String, F
             .draw()
             .map_err(|e| error(title, e))?;
         chart
-            .draw_series(best.iter().map(|b| Circle::new((b.2, b.1), 8, fraction_colour(Some(b.4)).filled())))
+            .draw_series(best.iter().map(|b| {
+                Circle::new(
+                    (b.longitude_deg, b.latitude_deg),
+                    8,
+                    fraction_colour(Some(b.safe_launch_fraction)).filled(),
+                )
+            }))
             .map_err(|e| error(title, e))?;
         root.present().map_err(|e| error(title, e))?;
     }
@@ -169,19 +197,20 @@ pub fn climatology_page(
             .to_vec(),
         rows: best
             .iter()
-            .map(|(name, lat, lon, month, f)| {
+            .map(|b| {
                 vec![
-                    Cell::text(name.clone()),
-                    Cell::number(*lat, format!("{lat:.3}")),
-                    Cell::number(*lon, format!("{lon:.3}")),
-                    Cell::number(f64::from(*month), month.to_string()),
-                    Cell::number(*f, format!("{f:.3}")).with_id(format!("best-{name}")),
+                    Cell::text(b.site.clone()),
+                    Cell::number(b.latitude_deg, format!("{:.3}", b.latitude_deg)),
+                    Cell::number(b.longitude_deg, format!("{:.3}", b.longitude_deg)),
+                    Cell::number(f64::from(b.month), b.month.to_string()),
+                    Cell::number(b.safe_launch_fraction, format!("{:.3}", b.safe_launch_fraction))
+                        .with_id(format!("best-{}", b.site)),
                 ]
             })
             .collect(),
     });
     let mut sections = vec![overview];
-    for (name, ..) in &best {
+    for name in best.iter().map(|b| &b.site) {
         let rows: Vec<&AggregateRow> = aggregate.rows.iter().filter(|r| &r.site == name).collect();
         let mut section = Section { heading: format!("Site {name}"), ..Section::default() };
         section.figures.push(Figure {
