@@ -481,3 +481,21 @@ fn bad_climatology_input_names_what_is_wrong() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("line 2: `latitude_deg` = `95`"), "{}", stderr(&out));
 }
+
+#[test]
+fn the_dynamic_climatology_classes_each_profile_as_launch_dynamic_does() {
+    let dir = scratch("clim-dynamic");
+    let wind = synth(&dir, "two-synthetic", "2019-07-10T00:00Z", 2, "6h", 3);
+    let out = stratotether(&["launch", "scenarios/t1.toml", "--wind", s(&wind), "--dynamic", "--format", "json"]);
+    let launch = succeeded_json(&out);
+    let rows = dir.join("rows.parquet");
+    climatology(&["--wind", s(&wind), "--dynamic", "-o", s(&dir.join("agg.parquet")), "--per-profile", s(&rows)]);
+    let p = table(&rows);
+    let instants = launch["instants"].as_array().unwrap();
+    assert_eq!(p.rows(), instants.len());
+    for (k, i) in instants.iter().enumerate() {
+        assert_eq!(texts(&p, "class")[k].as_deref(), i["class"].as_str());
+        let kgf = f64s(&p, "max_tension_n")[k].unwrap() / crate::common::G;
+        assert!((kgf - i["max_tension_kgf"].as_f64().unwrap()).abs() < 1e-9, "the dynamic peak");
+    }
+}
