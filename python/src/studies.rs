@@ -28,16 +28,21 @@ fn profile_of(py: Python<'_>, wind: &Wind, time_ns: Option<i64>) -> PyResult<Nam
     let instant = match time_ns {
         Some(ns) => {
             let time = chrono::DateTime::from_timestamp_nanos(ns);
-            instants.iter().find(|i| i.time == time).ok_or_else(|| {
-                raise(py, "WindFileError", format!("{}: no profile at {}", wind.name, utc_text(time)))
-            })?
+            instants
+                .iter()
+                .find(|i| i.time == time)
+                .ok_or_else(|| raise(py, "WindFileError", format!("{}: no profile at {}", wind.name, utc_text(time))))?
         }
         None if instants.len() == 1 => &instants[0],
         None => {
             return Err(raise(
                 py,
                 "OptionError",
-                format!("{}: {} profiles; pick one with time= (or pass a Dataset at one time)", wind.name, instants.len()),
+                format!(
+                    "{}: {} profiles; pick one with time= (or pass a Dataset at one time)",
+                    wind.name,
+                    instants.len()
+                ),
             ))
         }
     };
@@ -159,9 +164,9 @@ pub fn simulate(
     let wind = match wind {
         None => MotionWind::Envelope { start: envelope, end: to_envelope },
         Some(file) => {
-            let at = at_ns
-                .map(chrono::DateTime::from_timestamp_nanos)
-                .ok_or_else(|| raise(py, "OptionError", "wind=: pass at= (the valid time of the start profile)".into()))?;
+            let at = at_ns.map(chrono::DateTime::from_timestamp_nanos).ok_or_else(|| {
+                raise(py, "OptionError", "wind=: pass at= (the valid time of the start profile)".into())
+            })?;
             let to_at = to_at_ns.map(chrono::DateTime::from_timestamp_nanos);
             MotionWind::Series { file, at, to_at, read: ReadOverrides::default() }
         }

@@ -95,9 +95,8 @@ impl SolvePlan {
             || overrides.envelope_file.is_some()
             || scenario.envelope_path.is_some()
             || scenario.flight.is_none();
-        let envelope = needs_envelope
-            .then(|| EnvelopeScenario::load(scenario, overrides.envelope_file.as_deref()))
-            .transpose()?;
+        let envelope =
+            needs_envelope.then(|| EnvelopeScenario::load(scenario, overrides.envelope_file.as_deref())).transpose()?;
         let (wind, (system, top_altitude_m)) = match (overrides.profile, &envelope) {
             (Some(p), envelope) => {
                 let flown = match envelope {
@@ -111,7 +110,10 @@ impl SolvePlan {
             }
             (None, Some(e)) => {
                 let level = e.level(&overrides.level)?;
-                (SolveWind { label: level.level.to_string(), scale: Some(level.scale), profile: level.profile }, e.flown_system()?)
+                (
+                    SolveWind { label: level.level.to_string(), scale: Some(level.scale), profile: level.profile },
+                    e.flown_system()?,
+                )
             }
             (None, None) => unreachable!("an envelope level needs the envelope"),
         };
