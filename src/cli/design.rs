@@ -95,11 +95,23 @@ pub fn run(args: &DesignArgs, global: &GlobalArgs) -> Result<Outcome> {
     let notices = loaded.envelope.notices.clone();
 
     let (report, design) = if args.max_ksf {
-        let max = max_safety_factor(&spec, &environment, scenario.max_ksf_ground_angle_deg, &scenario.solver)?;
-        let allowed = max.design.allowed_tension_n / G;
-        let mut report = DesignJson::new(&scenario.name, max.safety_factor, allowed, Some(&max.design), notices);
-        report.max_ksf = Some(max.safety_factor);
-        (report, Some(max.design))
+        match max_safety_factor(&spec, &environment, scenario.max_ksf_ground_angle_deg, &scenario.solver) {
+            Ok(max) => {
+                let allowed = max.design.allowed_tension_n / G;
+                let mut report =
+                    DesignJson::new(&scenario.name, max.safety_factor, allowed, Some(&max.design), notices);
+                report.max_ksf = Some(max.safety_factor);
+                (report, Some(max.design))
+            }
+            // A physical no-go, like an infeasible design: exit 1 with its reason.
+            Err(why) if why.is_no_go() => {
+                let allowed = spec.tether.breaking_force_n / spec.safety_factor / G;
+                let mut report = DesignJson::new(&scenario.name, spec.safety_factor, allowed, None, notices);
+                report.reason = Some(why.to_string());
+                (report, None)
+            }
+            Err(error) => return Err(error.into()),
+        }
     } else {
         let allowed = spec.tether.breaking_force_n / spec.safety_factor / G;
         match design_system(&spec, &environment, &scenario.solver)? {

@@ -347,6 +347,9 @@ fn instants_table(instants: &[LaunchJson], dynamic: bool) -> Table {
             ("dangerous", Some(h)) if i.class_reason == "ascent_fails" => {
                 format!("dangerous (fails at {} m)", num(h, 0))
             }
+            ("dangerous", Some(h)) if i.class_reason == "tether_breaks" => {
+                format!("dangerous (breaks at {} m)", num(h, 0))
+            }
             (c, _) => c.to_string(),
         };
         let mut row = vec![i.time.clone(), dash(i.max_tension_kgf, 0)];

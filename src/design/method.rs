@@ -7,14 +7,15 @@
 //! fixes L₁₂; the middle volume V₂ solves |T(h_mid) + F(middle, V₂)| = T_max (Eq. 19); the
 //! integration goes on to the ground, where θ(h_gnd) measures the wind resistance. Without a
 //! middle altitude the method designs a single-balloon system. max K_SF is the K_SF at which
-//! θ(h_gnd) = 10°, a root in K_SF.
+//! θ(h_gnd) = 10°, a root in K_SF. A K_SF below 1 designs a tether pulled past its breaking
+//! force: infeasible, [`FailureReason::TetherBreaks`].
 
 use crate::numerics::roots::brent;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::balloon::{envelope_mass_kg, Balloon};
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{
-    start_load, validate_altitudes, validate_tether, Failure, MiddleBalloon, Solution, SolveError, SolverSettings,
+    start_load, validate_altitudes, validate_tether, Failure, FailureReason, MiddleBalloon, Solution, SolveError, SolverSettings,
     TetherMarch, TetherSystem,
 };
 use crate::physics::tether::Tether;
@@ -130,6 +131,15 @@ pub enum DesignError {
         /// The ground angle asked for, degrees.
         target_deg: f64,
     },
+}
+
+impl DesignError {
+    /// Whether this is a physical no-go (no K_SF from 1 up reaches the asked ground angle: the
+    /// wind is too strong for any design), to be reported like an infeasible design (exit 1),
+    /// rather than an input error.
+    pub fn is_no_go(&self) -> bool {
+        matches!(self, Self::NoMaxSafetyFactor { .. })
+    }
 }
 
 /// Largest balloon volume the root searches consider, m³.
@@ -262,6 +272,20 @@ pub fn design_system(
         return Ok(DesignOutcome::Infeasible(Infeasibility::Tether(failure)));
     }
     let solution = march.finish(top_load, middle_state);
+    // T_max = F_break/K_SF by construction (to the 1e-6 of the top balloon's root), so the tether
+    // is pulled past F_break exactly when K_SF < 1; judged on K_SF, not on the rounded tension, so
+    // that K_SF = 1 (where max K_SF's search starts) stays a design.
+    if spec.safety_factor < 1.0 {
+        let failure = Failure {
+            reason: FailureReason::TetherBreaks {
+                tension_n: solution.max_tension_n,
+                breaking_force_n: spec.tether.breaking_force_n,
+            },
+            altitude_m: solution.max_tension_altitude_m,
+            arc_length_m: solution.max_tension_arc_length_m,
+        };
+        return Ok(DesignOutcome::Infeasible(Infeasibility::Tether(failure)));
+    }
     Ok(DesignOutcome::Feasible(Design {
         system: TetherSystem { top, middle, tether: spec.tether },
         allowed_tension_n,

@@ -44,7 +44,9 @@ use crate::mission::flight::Mission;
 use crate::numerics::roots;
 use crate::physics::balloon::Balloon;
 use crate::physics::environment::Environment;
-use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};
+use crate::physics::equilibrium::{
+    solve_equilibrium, Failure, FailureReason, Solution, SolveError, SolveOutcome, SolverSettings,
+};
 use crate::physics::gas::{GasModel, GasState};
 use thiserror::Error;
 
@@ -106,7 +108,9 @@ pub struct AscentStep {
 pub struct Ascent {
     /// Every held step of the coarse scan, from the lowest.
     pub steps: Vec<AscentStep>,
-    /// The step that could not be held, with its top altitude, m; the ascent stopped there.
+    /// The step that could not be held, with its top altitude, m; the ascent stopped there. A
+    /// tether pulled past F_break ([`FailureReason::TetherBreaks`]) is such a step too, also when
+    /// only the peak search between two held coarse steps found it (the lowest such top altitude).
     pub failure: Option<(f64, Failure)>,
     /// The located peak (see the module notes); `None` when no step held.
     pub located_peak: Option<AscentStep>,
@@ -157,7 +161,7 @@ pub fn lift_off(
         return Err(LiftoffError::Step { step_m: step });
     }
     let solver = SolverSettings { record_profile: settings.keep_solutions, ..settings.solver };
-    let mut at = Solver { mission, environment, solver, solves: 0, floors: Vec::new() };
+    let mut at = Solver { mission, environment, solver, solves: 0, floors: Vec::new(), broken: None };
     let count = (span / step).ceil() as usize;
     let mut steps = Vec::with_capacity(count);
     let mut failure = None;
@@ -175,6 +179,9 @@ pub fn lift_off(
         }
     }
     let (located_peak, located_join_m) = locate_peak(&mut at, &steps)?;
+    // A search solve between two held coarse steps that pulls the tether past F_break: the
+    // located peak breaks it, so the ascent does.
+    let failure = failure.or(at.broken);
     Ok(Ascent { steps, failure, located_peak, located_join_m, solves: at.solves })
 }
 
@@ -197,6 +204,8 @@ struct Solver<'a, 'e> {
     solves: usize,
     /// Running minimum of the capacities after every held coarse step, in order of altitude.
     floors: Vec<Floor>,
+    /// The lowest search solve whose tether broke, with its top altitude, m.
+    broken: Option<(f64, Failure)>,
 }
 
 /// `balloon` holding at most `floor_kg` if it vents (zero-pressure); unchanged otherwise.
@@ -259,7 +268,17 @@ impl Solver<'_, '_> {
     /// The solve at `top_m` if it holds (no tether profile: a search solve is not logged); a step
     /// that cannot be held is no peak candidate.
     fn held(&mut self, top_m: f64) -> Result<Option<AscentStep>, SolveError> {
-        Ok(self.solve(top_m, false)?.ok())
+        match self.solve(top_m, false)? {
+            Ok(step) => Ok(Some(step)),
+            Err(f) => {
+                if matches!(f.reason, FailureReason::TetherBreaks { .. })
+                    && self.broken.is_none_or(|(h, _)| top_m < h)
+                {
+                    self.broken = Some((top_m, f));
+                }
+                Ok(None)
+            }
+        }
     }
 }
 

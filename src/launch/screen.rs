@@ -13,7 +13,10 @@
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
 use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
 use crate::mission::flight::Mission;
+use crate::numerics::text::grouped;
+use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
+use crate::physics::equilibrium::FailureReason;
 use crate::weather::series::{WindInstant, WindSeries};
 use chrono::{DateTime, Utc};
 use rayon::prelude::*;
@@ -102,6 +105,15 @@ pub enum ClassReason {
     },
     /// The ascent cannot be held (or the cable came down) before the target.
     AscentFails,
+    /// The ascent pulls the tether past its breaking force.
+    TetherBreaks {
+        /// The tension that breaks it, N.
+        tension_n: f64,
+        /// The tether's breaking force F_break, N.
+        breaking_force_n: f64,
+        /// The top balloon's altitude at that step, m.
+        top_altitude_m: f64,
+    },
     /// The wind at the winch is above the limit.
     SurfaceWind {
         /// Wind speed at the winch, m/s.
@@ -126,6 +138,7 @@ impl ClassReason {
         match self {
             Self::Tension { .. } => "tension",
             Self::AscentFails => "ascent_fails",
+            Self::TetherBreaks { .. } => "tether_breaks",
             Self::SurfaceWind { .. } => "surface_wind",
             Self::LowLevelWind { .. } => "low_level_wind",
         }
@@ -137,6 +150,13 @@ impl std::fmt::Display for ClassReason {
         match self {
             Self::Tension { ratio_to_allowable } => write!(f, "tension {ratio_to_allowable:.2} × allowable"),
             Self::AscentFails => write!(f, "the ascent fails"),
+            Self::TetherBreaks { tension_n, breaking_force_n, top_altitude_m } => write!(
+                f,
+                "the tether breaks: {} kgf > F_break {} kgf with the top at {} m",
+                grouped(tension_n / STANDARD_GRAVITY_M_S2, 0),
+                grouped(breaking_force_n / STANDARD_GRAVITY_M_S2, 0),
+                grouped(*top_altitude_m, 0)
+            ),
             Self::SurfaceWind { wind_m_s, limit_m_s } => {
                 write!(f, "surface wind {wind_m_s:.1} m/s > {limit_m_s} m/s")
             }
@@ -310,8 +330,14 @@ pub fn screen_instant(
     let winds = LowWinds::of(environment, mission.ground_altitude_m, &settings.criteria);
     let criteria = &settings.criteria;
     let quasi_peak_n = ascent.peak().map(|p| p.max_tension_n);
-    let (quasi_static_class, quasi_reason) =
+    let (quasi_static_class, mut quasi_reason) =
         thresholds.classify_launch(quasi_peak_n, ascent.failure.is_some(), &winds, criteria);
+    // A broken tether is the reason the ascent fails, when no wind limit decided first.
+    if let (ClassReason::AscentFails, Some((top_altitude_m, f))) = (quasi_reason, &ascent.failure) {
+        if let FailureReason::TetherBreaks { tension_n, breaking_force_n } = f.reason {
+            quasi_reason = ClassReason::TetherBreaks { tension_n, breaking_force_n, top_altitude_m: *top_altitude_m };
+        }
+    }
     let (class, reason) = match &dynamic {
         Some(d) => thresholds.classify_launch(d.peak.map(|p| p.tension_n), d.failure.is_some(), &winds, criteria),
         None => (quasi_static_class, quasi_reason),

@@ -7,7 +7,9 @@
 //! where the tether actually is (Eq. 12); the integration ends on the ground, and the arc length
 //! there is the tether length paid out. θ(h_gnd) = atan(T_z/√(T_x²+T_y²)) at the ground (Eq. 17),
 //! K_SF = F_break / max|T| (Eq. 16). If T_z falls to zero above the ground the system cannot hold
-//! the altitude (§3.2): a [`Failure`], never a panic or a loop.
+//! the altitude (§3.2): a [`Failure`], never a panic or a loop. A tether whose largest tension
+//! exceeds F_break (K_SF < 1) parts: that too is a [`Failure`] ([`FailureReason::TetherBreaks`],
+//! where the tension is largest), classified after the march, whose numbers it does not touch.
 //!
 //! Numerics: adaptive Dormand–Prince 8(5,3) (DOP853) in s. Steps land on every altitude where
 //! the wind or density changes slope (profile samples and the density law's seams), on the
@@ -135,6 +137,15 @@ pub enum FailureReason {
         /// The limit.
         limit: usize,
     },
+    /// The tether is pulled beyond its breaking force F_break: it parts (the [`Failure`]'s
+    /// altitude and arc length are where the tension is largest). A K_SF above 1 but below the
+    /// design value is no failure, only a warning of the replay's events.
+    TetherBreaks {
+        /// The largest tension along the tether, N.
+        tension_n: f64,
+        /// The tether's breaking force F_break, N.
+        breaking_force_n: f64,
+    },
 }
 
 impl FailureReason {
@@ -147,6 +158,7 @@ impl FailureReason {
             Self::TetherTooLong { .. } => "tether_too_long",
             Self::IntegratorStalled => "integrator_stalled",
             Self::TooManySteps { .. } => "too_many_steps",
+            Self::TetherBreaks { .. } => "tether_breaks",
         }
     }
 }
@@ -170,6 +182,17 @@ impl std::fmt::Display for FailureReason {
                 write!(f, "the integrator stalled (singular or non-finite state)")
             }
             Self::TooManySteps { limit } => write!(f, "more than {} integrator steps", grouped(*limit as f64, 0)),
+            Self::TetherBreaks { tension_n, breaking_force_n } => {
+                let kgf = |n: f64| grouped(n / super::atmosphere::STANDARD_GRAVITY_M_S2, 1);
+                write!(
+                    f,
+                    "the tether breaks: tension {} N ({} kgf) above its breaking force F_break {} N ({} kgf)",
+                    grouped(*tension_n, 0),
+                    kgf(*tension_n),
+                    grouped(*breaking_force_n, 0),
+                    kgf(*breaking_force_n)
+                )
+            }
         }
     }
 }
@@ -279,6 +302,19 @@ impl Solution {
         self.breaking_force_n / self.max_tension_n
     }
 
+    /// The tether parting, if its largest tension exceeds its breaking force (K_SF < 1): a
+    /// [`FailureReason::TetherBreaks`] where the tension is largest. A NaN tension is no break.
+    pub fn tether_break(&self) -> Option<Failure> {
+        (self.max_tension_n > self.breaking_force_n).then_some(Failure {
+            reason: FailureReason::TetherBreaks {
+                tension_n: self.max_tension_n,
+                breaking_force_n: self.breaking_force_n,
+            },
+            altitude_m: self.max_tension_altitude_m,
+            arc_length_m: self.max_tension_arc_length_m,
+        })
+    }
+
     /// Ground angle θ(h_gnd) = atan(T_z / |T_h|) at the winch (Eq. 17), degrees.
     pub fn ground_angle_deg(&self) -> f64 {
         let t = &self.ground_tension_n;
@@ -350,8 +386,12 @@ pub fn solve_equilibrium(
         march.run(ground_altitude_m, f64::INFINITY)?;
         Ok(Some(middle))
     })();
-    Ok(match run {
-        Ok(middle) => SolveOutcome::Held(march.finish(top_load, middle)),
+    // Classified after the march (which is left as it is): a tether pulled past F_break parts.
+    Ok(match run.map(|middle| march.finish(top_load, middle)) {
+        Ok(solution) => match solution.tether_break() {
+            Some(failure) => SolveOutcome::CannotHold(failure),
+            None => SolveOutcome::Held(solution),
+        },
         Err(failure) => SolveOutcome::CannotHold(failure),
     })
 }
