@@ -80,7 +80,8 @@ impl Loaded {
         if !(scale.is_finite() && scale > 0.0) {
             bail!("--envelope {level}: the wind scale must be a positive number (1 is the maximum curve)");
         }
-        Ok(LevelWind { level: parsed, scale, profile: self.envelope.envelope.profile(scale) })
+        let profile = self.envelope.envelope.checked_profile(scale).with_context(|| format!("--envelope {level}"))?;
+        Ok(LevelWind { level: parsed, scale, profile })
     }
 }
 

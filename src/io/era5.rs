@@ -149,6 +149,35 @@ pub enum Era5Error {
         /// Its members.
         members: Vec<i64>,
     },
+    /// An ensemble member asked of a file without members.
+    #[error("{source_name}: no ensemble member {member}: the file holds no ensemble members (no `number` dimension)")]
+    NoMembers {
+        /// The file.
+        source_name: String,
+        /// The member asked for.
+        member: i64,
+    },
+    /// Altitudes from the geopotential that do not rise as the pressure falls (levels in the
+    /// wrong order, or a geopotential that is not one): refused, as unsorted times are.
+    #[error(
+        "{source_name}: at {time} the geopotential altitude does not rise as the pressure falls: {level_hpa} hPa is at \
+         {altitude_m:.0} m but {upper_level_hpa} hPa, a lower pressure, at {upper_altitude_m:.0} m (levels or `z` \
+         out of order?)"
+    )]
+    AltitudeNotMonotone {
+        /// The file.
+        source_name: String,
+        /// Valid time.
+        time: String,
+        /// The higher-pressure level, hPa.
+        level_hpa: f64,
+        /// Its altitude, m.
+        altitude_m: f64,
+        /// The lower-pressure level, hPa.
+        upper_level_hpa: f64,
+        /// Its altitude, not above the other's, m.
+        upper_altitude_m: f64,
+    },
     /// Times, coordinates or profile values that make no series.
     #[error("{source_name}: {message}")]
     Invalid {
@@ -514,6 +543,7 @@ pub fn build_series(
             Some(z) => z[ti].iter().map(|&z| if z.is_nan() { f64::NAN } else { geometric_altitude_m(z) }).collect(),
             None => altitudes_from_pressure_m(levels, cols.t.as_ref().map(|t| t[ti].as_slice())),
         };
+        check_altitudes_monotone(levels, &altitudes, time, source_name)?;
         // (altitude, level index) of the levels above the ground, lowest first.
         let mut kept: Vec<(f64, usize)> = Vec::new();
         for (li, &h) in altitudes.iter().enumerate() {
@@ -548,6 +578,34 @@ pub fn build_series(
     }
     let series = WindSeries::new(instants).map_err(|e| invalid(format!("`{time_name}`: {e}")))?;
     Ok((series, notices))
+}
+
+/// Refuses a profile whose altitudes (NaN: unknown, skipped) do not rise strictly as the pressure
+/// of `levels_hpa` falls: the reader sorts the kept levels by altitude, which would otherwise
+/// silently pair each wind with another level's height.
+fn check_altitudes_monotone(
+    levels_hpa: &[f64],
+    altitudes_m: &[f64],
+    time: &DateTime<Utc>,
+    source_name: &str,
+) -> Result<(), Era5Error> {
+    let mut known: Vec<(f64, f64)> =
+        levels_hpa.iter().zip(altitudes_m).filter(|(_, h)| !h.is_nan()).map(|(&p, &h)| (p, h)).collect();
+    known.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for pair in known.windows(2) {
+        let ((level_hpa, altitude_m), (upper_level_hpa, upper_altitude_m)) = (pair[0], pair[1]);
+        if upper_level_hpa < level_hpa && upper_altitude_m <= altitude_m {
+            return Err(Era5Error::AltitudeNotMonotone {
+                source_name: source_name.to_string(),
+                time: time.to_rfc3339(),
+                level_hpa,
+                altitude_m,
+                upper_level_hpa,
+                upper_altitude_m,
+            });
+        }
+    }
+    Ok(())
 }
 
 struct Era5Reader<'a> {
@@ -763,10 +821,15 @@ impl Era5Reader<'_> {
                 }
             }
         } else {
-            if let (Some(m), Some(&only)) = (options.member, members.first()) {
-                if m != only {
+            match (options.member, members.first()) {
+                (Some(m), Some(&only)) if m != only => {
                     return Err(self.invalid(format!("no ensemble member {m}: the file holds member {only} only")));
                 }
+                // `--member N` on a file without members is refused, as `--members all` is.
+                (Some(member), None) => {
+                    return Err(Era5Error::NoMembers { source_name: self.source_name.to_string(), member })
+                }
+                _ => {}
             }
             0
         };

@@ -536,8 +536,8 @@ pub fn read_grib_bytes(
     let members: Vec<i64> = fields.iter().filter_map(|f| f.member).collect::<BTreeSet<_>>().into_iter().collect();
     let member = match (options.member, members.len()) {
         (Some(m), _) if members.contains(&m) => Some(m),
-        (Some(m), 0) => {
-            return Err(invalid(format!("no ensemble member {m}: the file holds no ensemble members")).into())
+        (Some(member), 0) => {
+            return Err(Era5Error::NoMembers { source_name: source_name.to_string(), member }.into())
         }
         (Some(m), _) => {
             return Err(invalid(format!("no ensemble member {m}: the file holds members {}", join(&members))).into())

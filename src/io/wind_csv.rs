@@ -396,6 +396,10 @@ impl<R: BufRead> WindCsvReader<R> {
             }
             self.line += 1;
             let text = &mut self.fields.text;
+            // A UTF-8 byte-order mark before the first line, be it the header or a comment.
+            if self.line == 1 && text.starts_with("\u{feff}".as_bytes()) {
+                text.drain(..3);
+            }
             while matches!(text.last(), Some(b'\n' | b'\r')) {
                 text.pop();
             }

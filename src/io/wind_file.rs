@@ -128,6 +128,7 @@ pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Option
     let gridded = |site: Option<&Era5Site>| site.copied().ok_or(WindFileError::NoSite(source.clone(), format.name()));
     let read = match format {
         WindFormat::Csv => {
+            refuse_member(options, &source)?;
             let (series, comments) = read_wind_csv_path(path)?;
             return Ok(WindRead { series, comments, info: None });
         }
@@ -189,10 +190,20 @@ pub fn survey_wind_file(
         }
         return Ok(SurveyedWind { survey, comments: read.comments, source: Surveyed::Held(read.series) });
     }
+    refuse_member(options, &source_name)?;
     let file =
         std::fs::File::open(path).map_err(|error| WindCsvError::Io { source_name: source_name.clone(), error })?;
     let comments = survey_wind_csv(Tap { inner: file, tap }, &source_name, &mut survey)?;
     Ok(SurveyedWind { survey, comments, source: Surveyed::Csv(path.to_path_buf()) })
+}
+
+/// A CSV series has no ensemble members: a member asked of it is refused, as `--members all` is,
+/// not ignored.
+fn refuse_member(options: &Era5Options, source_name: &str) -> Result<(), WindFileError> {
+    match options.member {
+        Some(member) => Err(Era5Error::NoMembers { source_name: source_name.to_string(), member }.into()),
+        None => Ok(()),
+    }
 }
 
 /// A reader that shows every byte it reads to `tap`.

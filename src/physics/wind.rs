@@ -7,6 +7,11 @@
 //! sample's wind holds; above the highest sample there is no wind data, and a solve whose top
 //! balloon is above it is refused by the caller. A profile may also carry air temperature and
 //! pressure at the same altitudes (ERA5 does), so that density can come from the data.
+//!
+//! Every profile is bounded, whatever made it (a reader, the synthetic month, an envelope level):
+//! at most [`MAX_PROFILE_SAMPLES`] samples, altitudes within [`PROFILE_ALTITUDE_RANGE_M`], and no
+//! wind faster than [`MAX_PLAUSIBLE_WIND_M_S`]; beyond them is a mistake in the data, refused
+//! with the value and its altitude before any solve.
 
 use nalgebra::Vector3;
 use thiserror::Error;
@@ -19,6 +24,24 @@ pub enum WindProfileError {
     TooFewSamples {
         /// Number of samples given.
         count: usize,
+    },
+    /// More samples than a profile may have ([`MAX_PROFILE_SAMPLES`]).
+    #[error("a wind profile has {count} altitude samples, more than the {max} allowed")]
+    TooManySamples {
+        /// Number of samples given.
+        count: usize,
+        /// The bound, [`MAX_PROFILE_SAMPLES`].
+        max: usize,
+    },
+    /// An altitude outside [`PROFILE_ALTITUDE_RANGE_M`].
+    #[error(
+        "wind profile altitude {altitude_m} m is outside {} … {} m",
+        PROFILE_ALTITUDE_RANGE_M.0,
+        PROFILE_ALTITUDE_RANGE_M.1
+    )]
+    AltitudeOutOfRange {
+        /// The altitude, m.
+        altitude_m: f64,
     },
     /// Columns of different lengths.
     #[error("wind profile column `{column}` has {found} values, expected {expected}")]
@@ -48,6 +71,18 @@ pub enum WindProfileError {
         /// The altitude that does not exceed it, m.
         next_m: f64,
     },
+    /// A wind faster than any atmosphere has ([`MAX_PLAUSIBLE_WIND_M_S`]): a unit or scaling
+    /// mistake in the data, refused before it reaches a solve.
+    #[error(
+        "wind speed {speed_m_s:?} m/s at altitude {altitude_m} m is beyond the plausible {MAX_PLAUSIBLE_WIND_M_S} m/s \
+         (no atmosphere has it: a unit or scaling mistake?)"
+    )]
+    Implausible {
+        /// The speed |w| = √(u² + v²), m/s.
+        speed_m_s: f64,
+        /// Altitude of the sample, m.
+        altitude_m: f64,
+    },
     /// A non-positive temperature or pressure.
     #[error("wind profile column `{column}` must be positive, got {value} at altitude {altitude_m} m")]
     NonPositive {
@@ -59,6 +94,23 @@ pub enum WindProfileError {
         altitude_m: f64,
     },
 }
+
+/// The fastest horizontal wind a profile may carry, m/s. The strongest jet streams measured are
+/// near 110 m/s (≈ 400 km/h) and the fastest stratospheric and mesospheric winds below 80 km stay
+/// under ≈ 200 m/s; a wind beyond 250 m/s is a unit mistake (km/h, knots × 1000) or a scaling
+/// error, so every reader, the synthetic month and the envelope levels refuse it.
+pub const MAX_PLAUSIBLE_WIND_M_S: f64 = 250.0;
+
+/// The most altitude samples one profile may have. ERA5 has 37 pressure or 137 model levels and a
+/// high-resolution radiosonde ascent to 35 km a few thousand; every solve lands on every sample,
+/// so the bound keeps a solve (and a launch screen's hundred of them) bounded in time: a profile
+/// of 10⁶ levels is refused before any work instead of running for hours.
+pub const MAX_PROFILE_SAMPLES: usize = 10_000;
+
+/// The altitudes a profile sample may have, m (geometric, above mean sea level): from 5 km below
+/// sea level (a 1000 hPa level extrapolated under a deep low lies a kilometre or so below it) to
+/// 100 km (the Kármán line; ERA5's top is near 80 km). Outside is a unit mistake (feet, km).
+pub const PROFILE_ALTITUDE_RANGE_M: (f64, f64) = (-5_000.0, 100_000.0);
 
 /// Air temperature and pressure carried by a profile, at its altitude samples.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,11 +162,17 @@ impl WindProfile {
         if n < 2 {
             return Err(WindProfileError::TooFewSamples { count: n });
         }
+        if n > MAX_PROFILE_SAMPLES {
+            return Err(WindProfileError::TooManySamples { count: n, max: MAX_PROFILE_SAMPLES });
+        }
         check_length("u_m_s", &u_m_s, n)?;
         check_length("v_m_s", &v_m_s, n)?;
         for &h in &altitude_m {
             if !h.is_finite() {
                 return Err(WindProfileError::NonFinite { column: "altitude_m", value: h, altitude_m: h });
+            }
+            if !(PROFILE_ALTITUDE_RANGE_M.0..=PROFILE_ALTITUDE_RANGE_M.1).contains(&h) {
+                return Err(WindProfileError::AltitudeOutOfRange { altitude_m: h });
             }
         }
         for pair in altitude_m.windows(2) {
@@ -124,6 +182,12 @@ impl WindProfile {
         }
         check_finite("u_m_s", &u_m_s, &altitude_m)?;
         check_finite("v_m_s", &v_m_s, &altitude_m)?;
+        for ((u, v), altitude) in u_m_s.iter().zip(&v_m_s).zip(&altitude_m) {
+            let speed_m_s = u.hypot(*v);
+            if speed_m_s > MAX_PLAUSIBLE_WIND_M_S {
+                return Err(WindProfileError::Implausible { speed_m_s, altitude_m: *altitude });
+            }
+        }
         Ok(Self { altitude_m, u_m_s, v_m_s, thermo: None })
     }
 
