@@ -4,7 +4,7 @@
 
 use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::{load_flight_series, write_atomically, FlightSeries};
-use super::output::{num, outln, print_json, Table};
+use super::output::{errln, num, outln, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
@@ -85,10 +85,16 @@ fn mcap_metadata(loaded: &FlightSeries, members: &[i64]) -> BTreeMap<String, Str
 
 /// `replay --members all`, its outputs (the MCAP log `output`, `--csv`) already checked by `replay`.
 pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outcome> {
-    let stop = stop_gracefully();
+    // A signal while the members are read ends the command at once; from the replay on, it stops
+    // after the current batch and the files are still written.
     let (wind_path, loaded, per_member) = load_members(&args.flight)?;
+    let stop = stop_gracefully();
     let settings = super::replay::replay_settings(args, &loaded.scenario);
     let ensemble = replay_ensemble(&loaded.mission, &per_member, &settings, stop)?;
+    if ensemble.interrupted && ensemble.summaries.iter().all(|s| s.delivered == 0) {
+        errln!("interrupted before the first instant: no output was changed");
+        return Ok(Outcome::Interrupted);
+    }
     if let Some(path) = &args.csv {
         write_atomically(path, |w| write_csv(w, &ensemble.spread))?;
     }

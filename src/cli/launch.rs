@@ -153,7 +153,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output("--csv", path);
     }
     if let Some(path) = &args.mcap {
-        plan.output("--mcap", path);
+        plan.seekable_output("--mcap", path);
     }
     plan.check()?;
     if args.members.is_some() {
@@ -256,6 +256,8 @@ fn mcap_sink(path: &Path, f: &FlightSeries, design_ksf: f64) -> Result<(AtomicFi
 
 /// One CSV row per screened instant, written as the screen delivers them.
 struct CsvSink {
+    /// The file as the user named it, for its errors.
+    shown: String,
     atomic: AtomicFile,
     writer: csv::Writer<BufWriter<File>>,
     allowable_n: f64,
@@ -264,7 +266,8 @@ struct CsvSink {
 impl CsvSink {
     fn create(path: &Path, allowable_n: f64) -> Result<Self> {
         let (atomic, file) = AtomicFile::create(path)?;
-        Ok(Self { atomic, writer: csv::Writer::from_writer(BufWriter::new(file)), allowable_n })
+        let shown = path.display().to_string();
+        Ok(Self { shown, atomic, writer: csv::Writer::from_writer(BufWriter::new(file)), allowable_n })
     }
 
     fn commit(self, shown: String) -> Result<()> {
@@ -275,11 +278,13 @@ impl CsvSink {
 
 impl LaunchObserver for CsvSink {
     fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
-        Ok(self.writer.serialize(to_json(launch, self.allowable_n))?)
+        let shown = &self.shown;
+        self.writer.serialize(to_json(launch, self.allowable_n)).map_err(|e| format!("{shown}: cannot write: {e}").into())
     }
 
     fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
-        Ok(self.writer.flush()?)
+        let shown = &self.shown;
+        self.writer.flush().map_err(|e| format!("{shown}: cannot write: {e}").into())
     }
 }
 

@@ -7,7 +7,7 @@ mod design;
 mod ensemble;
 mod hints;
 mod launch;
-mod output;
+pub(crate) mod output;
 mod outputs;
 mod progress;
 mod replay;

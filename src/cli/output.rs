@@ -2,19 +2,42 @@
 //!
 //! Everything on stdout goes through [`outln!`]: a closed pipe (`| head`) or a full disk
 //! (`> /dev/full`) becomes an `io::Error` that `main` turns into a quiet exit 0 (broken pipe) or
-//! an error exit 2, never a panic.
+//! an error exit 2, never a panic. Everything on stderr goes through [`errln!`] the same way (a
+//! full stderr is exit 2).
 
 use serde::Serialize;
+
+/// The context of a failed write to stdout: `main` ends quietly when its cause is a closed pipe
+/// (a closed FIFO or pipe given as an output file is an error, not this).
+#[derive(Debug, Clone, Copy)]
+pub struct StdoutError;
+
+impl std::fmt::Display for StdoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot write to stdout")
+    }
+}
 
 /// `println!` on stdout that returns the write error with `?` instead of panicking.
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
         writeln!(std::io::stdout().lock(), $($arg)*)
-            .map_err(|e| anyhow::Error::from(e).context("cannot write to stdout"))?
+            .map_err(|e| anyhow::Error::from(e).context($crate::cli::output::StdoutError))?
     }};
 }
 pub(crate) use outln;
+
+/// `eprintln!` on stderr that returns the write error with `?` instead of panicking: a full or
+/// closed stderr (`2>/dev/full`) ends the command with status 2, never a panic.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stderr().lock(), $($arg)*)
+            .map_err(|e| anyhow::Error::from(e).context("cannot write to stderr"))?
+    }};
+}
+pub(crate) use errln;
 
 /// Prints `value` as one pretty JSON object on stdout.
 pub fn print_json(value: &impl Serialize) -> anyhow::Result<()> {

@@ -11,11 +11,18 @@
 //! error, on drop and on SIGINT/SIGTERM/SIGHUP ([`install_signal_handler`]); after a SIGKILL the
 //! next run that writes the same target removes the dead run's leftover.
 //!
-//! Outputs that are not regular files (`/dev/null`, a FIFO, `/dev/stdout`) are written in place:
-//! renaming over a device would replace it.
+//! Outputs that are not regular files (`/dev/null`, a FIFO, `/dev/stdout` on a pipe) are written
+//! in place, neither synced nor renamed: renaming over a device would replace it. An MCAP log
+//! needs to seek back; an output listed with [`OutputPlan::seekable_output`] that cannot seek (a
+//! FIFO, a pipe, a terminal) is refused by the check. A file the user could not write is not
+//! replaced (the rename would bypass its mode), nor another user's file in a sticky folder (the
+//! rename would fail after the run): both are refused by the check too, as `cp` would.
+//! Temporary names are short (`.stratotether-PID-N.partial`), so that a legal 255-byte name
+//! stays legal.
 
 use anyhow::{anyhow, bail, Context, Result};
 use std::fs::{File, OpenOptions};
+use std::os::unix::fs::FileTypeExt;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -38,6 +45,8 @@ struct Entry {
     resolved: Option<PathBuf>,
     /// A folder of outputs (`--svg-dir`) rather than one file.
     folder: bool,
+    /// Written by a writer that seeks (an MCAP log): a pipe or FIFO cannot take it.
+    seekable: bool,
 }
 
 /// `path` with symlinks and `.`/`..` resolved; for a path that does not exist yet, its canonical
@@ -67,6 +76,7 @@ impl OutputPlan {
             shown: path.into(),
             resolved: resolve(path),
             folder: false,
+            seekable: false,
         });
         self
     }
@@ -78,7 +88,19 @@ impl OutputPlan {
             shown: path.into(),
             resolved: resolve(path),
             folder: false,
+            seekable: false,
         });
+        self
+    }
+
+    /// A file the command writes by seeking in it (an MCAP log), under `role`: like
+    /// [`output`](Self::output), and refused when it is a FIFO, a pipe or another device that
+    /// cannot seek.
+    pub fn seekable_output(&mut self, role: &str, path: &Path) -> &mut Self {
+        self.output(role, path);
+        if let Some(entry) = self.outputs.last_mut() {
+            entry.seekable = true;
+        }
         self
     }
 
@@ -89,6 +111,7 @@ impl OutputPlan {
             shown: path.into(),
             resolved: resolve(path),
             folder: true,
+            seekable: false,
         });
         self
     }
@@ -102,8 +125,10 @@ impl OutputPlan {
                 let parent = out.shown.parent().map_or(".".into(), |p| p.display().to_string());
                 bail!("{} {shown}: the folder `{parent}` does not exist; create it first", out.role);
             };
+            // Two outputs on one character device (`/dev/null`) do not clash.
+            let device = std::fs::metadata(resolved).is_ok_and(|m| m.file_type().is_char_device());
             for other in self.inputs.iter().chain(&self.outputs[..k]) {
-                if other.resolved.as_ref() == Some(resolved) {
+                if other.resolved.as_ref() == Some(resolved) && !(device && other.role.starts_with("output")) {
                     let same = if other.shown == out.shown {
                         format!("{shown}")
                     } else {
@@ -131,15 +156,24 @@ impl OutputPlan {
             if !std::fs::metadata(parent).is_ok_and(|m| m.is_dir()) {
                 bail!("{} {shown}: `{}` is not a folder", out.role, parent.display());
             }
-            // A device or FIFO is written in place, so its folder need not be writable.
-            if meta.as_ref().is_none_or(|m| m.is_file()) {
-                writable(parent).with_context(|| format!("{} {shown}", out.role))?;
+            match &meta {
+                // A device or FIFO is written in place, so its folder need not be writable.
+                Some(m) if !m.is_file() => {
+                    if out.seekable {
+                        seekable(resolved, m).with_context(|| format!("{} {shown}", out.role))?;
+                    }
+                }
+                _ => {
+                    writable(parent).with_context(|| format!("{} {shown}", out.role))?;
+                    replaceable(resolved, meta.as_ref()).with_context(|| format!("{} {shown}", out.role))?;
+                }
             }
         }
         Ok(())
     }
 
-    /// Refuses `path` (a file inside an output folder) when it is one of the inputs.
+    /// Refuses `path` (a file inside an output folder) when it is one of the inputs, or a file
+    /// the user could not replace (see [`check`](Self::check)); touches no file.
     pub fn check_inside(&self, role: &str, path: &Path) -> Result<()> {
         let resolved = resolve(path);
         for input in &self.inputs {
@@ -147,8 +181,63 @@ impl OutputPlan {
                 bail!("output {role} would write {} over {} {}", path.display(), input.role, input.shown.display());
             }
         }
+        if let Some(resolved) = &resolved {
+            let meta = std::fs::metadata(resolved).ok();
+            if meta.as_ref().is_none_or(|m| m.is_file()) {
+                replaceable(resolved, meta.as_ref()).with_context(|| format!("output {role} {}", path.display()))?;
+            }
+        }
         Ok(())
     }
+}
+
+/// The effective user of this process (the owner of `/proc/self` on Linux), if known.
+fn effective_uid() -> Option<u32> {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::metadata("/proc/self").ok().map(|m| m.uid())
+}
+
+/// Refuses to replace an existing regular file `target` that the user could not write (its mode
+/// forbids it: the rename would bypass that, where `cp` refuses), or another user's file in a
+/// sticky folder (`/tmp`: the rename would fail, after the work). Root may do both. Opening the
+/// file for writing without truncating it is the probe: it changes nothing.
+fn replaceable(target: &Path, meta: Option<&std::fs::Metadata>) -> Result<()> {
+    use std::os::unix::fs::{MetadataExt, PermissionsExt};
+    let Some(meta) = meta else { return Ok(()) };
+    if let Err(e) = OpenOptions::new().write(true).open(target) {
+        if e.kind() == std::io::ErrorKind::PermissionDenied {
+            bail!(
+                "the file exists and you may not write it (mode {:o}): it is not replaced; make it writable or \
+                 choose another output",
+                meta.permissions().mode() & 0o7777
+            );
+        }
+    }
+    let folder = target.parent().unwrap_or(Path::new("/"));
+    let sticky = std::fs::metadata(folder).is_ok_and(|f| f.permissions().mode() & 0o1000 != 0);
+    if let Some(uid) = effective_uid().filter(|&uid| sticky && uid != 0 && uid != meta.uid()) {
+        bail!(
+            "the file belongs to another user (uid {}, you are {uid}) in the sticky folder `{}`: it cannot be \
+             replaced; choose another output",
+            meta.uid(),
+            folder.display()
+        );
+    }
+    Ok(())
+}
+
+/// Refuses a non-regular `target` (`meta`) that cannot seek: a FIFO or socket, or a device whose
+/// `lseek` fails (a terminal). `/dev/null` seeks.
+fn seekable(target: &Path, meta: &std::fs::Metadata) -> Result<()> {
+    use std::io::{Seek, SeekFrom};
+    let kind = meta.file_type();
+    let refuse = || anyhow!("an MCAP log must seek back to finish its file, and a pipe, FIFO or terminal cannot; write it to a regular file");
+    if kind.is_fifo() || kind.is_socket() {
+        return Err(refuse());
+    }
+    let mut file = OpenOptions::new().write(true).open(target).with_context(|| "cannot open".to_string())?;
+    file.seek(SeekFrom::Current(0)).map_err(|_| refuse())?;
+    Ok(())
 }
 
 /// Whether a file can be created in `folder`: tried with a hidden probe, removed at once.
@@ -203,7 +292,8 @@ pub fn install_signal_handler() {
             return;
         }
         remove_temporaries();
-        eprintln!("interrupted: no output was changed");
+        // A full or closed stderr must not turn the exit into a panic.
+        let _ = writeln!(std::io::stderr(), "interrupted: no output was changed");
         std::process::exit(130);
     });
 }
@@ -237,11 +327,12 @@ impl AtomicFile {
                 .with_context(|| format!("{}: cannot open", path.display()))?;
             return Ok((Self { shown: path.into(), target, temporary: None }, file));
         }
-        let name = target.file_name().ok_or_else(|| anyhow!("{}: not a file name", path.display()))?.to_string_lossy();
-        remove_dead_temporaries(&target, &name);
+        target.file_name().ok_or_else(|| anyhow!("{}: not a file name", path.display()))?;
+        remove_dead_temporaries(&target);
         let pid = std::process::id();
         let serial = SERIAL.fetch_add(1, Ordering::SeqCst);
-        let temporary = target.with_file_name(format!(".{name}.{pid}-{serial}.partial"));
+        // Short, whatever the target's name: `.NAME.…` would push a legal 250-byte name past 255.
+        let temporary = target.with_file_name(format!("{TEMPORARY_PREFIX}{pid}-{serial}.partial"));
         register(&temporary);
         let file = match OpenOptions::new().write(true).create_new(true).open(&temporary) {
             Ok(f) => f,
@@ -256,10 +347,13 @@ impl AtomicFile {
         Ok((Self { shown: path.into(), target, temporary: Some(temporary) }, file))
     }
 
-    /// Syncs `file` to disk and renames it over the target.
+    /// Syncs `file` to disk and renames it over the target (a device or FIFO written in place is
+    /// neither synced nor renamed: `fsync` on one fails).
     pub fn commit(mut self, file: File) -> Result<()> {
         let shown = self.shown.display().to_string();
-        file.sync_all().with_context(|| format!("{shown}: cannot write"))?;
+        if self.temporary.is_some() {
+            file.sync_all().with_context(|| format!("{shown}: cannot write"))?;
+        }
         drop(file);
         if let Some(temporary) = self.temporary.take() {
             let renamed = std::fs::rename(&temporary, &self.target);
@@ -294,18 +388,20 @@ impl Drop for AtomicFile {
     }
 }
 
-/// Removes `.NAME.PID-N.partial` files beside `target` left by a run that no longer exists
-/// (killed with SIGKILL). Only on Linux, where `/proc/PID` tells whether a process lives.
-fn remove_dead_temporaries(target: &Path, name: &str) {
+/// The start of every temporary file's name: `.stratotether-PID-N.partial`.
+const TEMPORARY_PREFIX: &str = ".stratotether-";
+
+/// Removes `.stratotether-PID-N.partial` files beside `target` left by a run that no longer
+/// exists (killed with SIGKILL). Only on Linux, where `/proc/PID` tells whether a process lives.
+fn remove_dead_temporaries(target: &Path) {
     if !Path::new("/proc/self").exists() {
         return;
     }
     let Some(folder) = target.parent() else { return };
     let Ok(entries) = std::fs::read_dir(folder) else { return };
-    let prefix = format!(".{name}.");
     for entry in entries.flatten() {
         let file_name = entry.file_name();
-        let Some(rest) = file_name.to_str().and_then(|f| f.strip_prefix(&prefix)) else { continue };
+        let Some(rest) = file_name.to_str().and_then(|f| f.strip_prefix(TEMPORARY_PREFIX)) else { continue };
         let Some(pid) = rest.strip_suffix(".partial").and_then(|r| r.split_once('-')).map(|(p, _)| p) else {
             continue;
         };
@@ -389,7 +485,7 @@ mod tests {
     fn a_dead_runs_temporary_is_removed() {
         let dir = folder("dead");
         // PID 4,000,000,000 exceeds Linux's pid_max, so no such process exists.
-        let stale = dir.join(".out.csv.4000000000-0.partial");
+        let stale = dir.join(".stratotether-4000000000-0.partial");
         std::fs::write(&stale, "x").unwrap();
         write_file(&dir.join("out.csv"), |w| Ok(w.write_all(b"new")?)).unwrap();
         assert!(!stale.exists());

@@ -2,14 +2,14 @@
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
 use super::common::{flight_plan, survey_flight_wind, FlightWind};
-use super::output::outln;
+use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile, STOP};
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
@@ -108,7 +108,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let suffix = if args.members.is_some() { "-ensemble.mcap" } else { ".mcap" };
     let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario, suffix));
     let mut plan = flight_plan(&args.flight)?;
-    plan.output("-o", &output);
+    plan.seekable_output("-o", &output);
     if let Some(csv) = &args.csv {
         plan.output("--csv", csv);
     }
@@ -119,12 +119,13 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     if let Some(theta) = args.theta_warning_deg.filter(|t| !(t.is_finite() && (0.0..=90.0).contains(t))) {
         bail!("--theta-warning-deg {theta}: must be an angle from 0 to 90°");
     }
+    // A first pass checks the series and keeps only what the checks and the summary need; the
+    // replay reads the profiles again as it goes (a CSV file is never held, issue #16). A signal
+    // during it ends the command at once, touching no output.
+    let loaded = survey_flight_wind(&args.flight)?;
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
     let stop = stop_gracefully();
-    // A first pass checks the series and keeps only what the checks and the summary need; the
-    // replay reads the profiles again as it goes (a CSV file is never held, issue #16).
-    let loaded = survey_flight_wind(&args.flight)?;
     let provenance = loaded.provenance();
     let FlightWind { scenario, mission, design_safety_factor, wind_path, wind_sha256, wind, notices } = loaded;
     let survey = wind.survey.clone();
@@ -163,6 +164,12 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     // leaves the previous files as they were (the temporary files are dropped); an interrupted one
     // commits them: every delivered instant stays readable.
     let summary = result?;
+    // Stopped before the first instant was delivered: nothing new to keep, so the previous files
+    // stay as they were (the temporary files are dropped).
+    if summary.interrupted && summary.delivered == 0 {
+        errln!("interrupted before the first instant: no output was changed");
+        return Ok(Outcome::Interrupted);
+    }
     let messages = mcap.messages();
     let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
     if let (Some(atomic), Some(csv)) = (csv_file, csv) {
@@ -373,7 +380,7 @@ fn summary_pairs(r: &SummaryJson) -> Vec<(&'static str, String)> {
 fn open_csv(path: Option<&Path>) -> Result<Option<(AtomicFile, ReplayCsv<BufWriter<std::fs::File>>)>> {
     let Some(path) = path else { return Ok(None) };
     let (atomic, file) = AtomicFile::create(path)?;
-    Ok(Some((atomic, ReplayCsv::new(BufWriter::new(file)))))
+    Ok(Some((atomic, ReplayCsv::named(BufWriter::new(file), &path.display().to_string()))))
 }
 
 fn atomic_path(path: &Option<PathBuf>) -> String {
@@ -399,7 +406,7 @@ impl ReplayObserver for PauseForTest {
     fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
         self.seen += 1;
         if self.seen == self.after {
-            eprintln!("test: paused after {} instants", self.after);
+            let _ = writeln!(std::io::stderr(), "test: paused after {} instants", self.after);
             let start = std::time::Instant::now();
             while !STOP.load(std::sync::atomic::Ordering::SeqCst) && start.elapsed().as_secs() < 60 {
                 std::thread::sleep(std::time::Duration::from_millis(5));

@@ -5,11 +5,11 @@
 
 use super::args::{FlightArgs, Format, GlobalArgs, ReportArgs};
 use super::common::{flight_plan, load_flight_series, load_scenario, parse_utc, write_atomically, FlightSeries};
-use super::output::{num, print_json};
+use super::output::{errln, num, print_json};
 use super::outputs::OutputPlan;
 use super::progress::bar;
 use super::Outcome;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use chrono::{DateTime, Utc};
 use nalgebra::Vector3;
 use std::io::Write;
@@ -63,6 +63,15 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output_folder("--png-dir", dir);
     }
     plan.check()?;
+    // Every figure file too, before any work: none may land on an input or a file the user could
+    // not replace.
+    for (role, dir, extension) in [("--svg-dir", &args.svg_dir, "svg"), ("--png-dir", &args.png_dir, "png")] {
+        if let Some(dir) = dir {
+            for id in FIGURE_IDS {
+                plan.check_inside(role, &dir.join(format!("{id}.{extension}")))?;
+            }
+        }
+    }
     let f = load_flight_series(&flight_args)?;
     let loaded = load_scenario(&args.scenario, None)?;
     let mut level_scales = [0.0; 4];
@@ -107,7 +116,7 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
     if global.format == Format::Json {
         print_json(&report_json(&report, args))?;
     } else if !global.quiet {
-        eprintln!(
+        errln!(
             "wrote {} ({} figures)",
             args.output.display(),
             report.sections.iter().map(|s| s.figures.len()).sum::<usize>()
@@ -520,8 +529,29 @@ fn provenance(f: &FlightSeries, envelope_path: &std::path::Path) -> Vec<(String,
     ]
 }
 
+/// Every figure the report can have, by id (its file names in `--svg-dir` and `--png-dir`),
+/// checked before any work.
+const FIGURE_IDS: [&str; 12] = [
+    "fig-profiles",
+    "fig-plan",
+    "fig-tension",
+    "fig-month-tension",
+    "fig-month-ksf",
+    "fig-month-theta",
+    "fig-month-length",
+    "fig-month-middle",
+    "fig-displacement-east",
+    "fig-displacement-north",
+    "fig-launch",
+    "fig-ascent",
+];
+
 /// The HTML, and the figures as SVG and PNG files when asked for.
 fn write_files(report: &Report, args: &ReportArgs, plan: &OutputPlan) -> Result<()> {
+    // A figure missing from the list would have escaped the check before the work.
+    if let Some(f) = report.sections.iter().flat_map(|s| &s.figures).find(|f| !FIGURE_IDS.contains(&f.id.as_str())) {
+        bail!("internal: figure `{}` is not in the report's list of figure files", f.id);
+    }
     let html = report.render();
     write_atomically(&args.output, |w| Ok(w.write_all(html.as_bytes())?))?;
     if let Some(dir) = &args.svg_dir {
@@ -536,7 +566,7 @@ fn write_files(report: &Report, args: &ReportArgs, plan: &OutputPlan) -> Result<
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         let renderer = PngRenderer::new();
         if !renderer.has_fonts() {
-            eprintln!("warning: no system fonts found: the PNG figures will have no text (install fonts-dejavu-core)");
+            errln!("warning: no system fonts found: the PNG figures will have no text (install fonts-dejavu-core)");
         }
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let png = renderer.png(&figure.id, &figure.svg)?;

@@ -5,7 +5,7 @@
 
 use super::args::{Format, GlobalArgs, SimulateArgs};
 use super::common::{parse_utc, scenario_plan, Loaded};
-use super::output::{key_values, num, print_json};
+use super::output::{key_values, num, outln, print_json};
 use super::outputs::AtomicFile;
 use super::progress::bar;
 use super::solve::flight_system;
@@ -356,10 +356,11 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
     if let Some(p) = &args.wind {
         plan.input("--wind", p);
     }
-    for (role, path) in [("--csv", &args.csv), ("--mcap", &args.mcap)] {
-        if let Some(p) = path {
-            plan.output(role, p);
-        }
+    if let Some(p) = &args.csv {
+        plan.output("--csv", p);
+    }
+    if let Some(p) = &args.mcap {
+        plan.seekable_output("--mcap", p);
     }
     plan.check()?;
     let loaded = Loaded::from_args(&args.scenario)?;
@@ -369,7 +370,7 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
     let start = match setup.solve(&start_wind.label, &start_wind.profile)? {
         SolveOutcome::Held(s) => s,
         SolveOutcome::CannotHold(f) => {
-            println!("{}: the system cannot hold at the start wind ({}): {f}", loaded.scenario.name, start_wind.label);
+            outln!("{}: the system cannot hold at the start wind ({}): {f}", loaded.scenario.name, start_wind.label);
             return Ok(Outcome::NoGo);
         }
     };
@@ -407,7 +408,7 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
     let report = report(args, &loaded, (&start_wind, end_wind.as_ref()), &result, quasi_static);
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => print_table(&report),
+        Format::Table => print_table(&report)?,
     }
     Ok(Outcome::Done)
 }
@@ -458,7 +459,7 @@ fn report(
     }
 }
 
-fn print_table(r: &SimulateJson) {
+fn print_table(r: &SimulateJson) -> Result<()> {
     let mut wind = r.wind.clone();
     if let Some(to) = &r.to_wind {
         wind.push_str(&format!(" → {to}"));
@@ -466,7 +467,7 @@ fn print_table(r: &SimulateJson) {
     if let Some(g) = &r.gust {
         wind.push_str(&format!(", gust {g}"));
     }
-    println!(
+    outln!(
         "{} — dynamics over {} s ({}), {} segments, Δt {:.4} s, {} steps",
         r.scenario,
         num(r.duration_s, 0),
@@ -475,9 +476,9 @@ fn print_table(r: &SimulateJson) {
         r.time_step_s,
         num(r.steps as f64, 0)
     );
-    println!();
+    outln!();
     let e = &r.end;
-    println!("at the end ({}):", if e.settled { "settled" } else { "still moving" });
+    outln!("at the end ({}):", if e.settled { "settled" } else { "still moving" });
     let mut pairs = vec![
         ("max tension", format!("{} kgf", num(e.max_tension_kgf, 1))),
         ("θ(h_gnd)", format!("{:.2}°", e.theta_ground_deg)),
@@ -499,11 +500,11 @@ fn print_table(r: &SimulateJson) {
     if let Some(m) = e.middle_altitude_m {
         pairs.insert(3, ("middle balloon altitude", format!("{} m", num(m, 1))));
     }
-    println!("{}", key_values(&pairs));
-    println!();
+    outln!("{}", key_values(&pairs));
+    outln!();
     let p = &r.peaks;
-    println!("peaks over the run:");
-    println!(
+    outln!("peaks over the run:");
+    outln!(
         "{}",
         key_values(&[
             (
@@ -524,10 +525,10 @@ fn print_table(r: &SimulateJson) {
             ("fastest winch", format!("{:.2} m/s", p.max_winch_rate_m_s)),
         ])
     );
-    println!();
-    println!("quasi-static (elastic, top at the target):");
+    outln!();
+    outln!("quasi-static (elastic, top at the target):");
     for q in &r.quasi_static {
-        println!(
+        outln!(
             "  {}: max tension {} kgf, θ(h_gnd) {:.2}°, tether {} m",
             q.wind,
             num(q.max_tension_kgf, 1),
@@ -535,5 +536,6 @@ fn print_table(r: &SimulateJson) {
             num(q.tether_length_m, 0)
         );
     }
-    println!("dynamic peak / quasi-static peak: {:.4}", r.dynamic_over_quasi_static);
+    outln!("dynamic peak / quasi-static peak: {:.4}", r.dynamic_over_quasi_static);
+    Ok(())
 }

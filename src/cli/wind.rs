@@ -2,7 +2,7 @@
 
 use super::args::{ConvertArgs, Format, GlobalArgs, InfoArgs, SiteArgs, SynthArgs, WindCommand};
 use super::common::{parse_span, parse_utc, write_atomically};
-use super::output::outln;
+use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::OutputPlan;
 use super::Outcome;
@@ -123,7 +123,7 @@ fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
     if global.format == Format::Json {
         print_json(&serde_json::json!({ "output": args.output, "instants": series.len(), "command": command }))?;
     } else if !global.quiet {
-        eprintln!("wrote {} profiles to {}", series.len(), args.output.display());
+        errln!("wrote {} profiles to {}", series.len(), args.output.display());
     }
     Ok(Outcome::Done)
 }
@@ -328,7 +328,7 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
     if global.format == Format::Json {
         print_json(&serde_json::json!({ "output": args.output, "instants": series.len() }))?;
     } else if !global.quiet {
-        eprintln!("wrote {} profiles to {}", series.len(), args.output.display());
+        errln!("wrote {} profiles to {}", series.len(), args.output.display());
     }
     Ok(Outcome::Done)
 }

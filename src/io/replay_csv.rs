@@ -12,12 +12,28 @@ use std::io::Write;
 pub struct ReplayCsv<W: Write> {
     writer: csv::Writer<W>,
     header_written: bool,
+    /// The file's name, which its write errors start with (`None`: bare errors).
+    name: Option<String>,
 }
 
 impl<W: Write> ReplayCsv<W> {
     /// A log writing to `writer`; the header comes with the first row.
     pub fn new(writer: W) -> Self {
-        Self { writer: csv::Writer::from_writer(writer), header_written: false }
+        Self { writer: csv::Writer::from_writer(writer), header_written: false, name: None }
+    }
+
+    /// A log writing to `writer` whose write errors name the file `name` (`t1.csv: cannot write:
+    /// No space left on device`).
+    pub fn named(writer: W, name: &str) -> Self {
+        Self { name: Some(name.to_string()), ..Self::new(writer) }
+    }
+
+    fn named_error(&self, error: impl Into<ObserverError>) -> ObserverError {
+        let error = error.into();
+        match &self.name {
+            Some(name) => format!("{name}: cannot write: {error}").into(),
+            None => error,
+        }
     }
 
     /// Flushes what was written.
@@ -36,16 +52,15 @@ impl<W: Write> ReplayObserver for ReplayCsv<W> {
         let mut columns = Vec::new();
         flatten("", &serde_json::to_value(MissionState::new(record))?, &mut columns);
         if !self.header_written {
-            self.writer.write_record(columns.iter().map(|(k, _)| k.as_str()))?;
+            self.writer.write_record(columns.iter().map(|(k, _)| k.as_str())).map_err(|e| self.named_error(e))?;
             self.header_written = true;
         }
-        self.writer.write_record(columns.iter().map(|(_, v)| v.as_str()))?;
-        Ok(())
+        self.writer.write_record(columns.iter().map(|(_, v)| v.as_str())).map_err(|e| self.named_error(e))
     }
 
     /// Flushes every row, whether the replay completed, was stopped or failed.
     fn finish(&mut self, _summary: Option<&ReplaySummary>) -> Result<(), ObserverError> {
-        Ok(self.writer.flush()?)
+        self.writer.flush().map_err(|e| self.named_error(e))
     }
 }
 
