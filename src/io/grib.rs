@@ -12,7 +12,7 @@
 //! Parameters are matched by their ECMWF codes (table 128: u 131, v 132, z 129, t 130; WMO table 2
 //! 33, 34, 6, 11 in GRIB1; discipline 0 category/number 2/2, 2/3, 3/4, 0/0 in GRIB2); levels are
 //! isobaric in hPa (GRIB1 level type 100, GRIB2 surface type 100 in Pa); the valid time is the
-//! reference time plus the forecast step; ensemble members come from the ECMWF local definition 1
+//! reference time plus the forecast step; ensemble members come from the ECMWF local definitions
 //! (GRIB1) or product template 4.1 (GRIB2). Messages may come in any order, and one file may hold
 //! several files' worth of fields (concatenated GRIB files). Other parameters and levels are
 //! skipped; other grids and packings are refused by name.
@@ -288,6 +288,30 @@ fn section<'a>(
     message.get(at..at + len).filter(|s| s.len() > len_bytes).ok_or_else(|| c.malformed(format!("truncated {name}")))
 }
 
+/// The ECMWF local definitions (octet 41 of a GRIB1 product definition section from centre 98)
+/// whose MARS key `number` (the ensemble member, perturbation number) is octet 50, in one octet:
+/// every definition ecCodes 2.50 gives a `number` there, found by setting it on its `GRIB1` sample
+/// (`tools/era5_grib_local_definitions_fixture.py` writes 1, 15, 26, 30 and 36). 1 is the
+/// ensemble definition of the operational EPS and of the first ERA5 EDA files, 36 the MARS
+/// labelling ERA5's ensemble comes with from the CDS today, 26 and 30 the monthly and the
+/// extended-range forecasts.
+const MEMBER_IN_OCTET_50: [u8; 24] = [1, 2, 5, 7, 10, 13, 14, 17, 18, 19, 25, 26, 27, 28, 29, 30, 31, 32, 36, 37, 39, 40, 49, 50];
+/// The ECMWF local definitions whose `number` takes octets 50–51 (15: the seasonal forecast).
+const MEMBER_IN_OCTETS_50_51: [u8; 4] = [12, 15, 16, 23];
+
+/// The ensemble member of a GRIB1 field from ECMWF (centre 98), read from its local definition
+/// (octet 41 of `pds`), if that definition carries one.
+fn ecmwf_local_member(pds: &[u8]) -> Option<i64> {
+    let definition = *pds.get(40)?;
+    if MEMBER_IN_OCTET_50.contains(&definition) {
+        pds.get(49).map(|&n| i64::from(n))
+    } else if MEMBER_IN_OCTETS_50_51.contains(&definition) {
+        pds.get(49..51).map(|n| uint(n) as i64)
+    } else {
+        None
+    }
+}
+
 fn decode_grib1<'a>(message: &'a [u8], c: &Cursor<'_>) -> Result<GribField<'a>, GribError> {
     let pds = section(message, 8, 3, c, "product definition section")?;
     if pds.len() < 28 {
@@ -317,7 +341,7 @@ fn decode_grib1<'a>(message: &'a [u8], c: &Cursor<'_>) -> Result<GribField<'a>, 
     };
     let step =
         step_ms(1, pds[17], step).ok_or_else(|| c.unsupported(what.clone(), format!("time unit {}", pds[17])))?;
-    let member = (centre == 98 && pds.len() >= 50 && pds[40] == 1).then(|| i64::from(pds[49]));
+    let member = if centre == 98 { ecmwf_local_member(pds) } else { None };
     let decimal_scale = signed(&pds[26..28]) as i32;
     let mut at = 8 + pds.len();
     if flags & 0x80 == 0 {
@@ -562,6 +586,24 @@ pub fn read_grib_bytes(
         }
     }
     levels.sort_by(|a, b| b.total_cmp(a));
+    // A file without wind is told so first (not as duplicates or missing altitudes).
+    for (name, code) in [("u", 131), ("v", 132)] {
+        if !fields.iter().any(|f| f.parameter == code) {
+            let held: BTreeSet<&str> = fields
+                .iter()
+                .filter_map(|f| PARAMETERS.iter().find(|p| p.0 == f.parameter).map(|p| p.1))
+                .collect();
+            let held = if held.is_empty() { "none of u, v, z, t".to_string() } else { held.into_iter().collect::<Vec<_>>().join(", ") };
+            return Err(Era5Error::MissingVariable {
+                source_name: source_name.to_string(),
+                variable: name.to_string(),
+                hint: format!(
+                    "no wind: the file has no `{name}` fields (ERA5 short name `{name}`, GRIB parameter {code}), it holds {held}; add the u- and v-components of wind to the CDS request"
+                ),
+            }
+            .into());
+        }
+    }
     let mut columns: BTreeMap<u16, Vec<Vec<f64>>> = BTreeMap::new();
     for f in &fields {
         let ti = times.binary_search(&f.valid_time).unwrap_or(0);
