@@ -424,11 +424,27 @@ pub fn write_file(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Resul
 mod tests {
     use super::*;
 
-    fn folder(name: &str) -> PathBuf {
+    /// A scratch folder removed when dropped.
+    struct Folder(PathBuf);
+
+    impl std::ops::Deref for Folder {
+        type Target = Path;
+        fn deref(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for Folder {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    fn folder(name: &str) -> Folder {
         let dir = std::env::temp_dir().join(format!("stratotether-outputs-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        dir
+        Folder(dir)
     }
 
     #[test]
@@ -462,7 +478,7 @@ mod tests {
         let mut plan = OutputPlan::new();
         plan.output("-o", &dir.join("a.mcap")).output("--csv", &dir.join("a.csv"));
         plan.check().unwrap();
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "checking touches no file");
+        assert_eq!(std::fs::read_dir(&*dir).unwrap().count(), 0, "checking touches no file");
     }
 
     #[test]
@@ -478,7 +494,7 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "old");
         write_file(&target, |w| Ok(w.write_all(b"new")?)).unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no temporary left");
+        assert_eq!(std::fs::read_dir(&*dir).unwrap().count(), 1, "no temporary left");
     }
 
     #[test]

@@ -143,6 +143,9 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         .with_profile_every(args.profile_every as usize);
     let (csv_file, mut csv) = open_csv(args.csv.as_deref())?.unzip();
     let mut pause = PauseForTest::from_env();
+    if let Some(p) = pause.as_ref().filter(|p| p.after == 0) {
+        p.pause();
+    }
     let mut collect = Collect(Vec::new());
     let mut progress = ProgressObserver(bar(survey.selected as u64, "replay", global.quiet));
 
@@ -388,8 +391,8 @@ fn atomic_path(path: &Option<PathBuf>) -> String {
 }
 
 /// For the integration tests only: with `STRATOTETHER_TEST_PAUSE_AFTER=N` the replay says so on
-/// stderr after N instants and waits (at most 60 s) for a signal, so a test can send SIGTERM or
-/// SIGKILL at a known point instead of sleeping.
+/// stderr after N instants (0: before the first) and waits (at most 60 s) for a signal, so a test
+/// can send SIGTERM or SIGKILL at a known point instead of sleeping.
 struct PauseForTest {
     after: usize,
     seen: usize,
@@ -402,15 +405,22 @@ impl PauseForTest {
     }
 }
 
+impl PauseForTest {
+    /// Says so and waits for a signal (at most 60 s).
+    fn pause(&self) {
+        let _ = writeln!(std::io::stderr(), "test: paused after {} instants", self.after);
+        let start = std::time::Instant::now();
+        while !STOP.load(std::sync::atomic::Ordering::SeqCst) && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    }
+}
+
 impl ReplayObserver for PauseForTest {
     fn record(&mut self, _record: &InstantRecord, _wind: &WindProfile) -> Result<(), ObserverError> {
         self.seen += 1;
         if self.seen == self.after {
-            let _ = writeln!(std::io::stderr(), "test: paused after {} instants", self.after);
-            let start = std::time::Instant::now();
-            while !STOP.load(std::sync::atomic::Ordering::SeqCst) && start.elapsed().as_secs() < 60 {
-                std::thread::sleep(std::time::Duration::from_millis(5));
-            }
+            self.pause();
         }
         Ok(())
     }

@@ -216,6 +216,8 @@ struct Outputs {
     every_s: f64,
     observe_s: f64,
     mcap: Option<(AtomicFile, MotionLog<BufWriter<File>>)>,
+    /// `--mcap FILE` as given, for its errors.
+    mcap_name: String,
     error: Option<anyhow::Error>,
 }
 
@@ -269,11 +271,13 @@ impl Outputs {
                     rate_hz: args.mcap_rate_hz,
                     description: format!("{} released on its elastic static solution in {wind}", scenario.name),
                 };
-                Some((atomic, MotionLog::new(BufWriter::new(file), info).context("--mcap")?))
+                Some((atomic, MotionLog::new(BufWriter::new(file), info).with_context(|| format!("--mcap {}", path.display()))?))
             }
             None => None,
         };
-        Ok(Self { csv, csv_next_s: 0.0, every_s: args.every_s, observe_s: Self::interval_s(args), mcap, error: None })
+        let mcap_name = args.mcap.as_ref().map_or(String::new(), |p| format!("--mcap {}", p.display()));
+        let observe_s = Self::interval_s(args);
+        Ok(Self { csv, csv_next_s: 0.0, every_s: args.every_s, observe_s, mcap, mcap_name, error: None })
     }
 
     /// How often the run must call [`Outputs::observe`], s.
@@ -301,7 +305,7 @@ impl Outputs {
         }
         if let Some((_, log)) = self.mcap.as_mut() {
             if let Err(e) = log.write_frame(frame, wind) {
-                self.error = Some(anyhow!(e).context("--mcap: cannot write"));
+                self.error = Some(anyhow!(e).context(format!("{}: cannot write", self.mcap_name)));
             }
         }
     }
@@ -314,7 +318,7 @@ impl Outputs {
             atomic.commit_buffered(w)?;
         }
         if let Some((atomic, log)) = self.mcap {
-            atomic.commit_buffered(log.finish().context("--mcap")?)?;
+            atomic.commit_buffered(log.finish().context(self.mcap_name)?)?;
         }
         Ok(())
     }

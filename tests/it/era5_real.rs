@@ -459,7 +459,8 @@ fn a_time_beyond_year_9999_names_file_variable_and_value() {
     // The legacy file's `time` (int32 hours since 1900) starts at byte 2316 of its data.
     let mut bytes = std::fs::read(path("euroc-2023-10-legacy-cds.nc")).unwrap();
     assert_eq!(bytes[2316..2320], 1_085_024i32.to_be_bytes());
-    let file = scratch("era5-year").join("far-future.nc");
+    let dir = scratch("era5-year");
+    let file = dir.join("far-future.nc");
     for hours in [i32::MAX, i32::MIN, 80_000_000, -1] {
         bytes[2316..2320].copy_from_slice(&hours.to_be_bytes());
         std::fs::write(&file, &bytes).unwrap();

@@ -2,10 +2,14 @@
 //! series CSV, NetCDF) and hostile values into the numeric flags. No reader may panic; every run
 //! of the binary exits 0, 1 or 2, and an exit 2 carries a message.
 //!
+//! Every numeric flag of every subcommand also gets 0, negative, huge, NaN, infinite and u64::MAX
+//! values, each run bounded in time; every output kind against `/dev/null`, a FIFO, `/dev/full`
+//! and a read-only target is in `safety.rs`.
+//!
 //! Deterministic: the mutations come from a fixed-seed xorshift generator, so a failure repeats.
-//! Bounded: a few thousand in-process reads and about a hundred runs of the binary (seconds).
+//! Bounded: a few thousand in-process reads and a few hundred runs of the binary.
 
-use crate::cli::{scratch, stderr, stratotether};
+use crate::cli::{scratch, stderr};
 use crate::weather::fixtures::Era5Fixture;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
@@ -120,9 +124,10 @@ fn mutated_files_never_panic_a_reader() {
     }
 }
 
-/// Runs the binary and checks the contract: exit 0/1/2, a message with 2, never a panic.
+/// Runs the binary and checks the contract: exit 0/1/2, a message with 2, never a panic, and an
+/// end within [`BOUND_S`] (a run without a bound fails the test instead of hanging it).
 fn contract(args: &[&str]) {
-    let out = stratotether(args);
+    let out = bounded(args);
     let err = stderr(&out);
     assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     match out.status.code() {
@@ -133,6 +138,80 @@ fn contract(args: &[&str]) {
 }
 
 const HOSTILE: &[&str] = &["NaN", "inf", "-inf", "-1", "0", "0.5", "1e308", "-0", "18446744073709551615", "abc", ""];
+
+/// The longest a hostile run may take, s: every one refused or finished in well under a second.
+const BOUND_S: u64 = 60;
+
+/// The binary's output for `args` (run in the repository), killed after [`BOUND_S`].
+fn bounded(args: &[&str]) -> std::process::Output {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stratotether"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    // Drain both pipes on threads, so a talkative run never blocks on a full pipe.
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let stdout = std::thread::spawn(move || {
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut out, &mut bytes).map(|_| bytes).unwrap_or_default()
+    });
+    let stderr = std::thread::spawn(move || {
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut err, &mut bytes).map(|_| bytes).unwrap_or_default()
+    });
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed().as_secs() >= BOUND_S {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{args:?} ran past {BOUND_S} s without a bound");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    std::process::Output { status, stdout: stdout.join().unwrap(), stderr: stderr.join().unwrap() }
+}
+
+/// Every numeric flag not covered by `hostile_numeric_flags_get_exit_0_1_or_2_with_a_message`,
+/// each with `V` where the hostile value goes (short runs: a day of the month, two seconds of
+/// motion). The dynamic lift-off's payout rate and segment length and `simulate`'s duration,
+/// time step and segments are bounded by the dynamics' own checks and tested there.
+const MORE_FLAGS: &[&[&str]] = &[
+    &["replay", "scenarios/t1.toml", "-o", "/dev/null", "--to", "2019-07-01T18:00Z", "--profile-every", "V"],
+    &["replay", "scenarios/t1.toml", "-o", "/dev/null", "--to", "2019-07-01T18:00Z", "--member", "V"],
+    &["launch", "scenarios/t1.toml", "--to", "2019-07-01T06:00Z", "--step-m", "1000", "--safe-factor", "V"],
+    &["launch", "scenarios/t1.toml", "--to", "2019-07-01T06:00Z", "--step-m", "1000", "--marginal-factor", "V"],
+    &["design", "scenarios/t1-design.toml", "--envelope", "V"],
+    &["design", "scenarios/t1-design.toml", "--max-ksf", "--envelope", "V"],
+    &["sweep", "scenarios/t1.toml", "--param", "ksf", "--values", "V"],
+    &["sweep", "scenarios/t1.toml", "--param", "diameter", "--values", "V"],
+    &["sweep", "scenarios/t1.toml", "--param", "cbd", "--stage", "flight", "--values", "V"],
+    &["wind", "synth", "scenarios/wind/siziwangqi-2019-07-envelope.csv", "--start", "2019-07-01", "--count", "2", "--seed", "V", "-o", "/dev/null"],
+    &["wind", "info", "scenarios/wind/siziwangqi-2019-07-synthetic.csv", "--lat", "41", "--lon", "V", "--ground-altitude-m", "0"],
+    &["wind", "info", "tests/data/era5/euroc-2022-10-new-cds.nc", "--lat", "39.389", "--lon", "-8.288", "--ground-altitude-m", "V"],
+    &["wind", "convert", "tests/data/era5/euroc-2022-10-new-cds.nc", "--lat", "V", "--lon", "-8.288", "--ground-altitude-m", "100", "-o", "/dev/null"],
+    &["simulate", "scenarios/t1.toml", "--duration-s", "2", "--change-at-s", "V", "--to-envelope", "p90"],
+    &["simulate", "scenarios/t1.toml", "--duration-s", "2", "--change-over-s", "V", "--to-envelope", "p90"],
+    &["simulate", "scenarios/t1.toml", "--duration-s", "2", "--payout-m", "V"],
+    &["simulate", "scenarios/t1.toml", "--duration-s", "2", "--winch-rate-m-s", "V"],
+    &["simulate", "scenarios/t1.toml", "--duration-s", "2", "--every-s", "V", "--csv", "/dev/null"],
+    &["simulate", "scenarios/t1.toml", "--duration-s", "2", "--mcap-rate-hz", "V", "--mcap", "/dev/null"],
+];
+
+#[test]
+fn every_numeric_flag_with_hostile_values_gets_exit_0_1_or_2_within_a_bound() {
+    for template in MORE_FLAGS {
+        for v in HOSTILE {
+            let args: Vec<&str> = template.iter().map(|&a| if a == "V" { *v } else { a }).collect();
+            contract(&args);
+        }
+    }
+}
 
 #[test]
 fn hostile_numeric_flags_get_exit_0_1_or_2_with_a_message() {

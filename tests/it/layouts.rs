@@ -24,10 +24,10 @@ struct Topic {
     messages: Vec<(u64, Vec<u8>)>,
 }
 
-fn read_log(path: &Path) -> BTreeMap<String, Topic> {
-    let bytes = std::fs::read(path).unwrap();
+fn read_log(log: &Log) -> BTreeMap<String, Topic> {
+    let bytes = &log.bytes;
     let mut topics: BTreeMap<String, Topic> = BTreeMap::new();
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
+    for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
         let schema = m.channel.schema.as_ref().unwrap();
         let topic = topics.entry(m.channel.topic.clone()).or_insert_with(|| Topic {
@@ -108,17 +108,24 @@ fn the_schema_check_rejects_what_lichtblick_rejects() {
 /// The logs the layouts are checked against, written once by the CLI: the bundled T1 month, the
 /// undersized T1 (failed instants) and a day of T1 launches.
 struct Logs {
-    t1: PathBuf,
-    undersized: PathBuf,
-    launch: PathBuf,
-    ensemble: PathBuf,
+    t1: Log,
+    undersized: Log,
+    launch: Log,
+    ensemble: Log,
+}
+
+/// One log, read into memory (its scratch folder is gone once the logs are written).
+struct Log {
+    /// Where it was written, for messages.
+    path: PathBuf,
+    bytes: Vec<u8>,
 }
 
 fn logs() -> &'static Logs {
     static LOGS: std::sync::OnceLock<Logs> = std::sync::OnceLock::new();
     LOGS.get_or_init(|| {
         let dir = scratch("layouts");
-        let logs = Logs {
+        let logs = Paths {
             t1: dir.join("t1.mcap"),
             undersized: dir.join("undersized.mcap"),
             launch: dir.join("launch.mcap"),
@@ -144,8 +151,17 @@ fn logs() -> &'static Logs {
         let wind = "tests/data/era5/euroc-ensemble.nc";
         let o = stratotether(&["replay", "scenarios/euroc.toml", "--wind", wind, "--members", "all", "-o", ensemble]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        logs
+        let read = |path: PathBuf| Log { bytes: std::fs::read(&path).unwrap(), path };
+        Logs { t1: read(logs.t1), undersized: read(logs.undersized), launch: read(logs.launch), ensemble: read(logs.ensemble) }
     })
+}
+
+/// Where [`logs`] writes them.
+struct Paths {
+    t1: PathBuf,
+    undersized: PathBuf,
+    launch: PathBuf,
+    ensemble: PathBuf,
 }
 
 #[test]
@@ -319,8 +335,8 @@ fn field<'a>(message: &'a Value, fields: &[String]) -> Option<&'a Value> {
 const SINCE_PREVIOUS: [&str; 2] = ["payout_rate_m_per_h", "winch_speed_m_per_h"];
 
 /// Checks every panel of `file` against the log at `path`; returns (plots, points) checked.
-fn check_layout(file: &str, path: &Path) -> (usize, usize) {
-    let topics = read_log(path);
+fn check_layout(file: &str, log: &Log) -> (usize, usize) {
+    let (topics, path) = (read_log(log), &log.path);
     let decoded = |topic: &str| -> Vec<Value> {
         let t = topics.get(topic).unwrap_or_else(|| panic!("{file}: topic {topic} is not in {}", path.display()));
         assert_eq!(t.message_encoding, "json", "{file}: {topic} is plotted but not JSON");

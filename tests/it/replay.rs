@@ -231,7 +231,8 @@ fn the_replay_commands_surveyed_csv_streams_a_batch_and_a_prefetch_ahead_and_sto
         .map(|(k, (_, i))| WindInstant { time: month[0].time + TimeDelta::hours(k as i64), profile: i.profile.clone() })
         .collect();
     let series = WindSeries::new(instants).unwrap();
-    let path = scratch("stream").join("eight-months.csv");
+    let dir = scratch("stream");
+    let path = dir.join("eight-months.csv");
     let mut text = Vec::new();
     stratotether::io::wind_csv::write_wind_csv(&mut text, &series, &["notice: eight months".into()]).unwrap();
     std::fs::write(&path, &text).unwrap();

@@ -4,14 +4,14 @@
 //! Each test works on copies of the bundled scenario and wind files in its own scratch folder,
 //! so a regression cannot damage the repository's files.
 
-use crate::cli::{scratch, stderr};
+use crate::cli::{scratch, stderr, Scratch};
 use crate::replay::read_messages;
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 
 /// A scratch folder with `t1.toml`, its envelope and its month (absolute paths in the scenario).
-fn workspace(name: &str) -> PathBuf {
+fn workspace(name: &str) -> Scratch {
     let dir = scratch(&format!("safety-{name}"));
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     for file in ["siziwangqi-2019-07-envelope.csv", "siziwangqi-2019-07-synthetic.csv"] {
@@ -179,17 +179,31 @@ fn sigkill_mid_replay_leaves_the_previous_files_intact_and_the_next_run_cleans_u
     assert!(read(&dir.join("t1.csv")) == csv, "the same replay gives the same CSV");
 }
 
+/// A short run of every subcommand that prints to stdout (`report` prints its JSON).
+const EVERY_PRINTER: &[&[&str]] = &[
+    &["solve", "t1.toml"],
+    &["replay", "t1.toml", "-o", "t1.mcap", "--format", "json", "--quiet", "--to", "2019-07-01T18:00Z"],
+    &["wind", "info", MONTH],
+    &["simulate", "t1.toml", "--duration-s", "2", "--quiet"],
+    &["sweep", "t1.toml", "--param", "cn", "--stage", "flight", "--values", "1.0,1.2"],
+    &["design", "t1.toml"],
+    &["compare"],
+    &["table4", "t1.toml"],
+    &["report", "t1.toml", "-o", "r.html", "--format", "json", "--quiet"],
+    &["launch", "t1.toml", "--to", "2019-07-01T00:00Z", "--quiet"],
+    &["launch", "t1.toml", "--dynamic", "--to", "2019-07-01T00:00Z", "--quiet"],
+    &["--help"],
+];
+
 #[test]
-fn a_closed_stdout_is_a_quiet_end_and_a_full_one_an_error() {
-    let dir = workspace("pipe");
-    for args in [
-        &["solve", "t1.toml"][..],
-        &["replay", "t1.toml", "-o", "t1.mcap", "--format", "json", "--quiet"],
-        &["wind", "info", MONTH],
-    ] {
+fn a_closed_stdout_is_a_quiet_end_and_a_full_one_an_error_for_every_subcommand() {
+    let workspace = workspace("pipe");
+    for args in EVERY_PRINTER {
+        // `compare` reads the bundled scenarios by their paths in the repository.
+        let dir = if args[0] == "compare" { Path::new(env!("CARGO_MANIFEST_DIR")) } else { &workspace };
         let mut child = Command::new(env!("CARGO_BIN_EXE_stratotether"))
-            .args(args)
-            .current_dir(&dir)
+            .args(*args)
+            .current_dir(dir)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -201,12 +215,258 @@ fn a_closed_stdout_is_a_quiet_end_and_a_full_one_an_error() {
 
         let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
         let out = Command::new(env!("CARGO_BIN_EXE_stratotether"))
-            .args(args)
-            .current_dir(&dir)
+            .args(*args)
+            .current_dir(dir)
             .stdout(full)
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
-        assert!(stderr(&out).contains("cannot write to stdout: No space left on device"), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"), "{args:?}: {}", stderr(&out));
+        if args[0] != "--help" {
+            assert!(stderr(&out).contains("cannot write to stdout: No space left on device"), "{args:?}: {}", stderr(&out));
+        }
     }
+}
+
+#[test]
+fn a_full_stderr_is_exit_2_without_a_panic() {
+    let dir = workspace("stderr");
+    for (args, code) in [
+        (&["solve", "t1.toml", "--envelope", "x"][..], 2),
+        (&["solve", "t1.toml", "--no-such-flag"], 2),
+        (&["wind", "synth", ENVELOPE, "--start", "2019-07-01", "--count", "2", "-o", "s.csv"], 2),
+        (&["solve", "t1.toml"], 0),
+    ] {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_stratotether"))
+            .args(args)
+            .current_dir(&dir)
+            .stdout(Stdio::null())
+            .stderr(full)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(code), "{args:?}");
+    }
+}
+
+/// Every writer of the program, with `X` where its output goes (short runs).
+const EVERY_WRITER: &[&[&str]] = &[
+    &["replay", "t1.toml", "--quiet", "--to", "2019-07-01T18:00Z", "-o", "X"],
+    &["replay", "t1.toml", "--quiet", "--to", "2019-07-01T18:00Z", "-o", "other.mcap", "--csv", "X"],
+    &["launch", "t1.toml", "--quiet", "--to", "2019-07-01T06:00Z", "--csv", "X"],
+    &["launch", "t1.toml", "--quiet", "--to", "2019-07-01T06:00Z", "--mcap", "X"],
+    &["solve", "t1.toml", "--profile-csv", "X"],
+    &["report", "t1.toml", "--quiet", "-o", "X"],
+    &["sweep", "t1.toml", "--param", "cn", "--stage", "flight", "--values", "1.0", "--csv", "X"],
+    &["simulate", "t1.toml", "--quiet", "--duration-s", "2", "--csv", "X"],
+    &["simulate", "t1.toml", "--quiet", "--duration-s", "2", "--mcap", "X"],
+    &["wind", "synth", ENVELOPE, "--start", "2019-07-01", "--count", "2", "-o", "X"],
+    &["wind", "convert", "nc", "--lat", "39.389", "--lon", "-8.288", "--ground-altitude-m", "100", "-o", "X"],
+    &["replay", "euroc.toml", "--quiet", "--wind", "ens", "--members", "all", "-o", "X"],
+    &["replay", "euroc.toml", "--quiet", "--wind", "ens", "--members", "all", "-o", "other.mcap", "--csv", "X"],
+];
+
+/// `args` with `X` replaced by `target` and the ERA5 files' short names by their paths.
+fn with_target<'a>(args: &[&'a str], target: &'a str, era5: &'a [String; 2]) -> Vec<&'a str> {
+    args.iter().map(|&a| match a {
+        "X" => target,
+        "nc" => era5[0].as_str(),
+        "ens" => era5[1].as_str(),
+        a => a,
+    })
+    .collect()
+}
+
+/// The workspace with the EuRoC scenario beside T1 (its ERA5 files by absolute path).
+fn workspace_with_era5(name: &str) -> (Scratch, [String; 2]) {
+    let dir = workspace(name);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let era5 = root.join("tests/data/era5");
+    let toml = std::fs::read_to_string(root.join("scenarios/euroc.toml"))
+        .unwrap()
+        .replace("\"wind/", &format!("\"{}/", root.join("scenarios/wind").display()))
+        .replace("\"../tests/data/era5/", &format!("\"{}/", era5.display()));
+    std::fs::write(dir.join("euroc.toml"), toml).unwrap();
+    let files = ["euroc-2022-10-new-cds.nc", "euroc-ensemble.nc"].map(|f| era5.join(f).display().to_string());
+    (dir, files)
+}
+
+fn is_mcap(args: &[&str]) -> bool {
+    let k = args.iter().position(|a| *a == "X").unwrap();
+    args[k - 1] == "--mcap" || args[k - 1] == "-o" && (args[0] == "replay")
+}
+
+#[test]
+fn every_writer_writes_to_dev_null_and_a_fifo_and_names_the_file_on_a_full_disk() {
+    let (dir, era5) = workspace_with_era5("devices");
+    let fifo = dir.join("fifo");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for args in EVERY_WRITER {
+        let out = run_in(&dir, &with_target(args, "/dev/null", &era5));
+        assert_eq!(out.status.code(), Some(0), "{args:?} to /dev/null: {}", stderr(&out));
+
+        let out = run_in(&dir, &with_target(args, "/dev/full", &era5));
+        assert_eq!(out.status.code(), Some(2), "{args:?} to /dev/full: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains("/dev/full") && err.contains("No space left on device"), "{args:?}: {err}");
+
+        // A FIFO: written in place while a reader drains it; an MCAP log is refused up front.
+        let reader = std::thread::spawn({
+            let fifo = fifo.clone();
+            move || std::fs::read(&fifo).unwrap().len()
+        });
+        let out = run_in(&dir, &with_target(args, path_str(&fifo), &era5));
+        if !reader.is_finished() {
+            // Nothing opened the FIFO: a writer of our own lets the reader see its end.
+            drop(std::fs::OpenOptions::new().write(true).open(&fifo).unwrap());
+        }
+        let read = reader.join().unwrap();
+        if is_mcap(args) {
+            assert_eq!(out.status.code(), Some(2), "{args:?} to a FIFO: {}", stderr(&out));
+            assert!(stderr(&out).contains("an MCAP log must seek back"), "{args:?}: {}", stderr(&out));
+            assert_eq!(read, 0, "{args:?}: refused before writing");
+        } else {
+            assert_eq!(out.status.code(), Some(0), "{args:?} to a FIFO: {}", stderr(&out));
+            assert!(read > 0, "{args:?}: the FIFO got the output");
+        }
+    }
+    assert_eq!(litter(&dir), Vec::<String>::new());
+}
+
+fn path_str(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn a_signal_before_the_first_instant_leaves_the_previous_outputs_untouched() {
+    let dir = workspace("early");
+    let out = run_in(&dir, &["replay", "t1.toml", "-o", "t1.mcap", "--csv", "t1.csv", "--quiet"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let (mcap, csv) = (read(&dir.join("t1.mcap")), read(&dir.join("t1.csv")));
+    for name in ["INT", "TERM"] {
+        // Paused after the survey, its files open, before the first instant.
+        let child = paused_replay(&dir, 0);
+        signal(&child, name);
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(130), "SIG{name}");
+        assert!(read(&dir.join("t1.mcap")) == mcap, "SIG{name}: the previous MCAP is untouched");
+        assert!(read(&dir.join("t1.csv")) == csv, "SIG{name}: the previous CSV is untouched");
+        assert_eq!(litter(&dir), Vec::<String>::new(), "SIG{name}");
+    }
+}
+
+#[test]
+fn a_legal_250_byte_output_name_is_written() {
+    let dir = workspace("long-name");
+    let name = format!("{}.csv", "a".repeat(246));
+    assert_eq!(name.len(), 250);
+    for args in [
+        &["solve", "t1.toml", "--profile-csv", &name][..],
+        &["replay", "t1.toml", "--quiet", "--to", "2019-07-01T00:00Z", "-o", &name],
+    ] {
+        let out = run_in(&dir, args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        assert!(!read(&dir.join(&name)).is_empty());
+    }
+    assert_eq!(litter(&dir), Vec::<String>::new());
+}
+
+#[test]
+fn report_figures_over_an_input_are_refused_before_any_work() {
+    let dir = workspace("figures");
+    std::fs::create_dir(dir.join("figs")).unwrap();
+    std::fs::copy(dir.join("t1.toml"), dir.join("figs/fig-plan.svg")).unwrap();
+    let before = read(&dir.join("figs/fig-plan.svg"));
+    let started = std::time::Instant::now();
+    let out = run_in(&dir, &["report", "figs/fig-plan.svg", "-o", "r.html", "--svg-dir", "figs"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("output --svg-dir would write figs/fig-plan.svg over input SCENARIO"), "{}", stderr(&out));
+    assert!(read(&dir.join("figs/fig-plan.svg")) == before);
+    assert!(!dir.join("r.html").exists(), "refused before the report was written");
+    assert_eq!(std::fs::read_dir(dir.join("figs")).unwrap().count(), 1, "no figure written");
+    // Before any work: the report itself takes seconds.
+    assert!(started.elapsed().as_secs_f64() < 5.0);
+}
+
+/// Runs the binary in `dir` as the unprivileged user `nobody` (uid 65534), as `cp` would be run.
+fn run_as_nobody(dir: &Path, args: &[&str]) -> Option<Output> {
+    let setpriv = ["/usr/bin/setpriv", "/bin/setpriv"].into_iter().find(|p| Path::new(p).exists())?;
+    let command = |args: &[&str]| {
+        let mut command = Command::new(setpriv);
+        command.args(["--reuid=65534", "--regid=65534", "--clear-groups", env!("CARGO_BIN_EXE_stratotether")]);
+        command.args(args).current_dir(dir).output().unwrap()
+    };
+    // The binary must be reachable by that user (a checkout under a private home is not).
+    if !command(&["--version"]).status.success() {
+        return None;
+    }
+    Some(command(args))
+}
+
+#[test]
+fn a_file_the_user_may_not_replace_is_refused_before_any_work() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = workspace("permissions");
+    let chown = |path: &Path| assert!(Command::new("chown").arg("65534").arg(path).status().unwrap().success());
+    let mode = |path: &Path, mode: u32| std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).unwrap();
+    mode(&dir, 0o755);
+    // A read-only file of the user's own in a folder the user may write, and one in a folder the
+    // user may not write: neither is replaced (the rename would bypass the file's mode).
+    for (folder, owner_of_folder) in [("mine", true), ("theirs", false)] {
+        let sub = dir.join(folder);
+        std::fs::create_dir(&sub).unwrap();
+        std::fs::write(sub.join("ro.csv"), "old").unwrap();
+        mode(&sub.join("ro.csv"), 0o444);
+        chown(&sub.join("ro.csv"));
+        if owner_of_folder {
+            chown(&sub);
+        }
+        let target = format!("{folder}/ro.csv");
+        let Some(out) = run_as_nobody(&dir, &["solve", "t1.toml", "--profile-csv", &target]) else {
+            eprintln!("setpriv is missing, or `nobody` cannot run the binary: the unprivileged case is not run");
+            return;
+        };
+        assert_eq!(out.status.code(), Some(2), "{folder}: {}", stderr(&out));
+        let expected = if owner_of_folder { "the file exists and you may not write it (mode 444)" } else { "cannot write in the folder" };
+        assert!(stderr(&out).contains(&format!("output --profile-csv {target}: {expected}")), "{}", stderr(&out));
+        assert_eq!(read(&sub.join("ro.csv")), b"old");
+    }
+    // Another user's file in a sticky folder: the rename would fail after the run.
+    let sticky = dir.join("sticky");
+    std::fs::create_dir(&sticky).unwrap();
+    mode(&sticky, 0o1777);
+    std::fs::write(sticky.join("o.csv"), "root's").unwrap();
+    mode(&sticky.join("o.csv"), 0o666);
+    let Some(out) = run_as_nobody(&dir, &["replay", "t1.toml", "-o", "sticky/x.mcap", "--csv", "sticky/o.csv"]) else {
+        return;
+    };
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("output --csv sticky/o.csv: the file belongs to another user (uid 0, you are 65534) in the sticky folder"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(read(&sticky.join("o.csv")), b"root's");
+    assert!(!sticky.join("x.mcap").exists(), "refused before any output was written");
+}
+
+#[test]
+fn every_writer_refuses_a_read_only_target_before_any_work() {
+    let (dir, era5) = workspace_with_era5("read-only");
+    assert!(Command::new("chown").arg("65534").arg(&*dir).status().unwrap().success());
+    let target = dir.join("ro.out");
+    std::fs::write(&target, "old").unwrap();
+    assert!(Command::new("chown").arg("65534").arg(&target).status().unwrap().success());
+    std::fs::set_permissions(&target, std::os::unix::fs::PermissionsExt::from_mode(0o444)).unwrap();
+    for args in EVERY_WRITER {
+        let Some(out) = run_as_nobody(&dir, &with_target(args, "ro.out", &era5)) else {
+            eprintln!("setpriv is missing, or `nobody` cannot run the binary: the unprivileged case is not run");
+            return;
+        };
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains("ro.out: the file exists and you may not write it (mode 444)"), "{args:?}: {}", stderr(&out));
+        assert_eq!(read(&target), b"old", "{args:?}");
+        assert!(!dir.join("other.mcap").exists(), "{args:?}: refused before any output was written");
+    }
+    assert_eq!(litter(&dir), Vec::<String>::new());
 }
