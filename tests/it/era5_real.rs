@@ -511,3 +511,89 @@ fn scenario_wind_keys_read_like_the_flags() {
     assert_eq!(run.status.code(), Some(2));
     assert!(stderr(&run).contains("`wind.member` = -1"), "{}", stderr(&run));
 }
+
+/// ecCodes' reading of the local-definition fixtures: (file, member, time) → per level (hPa) the
+/// short name's value at 39.5° N, 8.5° W, as `tools/era5_grib_local_definitions_fixture.py`
+/// recorded it; and the local definitions each file uses.
+type EccodesReading = (HashMap<(String, i64, String), HashMap<(i64, String), f64>>, HashMap<String, Vec<i64>>);
+
+fn eccodes_reading() -> EccodesReading {
+    let text = std::fs::read_to_string(path("euroc-ensemble-local-definitions-eccodes.csv")).unwrap();
+    let (mut values, mut definitions): EccodesReading = Default::default();
+    for line in text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("file,")) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (file, definition, member) = (f[0].to_string(), f[1].parse::<i64>().unwrap(), f[2].parse().unwrap());
+        let time = format!("{}-{}-{}T{}:{}", &f[3][..4], &f[3][4..6], &f[3][6..8], &f[3][9..11], &f[3][11..13]);
+        let level: i64 = f[4].parse().unwrap();
+        values.entry((file.clone(), member, time)).or_default().insert((level, f[5].to_string()), f[6].parse().unwrap());
+        let seen = definitions.entry(file).or_default();
+        if !seen.contains(&definition) {
+            seen.push(definition);
+        }
+    }
+    (values, definitions)
+}
+
+#[test]
+fn grib1_members_of_every_ecmwf_local_definition_read_as_eccodes_reads_them() {
+    // On the first grid point the site's profile is that point's values, unweighted.
+    let site = Era5Site { latitude_deg: 39.5, longitude_deg: -8.5, ground_altitude_m: 0.0 };
+    let (values, definitions) = eccodes_reading();
+    assert_eq!(definitions["euroc-ensemble-local36.grib1"], vec![36]);
+    let mut mixed = definitions["euroc-ensemble-localdefs.grib1"].clone();
+    mixed.sort();
+    assert_eq!(mixed, vec![1, 15, 26, 30, 36]);
+    let mut checked = 0;
+    for file in ["euroc-ensemble-local36.grib1", "euroc-ensemble-localdefs.grib1"] {
+        let error = read_wind_file(&path(file), Some(&site), &Era5Options::default()).unwrap_err().to_string();
+        assert!(error.contains("the file holds 3 ensemble members (`number` 0, 1, 2): choose one"), "{error}");
+        for member in 0..3 {
+            let options = Era5Options { member: Some(member), ..Default::default() };
+            let read = read_wind_file(&path(file), Some(&site), &options).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let info = read.info.unwrap();
+            assert_eq!((info.members, info.member), (vec![0, 1, 2], Some(member)), "{file}");
+            assert_eq!(read.series.len(), 2, "{file}");
+            for instant in read.series.instants() {
+                let time = instant.time.format("%Y-%m-%dT%H:%M").to_string();
+                let levels = &values[&(file.to_string(), member, time.clone())];
+                let mut hpa: Vec<i64> = levels.keys().map(|(l, _)| *l).collect();
+                hpa.sort_unstable_by(|a, b| b.cmp(a));
+                hpa.dedup();
+                let p = &instant.profile;
+                assert_eq!(p.altitudes_m().len(), hpa.len(), "{file} {member} {time}: every level above the ground");
+                for (k, level) in hpa.iter().enumerate() {
+                    let at = |name: &str| levels[&(*level, name.to_string())];
+                    let altitude = stratotether::io::era5::geometric_altitude_m(at("z"));
+                    assert!((p.altitudes_m()[k] - altitude).abs() < 1e-9, "{file} {member} {time} {level} hPa");
+                    assert!((p.u_m_s()[k] - at("u")).abs() < 1e-9, "{file} {member} {time} {level} hPa: u");
+                    assert!((p.v_m_s()[k] - at("v")).abs() < 1e-9, "{file} {member} {time} {level} hPa: v");
+                    assert!((p.thermo().unwrap().temperature_k[k] - at("t")).abs() < 1e-9, "{file} {level} hPa: t");
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 2 * 3 * 2 * 8);
+    // The members are those the NetCDF ensemble holds: member 1's u is member 0's + 1 m/s there.
+    let one = |m: i64| {
+        let options = Era5Options { member: Some(m), ..Default::default() };
+        read_wind_file(&path("euroc-ensemble-local36.grib1"), Some(&site), &options).unwrap().series
+    };
+    let (zero, first) = (one(0), one(1));
+    let du = first.instants()[0].profile.u_m_s()[3] - zero.instants()[0].profile.u_m_s()[3];
+    assert!((du - 1.0).abs() < 1e-2, "member 1 is u + 1 m/s: {du}");
+}
+
+#[test]
+fn a_grib_file_without_wind_says_so() {
+    let site = Era5Site { latitude_deg: 39.5, longitude_deg: -8.5, ground_altitude_m: 0.0 };
+    let file = path("euroc-local36-no-wind.grib1");
+    let error = read_wind_file(&file, Some(&site), &Era5Options::default()).unwrap_err().to_string();
+    assert!(
+        error.contains("missing variable `u` (no wind: the file has no `u` fields (ERA5 short name `u`, GRIB parameter 131), it holds t, z"),
+        "{error}"
+    );
+    let out = stratotether(&["replay", "scenarios/euroc.toml", "--wind", file.to_str().unwrap(), "-o", "/dev/null"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("no wind: the file has no `u` fields"), "{}", stderr(&out));
+}
