@@ -25,6 +25,14 @@
 //! 10 m scan (`launch_classes_do_not_depend_on_the_step`, every profile at 100, 500 and 1000 m).
 //! The static solve is one integration from the top down, with nothing to start warm.
 //!
+//! A tether pulled past its breaking force F_break parts, and the ascent ends there: the first
+//! top altitude whose largest tension passes F_break is located (the step that broke, or the
+//! search solve that did, scanned every [`BREAK_SCAN_M`] down to the last held step for the first
+//! crossing, then Brent's root to [`PEAK_ALTITUDE_TOLERANCE_M`]), so that where it breaks does
+//! not depend on the step; that breaking step is the ascent's peak. The solves themselves run
+//! with an unbreakable tether (the march does not use F_break), so that a search solve past it
+//! still gives its tension. 22 ascents of the bundled month break T1's 12 mm tether in the jet.
+//!
 //! The gas is that of the replay ([`crate::physics::gas`], issue #13): a balloon is slack until it
 //! fills; a superpressure balloon that overshoots is reported with its overpressure
 //! ([`AscentStep::top_gas`]); a zero-pressure balloon vents what does not fit, for good. The vented
@@ -44,9 +52,7 @@ use crate::mission::flight::Mission;
 use crate::numerics::roots;
 use crate::physics::balloon::Balloon;
 use crate::physics::environment::Environment;
-use crate::physics::equilibrium::{
-    solve_equilibrium, Failure, FailureReason, Solution, SolveError, SolveOutcome, SolverSettings,
-};
+use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveError, SolveOutcome, SolverSettings};
 use crate::physics::gas::{GasModel, GasState};
 use thiserror::Error;
 
@@ -109,7 +115,7 @@ pub struct Ascent {
     /// Every held step of the coarse scan, from the lowest.
     pub steps: Vec<AscentStep>,
     /// The step that could not be held, with its top altitude, m; the ascent stopped there. A
-    /// tether pulled past F_break ([`FailureReason::TetherBreaks`]) is such a step too, also when
+    /// tether pulled past F_break ([`crate::physics::equilibrium::FailureReason::TetherBreaks`]) is such a step too, also when
     /// only the peak search between two held coarse steps found it (the lowest such top altitude).
     pub failure: Option<(f64, Failure)>,
     /// The located peak (see the module notes); `None` when no step held.
@@ -165,24 +171,122 @@ pub fn lift_off(
     let count = (span / step).ceil() as usize;
     let mut steps = Vec::with_capacity(count);
     let mut failure = None;
+    let mut broken_step = None;
     for k in 1..=count {
         let top_m = (mission.ground_altitude_m + k as f64 * step).min(mission.target_altitude_m);
         match at.solve(top_m, true)? {
-            Ok(s) => {
+            Ok((s, None)) => {
                 at.reached(&s);
                 steps.push(s);
             }
+            // The tether parts at this step: where, between it and the last held step, is located.
+            Ok((s, Some(f))) => {
+                let below_m = steps.last().map(|h: &AscentStep| h.top_altitude_m);
+                let (at_m, step, f) = locate_break(&mut at, below_m, (top_m, s, f))?;
+                broken_step = Some(step);
+                failure = Some((at_m, f));
+                break;
+            }
+            // The system cannot hold this step: the ascent ends there.
             Err(f) => {
                 failure = Some((top_m, f));
                 break;
             }
         }
     }
-    let (located_peak, located_join_m) = locate_peak(&mut at, &steps)?;
+    let (mut located_peak, located_join_m) = locate_peak(&mut at, &steps)?;
     // A search solve between two held coarse steps that pulls the tether past F_break: the
-    // located peak breaks it, so the ascent does.
-    let failure = failure.or(at.broken);
+    // located peak breaks it, so the ascent does, where it first passes F_break below that solve
+    // (located as for a coarse step), or at the coarse step's break if that is lower.
+    if let Some(search) = at.broken.take() {
+        let below_m = steps.iter().rev().map(|s| s.top_altitude_m).find(|&h| h < search.0);
+        let (at_m, step, f) = locate_break(&mut at, below_m, search)?;
+        if failure.is_none_or(|(coarse_m, _)| at_m < coarse_m) {
+            failure = Some((at_m, f));
+            broken_step = Some(step);
+        }
+    }
+    // The ascent ends where the tether breaks: the steps above are not flown, and the breaking
+    // step (at F_break, above everything held below it) is the ascent's peak.
+    if let (Some(step), Some((break_m, _))) = (broken_step, failure) {
+        steps.retain(|s| s.top_altitude_m < break_m);
+        located_peak = Some(step);
+    }
     Ok(Ascent { steps, failure, located_peak, located_join_m, solves: at.solves })
+}
+
+/// The spacing at which a coarse step that breaks the tether is scanned for the first crossing of
+/// F_break, m (see [`locate_break`]).
+pub const BREAK_SCAN_M: f64 = 10.0;
+
+/// Where the tether breaks between the held top altitude `below_m` (`None`: the first coarse step
+/// broke, and the search starts just above the winch) and the coarse step `broken` (its top
+/// altitude, step and break): the first top altitude whose largest tension passes F_break, by
+/// Brent's root of (tension − F_break) to [`PEAK_ALTITUDE_TOLERANCE_M`], so that the break does
+/// not depend on the coarse step. Returns that top altitude, its step and the break.
+fn locate_break(
+    at: &mut Solver<'_, '_>,
+    below_m: Option<f64>,
+    broken: (f64, AscentStep, Failure),
+) -> Result<(f64, AscentStep, Failure), SolveError> {
+    let breaking_force_n = at.mission.system.tether.breaking_force_n;
+    // Just above the winch when nothing held (a solve needs the top above it).
+    let low_m = below_m.unwrap_or(at.mission.ground_altitude_m + PEAK_ALTITUDE_TOLERANCE_M).min(broken.0);
+    let (mut high_m, mut high, mut failure) = broken;
+    // The first crossing: the tension may pass F_break, fall back (at a kink, or where the middle
+    // balloon joins) and pass it again within one coarse step, so the step is scanned every
+    // [`BREAK_SCAN_M`] (on the grid of a scan at that step from the winch) and Brent's root taken
+    // in the first interval whose upper end breaks.
+    let ground_m = at.mission.ground_altitude_m;
+    let first = ((low_m - ground_m) / BREAK_SCAN_M).floor() as i64 + 1;
+    let mut seams: Vec<f64> = (first..)
+        .map(|k| ground_m + k as f64 * BREAK_SCAN_M)
+        .take_while(|&h| h < high_m)
+        .filter(|&h| h > low_m)
+        .collect();
+    seams.push(high_m);
+    let mut solve_error = None;
+    let mut excess = |h: f64| match at.solve(h, false) {
+        Ok(Ok((s, _))) => s.max_tension_n - breaking_force_n,
+        // A step that cannot be held is no break; one that errs stops the search.
+        Ok(Err(_)) => -breaking_force_n,
+        Err(e) => {
+            solve_error = Some(e);
+            f64::NAN
+        }
+    };
+    let root = match excess(low_m) {
+        e if e < 0.0 => {
+            let mut left_m = low_m;
+            let mut found = None;
+            for right_m in seams {
+                if excess(right_m) >= 0.0 {
+                    found = roots::brent(&mut excess, left_m, right_m, PEAK_ALTITUDE_TOLERANCE_M).ok();
+                    break;
+                }
+                left_m = right_m;
+            }
+            found
+        }
+        // Broken from the winch up: it parts at lift-off.
+        e if e >= 0.0 && below_m.is_none() => Some(low_m),
+        _ => None,
+    };
+    if let Some(e) = solve_error {
+        return Err(e);
+    }
+    // The first altitude found past F_break: the root or just above it (Brent's answer may sit a
+    // hair below), else the coarse step itself.
+    for h in root.into_iter().flat_map(|r| [r, r + 0.5 * PEAK_ALTITUDE_TOLERANCE_M]) {
+        if h >= high_m {
+            break;
+        }
+        if let Ok((s, Some(f))) = at.solve(h, false)? {
+            (high_m, high, failure) = (h, s, f);
+            break;
+        }
+    }
+    Ok((high_m, high, failure))
 }
 
 /// The smallest helium capacity each balloon has met up to a coarse step (zero-pressure venting).
@@ -204,8 +308,8 @@ struct Solver<'a, 'e> {
     solves: usize,
     /// Running minimum of the capacities after every held coarse step, in order of altitude.
     floors: Vec<Floor>,
-    /// The lowest search solve whose tether broke, with its top altitude, m.
-    broken: Option<(f64, Failure)>,
+    /// The lowest search solve whose tether broke: its top altitude, m, its step and the break.
+    broken: Option<(f64, AscentStep, Failure)>,
 }
 
 /// `balloon` holding at most `floor_kg` if it vents (zero-pressure); unchanged otherwise.
@@ -229,8 +333,11 @@ impl Solver<'_, '_> {
         });
     }
 
-    /// The solve at `top_m`, with its tether profile if `record` (and the settings keep them).
-    fn solve(&mut self, top_m: f64, record: bool) -> Result<Result<AscentStep, Failure>, SolveError> {
+    /// The solve at `top_m`, with its tether profile if `record` (and the settings keep them), and
+    /// the tether's break if its tension passes F_break there. The solve itself runs with an
+    /// unbreakable tether (the march does not use F_break), so that a step past F_break still
+    /// gives its tension: the peak search needs it, and the located peak is then the breaking one.
+    fn solve(&mut self, top_m: f64, record: bool) -> Result<Result<(AscentStep, Option<Failure>), Failure>, SolveError> {
         self.solves += 1;
         let settings = SolverSettings { record_profile: record && self.solver.record_profile, ..self.solver };
         let m = self.mission;
@@ -243,14 +350,18 @@ impl Solver<'_, '_> {
                 mid.balloon = vented_to(mid.balloon, f.middle_kg);
             }
         }
+        let breaking_force_n = system.tether.breaking_force_n;
+        system.tether.breaking_force_n = f64::MAX;
         Ok(match solve_equilibrium(&system, self.environment, top_m, m.ground_altitude_m, &settings)? {
             SolveOutcome::Held(s) => {
+                let s = Solution { breaking_force_n, ..s };
+                let broken = s.tether_break();
                 let top_gas = system.top.vented(&self.environment.air(top_m)).0.gas_state(&self.environment.air(top_m));
                 let middle_gas = s.middle.zip(system.middle).map(|(state, mid)| {
                     let air = self.environment.air(state.altitude_m);
                     mid.balloon.vented(&air).0.gas_state(&air)
                 });
-                Ok(AscentStep {
+                let step = AscentStep {
                     top_altitude_m: top_m,
                     tether_length_m: s.tether_length_m,
                     max_tension_n: s.max_tension_n,
@@ -259,25 +370,24 @@ impl Solver<'_, '_> {
                     top_gas,
                     middle_gas,
                     solution: settings.record_profile.then_some(s),
-                })
+                };
+                Ok((step, broken))
             }
             SolveOutcome::CannotHold(f) => Err(f),
         })
     }
 
     /// The solve at `top_m` if it holds (no tether profile: a search solve is not logged); a step
-    /// that cannot be held is no peak candidate.
+    /// that cannot be held is no peak candidate. One past F_break is, and its break is kept.
     fn held(&mut self, top_m: f64) -> Result<Option<AscentStep>, SolveError> {
         match self.solve(top_m, false)? {
-            Ok(step) => Ok(Some(step)),
-            Err(f) => {
-                if matches!(f.reason, FailureReason::TetherBreaks { .. })
-                    && self.broken.is_none_or(|(h, _)| top_m < h)
-                {
-                    self.broken = Some((top_m, f));
+            Ok((step, broken)) => {
+                if let Some(f) = broken.filter(|_| self.broken.as_ref().is_none_or(|(h, _, _)| top_m < *h)) {
+                    self.broken = Some((top_m, step.clone(), f));
                 }
-                Ok(None)
+                Ok(Some(step))
             }
+            Err(_) => Ok(None),
         }
     }
 }

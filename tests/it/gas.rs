@@ -328,6 +328,14 @@ fn scenario_gas_keys_are_checked() {
     assert!(e.to_string().contains("latitude_deg"), "{e}");
 }
 
+/// `mission` with a tether that never breaks (the march does not use F_break): these tests are
+/// about the gas over the whole ascent, and the 12 mm tether parts in the jet on the maximum
+/// envelope and on 22 ascents of the month (`tests/it/launch.rs`).
+fn unbreakable(mut mission: Mission) -> Mission {
+    mission.system.tether.breaking_force_n = f64::MAX;
+    mission
+}
+
 /// The lift-off of `mission` through `profile`, every step's tether kept.
 fn ascent(mission: &Mission, profile: &WindProfile) -> Ascent {
     let settings = LiftoffSettings { keep_solutions: true, ..LiftoffSettings::default() };
@@ -339,7 +347,7 @@ fn zero_pressure_ascent_past_its_fill_altitude_vents_to_the_capacity_at_the_top(
     // T1 as zero-pressure raised to 30.5 km: the top balloon (full at 30 km) passes its fill
     // altitude and holds only what fits at 30.5 km; the middle one (full at 20 km) climbs past
     // 20 km and holds what fits at the highest altitude it reached on the way up.
-    let mut mission = scenario("t1-zero-pressure").mission().unwrap();
+    let mut mission = unbreakable(scenario("t1-zero-pressure").mission().unwrap());
     mission.target_altitude_m = 30_500.0;
     let top = mission.system.top;
     let mid = mission.system.middle.unwrap().balloon;
@@ -368,7 +376,7 @@ fn zero_pressure_ascent_past_its_fill_altitude_vents_to_the_capacity_at_the_top(
     assert!((mid_held - mid_expected).abs() < 1e-4 * mid_expected, "{mid_held} vs {mid_expected}");
     // As superpressure the same ascent keeps all its helium and reports the overpressure at the
     // top: Δp = m·R_he·T/V − p by the ideal-gas law.
-    let mut sp = scenario("t1").mission().unwrap();
+    let mut sp = unbreakable(scenario("t1").mission().unwrap());
     sp.target_altitude_m = 30_500.0;
     let last = ascent(&sp, envelope().max_profile()).steps.pop().unwrap();
     let dp = top.helium_mass_kg * R_HE * us1976_temperature_k(30_500.0) / top.volume_m3 - us1976_pressure_pa(30_500.0);
@@ -387,7 +395,7 @@ fn middle_balloon_altitude_rises_with_the_top() {
     // there because it is slack and vents nothing.)
     // At T1's 30 km target it can vent on only a few steps of the month; raised to 30.5 km, on
     // many more.
-    let mut mission = scenario("t1-zero-pressure").mission().unwrap();
+    let mut mission = unbreakable(scenario("t1-zero-pressure").mission().unwrap());
     let filled = mission.system.middle.unwrap().balloon.helium_mass_kg;
     let mut venting_steps = 0;
     let series = month();
@@ -419,7 +427,7 @@ fn launch_screen_and_replay_agree_at_the_target() {
     // first instant hold the same helium and the same tension, zero-pressure and superpressure.
     let series = month();
     for name in ["t1-zero-pressure", "t1"] {
-        let mission = scenario(name).mission().unwrap();
+        let mission = unbreakable(scenario(name).mission().unwrap());
         for instant in &series.instants()[..8] {
             let last = ascent(&mission, &instant.profile).steps.pop().unwrap();
             assert_eq!(last.top_altitude_m, mission.target_altitude_m);

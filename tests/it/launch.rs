@@ -20,6 +20,17 @@ fn t1() -> Mission {
     Mission { top_leak_kg_per_day: 0.0, middle_leak_kg_per_day: 0.0, ..scenario("t1").mission().unwrap() }
 }
 
+/// T1 with a tether that never breaks (the march does not use F_break): for what the peak search
+/// does on the whole ascent; 22 of the bundled month's ascents break the 12 mm tether in the jet.
+fn t1_unbreakable() -> Mission {
+    let mut m = t1();
+    m.system.tether.breaking_force_n = f64::MAX;
+    m
+}
+
+/// T1's 12 mm DM20 tether's breaking force, N (Table 1: 16,157 kgf).
+const F_BREAK_N: f64 = 16_157.0 * G;
+
 fn ascent(profile: &WindProfile) -> Ascent {
     lift_off(&t1(), &Environment::standard(profile), &LiftoffSettings::default()).unwrap()
 }
@@ -49,7 +60,11 @@ fn more_wind_never_lowers_the_peak_and_a_strong_jet_peaks_in_the_jet() {
     let e = envelope();
     let peaks: Vec<f64> =
         [0.2, 0.4, 0.6, 0.8, 1.0].iter().map(|&k| ascent(&e.profile(k)).peak().unwrap().max_tension_n).collect();
-    assert!(peaks.windows(2).all(|w| w[1] >= w[0]), "peaks {peaks:?}");
+    // An ascent that breaks the tether peaks where it breaks, at F_break (to the 0.05 m of top
+    // altitude its break is located to): 0.8 and 1.0 of the envelope both break it.
+    let capped: Vec<f64> = peaks.iter().map(|p| p.min(F_BREAK_N)).collect();
+    assert!(capped.windows(2).all(|w| w[1] >= w[0]), "peaks {peaks:?}");
+    assert!(peaks[3..].iter().all(|p| *p > F_BREAK_N && *p < F_BREAK_N * (1.0 + 2e-5)), "peaks {peaks:?}");
     let strong = ascent(&e.max_profile().clone());
     let peak = strong.peak().unwrap();
     assert!(
@@ -57,7 +72,18 @@ fn more_wind_never_lowers_the_peak_and_a_strong_jet_peaks_in_the_jet() {
         "peak with the top balloon at {} m",
         peak.top_altitude_m
     );
+    let (break_m, failure) = strong.failure.unwrap();
+    assert_eq!(failure.reason.code(), "tether_breaks");
+    assert_eq!(break_m, peak.top_altitude_m, "it breaks at its peak, in the jet");
     assert_eq!(thresholds().classify(&strong), LaunchClass::Dangerous);
+    // Without breaking, the peak still grows with the wind, in the jet.
+    let whole = |k: f64| {
+        lift_off(&t1_unbreakable(), &Environment::standard(&e.profile(k)), &LiftoffSettings::default()).unwrap()
+    };
+    let (at_08, at_10) = (whole(0.8), whole(1.0));
+    assert!(at_08.failure.is_none() && at_10.failure.is_none());
+    assert!(at_10.peak().unwrap().max_tension_n > at_08.peak().unwrap().max_tension_n);
+    assert!((8_000.0..=15_000.0).contains(&at_10.peak().unwrap().top_altitude_m));
 }
 
 #[test]
@@ -76,9 +102,11 @@ fn a_failing_ascent_is_dangerous_and_the_screen_goes_on() {
             .unwrap();
     assert_eq!(launches.len(), 4);
     let (top, failure) = launches[1].ascent.failure.expect("2.5 × the maximum wind fails during the ascent");
-    assert_eq!(failure.reason.code(), "tether_horizontal");
+    // The tether parts in the jet before it could turn horizontal.
+    assert_eq!(failure.reason.code(), "tether_breaks");
     assert!(top < 30_000.0);
     assert_eq!(launches[1].class, LaunchClass::Dangerous);
+    assert_eq!(launches[1].reason.code(), "tether_breaks");
     assert_eq!(
         launches.iter().map(|l| l.class).collect::<Vec<_>>(),
         [LaunchClass::Safe, LaunchClass::Dangerous, LaunchClass::Safe, LaunchClass::Safe]
@@ -174,7 +202,26 @@ fn launch_classes_do_not_depend_on_the_step() {
     let fine = screen(10.0);
     let coarse: Vec<_> = [100.0, 500.0, 1000.0].into_iter().map(|step_m| (step_m, screen(step_m))).collect();
     let mut classes_seen = Vec::new();
+    let mut broken = 0;
     for (k, f) in fine.iter().enumerate() {
+        // An ascent that breaks the tether: dangerous at every step, broken at the same top
+        // altitude (located to 0.05 m between the last held step and the first broken one), at
+        // a tension just past F_break.
+        if let Some((fine_m, failure)) = f.ascent.failure.filter(|(_, f)| f.reason.code() == "tether_breaks") {
+            broken += 1;
+            assert_eq!(f.class, LaunchClass::Dangerous);
+            for (step_m, launches) in &coarse {
+                let c = &launches[k];
+                assert_eq!(c.class, LaunchClass::Dangerous, "{} at {step_m} m", f.time);
+                let (at_m, at) = c.ascent.failure.unwrap_or_else(|| panic!("{} at {step_m} m: no break", f.time));
+                assert_eq!(at.reason.code(), failure.reason.code(), "{} at {step_m} m", f.time);
+                assert!((at_m - fine_m).abs() < 0.1, "{} at {step_m} m: breaks at {at_m} vs {fine_m} m", f.time);
+                let peak = c.ascent.peak().unwrap().max_tension_n;
+                assert!(peak > F_BREAK_N && peak < F_BREAK_N * (1.0 + 2e-5), "{} at {step_m} m: {peak}", f.time);
+            }
+            classes_seen.push(f.class);
+            continue;
+        }
         // The reference: the largest of the 10 m steps alone, without the located peak.
         let scan = Ascent { located_peak: None, ..f.ascent.clone() };
         let reference = thresholds().classify(&scan);
@@ -194,6 +241,7 @@ fn launch_classes_do_not_depend_on_the_step() {
         }
         classes_seen.push(reference);
     }
+    assert_eq!(broken, 22, "ascents of the month that break the tether");
     // The month covers all three classes.
     for class in [LaunchClass::Safe, LaunchClass::Marginal, LaunchClass::Dangerous] {
         assert!(classes_seen.contains(&class), "{class:?} missing");
@@ -206,7 +254,9 @@ fn launch_classes_do_not_depend_on_the_step() {
 #[test]
 fn the_located_peak_costs_a_few_solves_per_ascent() {
     let settings = LiftoffSettings { step_m: 500.0, ..LiftoffSettings::default() };
-    let launches = screen_launches(&t1(), &month(), DensitySource::Standard, &settings, &thresholds(), &|| {}).unwrap();
+    let launches =
+        screen_launches(&t1_unbreakable(), &month(), DensitySource::Standard, &settings, &thresholds(), &|| {})
+            .unwrap();
     let steps: usize = launches.iter().map(|l| l.ascent.steps.len()).sum();
     let solves: usize = launches.iter().map(|l| l.ascent.solves).sum();
     assert_eq!(steps, 124 * 58);
