@@ -279,7 +279,9 @@ impl CsvSink {
 impl LaunchObserver for CsvSink {
     fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
         let shown = &self.shown;
-        self.writer.serialize(to_json(launch, self.allowable_n)).map_err(|e| format!("{shown}: cannot write: {e}").into())
+        self.writer
+            .serialize(to_json(launch, self.allowable_n))
+            .map_err(|e| format!("{shown}: cannot write: {e}").into())
     }
 
     fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {

@@ -22,8 +22,8 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use std::fs::{File, OpenOptions};
-use std::os::unix::fs::FileTypeExt;
 use std::io::{BufWriter, Write};
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
@@ -229,14 +229,16 @@ fn replaceable(target: &Path, meta: Option<&std::fs::Metadata>) -> Result<()> {
 /// Refuses a non-regular `target` (`meta`) that cannot seek: a FIFO or socket, or a device whose
 /// `lseek` fails (a terminal). `/dev/null` seeks.
 fn seekable(target: &Path, meta: &std::fs::Metadata) -> Result<()> {
-    use std::io::{Seek, SeekFrom};
+    use std::io::Seek;
     let kind = meta.file_type();
-    let refuse = || anyhow!("an MCAP log must seek back to finish its file, and a pipe, FIFO or terminal cannot; write it to a regular file");
+    let refuse = || {
+        anyhow!("an MCAP log must seek back to finish its file, and a pipe, FIFO or terminal cannot; write it to a regular file")
+    };
     if kind.is_fifo() || kind.is_socket() {
         return Err(refuse());
     }
     let mut file = OpenOptions::new().write(true).open(target).with_context(|| "cannot open".to_string())?;
-    file.seek(SeekFrom::Current(0)).map_err(|_| refuse())?;
+    file.stream_position().map_err(|_| refuse())?;
     Ok(())
 }
 

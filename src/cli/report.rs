@@ -156,11 +156,18 @@ fn envelope_section(study: &ReportStudy, f: &FlightSeries) -> Result<Section> {
         format!("The system held at {target} m in the envelope's 70, 80, 90 and 100 % wind curves with the mean direction. East is the main displacement direction (the paper's figures call it Y).")
     } else {
         let held: Vec<&str> = held.iter().map(|(_, label, _)| *label).collect();
-        let held = if held.is_empty() { "in none of the envelope's curves".to_string() } else { format!("in the {}", held.join(", ")) };
+        let held = if held.is_empty() {
+            "in none of the envelope's curves".to_string()
+        } else {
+            format!("in the {}", held.join(", "))
+        };
         format!("The system held at {target} m {held} with the mean direction; it cannot hold {}.", failed.join("; "))
     };
-    let mut section =
-        Section { heading: "Tether under the envelope winds (Figs. 9–12)".into(), paragraphs: vec![paragraph], ..Section::default() };
+    let mut section = Section {
+        heading: "Tether under the envelope winds (Figs. 9–12)".into(),
+        paragraphs: vec![paragraph],
+        ..Section::default()
+    };
     section.figures.push(figure(
         "fig-profiles",
         "Tether profiles in the main displacement plane: altitude against distance east of the winch.",

@@ -271,7 +271,10 @@ impl Outputs {
                     rate_hz: args.mcap_rate_hz,
                     description: format!("{} released on its elastic static solution in {wind}", scenario.name),
                 };
-                Some((atomic, MotionLog::new(BufWriter::new(file), info).with_context(|| format!("--mcap {}", path.display()))?))
+                Some((
+                    atomic,
+                    MotionLog::new(BufWriter::new(file), info).with_context(|| format!("--mcap {}", path.display()))?,
+                ))
             }
             None => None,
         };

@@ -15,8 +15,8 @@ use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::physics::balloon::{envelope_mass_kg, Balloon};
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{
-    start_load, validate_altitudes, validate_tether, Failure, FailureReason, MiddleBalloon, Solution, SolveError, SolverSettings,
-    TetherMarch, TetherSystem,
+    start_load, validate_altitudes, validate_tether, Failure, FailureReason, MiddleBalloon, Solution, SolveError,
+    SolverSettings, TetherMarch, TetherSystem,
 };
 use crate::physics::tether::Tether;
 use thiserror::Error;

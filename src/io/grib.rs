@@ -295,7 +295,8 @@ fn section<'a>(
 /// ensemble definition of the operational EPS and of the first ERA5 EDA files, 36 the MARS
 /// labelling ERA5's ensemble comes with from the CDS today, 26 and 30 the monthly and the
 /// extended-range forecasts.
-const MEMBER_IN_OCTET_50: [u8; 24] = [1, 2, 5, 7, 10, 13, 14, 17, 18, 19, 25, 26, 27, 28, 29, 30, 31, 32, 36, 37, 39, 40, 49, 50];
+const MEMBER_IN_OCTET_50: [u8; 24] =
+    [1, 2, 5, 7, 10, 13, 14, 17, 18, 19, 25, 26, 27, 28, 29, 30, 31, 32, 36, 37, 39, 40, 49, 50];
 /// The ECMWF local definitions whose `number` takes octets 50–51 (15: the seasonal forecast).
 const MEMBER_IN_OCTETS_50_51: [u8; 4] = [12, 15, 16, 23];
 
@@ -560,9 +561,7 @@ pub fn read_grib_bytes(
     let members: Vec<i64> = fields.iter().filter_map(|f| f.member).collect::<BTreeSet<_>>().into_iter().collect();
     let member = match (options.member, members.len()) {
         (Some(m), _) if members.contains(&m) => Some(m),
-        (Some(member), 0) => {
-            return Err(Era5Error::NoMembers { source_name: source_name.to_string(), member }.into())
-        }
+        (Some(member), 0) => return Err(Era5Error::NoMembers { source_name: source_name.to_string(), member }.into()),
         (Some(m), _) => {
             return Err(invalid(format!("no ensemble member {m}: the file holds members {}", join(&members))).into())
         }
@@ -589,11 +588,13 @@ pub fn read_grib_bytes(
     // A file without wind is told so first (not as duplicates or missing altitudes).
     for (name, code) in [("u", 131), ("v", 132)] {
         if !fields.iter().any(|f| f.parameter == code) {
-            let held: BTreeSet<&str> = fields
-                .iter()
-                .filter_map(|f| PARAMETERS.iter().find(|p| p.0 == f.parameter).map(|p| p.1))
-                .collect();
-            let held = if held.is_empty() { "none of u, v, z, t".to_string() } else { held.into_iter().collect::<Vec<_>>().join(", ") };
+            let held: BTreeSet<&str> =
+                fields.iter().filter_map(|f| PARAMETERS.iter().find(|p| p.0 == f.parameter).map(|p| p.1)).collect();
+            let held = if held.is_empty() {
+                "none of u, v, z, t".to_string()
+            } else {
+                held.into_iter().collect::<Vec<_>>().join(", ")
+            };
             return Err(Era5Error::MissingVariable {
                 source_name: source_name.to_string(),
                 variable: name.to_string(),

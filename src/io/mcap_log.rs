@@ -589,7 +589,7 @@ impl InstantEncoder {
         let mut out: Encoded = Vec::with_capacity(6);
         let state = MissionStateMessage::new(record, info.design_safety_factor, &info.events);
         out.push((channels.state, sequence, json_of(2048, |o| state.write_json(o))));
-        let with_profile = record.index % self.profile_every == 0 || record.failure().is_some();
+        let with_profile = record.index.is_multiple_of(self.profile_every) || record.failure().is_some();
         if with_profile {
             let text = record.failure().map_or(String::new(), |f| format!("cannot hold: {f}"));
             let (system, ground, ksf) = (&info.system, info.ground_altitude_m, info.design_safety_factor);

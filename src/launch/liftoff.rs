@@ -150,9 +150,41 @@ pub enum LiftoffError {
         /// The step, m.
         step_m: f64,
     },
+    /// A profile with more samples than a lift-off takes ([`MAX_LIFTOFF_PROFILE_SAMPLES`]).
+    #[error(
+        "the wind profile{} has {count} altitude samples: a lift-off takes at most {max} (its ~80 solves per ascent \
+         and the peak search on every sample near the peak cost ≈ N² solve steps: 1,000 samples ≈ 1 s a profile, \
+         10,000 ≈ 100 s)",
+        time.map_or(String::new(), |t| format!(" at {}", crate::weather::time::utc_text(t)))
+    )]
+    TooManySamples {
+        /// The profile's valid time, when known.
+        time: Option<chrono::DateTime<chrono::Utc>>,
+        /// Its samples.
+        count: usize,
+        /// The bound, [`MAX_LIFTOFF_PROFILE_SAMPLES`].
+        max: usize,
+    },
     /// The system or altitudes are invalid.
     #[error(transparent)]
     Solve(#[from] SolveError),
+}
+
+/// The most altitude samples a profile may have for a lift-off (a profile in general may have
+/// [`crate::physics::wind::MAX_PROFILE_SAMPLES`]): the peak search solves on the samples near the
+/// peak, each solve landing on every sample, so the work grows as the square of the count
+/// (measured on one profile of T1 under a 10 m/s wind: 1,000 samples 0.93 s, 2,000 4.7 s, 10,000
+/// 104 s). ERA5 has 37 pressure or 137 model levels.
+pub const MAX_LIFTOFF_PROFILE_SAMPLES: usize = 1_000;
+
+/// Refuses, before any work, a series with a profile a lift-off does not take
+/// ([`MAX_LIFTOFF_PROFILE_SAMPLES`]).
+pub fn check_liftoff_profiles(instants: &[crate::weather::series::WindInstant]) -> Result<(), LiftoffError> {
+    let max = MAX_LIFTOFF_PROFILE_SAMPLES;
+    match instants.iter().find(|i| i.profile.altitudes_m().len() > max) {
+        Some(i) => Err(LiftoffError::TooManySamples { time: Some(i.time), count: i.profile.altitudes_m().len(), max }),
+        None => Ok(()),
+    }
 }
 
 /// The lift-off of `mission` (fresh balloons) through `environment`.
@@ -165,6 +197,10 @@ pub fn lift_off(
     let step = settings.step_m;
     if !(step.is_finite() && step > 0.0 && step <= MAX_STEP_M && span / step <= 100_000.0) {
         return Err(LiftoffError::Step { step_m: step });
+    }
+    let count = environment.wind().altitudes_m().len();
+    if count > MAX_LIFTOFF_PROFILE_SAMPLES {
+        return Err(LiftoffError::TooManySamples { time: None, count, max: MAX_LIFTOFF_PROFILE_SAMPLES });
     }
     let solver = SolverSettings { record_profile: settings.keep_solutions, ..settings.solver };
     let mut at = Solver { mission, environment, solver, solves: 0, floors: Vec::new(), broken: None };
@@ -337,7 +373,11 @@ impl Solver<'_, '_> {
     /// the tether's break if its tension passes F_break there. The solve itself runs with an
     /// unbreakable tether (the march does not use F_break), so that a step past F_break still
     /// gives its tension: the peak search needs it, and the located peak is then the breaking one.
-    fn solve(&mut self, top_m: f64, record: bool) -> Result<Result<(AscentStep, Option<Failure>), Failure>, SolveError> {
+    fn solve(
+        &mut self,
+        top_m: f64,
+        record: bool,
+    ) -> Result<Result<(AscentStep, Option<Failure>), Failure>, SolveError> {
         self.solves += 1;
         let settings = SolverSettings { record_profile: record && self.solver.record_profile, ..self.solver };
         let m = self.mission;

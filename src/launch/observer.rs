@@ -72,6 +72,7 @@ fn deliver(
     thresholds: &Thresholds,
     observers: &mut [&mut dyn LaunchObserver],
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
+    super::liftoff::check_liftoff_profiles(series.instants())?;
     for observer in observers.iter_mut() {
         observer.start(series).map_err(ScreenError::Observer)?;
     }

@@ -355,6 +355,7 @@ pub fn screen_launches_with(
     thresholds: &Thresholds,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
+    super::liftoff::check_liftoff_profiles(series.instants())?;
     screen_batch(mission, series.instants(), density, settings, thresholds, progress)
 }
 

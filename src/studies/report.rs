@@ -174,6 +174,8 @@ impl ReplayObserver for Keep {
 pub fn report_study(input: &ReportInput<'_>, progress: &(dyn Fn() + Sync)) -> Result<ReportStudy, ReportError> {
     let levels = solve_levels(input)?;
     progress();
+    // The launch screen's bound on profile sizes, before the month's replay is done for nothing.
+    crate::launch::liftoff::check_liftoff_profiles(input.series.instants()).map_err(ScreenError::from)?;
     let records = replay_month(input)?;
     progress();
     let allowable_tension_n = input.mission.system.tether.breaking_force_n / input.design_safety_factor;

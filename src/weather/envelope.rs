@@ -45,7 +45,9 @@ pub enum EnvelopeError {
         second: f64,
     },
     /// Quantile scales that do not increase with the quantile (`p70` must be below `p90`).
-    #[error("quantile scales must increase with the quantile: `{lower}` = {lower_scale} but `{higher}` = {higher_scale}")]
+    #[error(
+        "quantile scales must increase with the quantile: `{lower}` = {lower_scale} but `{higher}` = {higher_scale}"
+    )]
     ScalesNotIncreasing {
         /// The lower quantile's name.
         lower: String,

@@ -58,7 +58,10 @@ fn a_tether_past_its_breaking_force_breaks_in_solve_replay_launch_and_the_report
     let table = stratotether(&["solve", &t6]);
     assert_eq!(table.status.code(), Some(1));
     let text = String::from_utf8_lossy(&table.stdout);
-    assert!(text.contains("CANNOT HOLD") && text.contains("the tether breaks: tension 57,701 N (5,883.9 kgf)"), "{text}");
+    assert!(
+        text.contains("CANNOT HOLD") && text.contains("the tether breaks: tension 57,701 N (5,883.9 kgf)"),
+        "{text}"
+    );
 
     let mcap = dir.join("t6.mcap");
     let out = stratotether(&["replay", &t6, "-o", path_str(&mcap), "--format", "json", "--quiet"]);
@@ -118,7 +121,8 @@ fn a_design_or_sweep_point_below_k_sf_1_breaks_and_max_ksf_no_go_is_exit_1() {
 
     // A sweep's flight stage with the 6 mm tether: every point breaks, each with its reason.
     let t6 = six_mm(&dir);
-    let out = stratotether(&["sweep", &t6, "--param", "cn", "--stage", "flight", "--values", "1.0,1.17", "--format", "json"]);
+    let out =
+        stratotether(&["sweep", &t6, "--param", "cn", "--stage", "flight", "--values", "1.0,1.17", "--format", "json"]);
     let v = json(&out);
     let points = v["points"].as_array().unwrap_or_else(|| panic!("{v}"));
     assert_eq!(points.len(), 2);
@@ -161,14 +165,18 @@ fn winds_beyond_the_plausible_bound_are_refused_with_file_time_altitude_and_valu
     let wild_envelope = dir.join("wild-envelope.csv");
     std::fs::write(&wild_envelope, &envelope).unwrap();
     let out_csv = dir.join("synth.csv");
-    let out = stratotether(&["wind", "synth", path_str(&wild_envelope), "--start", "2019-07-01", "-o", path_str(&out_csv)]);
+    let out =
+        stratotether(&["wind", "synth", path_str(&wild_envelope), "--start", "2019-07-01", "-o", path_str(&out_csv)]);
     refused(&out, &["wild-envelope.csv: wind speed 1e300 m/s at altitude 12000 m is beyond the plausible 250 m/s"]);
     assert!(!out_csv.exists());
 
     // A level factor that would take the envelope past the bound: 250 / 55 = 4.545.
     for level in ["1e300", "1e6", "4.6"] {
         let out = stratotether(&["solve", "scenarios/t1.toml", "--envelope", level]);
-        refused(&out, &[&format!("--envelope {level}"), "must be a number from 0 to 4.545 on this envelope", "55 m/s at 12000 m"]);
+        refused(
+            &out,
+            &[&format!("--envelope {level}"), "must be a number from 0 to 4.545 on this envelope", "55 m/s at 12000 m"],
+        );
     }
     for level in ["inf", "NaN"] {
         refused(&stratotether(&["solve", "scenarios/t1.toml", "--envelope", level]), &["--envelope"]);
@@ -181,7 +189,17 @@ fn winds_beyond_the_plausible_bound_are_refused_with_file_time_altitude_and_valu
     fixture.u.iter_mut().for_each(|u| *u *= 1000.0);
     let nc = dir.join("fast.nc");
     std::fs::write(&nc, fixture.new_cds()).unwrap();
-    let out = stratotether(&["wind", "info", path_str(&nc), "--lat", "41.78", "--lon", "111.9", "--ground-altitude-m", "1440"]);
+    let out = stratotether(&[
+        "wind",
+        "info",
+        path_str(&nc),
+        "--lat",
+        "41.78",
+        "--lon",
+        "111.9",
+        "--ground-altitude-m",
+        "1440",
+    ]);
     refused(&out, &["fast.nc: profile at 2019-07-01T00:00:00+00:00: wind speed ", "is beyond the plausible 250 m/s"]);
 }
 
@@ -202,7 +220,17 @@ fn a_netcdf_geopotential_that_falls_with_pressure_is_refused() {
     }
     let nc = dir.join("reversed.nc");
     std::fs::write(&nc, fixture.new_cds()).unwrap();
-    let out = stratotether(&["wind", "info", path_str(&nc), "--lat", "41.78", "--lon", "111.9", "--ground-altitude-m", "1440"]);
+    let out = stratotether(&[
+        "wind",
+        "info",
+        path_str(&nc),
+        "--lat",
+        "41.78",
+        "--lon",
+        "111.9",
+        "--ground-altitude-m",
+        "1440",
+    ]);
     refused(
         &out,
         &["reversed.nc: at 2019-07-01T00:00:00+00:00 the geopotential altitude does not rise as the pressure falls: "],
@@ -251,6 +279,18 @@ fn profiles_are_bounded_in_levels_and_altitude_before_any_work() {
         refused(&out, &["tall-10001.csv: line 2: profile at 2019-07-01T00:00Z: a wind profile has 10001 altitude samples, more than the 10000 allowed"]);
     }
     assert!(!html.exists());
+    // A lift-off takes at most 1,000 (its work grows as the square of the samples).
+    let launch_tall = tall_profile(&dir, 1_001);
+    for args in [
+        vec!["launch", "scenarios/t1.toml", "--wind", path_str(&launch_tall)],
+        vec!["report", "scenarios/t1.toml", "--wind", path_str(&launch_tall), "-o", path_str(&html)],
+    ] {
+        refused(
+            &stratotether(&args),
+            &["the wind profile at 2019-07-01T00:00Z has 1001 altitude samples: a lift-off takes at most 1000"],
+        );
+    }
+    assert!(!html.exists());
     // At the bound it runs.
     let ok = tall_profile(&dir, 10_000);
     let out = stratotether(&["replay", "scenarios/t1.toml", "--wind", path_str(&ok), "-o", "/dev/null", "--quiet"]);
@@ -258,11 +298,21 @@ fn profiles_are_bounded_in_levels_and_altitude_before_any_work() {
 
     // Envelope altitudes beyond −5 … 100 km (`wind synth` once refined them into 10⁸ levels).
     let text = std::fs::read_to_string(manifest(ENVELOPE)).unwrap();
-    for (from, to, shown) in [("1440,10.0,", "-1000000,10.0,", "-1000000"), ("32000,20.0,", "10000000,20.0,", "10000000")] {
+    for (from, to, shown) in
+        [("1440,10.0,", "-1000000,10.0,", "-1000000"), ("32000,20.0,", "10000000,20.0,", "10000000")]
+    {
         assert!(text.contains(from));
         let path = dir.join("far.csv");
         std::fs::write(&path, text.replace(from, to)).unwrap();
-        let out = stratotether(&["wind", "synth", path_str(&path), "--start", "2019-07-01", "-o", path_str(&dir.join("s.csv"))]);
+        let out = stratotether(&[
+            "wind",
+            "synth",
+            path_str(&path),
+            "--start",
+            "2019-07-01",
+            "-o",
+            path_str(&dir.join("s.csv")),
+        ]);
         refused(&out, &[&format!("far.csv: wind profile altitude {shown} m is outside -5000 … 100000 m")]);
     }
 }

@@ -525,7 +525,10 @@ fn eccodes_reading() -> EccodesReading {
         let (file, definition, member) = (f[0].to_string(), f[1].parse::<i64>().unwrap(), f[2].parse().unwrap());
         let time = format!("{}-{}-{}T{}:{}", &f[3][..4], &f[3][4..6], &f[3][6..8], &f[3][9..11], &f[3][11..13]);
         let level: i64 = f[4].parse().unwrap();
-        values.entry((file.clone(), member, time)).or_default().insert((level, f[5].to_string()), f[6].parse().unwrap());
+        values
+            .entry((file.clone(), member, time))
+            .or_default()
+            .insert((level, f[5].to_string()), f[6].parse().unwrap());
         let seen = definitions.entry(file).or_default();
         if !seen.contains(&definition) {
             seen.push(definition);

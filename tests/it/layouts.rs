@@ -152,7 +152,12 @@ fn logs() -> &'static Logs {
         let o = stratotether(&["replay", "scenarios/euroc.toml", "--wind", wind, "--members", "all", "-o", ensemble]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         let read = |path: PathBuf| Log { bytes: std::fs::read(&path).unwrap(), path };
-        Logs { t1: read(logs.t1), undersized: read(logs.undersized), launch: read(logs.launch), ensemble: read(logs.ensemble) }
+        Logs {
+            t1: read(logs.t1),
+            undersized: read(logs.undersized),
+            launch: read(logs.launch),
+            ensemble: read(logs.ensemble),
+        }
     })
 }
 

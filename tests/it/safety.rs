@@ -223,7 +223,11 @@ fn a_closed_stdout_is_a_quiet_end_and_a_full_one_an_error_for_every_subcommand()
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
         assert!(!stderr(&out).contains("panicked"), "{args:?}: {}", stderr(&out));
         if args[0] != "--help" {
-            assert!(stderr(&out).contains("cannot write to stdout: No space left on device"), "{args:?}: {}", stderr(&out));
+            assert!(
+                stderr(&out).contains("cannot write to stdout: No space left on device"),
+                "{args:?}: {}",
+                stderr(&out)
+            );
         }
     }
 }
@@ -268,13 +272,14 @@ const EVERY_WRITER: &[&[&str]] = &[
 
 /// `args` with `X` replaced by `target` and the ERA5 files' short names by their paths.
 fn with_target<'a>(args: &[&'a str], target: &'a str, era5: &'a [String; 2]) -> Vec<&'a str> {
-    args.iter().map(|&a| match a {
-        "X" => target,
-        "nc" => era5[0].as_str(),
-        "ens" => era5[1].as_str(),
-        a => a,
-    })
-    .collect()
+    args.iter()
+        .map(|&a| match a {
+            "X" => target,
+            "nc" => era5[0].as_str(),
+            "ens" => era5[1].as_str(),
+            a => a,
+        })
+        .collect()
 }
 
 /// The workspace with the EuRoC scenario beside T1 (its ERA5 files by absolute path).
@@ -380,7 +385,11 @@ fn report_figures_over_an_input_are_refused_before_any_work() {
     let started = std::time::Instant::now();
     let out = run_in(&dir, &["report", "figs/fig-plan.svg", "-o", "r.html", "--svg-dir", "figs"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("output --svg-dir would write figs/fig-plan.svg over input SCENARIO"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("output --svg-dir would write figs/fig-plan.svg over input SCENARIO"),
+        "{}",
+        stderr(&out)
+    );
     assert!(read(&dir.join("figs/fig-plan.svg")) == before);
     assert!(!dir.join("r.html").exists(), "refused before the report was written");
     assert_eq!(std::fs::read_dir(dir.join("figs")).unwrap().count(), 1, "no figure written");
@@ -427,7 +436,11 @@ fn a_file_the_user_may_not_replace_is_refused_before_any_work() {
             return;
         };
         assert_eq!(out.status.code(), Some(2), "{folder}: {}", stderr(&out));
-        let expected = if owner_of_folder { "the file exists and you may not write it (mode 444)" } else { "cannot write in the folder" };
+        let expected = if owner_of_folder {
+            "the file exists and you may not write it (mode 444)"
+        } else {
+            "cannot write in the folder"
+        };
         assert!(stderr(&out).contains(&format!("output --profile-csv {target}: {expected}")), "{}", stderr(&out));
         assert_eq!(read(&sub.join("ro.csv")), b"old");
     }
@@ -442,7 +455,9 @@ fn a_file_the_user_may_not_replace_is_refused_before_any_work() {
     };
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(
-        stderr(&out).contains("output --csv sticky/o.csv: the file belongs to another user (uid 0, you are 65534) in the sticky folder"),
+        stderr(&out).contains(
+            "output --csv sticky/o.csv: the file belongs to another user (uid 0, you are 65534) in the sticky folder"
+        ),
         "{}",
         stderr(&out)
     );
@@ -464,7 +479,11 @@ fn every_writer_refuses_a_read_only_target_before_any_work() {
             return;
         };
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
-        assert!(stderr(&out).contains("ro.out: the file exists and you may not write it (mode 444)"), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("ro.out: the file exists and you may not write it (mode 444)"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
         assert_eq!(read(&target), b"old", "{args:?}");
         assert!(!dir.join("other.mcap").exists(), "{args:?}: refused before any output was written");
     }
