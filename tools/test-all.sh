@@ -4,10 +4,10 @@
 # compares the package with the command line built here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test --release
+cargo test --release --features test-hooks
 # The CLI the Python tests compare with (the test build above does not link the binary's
 # release profile artifacts on every platform, so build it explicitly).
-cargo build --release --bin stratotether
+cargo build --release --features test-hooks --bin stratotether
 venv=target/python-venv
 rm -rf "$venv"
 python3 -m venv "$venv"

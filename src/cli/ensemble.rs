@@ -4,7 +4,7 @@
 
 use super::args::{Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::write_atomically;
-use super::output::{num, outln, print_json, Table};
+use super::output::{errln, num, outln, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
 use anyhow::{Context, Result};
@@ -41,9 +41,15 @@ fn mcap_metadata(flight: &Flight<()>, members: &[i64]) -> BTreeMap<String, Strin
 pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = Scenario::load(&args.flight.scenario)?;
     let overrides = super::replay::overrides(args)?;
-    let stop = stop_gracefully();
+    // A signal while the members are read ends the command at once; from the replay on, it stops
+    // after the current batch and the files are still written.
     let plan = EnsembleReplayPlan::new(&scenario, overrides)?;
+    let stop = stop_gracefully();
     let done = plan.run(stop)?;
+    if done.ensemble.interrupted && done.ensemble.summaries.iter().all(|s| s.delivered == 0) {
+        errln!("interrupted before the first instant: no output was changed");
+        return Ok(Outcome::Interrupted);
+    }
     if let Some(path) = &args.csv {
         write_atomically(path, |w| Ok(write_ensemble_csv(w, &done.ensemble.spread)?))?;
     }

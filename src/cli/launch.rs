@@ -43,7 +43,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         outputs.output("--csv", path);
     }
     if let Some(path) = &args.mcap {
-        outputs.output("--mcap", path);
+        outputs.seekable_output("--mcap", path);
     }
     outputs.check()?;
     if args.members.is_some() {
@@ -101,6 +101,8 @@ fn mcap_sink(path: &Path, f: &FlightSeries, design_ksf: f64) -> Result<(AtomicFi
 
 /// One CSV row per screened instant, written as the screen delivers them.
 struct CsvSink {
+    /// The file as the user named it, for its errors.
+    shown: String,
     atomic: AtomicFile,
     writer: csv::Writer<BufWriter<File>>,
     allowable_n: f64,
@@ -109,7 +111,8 @@ struct CsvSink {
 impl CsvSink {
     fn create(path: &Path, allowable_n: f64) -> Result<Self> {
         let (atomic, file) = AtomicFile::create(path)?;
-        Ok(Self { atomic, writer: csv::Writer::from_writer(BufWriter::new(file)), allowable_n })
+        let shown = path.display().to_string();
+        Ok(Self { shown, atomic, writer: csv::Writer::from_writer(BufWriter::new(file)), allowable_n })
     }
 
     fn commit(self, shown: String) -> Result<()> {
@@ -120,11 +123,15 @@ impl CsvSink {
 
 impl Observer<LaunchScreen> for CsvSink {
     fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
-        Ok(self.writer.serialize(ScreenedInstant::new(launch, self.allowable_n))?)
+        let shown = &self.shown;
+        self.writer
+            .serialize(ScreenedInstant::new(launch, self.allowable_n))
+            .map_err(|e| format!("{shown}: cannot write: {e}").into())
     }
 
     fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
-        Ok(self.writer.flush()?)
+        let shown = &self.shown;
+        self.writer.flush().map_err(|e| format!("{shown}: cannot write: {e}").into())
     }
 }
 
@@ -191,6 +198,9 @@ fn instants_table(instants: &[ScreenedInstant], dynamic: bool) -> Table {
         let class = match (i.class, i.failure_top_altitude_m) {
             ("dangerous", Some(h)) if i.class_reason == "ascent_fails" => {
                 format!("dangerous (fails at {} m)", num(h, 0))
+            }
+            ("dangerous", Some(h)) if i.class_reason == "tether_breaks" => {
+                format!("dangerous (breaks at {} m)", num(h, 0))
             }
             (c, _) => c.to_string(),
         };

@@ -2,14 +2,14 @@
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
 use super::common::{flight_overrides, flight_plan};
-use super::output::outln;
+use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile, STOP};
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
 use anyhow::{Context, Result};
 use serde::Serialize;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::mission_state::MissionState;
@@ -67,7 +67,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     let suffix = if args.members.is_some() { "-ensemble.mcap" } else { ".mcap" };
     let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario, suffix));
     let mut outputs = flight_plan(&args.flight)?;
-    outputs.output("-o", &output);
+    outputs.seekable_output("-o", &output);
     if let Some(csv) = &args.csv {
         outputs.output("--csv", csv);
     }
@@ -77,12 +77,13 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     }
     let scenario = Scenario::load(&args.flight.scenario)?;
     let overrides = overrides(args)?;
+    // The plan surveys the series and keeps only what the checks and the summary need; the
+    // replay reads the profiles again as it goes (a CSV file is never held). A signal during the
+    // survey ends the command at once, touching no output.
+    let plan = ReplayPlan::new(&scenario, overrides)?;
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
     let stop = stop_gracefully();
-    // The plan surveys the series and keeps only what the checks and the summary need; the
-    // replay reads the profiles again as it goes (a CSV file is never held).
-    let plan = ReplayPlan::new(&scenario, overrides)?;
     let flight = plan.flight();
     let info = McapInfo {
         provenance: flight.provenance(),
@@ -97,6 +98,9 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         .with_profile_every(plan.profile_every());
     let (csv_file, mut csv) = open_csv(args.csv.as_deref())?.unzip();
     let mut pause = PauseForTest::from_env();
+    if let Some(p) = pause.as_ref().filter(|p| p.after == 0) {
+        p.pause();
+    }
     let mut collect = Collect(Vec::new());
     let mut progress = ProgressObserver(bar(plan.instants() as u64, "replay", global.quiet));
 
@@ -119,6 +123,12 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
     // leaves the previous files as they were (the temporary files are dropped); an interrupted one
     // commits them: every delivered instant stays readable.
     let done = result?;
+    // Stopped before the first instant was delivered: nothing new to keep, so the previous files
+    // stay as they were (the temporary files are dropped).
+    if done.summary.interrupted && done.summary.delivered == 0 {
+        errln!("interrupted before the first instant: no output was changed");
+        return Ok(Outcome::Interrupted);
+    }
     let messages = mcap.messages();
     let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
     if let (Some(atomic), Some(csv)) = (csv_file, csv) {
@@ -261,15 +271,16 @@ fn summary_pairs(summary: &SummaryJson) -> Vec<(&'static str, String)> {
 fn open_csv(path: Option<&Path>) -> Result<Option<(AtomicFile, ReplayCsv<BufWriter<std::fs::File>>)>> {
     let Some(path) = path else { return Ok(None) };
     let (atomic, file) = AtomicFile::create(path)?;
-    Ok(Some((atomic, ReplayCsv::new(BufWriter::new(file)))))
+    Ok(Some((atomic, ReplayCsv::named(BufWriter::new(file), &path.display().to_string()))))
 }
 
 fn atomic_path(path: &Option<PathBuf>) -> String {
     path.as_ref().map_or(String::new(), |p| p.display().to_string())
 }
 
-/// For the integration tests only: with `STRATOTETHER_TEST_PAUSE_AFTER=N` the replay says so on
-/// stderr after N instants and waits (at most 60 s) for a signal, so a test can send SIGTERM or
+/// For the integration tests only (compiled with the `test-hooks` feature, never in a release
+/// build): with `STRATOTETHER_TEST_PAUSE_AFTER=N` the replay says so on stderr after N instants
+/// (0: before the first) and waits (at most 60 s) for a signal, so a test can send SIGTERM or
 /// SIGKILL at a known point instead of sleeping.
 struct PauseForTest {
     after: usize,
@@ -277,9 +288,24 @@ struct PauseForTest {
 }
 
 impl PauseForTest {
+    #[cfg(feature = "test-hooks")]
     fn from_env() -> Option<Self> {
         let after = std::env::var("STRATOTETHER_TEST_PAUSE_AFTER").ok()?.parse().ok()?;
         Some(Self { after, seen: 0 })
+    }
+
+    #[cfg(not(feature = "test-hooks"))]
+    fn from_env() -> Option<Self> {
+        None
+    }
+
+    /// Says so and waits for a signal (at most 60 s).
+    fn pause(&self) {
+        let _ = writeln!(std::io::stderr(), "test: paused after {} instants", self.after);
+        let start = std::time::Instant::now();
+        while !STOP.load(std::sync::atomic::Ordering::SeqCst) && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
     }
 }
 
@@ -287,11 +313,7 @@ impl Observer<Replay> for PauseForTest {
     fn record(&mut self, _: &ReplayInstant<'_>) -> Result<(), ObserverError> {
         self.seen += 1;
         if self.seen == self.after {
-            eprintln!("test: paused after {} instants", self.after);
-            let start = std::time::Instant::now();
-            while !STOP.load(std::sync::atomic::Ordering::SeqCst) && start.elapsed().as_secs() < 60 {
-                std::thread::sleep(std::time::Duration::from_millis(5));
-            }
+            self.pause();
         }
         Ok(())
     }

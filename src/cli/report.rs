@@ -4,14 +4,14 @@
 
 use super::args::{FlightArgs, Format, GlobalArgs, ReportArgs};
 use super::common::{flight_plan, parse_utc, write_atomically};
-use super::output::print_json;
+use super::output::{errln, print_json};
 use super::outputs::OutputPlan;
 use super::progress::bar;
 use super::Outcome;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use std::io::Write;
 use stratotether::plan::flight::WindInput;
-use stratotether::plan::report::{ReportFiles, ReportOverrides, ReportPlan};
+use stratotether::plan::report::{ReportFiles, ReportOverrides, ReportPlan, FIGURE_IDS};
 use stratotether::report::figures::PngRenderer;
 use stratotether::report::html::Report;
 use stratotether::scenario::load::Scenario;
@@ -33,6 +33,15 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.output_folder("--png-dir", dir);
     }
     plan.check()?;
+    // Every figure file too, before any work: none may land on an input or a file the user could
+    // not replace.
+    for (role, dir, extension) in [("--svg-dir", &args.svg_dir, "svg"), ("--png-dir", &args.png_dir, "png")] {
+        if let Some(dir) = dir {
+            for id in FIGURE_IDS {
+                plan.check_inside(role, &dir.join(format!("{id}.{extension}")))?;
+            }
+        }
+    }
     let overrides = ReportOverrides {
         wind: args.wind.clone().map_or(WindInput::Scenario, WindInput::File),
         ascent: args.ascent.as_deref().map(parse_utc).transpose().context("--ascent")?,
@@ -47,13 +56,17 @@ pub fn run(args: &ReportArgs, global: &GlobalArgs) -> Result<Outcome> {
             ReportFiles { output: args.output.clone(), svg_dir: args.svg_dir.clone(), png_dir: args.png_dir.clone() };
         print_json(&done.report(files))?;
     } else if !global.quiet {
-        eprintln!("wrote {} ({} figures)", args.output.display(), done.figures());
+        errln!("wrote {} ({} figures)", args.output.display(), done.figures());
     }
     Ok(Outcome::Done)
 }
 
 /// The HTML, and the figures as SVG and PNG files when asked for.
 fn write_files(report: &Report, args: &ReportArgs, plan: &OutputPlan) -> Result<()> {
+    // A figure missing from the list would have escaped the check before the work.
+    if let Some(f) = report.sections.iter().flat_map(|s| &s.figures).find(|f| !FIGURE_IDS.contains(&f.id.as_str())) {
+        bail!("internal: figure `{}` is not in the report's list of figure files", f.id);
+    }
     let html = report.render();
     write_atomically(&args.output, |w| Ok(w.write_all(html.as_bytes())?))?;
     if let Some(dir) = &args.svg_dir {
@@ -68,7 +81,7 @@ fn write_files(report: &Report, args: &ReportArgs, plan: &OutputPlan) -> Result<
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         let renderer = PngRenderer::new();
         if !renderer.has_fonts() {
-            eprintln!("warning: no system fonts found: the PNG figures will have no text (install fonts-dejavu-core)");
+            errln!("warning: no system fonts found: the PNG figures will have no text (install fonts-dejavu-core)");
         }
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let png = renderer.png(&figure.id, &figure.svg)?;

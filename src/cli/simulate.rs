@@ -4,7 +4,7 @@
 
 use super::args::{Format, GlobalArgs, SimulateArgs};
 use super::common::{parse_utc, scenario_plan};
-use super::output::{key_values, num, print_json};
+use super::output::{key_values, num, outln, print_json};
 use super::outputs::AtomicFile;
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
@@ -48,7 +48,7 @@ fn overrides(args: &SimulateArgs) -> Result<SimulateOverrides> {
 
 /// A sink whose errors name its flag (`--csv: cannot write: …`).
 struct Named<O> {
-    flag: &'static str,
+    flag: String,
     sink: O,
 }
 
@@ -81,10 +81,11 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
     if let Some(p) = &args.wind {
         outputs.input("--wind", p);
     }
-    for (role, path) in [("--csv", &args.csv), ("--mcap", &args.mcap)] {
-        if let Some(p) = path {
-            outputs.output(role, p);
-        }
+    if let Some(p) = &args.csv {
+        outputs.output("--csv", p);
+    }
+    if let Some(p) = &args.mcap {
+        outputs.seekable_output("--mcap", p);
     }
     outputs.check()?;
     let plan = SimulatePlan::new(&Scenario::load(&args.scenario.scenario)?, overrides(args)?)?;
@@ -92,7 +93,7 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
         Some(path) => {
             let (atomic, file) = AtomicFile::create(path)?;
             let sink = SimulateCsv::new(BufWriter::new(file), args.every_s, plan.observe_every_s());
-            Some((atomic, Named { flag: "--csv", sink }))
+            Some((atomic, Named { flag: "--csv".into(), sink }))
         }
         None => None,
     };
@@ -101,10 +102,9 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
             let (atomic, file) = AtomicFile::create(path)?;
             let mut info = plan.motion_info();
             info.metadata.insert("command".into(), std::env::args().collect::<Vec<_>>().join(" "));
-            Some((
-                atomic,
-                Named { flag: "--mcap", sink: MotionLog::new(BufWriter::new(file), info).context("--mcap")? },
-            ))
+            let flag = format!("--mcap {}", path.display());
+            let sink = MotionLog::new(BufWriter::new(file), info).with_context(|| flag.clone())?;
+            Some((atomic, Named { flag, sink }))
         }
         None => None,
     };
@@ -123,13 +123,13 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
     let Some(report) = done.report() else {
         let failure = done.start_failure().map(ToString::to_string).unwrap_or_default();
         let (name, wind) = (done.scenario_name(), &done.start_wind().label);
-        println!("{name}: the system cannot hold at the start wind ({wind}): {failure}");
+        outln!("{name}: the system cannot hold at the start wind ({wind}): {failure}");
         return Ok(Outcome::NoGo);
     };
     commit(csv, mcap)?;
     match global.format {
         Format::Json => print_json(&report)?,
-        Format::Table => print_table(&report),
+        Format::Table => print_table(&report)?,
     }
     Ok(Outcome::Done)
 }
@@ -143,12 +143,12 @@ fn commit(csv: Option<(AtomicFile, CsvSink)>, mcap: Option<(AtomicFile, McapSink
         atomic.commit_buffered(named.sink.into_inner())?;
     }
     if let Some((atomic, named)) = mcap {
-        atomic.commit_buffered(named.sink.finish().context("--mcap")?)?;
+        atomic.commit_buffered(named.sink.finish().context(named.flag)?)?;
     }
     Ok(())
 }
 
-fn print_table(r: &SimulateReport) {
+fn print_table(r: &SimulateReport) -> Result<()> {
     let mut wind = r.wind.clone();
     if let Some(to) = &r.to_wind {
         wind.push_str(&format!(" → {to}"));
@@ -156,7 +156,7 @@ fn print_table(r: &SimulateReport) {
     if let Some(g) = &r.gust {
         wind.push_str(&format!(", gust {g}"));
     }
-    println!(
+    outln!(
         "{} — dynamics over {} s ({}), {} segments, Δt {:.4} s, {} steps",
         r.scenario,
         num(r.duration_s, 0),
@@ -165,14 +165,14 @@ fn print_table(r: &SimulateReport) {
         r.time_step_s,
         num(r.steps as f64, 0)
     );
-    println!();
-    print_end(r);
-    println!();
-    print_peaks(r);
-    println!();
-    println!("quasi-static (elastic, top at the target):");
+    outln!();
+    print_end(r)?;
+    outln!();
+    print_peaks(r)?;
+    outln!();
+    outln!("quasi-static (elastic, top at the target):");
     for q in &r.quasi_static {
-        println!(
+        outln!(
             "  {}: max tension {} kgf, θ(h_gnd) {:.2}°, tether {} m",
             q.wind,
             num(q.max_tension_kgf, 1),
@@ -180,12 +180,13 @@ fn print_table(r: &SimulateReport) {
             num(q.tether_length_m, 0)
         );
     }
-    println!("dynamic peak / quasi-static peak: {:.4}", r.dynamic_over_quasi_static);
+    outln!("dynamic peak / quasi-static peak: {:.4}", r.dynamic_over_quasi_static);
+    Ok(())
 }
 
-fn print_end(r: &SimulateReport) {
+fn print_end(r: &SimulateReport) -> Result<()> {
     let e = &r.end;
-    println!("at the end ({}):", if e.settled { "settled" } else { "still moving" });
+    outln!("at the end ({}):", if e.settled { "settled" } else { "still moving" });
     let mut pairs = vec![
         ("max tension", format!("{} kgf", num(e.max_tension_kgf, 1))),
         ("θ(h_gnd)", format!("{:.2}°", e.theta_ground_deg)),
@@ -207,13 +208,14 @@ fn print_end(r: &SimulateReport) {
     if let Some(m) = e.middle_altitude_m {
         pairs.insert(3, ("middle balloon altitude", format!("{} m", num(m, 1))));
     }
-    println!("{}", key_values(&pairs));
+    outln!("{}", key_values(&pairs));
+    Ok(())
 }
 
-fn print_peaks(r: &SimulateReport) {
+fn print_peaks(r: &SimulateReport) -> Result<()> {
     let p = &r.peaks;
-    println!("peaks over the run:");
-    println!(
+    outln!("peaks over the run:");
+    outln!(
         "{}",
         key_values(&[
             (
@@ -234,4 +236,5 @@ fn print_peaks(r: &SimulateReport) {
             ("fastest winch", format!("{:.2} m/s", p.max_winch_rate_m_s)),
         ])
     );
+    Ok(())
 }

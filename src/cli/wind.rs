@@ -2,7 +2,7 @@
 
 use super::args::{ConvertArgs, Format, GlobalArgs, InfoArgs, SiteArgs, SynthArgs, WindCommand};
 use super::common::{parse_span, parse_utc, write_atomically};
-use super::output::outln;
+use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::OutputPlan;
 use super::Outcome;
@@ -54,7 +54,7 @@ fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
     if global.format == Format::Json {
         print_json(&done.report(&args.output, &command))?;
     } else if !global.quiet {
-        eprintln!("wrote {} profiles to {}", done.series.len(), args.output.display());
+        errln!("wrote {} profiles to {}", done.series.len(), args.output.display());
     }
     Ok(Outcome::Done)
 }
@@ -173,7 +173,7 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
     if global.format == Format::Json {
         print_json(&done.report(&args.output))?;
     } else if !global.quiet {
-        eprintln!("wrote {} profiles to {}", done.series().len(), args.output.display());
+        errln!("wrote {} profiles to {}", done.series().len(), args.output.display());
     }
     Ok(Outcome::Done)
 }

@@ -54,6 +54,7 @@ fn deliver(
     thresholds: &Thresholds,
     observer: &mut dyn Observer<LaunchScreen>,
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
+    super::liftoff::check_liftoff_profiles(series.instants())?;
     observer.start(series).map_err(ScreenError::Observer)?;
     let asked = settings.liftoff.keep_solutions;
     let keep_for_observers = !asked && observer.wants_detail();

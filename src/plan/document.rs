@@ -61,6 +61,23 @@ pub fn document(study: &ReportStudy, f: &FlightSeries, envelope: &EnvelopeScenar
     })
 }
 
+/// Every figure the report can have, by id (its file names in `--svg-dir` and `--png-dir`), so
+/// that the figure files can be checked before any work.
+pub const FIGURE_IDS: [&str; 12] = [
+    "fig-profiles",
+    "fig-plan",
+    "fig-tension",
+    "fig-month-tension",
+    "fig-month-ksf",
+    "fig-month-theta",
+    "fig-month-length",
+    "fig-month-middle",
+    "fig-displacement-east",
+    "fig-displacement-north",
+    "fig-launch",
+    "fig-ascent",
+];
+
 /// Figs. 9–12: the tether profiles, plan view and tension at the envelope levels.
 fn envelope_section(study: &ReportStudy, f: &FlightSeries) -> Result<Section, FigureError> {
     let held: Vec<(usize, &str, &Solution)> = study
@@ -77,12 +94,28 @@ fn envelope_section(study: &ReportStudy, f: &FlightSeries) -> Result<Section, Fi
             })
             .collect()
     };
+    // Which levels held, and why the others did not (a tether past F_break is never "held").
+    let failed: Vec<String> = study
+        .levels
+        .iter()
+        .zip(LEVEL_LABELS)
+        .filter_map(|(level, label)| level.tandem.failure().map(|why| format!("in the {label}: {why}")))
+        .collect();
+    let target = num(f.mission.target_altitude_m, 0);
+    let paragraph = if failed.is_empty() {
+        format!("The system held at {target} m in the envelope's 70, 80, 90 and 100 % wind curves with the mean direction. East is the main displacement direction (the paper's figures call it Y).")
+    } else {
+        let held: Vec<&str> = held.iter().map(|(_, label, _)| *label).collect();
+        let held = if held.is_empty() {
+            "in none of the envelope's curves".to_string()
+        } else {
+            format!("in the {}", held.join(", "))
+        };
+        format!("The system held at {target} m {held} with the mean direction; it cannot hold {}.", failed.join("; "))
+    };
     let mut section = Section {
         heading: "Tether under the envelope winds (Figs. 9–12)".into(),
-        paragraphs: vec![format!(
-            "The system held at {} m in the envelope's 70, 80, 90 and 100 % wind curves with the mean direction. East is the main displacement direction (the paper's figures call it Y).",
-            num(f.mission.target_altitude_m, 0)
-        )],
+        paragraphs: vec![paragraph],
         ..Section::default()
     };
     section.figures.push(figure(

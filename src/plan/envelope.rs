@@ -104,7 +104,12 @@ impl EnvelopeScenario {
         if !(scale.is_finite() && scale > 0.0) {
             return Err(PlanError::LevelScale { option: "--envelope", level: level.to_string() });
         }
-        Ok(LevelWind { level: parsed, scale, profile: envelope.profile(scale) })
+        let profile = envelope.checked_profile(scale).map_err(|source| PlanError::LevelProfile {
+            option: "--envelope",
+            level: level.to_string(),
+            source,
+        })?;
+        Ok(LevelWind { level: parsed, scale, profile })
     }
 }
 

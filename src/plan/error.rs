@@ -65,6 +65,17 @@ pub enum PlanError {
         /// The time asked for.
         time: chrono::DateTime<chrono::Utc>,
     },
+    /// An envelope level whose wind no atmosphere has.
+    #[error("{option} {level}")]
+    LevelProfile {
+        /// The option (`--envelope`, `--to-envelope`).
+        option: &'static str,
+        /// The level as given.
+        level: String,
+        /// Why its profile is refused.
+        #[source]
+        source: crate::weather::envelope::EnvelopeError,
+    },
     /// The wind file cannot be read; `context` names the option or key that named it.
     #[error("{context}")]
     Wind {

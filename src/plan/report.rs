@@ -20,6 +20,7 @@
 //! ```
 
 use super::document::document;
+pub use super::document::FIGURE_IDS;
 use super::envelope::EnvelopeScenario;
 use super::flight::{Flight, FlightOverrides, WindInput};
 use super::PlanError;
