@@ -93,7 +93,7 @@ pub fn run(args: &SimulateArgs, global: &GlobalArgs) -> Result<Outcome> {
         Some(path) => {
             let (atomic, file) = AtomicFile::create(path)?;
             let sink = SimulateCsv::new(BufWriter::new(file), args.every_s, plan.observe_every_s());
-            Some((atomic, Named { flag: "--csv".into(), sink }))
+            Some((atomic, Named { flag: format!("--csv {}", path.display()), sink }))
         }
         None => None,
     };

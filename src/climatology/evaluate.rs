@@ -64,11 +64,12 @@ pub struct UnitResult {
     pub rows: Vec<ProfileRow>,
 }
 
-/// The four reason codes a launch class can carry, as [`ClassReason::code`] names them.
-pub fn reason_codes() -> [&'static str; 4] {
+/// The reason codes a launch class can carry, as [`ClassReason::code`] names them.
+pub fn reason_codes() -> [&'static str; 5] {
     [
         ClassReason::Tension { ratio_to_allowable: 0.0 }.code(),
         ClassReason::AscentFails.code(),
+        ClassReason::TetherBreaks { tension_n: 0.0, breaking_force_n: 0.0, top_altitude_m: 0.0 }.code(),
         ClassReason::SurfaceWind { wind_m_s: 0.0, limit_m_s: 0.0 }.code(),
         ClassReason::LowLevelWind { wind_m_s: 0.0, limit_m_s: 0.0, height_m: 0.0 }.code(),
     ]
