@@ -3,7 +3,7 @@
 
 use pyo3::prelude::*;
 use std::error::Error;
-use stratotether::plan::PlanError;
+use stratotether::plan::{PlanError, PlanErrorKind};
 
 /// `error` and its causes, as the CLI prints them.
 pub fn message(error: &dyn Error) -> String {
@@ -27,13 +27,12 @@ pub fn raise(py: Python<'_>, class: &str, text: String) -> PyErr {
 
 /// The exception class a plan error belongs to.
 fn class_of(error: &PlanError) -> &'static str {
-    match error {
-        PlanError::Scenario(_) | PlanError::NoSeries { .. } | PlanError::Missing { .. } => "ScenarioError",
-        PlanError::Invalid { .. } | PlanError::FactorsOutOfOrder { .. } => "OptionError",
-        PlanError::Io { .. } => "OutputError",
-        PlanError::Member { source, .. } => class_of(source),
-        PlanError::Replay(_) | PlanError::Screen(_) | PlanError::Ensemble(_) | PlanError::Environment(_) => "RunError",
-        _ => "WindFileError",
+    match error.kind() {
+        PlanErrorKind::Scenario => "ScenarioError",
+        PlanErrorKind::Option => "OptionError",
+        PlanErrorKind::Wind => "WindFileError",
+        PlanErrorKind::Output => "OutputError",
+        PlanErrorKind::Run => "RunError",
     }
 }
 

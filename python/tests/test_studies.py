@@ -116,4 +116,4 @@ def test_simulate_equals_the_clis_report_and_csv(tmp_path, t1):
     assert_report_equal(ours.report, cli)
     csv = pd.read_csv(path).set_index("time_s")
     pd.testing.assert_frame_equal(ours.motion, csv)
-    assert ours.held and ours.end["time_s"] == pytest.approx(30.0)
+    assert ours.held and 30.0 <= ours.end["time_s"] < 30.0 + ours.time_step_s

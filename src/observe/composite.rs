@@ -100,7 +100,7 @@ impl<K: RunKind> Observer<K> for Observers<'_, K> {
                 ObserverMode::Every(n) => {
                     let n = n.max(1);
                     for (k, record) in records.iter().enumerate() {
-                        if (seen + k) % n == 0 || K::is_notable(record) {
+                        if (seen + k).is_multiple_of(n) || K::is_notable(record) {
                             member.observer.record(record)?;
                         }
                     }
@@ -135,7 +135,7 @@ mod tests {
         type Summary<'a> = usize;
 
         fn is_notable(record: &usize) -> bool {
-            record % 7 == 0
+            record.is_multiple_of(7)
         }
     }
 

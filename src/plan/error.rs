@@ -459,3 +459,83 @@ impl PlanError {
         }
     }
 }
+
+/// What kind of input a plan error is about: every front maps it to its own way of saying so
+/// (the Python package to an exception class).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanErrorKind {
+    /// The scenario: a key, a missing section, a design that cannot exist.
+    Scenario,
+    /// An option (keyword) out of its range.
+    Option,
+    /// A wind or envelope file, or the series in it: unreadable, implausible, out of range.
+    Wind,
+    /// A file to write or hash.
+    Output,
+    /// A run that stopped with an error after it started (an observer, the model).
+    Run,
+}
+
+impl PlanError {
+    /// The kind of input the error is about.
+    pub fn kind(&self) -> PlanErrorKind {
+        use PlanErrorKind::{Option, Output, Run, Scenario, Wind};
+        match self {
+            Self::Scenario(_)
+            | Self::NoSeries { .. }
+            | Self::Missing { .. }
+            | Self::NoEnvelope { .. }
+            | Self::ProfileDensityEnvelope { .. }
+            | Self::Infeasible { .. }
+            | Self::Flown(_)
+            | Self::StageNeeds { .. }
+            | Self::NoSite => Scenario,
+            Self::Invalid { .. }
+            | Self::FactorsOutOfOrder { .. }
+            | Self::BadLevel { .. }
+            | Self::NoQuantile { .. }
+            | Self::LevelScale { .. }
+            | Self::LevelProfile { .. }
+            | Self::Ksf { .. }
+            | Self::SweepRange { .. }
+            | Self::SweepValue { .. }
+            | Self::DiametersWithoutKsf
+            | Self::Cable { .. }
+            | Self::OutOfRange { .. }
+            | Self::GustForm { .. }
+            | Self::GustNumber { .. }
+            | Self::Gust { .. }
+            | Self::SynthCount { .. }
+            | Self::SynthEnd { .. }
+            | Self::NoProfileAt { .. } => Option,
+            Self::Wind { .. }
+            | Self::Envelope { .. }
+            | Self::ProfileDensityWithoutThermo { .. }
+            | Self::BelowTarget { .. }
+            | Self::Series(_)
+            | Self::NoMembers { .. }
+            | Self::EnvelopeTooLow { .. }
+            | Self::WindTooLow { .. }
+            | Self::NoProfileIn { .. }
+            | Self::EnvelopeFile(_)
+            | Self::WindFile(_)
+            | Self::NotGridded { .. } => Wind,
+            Self::Member { source, .. } => source.kind(),
+            Self::Io { .. } => Output,
+            Self::Environment(_)
+            | Self::Replay(_)
+            | Self::Screen(_)
+            | Self::Ensemble(_)
+            | Self::Solve { .. }
+            | Self::Design(_)
+            | Self::Sweep(_)
+            | Self::Compare(_)
+            | Self::Report(_)
+            | Self::Figure(_)
+            | Self::Run(_)
+            | Self::Dynamics(_)
+            | Self::Observer(_)
+            | Self::Synth(_) => Run,
+        }
+    }
+}

@@ -24,7 +24,7 @@ pub mod solve;
 pub mod sweep;
 pub mod wind;
 
-pub use error::PlanError;
+pub use error::{PlanError, PlanErrorKind};
 
 /// A number with thousands separators and `decimals` decimals (`33,502.7`), as the plans' messages
 /// and reports write them: a front's tables format with it to match.
