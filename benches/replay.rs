@@ -9,8 +9,8 @@ use std::io::Cursor;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use stratotether::io::envelope_csv::read_envelope_path;
-use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::{read_wind_csv_path, write_wind_csv, WindCsvReader};
+use stratotether::log::replay::{McapInfo, McapLog};
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{replay, replay_stream, ReplayObserver, ReplaySettings};
 use stratotether::scenario::load::Scenario;
@@ -41,7 +41,7 @@ fn bench_replay(c: &mut Criterion) {
     let flight = scenario.flight.clone().unwrap();
     let mission = scenario.mission().unwrap();
     let info = McapInfo {
-        provenance: stratotether::io::mcap_log::Provenance {
+        provenance: stratotether::log::sink::Provenance {
             scenario_name: scenario.name.clone(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: String::new(),

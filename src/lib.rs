@@ -13,6 +13,7 @@ pub mod design;
 pub mod dynamics;
 pub mod io;
 pub mod launch;
+pub mod log;
 pub mod mission;
 pub mod numerics;
 pub mod physics;

@@ -1,6 +1,6 @@
 //! `replay --members all`: every ensemble member replayed, the per-instant spread reported
 //! (table, `--format json`, `--csv`, and an MCAP log for Foxglove); the work is
-//! [`stratotether::mission::ensemble`], the log [`stratotether::io::mcap_ensemble`].
+//! [`stratotether::mission::ensemble`], the log [`stratotether::log::ensemble`].
 
 use super::args::{FlightArgs, Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::{load_flight_series, write_atomically, FlightSeries};
@@ -12,11 +12,11 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use stratotether::io::mcap_ensemble::write_ensemble_mcap;
 use stratotether::io::wind_file::ensemble_members;
 use stratotether::launch::ensemble::{launch_fractions, LaunchFraction};
 use stratotether::launch::liftoff::LiftoffSettings;
 use stratotether::launch::screen::screen_launches;
+use stratotether::log::ensemble::EnsembleLog;
 use stratotether::mission::ensemble::{replay_ensemble, InstantSpread, Spread};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::WindSeries;
@@ -94,9 +94,14 @@ pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> 
     }
     let (mcap_file, file) = AtomicFile::create(output)?;
     let metadata = mcap_metadata(&loaded, &ensemble.members);
-    let (writer, mcap_messages) = write_ensemble_mcap(BufWriter::new(file), metadata, &ensemble)
-        .with_context(|| format!("{}: cannot write the MCAP file", output.display()))?;
-    mcap_file.commit_buffered(writer)?;
+    let cannot = || format!("{}: cannot write the MCAP file", output.display());
+    let mut log = EnsembleLog::new(BufWriter::new(file), metadata).with_context(cannot)?;
+    for (k, spread) in ensemble.spread.iter().enumerate() {
+        let members = ensemble.members.iter().zip(&ensemble.values).map(|(m, v)| (*m, v[k]));
+        log.write_instant(spread, members).with_context(cannot)?;
+    }
+    let mcap_messages = log.messages();
+    mcap_file.commit_buffered(log.finish().with_context(cannot)?)?;
     let held_any = ensemble.spread.iter().any(|s| s.held > 0);
     let report = ReportJson {
         scenario: loaded.scenario.name.clone(),

@@ -11,9 +11,9 @@ use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use stratotether::io::mcap_log::{McapInfo, McapLog};
-use stratotether::io::mission_state::MissionState;
-use stratotether::io::replay_csv::ReplayCsv;
+use stratotether::log::replay::{McapInfo, McapLog};
+use stratotether::log::replay_csv::ReplayCsv;
+use stratotether::log::state::MissionState;
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
     replay_stream, InstantRecord, ObserverError, Range, ReplayObserver, ReplaySettings, ReplaySummary,

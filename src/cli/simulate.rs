@@ -1,7 +1,7 @@
 //! `stratotether simulate`: the tether dynamics of a scenario's system in time, released at rest
 //! from its elastic static solution, under a wind that changes (another envelope level, another
 //! profile of a wind series) or a 1-cosine gust. Argument handling and formatting only: the run is
-//! [`stratotether::dynamics::run`], the MCAP encoder [`stratotether::io::mcap_motion`].
+//! [`stratotether::dynamics::run`], the MCAP encoder [`stratotether::log::motion`].
 
 use super::args::{Format, GlobalArgs, SimulateArgs};
 use super::common::{parse_utc, scenario_plan, Loaded};
@@ -20,8 +20,8 @@ use stratotether::dynamics::gust::{Gust, Gusty};
 use stratotether::dynamics::integrator::{IntegrationSettings, Snapshot};
 use stratotether::dynamics::run::{elastic_static, frozen_profile, run_from_static, Frame, RunResult, RunSettings};
 use stratotether::dynamics::winch::Winch;
-use stratotether::io::mcap_motion::{MotionInfo, MotionLog};
 use stratotether::io::wind_file::read_wind_file;
+use stratotether::log::motion::{MotionInfo, MotionLog};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{Solution, SolveOutcome, TetherSystem};

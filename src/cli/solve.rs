@@ -8,7 +8,7 @@ use super::Outcome;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use std::path::Path;
-use stratotether::io::profile_csv::write_profile;
+use stratotether::log::profile_csv::write_profile;
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::physics::environment::Environment;
 use stratotether::physics::equilibrium::{

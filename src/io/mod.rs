@@ -1,14 +1,8 @@
-//! File formats at the edge: envelope CSV, wind-series CSV and ERA5 NetCDF readers, profile CSV.
+//! File formats read at the edge: envelope CSV, wind-series CSV (and its writer), ERA5 NetCDF and
+//! GRIB. The logs a run writes are in [`crate::log`].
 
 pub mod envelope_csv;
 pub mod era5;
 pub mod grib;
-pub mod mcap_ensemble;
-pub mod mcap_launch;
-pub mod mcap_log;
-pub mod mcap_motion;
-pub mod mission_state;
-pub mod profile_csv;
-pub mod replay_csv;
 pub mod wind_csv;
 pub mod wind_file;

@@ -8,9 +8,9 @@ use std::io::{Cursor, Seek, SeekFrom, Write};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
-use stratotether::io::mcap_log::{McapInfo, McapLog};
-use stratotether::io::replay_csv::ReplayCsv;
 use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::log::replay::{McapInfo, McapLog};
+use stratotether::log::replay_csv::ReplayCsv;
 use stratotether::mission::replay::ReplayError;
 use stratotether::prelude::*;
 
@@ -142,7 +142,7 @@ fn when_one_observer_fails_every_observer_is_finished_and_the_error_names_the_de
 
 fn mcap_info(mission: &Mission) -> McapInfo {
     McapInfo {
-        provenance: stratotether::io::mcap_log::Provenance {
+        provenance: stratotether::log::sink::Provenance {
             scenario_name: "T1".into(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: String::new(),

@@ -11,8 +11,8 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::log::replay::{McapInfo, McapLog};
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{
     replay, InstantRecord, ObserverError, ReplayObserver, ReplaySettings, ReplaySummary,
@@ -56,7 +56,7 @@ fn run_logging_profiles_every(
 ) -> (ReplaySummary, Vec<InstantRecord>, Vec<u8>) {
     let (_, design) = t1_mission();
     let info = McapInfo {
-        provenance: stratotether::io::mcap_log::Provenance {
+        provenance: stratotether::log::sink::Provenance {
             scenario_name: "T1".into(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: "name = \"T1\"".into(),

@@ -3,7 +3,7 @@
 //! flattened into columns `top_balloon_<field>` and `middle_balloon_<field>`. As a replay observer
 //! it flushes itself when the replay finishes.
 
-use super::mission_state::MissionState;
+use super::state::MissionState;
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::wind::WindProfile;
 use std::io::Write;

@@ -1,5 +1,5 @@
-//! An ensemble replay as an MCAP file for Foxglove (issue #12, deliverable 5): the per-instant
-//! spread over the members, and each member's values, for the Plot panel.
+//! An ensemble replay as an MCAP file for Foxglove: the per-instant spread over the members, and
+//! each member's values, for the Plot panel.
 //!
 //! Channels (log time = publish time = the valid time in Unix ns, sequence = instant index):
 //! `/ensemble/spread` (JSON: members replayed and held, and min / median / max of the maximum
@@ -8,10 +8,14 @@
 //! median) and `/ensemble/member` (JSON: one message per member and instant, the same quantities,
 //! for a plot of one member with a path filter such as `/ensemble/member{member==3}`). A value
 //! that does not exist (no member held; a single-balloon system's middle altitude; a member that
-//! could not hold) is left out of the message, as in the replay log (`super::mcap_log`).
+//! could not hold) is left out of the message, as in the replay log ([`super::replay`]).
+//!
+//! The log is fed instant by instant ([`EnsembleLog::write_instant`]: the spread and each member's
+//! values at one valid time), so that it can follow an ensemble run as it goes.
 
-use super::mcap_log::{json_channel, open_writer, to_json, unix_ns, write_message, McapLogError};
-use crate::mission::ensemble::{EnsembleReplay, MemberInstant, Spread};
+use super::json::to_json;
+use super::sink::{unix_ns, Channel, McapLogError, McapSink, Message, SinkBuilder};
+use crate::mission::ensemble::{InstantSpread, MemberInstant, Spread};
 use chrono::SecondsFormat;
 use schemars::JsonSchema;
 use serde::Serialize;
@@ -87,49 +91,65 @@ impl EnsembleMemberMessage {
     }
 }
 
-/// Writes `ensemble` as a finished MCAP file into `writer` with the provenance `metadata`, and
-/// returns the writer and the number of messages.
-pub fn write_ensemble_mcap<W: Write + Seek>(
-    writer: W,
-    metadata: BTreeMap<String, String>,
-    ensemble: &EnsembleReplay,
-) -> Result<(W, u64), McapLogError> {
-    let mut mcap = open_writer(writer, metadata)?;
-    let spread_channel =
-        json_channel::<EnsembleSpreadMessage, W>(&mut mcap, "/ensemble/spread", "stratotether.EnsembleSpread")?;
-    let member_channel =
-        json_channel::<EnsembleMemberMessage, W>(&mut mcap, "/ensemble/member", "stratotether.EnsembleMember")?;
-    let mut messages = 0;
-    let mut member_sequence = 0u32;
-    for (k, s) in ensemble.spread.iter().enumerate() {
-        let ns = unix_ns(s.time);
-        let time = s.time.to_rfc3339_opts(SecondsFormat::AutoSi, true);
-        let spread = EnsembleSpreadMessage {
-            time: time.clone(),
-            members: s.members as u32,
-            held: s.held as u32,
-            max_tension_kgf: s.max_tension_kgf.map(Into::into),
-            ksf: s.ksf.map(Into::into),
-            theta_ground_deg: s.theta_ground_deg.map(Into::into),
-            middle_altitude_m: s.middle_altitude_m.map(Into::into),
-        };
-        write_message(&mut mcap, spread_channel, k as u32, ns, &to_json(&spread)?)?;
-        messages += 1;
-        for (member, values) in ensemble.members.iter().zip(&ensemble.values) {
-            let message = EnsembleMemberMessage::new(time.clone(), *member, values[k]);
-            write_message(&mut mcap, member_channel, member_sequence, ns, &to_json(&message)?)?;
-            member_sequence += 1;
-            messages += 1;
-        }
+/// The ensemble MCAP log: each valid time's spread and member values mapped to their messages,
+/// written by an [`McapSink`].
+pub struct EnsembleLog<W: Write + Seek + Send + 'static> {
+    sink: McapSink<W>,
+    spread: Channel,
+    member: Channel,
+}
+
+impl<W: Write + Seek + Send + 'static> EnsembleLog<W> {
+    /// Starts the file (header, the provenance `metadata`, schemas and channels) and its writer
+    /// thread.
+    pub fn new(writer: W, metadata: BTreeMap<String, String>) -> Result<Self, McapLogError> {
+        let mut file = SinkBuilder::new(writer, metadata)?;
+        let spread = file.json_channel::<EnsembleSpreadMessage>("/ensemble/spread", "stratotether.EnsembleSpread")?;
+        let member = file.json_channel::<EnsembleMemberMessage>("/ensemble/member", "stratotether.EnsembleMember")?;
+        Ok(Self { sink: file.start()?, spread, member })
     }
-    mcap.finish()?;
-    Ok((mcap.into_inner(), messages))
+
+    /// Logs one valid time: its spread and each (member, values) there, in time order after the
+    /// instants logged before.
+    pub fn write_instant(
+        &mut self,
+        spread: &InstantSpread,
+        members: impl IntoIterator<Item = (i64, Option<MemberInstant>)>,
+    ) -> Result<(), McapLogError> {
+        let ns = unix_ns(spread.time);
+        let time = spread.time.to_rfc3339_opts(SecondsFormat::AutoSi, true);
+        let message = EnsembleSpreadMessage {
+            time: time.clone(),
+            members: spread.members as u32,
+            held: spread.held as u32,
+            max_tension_kgf: spread.max_tension_kgf.map(Into::into),
+            ksf: spread.ksf.map(Into::into),
+            theta_ground_deg: spread.theta_ground_deg.map(Into::into),
+            middle_altitude_m: spread.middle_altitude_m.map(Into::into),
+        };
+        let mut messages = vec![Message::next(self.spread, ns, to_json(&message)?)];
+        for (member, values) in members {
+            let message = EnsembleMemberMessage::new(time.clone(), member, values);
+            messages.push(Message::next(self.member, ns, to_json(&message)?));
+        }
+        self.sink.send(messages)
+    }
+
+    /// Messages handed to the writer so far.
+    pub fn messages(&self) -> u64 {
+        self.sink.messages()
+    }
+
+    /// Writes the summary, indexes and footer and hands back the writer.
+    pub fn finish(self) -> Result<W, McapLogError> {
+        self.sink.finish()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::mcap_log::viewer_schema;
+    use crate::log::json::viewer_schema;
 
     #[test]
     fn schemas_have_single_types() {

@@ -8,12 +8,11 @@
 //! top-balloon altitude as arrays, for an X-Y plot of the current ascent), and `/tf`: world → site,
 //! and site → `ascent_view`, a frame at the middle of the winch-to-top-balloon segment that a 3D
 //! panel can follow as the system rises. The log is a [`LaunchObserver`] of the screen, which
-//! finishes the file itself.
+//! finishes the file itself; each ascent's messages go to the [`McapSink`] in one batch.
 
-use super::mcap_log::{
-    encode, frame, json_channel, open_writer, protobuf_channel, tether_scene, to_json, unix_ns, write_message,
-    McapLogError, Provenance, SITE_FRAME, WORLD_FRAME,
-};
+use super::draw::{frame, tether_scene, SITE_FRAME};
+use super::json::to_json;
+use super::sink::{encode, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, Sequence, SinkBuilder, Tf};
 use crate::launch::liftoff::Ascent;
 use crate::launch::observer::LaunchObserver;
 use crate::launch::screen::{LaunchClass, ScreenedLaunch};
@@ -21,8 +20,7 @@ use crate::mission::replay::ObserverError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
 use chrono::{DateTime, SecondsFormat, Utc};
-use foxglove::messages::{FrameTransforms, SceneUpdate};
-use mcap::Writer;
+use foxglove::messages::SceneUpdate;
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::io::{Seek, Write};
@@ -68,22 +66,20 @@ pub struct LaunchAscentMessage {
 /// The frame a 3D panel follows during the ascent.
 pub const ASCENT_VIEW_FRAME: &str = "ascent_view";
 
-/// The launch MCAP writer.
-pub struct LaunchLog<W: Write + Seek> {
-    writer: Writer<W>,
-    scene: u16,
-    state: u16,
-    ascent: u16,
-    tf: u16,
+/// The launch MCAP log: each ascent mapped to its messages, written by an [`McapSink`].
+pub struct LaunchLog<W: Write + Seek + Send + 'static> {
+    sink: McapSink<W>,
+    scene: Channel,
+    state: Channel,
+    ascent: Channel,
+    tf: Tf,
     system: TetherSystem,
     ground_altitude_m: f64,
     allowable_tension_n: f64,
     design_safety_factor: f64,
-    sequence: u32,
-    ascents: u32,
 }
 
-impl<W: Write + Seek> LaunchLog<W> {
+impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
     /// Starts the file, with `provenance` as its metadata record.
     pub fn new(
         writer: W,
@@ -92,15 +88,14 @@ impl<W: Write + Seek> LaunchLog<W> {
         ground_altitude_m: f64,
         design_safety_factor: f64,
     ) -> Result<Self, McapLogError> {
-        let mut writer = open_writer(writer, provenance.metadata())?;
-        let scene = protobuf_channel::<SceneUpdate, W>(&mut writer, "/launch/scene")?;
-        let state = json_channel::<LaunchStepMessage, W>(&mut writer, "/launch/state", "stratotether.LaunchStep")?;
-        let ascent =
-            json_channel::<LaunchAscentMessage, W>(&mut writer, "/launch/ascent", "stratotether.LaunchAscent")?;
-        let tf = protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?;
+        let mut file = SinkBuilder::new(writer, provenance.metadata())?;
+        let scene = file.protobuf_channel::<SceneUpdate>("/launch/scene")?;
+        let state = file.json_channel::<LaunchStepMessage>("/launch/state", "stratotether.LaunchStep")?;
+        let ascent = file.json_channel::<LaunchAscentMessage>("/launch/ascent", "stratotether.LaunchAscent")?;
+        let tf = file.tf(ground_altitude_m)?;
         let allowable_tension_n = system.tether.breaking_force_n / design_safety_factor;
         Ok(Self {
-            writer,
+            sink: file.start()?,
             scene,
             state,
             ascent,
@@ -109,8 +104,6 @@ impl<W: Write + Seek> LaunchLog<W> {
             ground_altitude_m,
             allowable_tension_n,
             design_safety_factor,
-            sequence: 0,
-            ascents: 0,
         })
     }
 
@@ -131,12 +124,9 @@ impl<W: Write + Seek> LaunchLog<W> {
             allowable_tension_kgf: vec![allowable_kgf; ascent.steps.len()],
             tether_length_m: ascent.steps.iter().map(|s| s.tether_length_m).collect(),
         };
-        write_message(&mut self.writer, self.ascent, self.ascents, start, &to_json(&whole)?)?;
-        self.ascents += 1;
+        let mut messages = vec![Message::next(self.ascent, start, to_json(&whole)?)];
         for (k, step) in ascent.steps.iter().enumerate() {
             let ns = start + k as u64 * 1_000_000_000;
-            let sequence = self.sequence;
-            self.sequence += 1;
             let scene = tether_scene(
                 step.solution.as_ref(),
                 &self.system,
@@ -145,7 +135,7 @@ impl<W: Write + Seek> LaunchLog<W> {
                 ns,
                 "",
             );
-            write_message(&mut self.writer, self.scene, sequence, ns, &encode(&scene)?)?;
+            messages.push(Message::next(self.scene, ns, encode(&scene)?));
             let message = LaunchStepMessage {
                 profile_time: time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
                 step: k as u64 + 1,
@@ -156,30 +146,24 @@ impl<W: Write + Seek> LaunchLog<W> {
                 middle_attached: step.middle_attached,
                 class: class.name().into(),
             };
-            write_message(&mut self.writer, self.state, sequence, ns, &to_json(&message)?)?;
+            messages.push(Message::next(self.state, ns, to_json(&message)?));
             // The middle of the winch-to-top segment (the top's drift is known only when solved).
             let (east, north) = step.solution.as_ref().map_or((0.0, 0.0), |s| (s.top_offset_m.x, s.top_offset_m.y));
             let up = step.top_altitude_m - self.ground_altitude_m;
-            let tf = FrameTransforms {
-                transforms: vec![
-                    frame(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, self.ground_altitude_m], ns),
-                    frame(SITE_FRAME, ASCENT_VIEW_FRAME, [0.5 * east, 0.5 * north, 0.5 * up], ns),
-                ],
-            };
-            write_message(&mut self.writer, self.tf, sequence, ns, &encode(&tf)?)?;
+            let view = frame(SITE_FRAME, ASCENT_VIEW_FRAME, [0.5 * east, 0.5 * north, 0.5 * up], ns);
+            messages.push(self.tf.message(Sequence::Next, ns, vec![view])?);
         }
-        Ok(())
+        self.sink.send(messages)
     }
 
     /// Writes the summary, indexes and footer (unless the screen's finish hook did) and hands back
     /// the writer; the file is complete after this.
-    pub fn finish(mut self) -> Result<W, McapLogError> {
-        self.writer.finish()?;
-        Ok(self.writer.into_inner())
+    pub fn finish(self) -> Result<W, McapLogError> {
+        self.sink.finish()
     }
 }
 
-impl<W: Write + Seek> LaunchObserver for LaunchLog<W> {
+impl<W: Write + Seek + Send + 'static> LaunchObserver for LaunchLog<W> {
     /// The scene draws every step's tether.
     fn wants_solutions(&self) -> bool {
         true
@@ -192,7 +176,6 @@ impl<W: Write + Seek> LaunchObserver for LaunchLog<W> {
     /// Writes the summary, indexes and footer, whether the screen completed or failed: every
     /// delivered ascent stays readable. [`LaunchLog::finish`] after this only hands back the writer.
     fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
-        self.writer.finish()?;
-        Ok(())
+        Ok(self.sink.close()?)
     }
 }

@@ -4,7 +4,7 @@
 //! a viewer shows it as elapsed seconds), one frame every 1/`rate_hz` s of simulated time (10 Hz
 //! by default: smooth in real time; 1.8 MB per simulated minute on 100 segments, positions to the
 //! centimetre and tensions to 0.1 N on the profile and scene).
-//! The topics are those of the replay ([`crate::io::mcap_log`]), so that the replay's Foxglove
+//! The topics are those of the replay ([`super::replay`]), so that the replay's Foxglove
 //! layout shows a run: `/mission/state` (JSON [`MotionStateMessage`]: time, max tension, K_SF,
 //! θ(h_gnd), top and middle altitude, tether lengths, winch rate, the balloons' gas state, and
 //! the scenario's `[events]` thresholds for reference lines), `/tether/scene`
@@ -14,21 +14,17 @@
 //! and each time K_SF or θ(h_gnd) crosses under its warning). Node tensions are the mean of the two
 //! segments meeting there (the end nodes take their one segment's).
 
-use super::mcap_log::{
-    color, encode, entity, event_log, frame as frame_transform, json_channel, label, open_writer, pose,
-    protobuf_channel, tension_color, to_json, winch_entity, write_message, McapLogError, SITE_FRAME, WORLD_FRAME,
-};
-use super::mission_state::TetherProfileMessage;
+use super::draw::{balloon_entity, event_log, tension_color, tether_entity, winch_entity, BalloonDrawing};
+use super::json::to_json;
+use super::sink::{encode, Channel, McapLogError, McapSink, Message, Sequence, SinkBuilder, Tf};
+use super::state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
 use crate::dynamics::run::Frame;
 use crate::mission::events::EventThresholds;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
-use foxglove::messages::{
-    line_primitive, log, FrameTransforms, LinePrimitive, Log, Point3, SceneUpdate, SpherePrimitive, Vector3,
-};
-use mcap::Writer;
+use foxglove::messages::{log, Log, Point3, SceneUpdate};
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -121,23 +117,21 @@ pub struct MotionInfo {
 }
 
 struct Channels {
-    state: u16,
-    scene: u16,
-    profile: u16,
-    tf: u16,
-    events: u16,
+    state: Channel,
+    scene: Channel,
+    profile: Channel,
+    tf: Tf,
+    events: Channel,
 }
 
-/// The motion MCAP writer.
-pub struct MotionLog<W: Write + Seek> {
-    writer: Writer<W>,
+/// The motion MCAP log: each frame due mapped to its messages, written by an [`McapSink`].
+pub struct MotionLog<W: Write + Seek + Send + 'static> {
+    sink: McapSink<W>,
     channels: Channels,
     info: MotionInfo,
     next_s: f64,
-    sequence: u32,
-    event_sequence: u32,
+    frames: u64,
     under: [bool; 2],
-    messages: u64,
 }
 
 fn balloon_message(balloon: &Balloon, altitude_m: f64, wind: &dyn WindField) -> MotionBalloonMessage {
@@ -171,31 +165,21 @@ fn node_tensions_n(frame: &Frame<'_>) -> Vec<f64> {
         .collect()
 }
 
-impl<W: Write + Seek> MotionLog<W> {
-    /// Starts the file: header, metadata, schemas and channels.
+impl<W: Write + Seek + Send + 'static> MotionLog<W> {
+    /// Starts the file (header, metadata, schemas and channels) and its writer thread.
     pub fn new(writer: W, info: MotionInfo) -> Result<Self, McapLogError> {
         if !(info.rate_hz.is_finite() && info.rate_hz > 0.0) {
-            return Err(McapLogError::Encode(format!("frame rate {} Hz must be > 0", info.rate_hz)));
+            return Err(McapLogError::FrameRate { rate_hz: info.rate_hz });
         }
-        let mut writer = open_writer(writer, info.metadata.clone())?;
+        let mut file = SinkBuilder::new(writer, info.metadata.clone())?;
         let channels = Channels {
-            state: json_channel::<MotionStateMessage, W>(&mut writer, "/mission/state", "stratotether.MotionState")?,
-            profile: json_channel::<TetherProfileMessage, W>(
-                &mut writer,
-                "/tether/profile",
-                "stratotether.TetherProfile",
-            )?,
-            scene: protobuf_channel::<SceneUpdate, W>(&mut writer, "/tether/scene")?,
-            tf: protobuf_channel::<FrameTransforms, W>(&mut writer, "/tf")?,
-            events: protobuf_channel::<Log, W>(&mut writer, "/events")?,
+            state: file.json_channel::<MotionStateMessage>("/mission/state", "stratotether.MotionState")?,
+            profile: file.json_channel::<TetherProfileMessage>("/tether/profile", "stratotether.TetherProfile")?,
+            scene: file.protobuf_channel::<SceneUpdate>("/tether/scene")?,
+            tf: file.tf(info.ground_altitude_m)?,
+            events: file.protobuf_channel::<Log>("/events")?,
         };
-        Ok(Self { writer, channels, info, next_s: 0.0, sequence: 0, event_sequence: 0, under: [false; 2], messages: 0 })
-    }
-
-    fn write(&mut self, channel: u16, sequence: u32, ns: u64, data: &[u8]) -> Result<(), McapLogError> {
-        write_message(&mut self.writer, channel, sequence, ns, data)?;
-        self.messages += 1;
-        Ok(())
+        Ok(Self { sink: file.start()?, channels, info, next_s: 0.0, frames: 0, under: [false; 2] })
     }
 
     /// Writes `frame` if a frame is due (one every 1/rate s of simulation time); `wind` gives the
@@ -209,25 +193,22 @@ impl<W: Write + Seek> MotionLog<W> {
         }
         self.next_s = (t / interval).round() * interval + interval;
         let ns = (t.max(0.0) * 1e9).round() as u64;
-        let sequence = self.sequence;
-        self.sequence += 1;
+        self.frames += 1;
+        let c = &self.channels;
         let state = self.state(frame, wind);
-        self.write(self.channels.state, sequence, ns, &to_json(&state)?)?;
         let tensions = node_tensions_n(frame);
         let scene = self.scene(frame, &tensions, wind, ns);
-        self.write(self.channels.scene, sequence, ns, &encode(&scene)?)?;
-        self.write(self.channels.profile, sequence, ns, &to_json(&self.profile(frame, &tensions))?)?;
-        let tf = FrameTransforms {
-            transforms: vec![frame_transform(WORLD_FRAME, SITE_FRAME, [0.0, 0.0, self.info.ground_altitude_m], ns)],
-        };
-        self.write(self.channels.tf, sequence, ns, &encode(&tf)?)?;
+        let mut messages = vec![
+            Message::next(c.state, ns, to_json(&state)?),
+            Message::next(c.scene, ns, encode(&scene)?),
+            Message::next(c.profile, ns, to_json(&self.profile(frame, &tensions))?),
+            c.tf.message(Sequence::Next, ns, vec![])?,
+        ];
+        let events = self.channels.events;
         for (level, message) in self.events(&state) {
-            let log = event_log(level, message, ns);
-            let sequence = self.event_sequence;
-            self.event_sequence += 1;
-            self.write(self.channels.events, sequence, ns, &encode(&log)?)?;
+            messages.push(Message::next(events, ns, encode(&event_log(level, message, ns))?));
         }
-        Ok(())
+        self.sink.send(messages)
     }
 
     fn state(&self, frame: &Frame<'_>, wind: &dyn WindField) -> MotionStateMessage {
@@ -283,32 +264,23 @@ impl<W: Write + Seek> MotionLog<W> {
         let allowed_n = info.design_safety_factor.map_or(max, |k| info.system.tether.breaking_force_n / k);
         let winch = winch_entity(ns);
         let r = &frame.state.positions_m;
-        let mut tether = entity("tether", ns);
-        tether.lines.push(LinePrimitive {
-            r#type: line_primitive::Type::LineStrip as i32,
-            pose: Some(pose(0.0, 0.0, 0.0)),
-            thickness: 3.0,
-            scale_invariant: true,
-            points: r
-                .iter()
-                .map(|p| Point3 { x: round_to(p.x, 0.01), y: round_to(p.y, 0.01), z: round_to(p.z - ground, 0.01) })
-                .collect(),
-            color: None,
-            colors: tensions_n.iter().map(|t| tension_color(t / allowed_n)).collect(),
-            indices: vec![],
-        });
+        let points = r
+            .iter()
+            .map(|p| Point3 { x: round_to(p.x, 0.01), y: round_to(p.y, 0.01), z: round_to(p.z - ground, 0.01) })
+            .collect();
+        let tether = tether_entity(points, tensions_n.iter().map(|t| tension_color(t / allowed_n)).collect(), ns);
         let balloon = |id: &str, name: &str, b: &Balloon, node: usize| {
             let p = r[node];
-            let d = diameter_m(b.gas_volume_m3(&wind.air(p.z)));
-            let mut e = entity(id, ns);
-            e.spheres.push(SpherePrimitive {
-                pose: Some(pose(p.x, p.y, p.z - ground + 0.3 * d)),
-                size: Some(Vector3 { x: d, y: d, z: 0.6 * d }),
-                color: Some(color(0.95, 0.95, 0.9, 0.9)),
-            });
-            let text = format!("{name} {:.0} m, {:.0} kgf", p.z, tensions_n[node] / G);
-            e.texts.push(label(text, p.x, p.y, p.z - ground + d));
-            e
+            let drawing = BalloonDrawing {
+                id,
+                name,
+                diameter_m: diameter_m(b.gas_volume_m3(&wind.air(p.z))),
+                east_m: p.x,
+                north_m: p.y,
+                altitude_m: p.z,
+                tension_kgf: tensions_n[node] / G,
+            };
+            balloon_entity(&drawing, ground, ns)
         };
         let mut entities = vec![winch, balloon("top_balloon", "top", &info.system.top, 0)];
         if let (Some(m), Some(body)) = (&info.system.middle, &frame.system.middle) {
@@ -321,7 +293,7 @@ impl<W: Write + Seek> MotionLog<W> {
     fn events(&mut self, state: &MotionStateMessage) -> Vec<(log::Level, String)> {
         let mut events = Vec::new();
         let t = state.time_s;
-        if self.sequence == 1 {
+        if self.frames == 1 {
             events.push((log::Level::Info, format!("t = 0 s: {}", self.info.description)));
         }
         let ksf_under = self.info.events.ksf_warning.is_some_and(|w| state.ksf < w);
@@ -341,14 +313,13 @@ impl<W: Write + Seek> MotionLog<W> {
         events
     }
 
-    /// Messages written so far.
+    /// Messages handed to the writer so far.
     pub fn messages(&self) -> u64 {
-        self.messages
+        self.sink.messages()
     }
 
     /// Writes the summary, indexes and footer and hands back the writer.
-    pub fn finish(mut self) -> Result<W, McapLogError> {
-        self.writer.finish()?;
-        Ok(self.writer.into_inner())
+    pub fn finish(self) -> Result<W, McapLogError> {
+        self.sink.finish()
     }
 }

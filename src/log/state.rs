@@ -2,9 +2,10 @@
 //! JSON channels, the CSV log and the command line's JSON output. An absent value (a failed instant has no
 //! tension, the first instant no winch rate) is never NaN: it is an empty CSV cell, `null` in
 //! the JSON output, and left out of the MCAP JSON messages, whose JSON Schemas (derived from these
-//! types by [`crate::io::mcap_log::viewer_schema`]) give every field a single type, as the
+//! types by [`super::json::viewer_schema`]) give every field a single type, as the
 //! Foxglove-family viewers require.
 
+use super::json::JsonObject;
 use crate::mission::events::EventThresholds;
 use crate::mission::replay::InstantRecord;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
@@ -80,7 +81,7 @@ pub struct MissionState {
     pub middle_balloon: Option<BalloonGasState>,
 }
 
-/// One balloon's helium and gas at one instant (issue #13): filled = helium + leaked + vented.
+/// One balloon's helium and gas at one instant: filled = helium + leaked + vented.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct BalloonGasState {
     /// Gas model, `superpressure` or `zero-pressure`.
@@ -287,113 +288,6 @@ impl WindProfileMessage {
     }
 }
 
-/// A JSON object written straight into a message buffer, byte for byte what
-/// [`crate::io::mcap_log::to_json`] gives for the same members (issue #16: building a
-/// `serde_json::Value` tree per message and stripping its nulls was a quarter of the replay's
-/// CPU): serde_json's number and string formatting, the members in the order they are written,
-/// and a member without a value (`None`, NaN, ±∞) left out. Inside arrays a NaN or ±∞ is `null`,
-/// as there. Member names are written unescaped: they are Rust field names.
-pub(crate) struct JsonObject<'a> {
-    out: &'a mut Vec<u8>,
-    first: bool,
-}
-
-/// A finite `value` as serde_json writes it, or `null`.
-fn json_number(out: &mut Vec<u8>, value: f64) {
-    use serde_json::ser::Formatter;
-    // A Vec takes every byte: these io::Results cannot be errors.
-    let _ = if value.is_finite() {
-        serde_json::ser::CompactFormatter.write_f64(out, value)
-    } else {
-        serde_json::ser::CompactFormatter.write_null(out)
-    };
-}
-
-impl<'a> JsonObject<'a> {
-    /// Opens an object at the end of `out`.
-    pub(crate) fn new(out: &'a mut Vec<u8>) -> Self {
-        out.push(b'{');
-        Self { out, first: true }
-    }
-
-    fn key(&mut self, name: &str) {
-        if !self.first {
-            self.out.push(b',');
-        }
-        self.first = false;
-        self.out.push(b'"');
-        self.out.extend_from_slice(name.as_bytes());
-        self.out.extend_from_slice(b"\":");
-    }
-
-    /// A number member, left out unless finite.
-    pub(crate) fn number(&mut self, name: &str, value: f64) {
-        if value.is_finite() {
-            self.key(name);
-            json_number(self.out, value);
-        }
-    }
-
-    /// A number member, left out if absent or not finite.
-    pub(crate) fn opt_number(&mut self, name: &str, value: Option<f64>) {
-        if let Some(value) = value {
-            self.number(name, value);
-        }
-    }
-
-    /// An integer member.
-    pub(crate) fn integer(&mut self, name: &str, value: u64) {
-        use serde_json::ser::Formatter;
-        self.key(name);
-        // A Vec takes every byte.
-        let _ = serde_json::ser::CompactFormatter.write_u64(self.out, value);
-    }
-
-    /// A boolean member.
-    pub(crate) fn boolean(&mut self, name: &str, value: bool) {
-        self.key(name);
-        self.out.extend_from_slice(if value { b"true" } else { b"false" });
-    }
-
-    /// A string member, escaped as serde_json escapes it.
-    pub(crate) fn string(&mut self, name: &str, value: &str) {
-        self.key(name);
-        // A Vec takes every byte, and a str always serialises.
-        let _ = serde_json::to_writer(&mut *self.out, value);
-    }
-
-    /// A string member, left out if absent.
-    pub(crate) fn opt_string(&mut self, name: &str, value: Option<&str>) {
-        if let Some(value) = value {
-            self.string(name, value);
-        }
-    }
-
-    /// An array-of-numbers member (NaN and ±∞ as `null` items).
-    pub(crate) fn numbers(&mut self, name: &str, values: &[f64]) {
-        self.key(name);
-        self.out.push(b'[');
-        for (k, &value) in values.iter().enumerate() {
-            if k > 0 {
-                self.out.push(b',');
-            }
-            json_number(self.out, value);
-        }
-        self.out.push(b']');
-    }
-
-    /// An object member; written until the returned object is [ended](Self::end).
-    pub(crate) fn object(&mut self, name: &str) -> JsonObject<'_> {
-        self.key(name);
-        JsonObject::new(self.out)
-    }
-
-    /// Closes the object.
-    pub(crate) fn end(self) {
-        self.out.push(b'}');
-    }
-}
-
 impl BalloonGasState {
     fn write_members(&self, o: &mut JsonObject<'_>) {
         o.string("gas", &self.gas);
@@ -454,7 +348,7 @@ impl MissionState {
 }
 
 impl MissionStateMessage {
-    /// Appends the message's JSON to `out`: the bytes of [`crate::io::mcap_log::to_json`] of
+    /// Appends the message's JSON to `out`: the bytes of [`super::json::to_json`] of
     /// it, without the `serde_json::Value` in between (checked against it in the tests).
     pub fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = JsonObject::new(out);
@@ -469,7 +363,7 @@ impl MissionStateMessage {
 }
 
 impl TetherProfileMessage {
-    /// Appends the message's JSON to `out`: the bytes of [`crate::io::mcap_log::to_json`] of it.
+    /// Appends the message's JSON to `out`: the bytes of [`super::json::to_json`] of it.
     pub fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = JsonObject::new(out);
         o.string("time", &self.time);
@@ -484,7 +378,7 @@ impl TetherProfileMessage {
 }
 
 impl WindProfileMessage {
-    /// Appends the message's JSON to `out`: the bytes of [`crate::io::mcap_log::to_json`] of it.
+    /// Appends the message's JSON to `out`: the bytes of [`super::json::to_json`] of it.
     pub fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = JsonObject::new(out);
         o.string("time", &self.time);
@@ -506,7 +400,7 @@ impl WindProfileMessage {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::mcap_log::to_json;
+    use crate::log::json::to_json;
 
     fn written(write: impl Fn(&mut Vec<u8>)) -> String {
         let mut out = b"prefix ".to_vec();
