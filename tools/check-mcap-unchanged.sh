@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Writes every kind of MCAP log the binary makes (replay, with leakage off, a range, profiles every
-# sixth instant, failed instants; the ensemble replay; the launch screen; simulate) with two
-# builds and compares them message by message with tools/mcap_diff.py (topic, schema, log time,
-# sequence, data bytes, metadata), so that a change of the log writers shows what it changed.
+# sixth instant, failed instants, burst risk, venting; the ensemble replay; the launch screen;
+# simulate) with two builds and compares them message by message with tools/mcap_diff.py (topic,
+# schema, log time, sequence, data bytes, metadata), so that a change of the log writers shows what
+# it changed.
 #
 #   tools/check-mcap-unchanged.sh run BIN DIR            # record BIN's logs in DIR
 #   tools/check-mcap-unchanged.sh diff BASE NEW [--fields]  # compare two recorded folders
@@ -34,6 +35,8 @@ record() {
         --from 2019-07-10T00:00Z --to 2019-07-15T00:00Z
     c replay-t1-every6 replay scenarios/t1.toml -o "$out/replay-t1-every6.mcap" --profile-every 6
     c replay-undersized replay scenarios/t1-undersized.toml -o "$out/replay-undersized.mcap"
+    c replay-superheat replay scenarios/t1-superheat.toml -o "$out/replay-superheat.mcap"
+    c replay-zero-pressure replay scenarios/t1-zero-pressure-superheat.toml -o "$out/replay-zero-pressure.mcap"
     c replay-ensemble replay scenarios/euroc.toml --wind tests/data/era5/euroc-ensemble.nc --members all \
         -o "$out/replay-ensemble.mcap"
     c launch-t1 launch scenarios/t1.toml --mcap "$out/launch-t1.mcap"
@@ -64,7 +67,7 @@ case "${1:-}" in
 run) record "$2" "$3" ;;
 diff) compare "$2" "$3" "${@:4}" ;;
 *)
-    sed -n '2,12p' "$0"
+    sed -n '2,13p' "$0"
     exit 2
     ;;
 esac

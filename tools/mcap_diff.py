@@ -10,7 +10,8 @@ encoding, bytes), the message encoding and, message by message in the order writ
 time, publish time, sequence number and data bytes. The chunk layout, compression and index
 records are not compared (they may change without changing what a reader gets). With --fields,
 JSON messages are decoded and each changed, added or removed field is counted with one example
-(before -> after); protobuf messages (foxglove schemas) are decoded the same way.
+(before -> after); protobuf messages (foxglove schemas) are decoded the same way, and the
+`foxglove.Log` messages of an events topic are listed by text (- only before, + only after).
 
 Needs the `mcap` and `mcap-protobuf-support` PyPI packages (not run in CI):
   python3 -m venv /tmp/mcap-venv && /tmp/mcap-venv/bin/pip install mcap mcap-protobuf-support zstandard lz4
@@ -127,8 +128,19 @@ def main():
         if any(counts.values()):
             differing = ", ".join(f"{n} {c}" for n, c in counts.items() if c)
             problems.append(f"{topic}: of {min(len(ma), len(mb))} messages, these differ: {differing} (first: message {first[0]}, {first[1]})")
-        for key, (n, (k, before, after)) in sorted(changes.items()):
-            problems.append(f"    {topic}.{key}: {n} messages, e.g. #{k}: {short(before)} -> {short(after)}")
+        if fields and sa and sa[0] == "foxglove.Log" and ma != mb:
+            # Events: which messages left and which came, by their text (their count may change).
+            text = lambda schema, enc, m: decoded(schema, enc, m[3]).get("message", "")
+            before = [text(sa, ea, m) for m in ma]
+            after = [text(sb, eb, m) for m in mb]
+            gone = [t for t in before if t not in after]
+            new = [t for t in after if t not in before]
+            problems.append(f"    {topic}: {len(gone)} messages only before, {len(new)} only after")
+            problems.extend(f"      - {t}" for t in gone)
+            problems.extend(f"      + {t}" for t in new)
+        else:
+            for key, (n, (k, before, after)) in sorted(changes.items()):
+                problems.append(f"    {topic}.{key}: {n} messages, e.g. #{k}: {short(before)} -> {short(after)}")
     total = sum(len(t[3]) for t in topics_a.values())
     if problems:
         print(f"{args[0]} -> {args[1]}: differ")

@@ -21,7 +21,7 @@ use stratotether::mission::replay::{
 use stratotether::physics::wind::WindProfile;
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::SeriesSurvey;
-use stratotether::weather::time::utc_text;
+use stratotether::weather::time::{utc_rfc3339, utc_text};
 
 /// Keeps every state for `--format json`.
 struct Collect(Vec<MissionState>);
@@ -258,7 +258,7 @@ fn summary_json(
         over_rating_instants: summary
             .over_rating
             .iter()
-            .map(|(t, balloon, dp)| OverRatingJson { time: t.to_rfc3339(), balloon, superpressure_pa: *dp })
+            .map(|(t, balloon, dp)| OverRatingJson { time: utc_rfc3339(*t), balloon, superpressure_pa: *dp })
             .collect(),
         solves: summary.solves,
         mcap: outputs.mcap.display().to_string(),

@@ -8,6 +8,7 @@
 //! the point where it pulls the tether.
 
 use super::sink::timestamp;
+use crate::mission::events::EventLevel;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
@@ -142,7 +143,12 @@ pub(crate) fn balloon_entity(b: &BalloonDrawing<'_>, ground_altitude_m: f64, ns:
 }
 
 /// An `/events` message at `ns`.
-pub(crate) fn event_log(level: log::Level, message: String, ns: u64) -> Log {
+pub(crate) fn event_log(level: EventLevel, message: String, ns: u64) -> Log {
+    let level = match level {
+        EventLevel::Info => log::Level::Info,
+        EventLevel::Warning => log::Level::Warning,
+        EventLevel::Error => log::Level::Error,
+    };
     Log {
         timestamp: Some(timestamp(ns)),
         level: level as i32,

@@ -16,7 +16,7 @@
 use super::json::to_json;
 use super::sink::{unix_ns, Channel, McapLogError, McapSink, Message, SinkBuilder};
 use crate::mission::ensemble::{InstantSpread, MemberInstant, Spread};
-use chrono::SecondsFormat;
+use crate::weather::time::utc_rfc3339;
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -117,7 +117,7 @@ impl<W: Write + Seek + Send + 'static> EnsembleLog<W> {
         members: impl IntoIterator<Item = (i64, Option<MemberInstant>)>,
     ) -> Result<(), McapLogError> {
         let ns = unix_ns(spread.time);
-        let time = spread.time.to_rfc3339_opts(SecondsFormat::AutoSi, true);
+        let time = utc_rfc3339(spread.time);
         let message = EnsembleSpreadMessage {
             time: time.clone(),
             members: spread.members as u32,

@@ -19,7 +19,8 @@ use crate::launch::screen::{LaunchClass, ScreenedLaunch};
 use crate::mission::replay::ObserverError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
-use chrono::{DateTime, SecondsFormat, Utc};
+use crate::weather::time::utc_rfc3339;
+use chrono::{DateTime, Utc};
 use foxglove::messages::SceneUpdate;
 use schemars::JsonSchema;
 use serde::Serialize;
@@ -117,7 +118,7 @@ impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
         let start = unix_ns(time);
         let allowable_kgf = self.allowable_tension_n / G;
         let whole = LaunchAscentMessage {
-            profile_time: time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            profile_time: utc_rfc3339(time),
             class: class.name().into(),
             top_altitude_m: ascent.steps.iter().map(|s| s.top_altitude_m).collect(),
             max_tension_kgf: ascent.steps.iter().map(|s| s.max_tension_n / G).collect(),
@@ -137,7 +138,7 @@ impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
             );
             messages.push(Message::next(self.scene, ns, encode(&scene)?));
             let message = LaunchStepMessage {
-                profile_time: time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+                profile_time: utc_rfc3339(time),
                 step: k as u64 + 1,
                 top_altitude_m: step.top_altitude_m,
                 tether_length_m: step.tether_length_m,

@@ -11,8 +11,10 @@
 //! (`foxglove.SceneUpdate`: the tether nodes as a line strip coloured by tension on the replay's
 //! scale, the balloons as spheres of their gas volume, the winch), `/tether/profile` (JSON arrays
 //! of the nodes, for X-Y plots), `/tf` (world → site) and `/events` (`foxglove.Log`: the start,
-//! and each time K_SF or θ(h_gnd) crosses under its warning). Node tensions are the mean of the two
-//! segments meeting there (the end nodes take their one segment's).
+//! then the [`crate::mission::events`] of the frames by the replay's rule — each start and end of
+//! a condition: K_SF or θ(h_gnd) under its warning, the winch above its limit, a balloon over its
+//! rated overpressure, the largest tension at the breaking force). Node tensions are the mean of
+//! the two segments meeting there (the end nodes take their one segment's).
 
 use super::draw::{balloon_entity, event_log, tension_color, tether_entity, winch_entity, BalloonDrawing};
 use super::json::to_json;
@@ -20,11 +22,13 @@ use super::sink::{encode, Channel, McapLogError, McapSink, Message, Sequence, Si
 use super::state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
 use crate::dynamics::run::Frame;
-use crate::mission::events::EventThresholds;
+use crate::mission::events::{
+    Balloon as EventBalloon, BalloonReading, EventDetector, EventLevel, EventThresholds, Reading,
+};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
-use foxglove::messages::{log, Log, Point3, SceneUpdate};
+use foxglove::messages::{Log, Point3, SceneUpdate};
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -131,7 +135,7 @@ pub struct MotionLog<W: Write + Seek + Send + 'static> {
     info: MotionInfo,
     next_s: f64,
     frames: u64,
-    under: [bool; 2],
+    detector: EventDetector,
 }
 
 fn balloon_message(balloon: &Balloon, altitude_m: f64, wind: &dyn WindField) -> MotionBalloonMessage {
@@ -179,7 +183,8 @@ impl<W: Write + Seek + Send + 'static> MotionLog<W> {
             tf: file.tf(info.ground_altitude_m)?,
             events: file.protobuf_channel::<Log>("/events")?,
         };
-        Ok(Self { sink: file.start()?, channels, info, next_s: 0.0, frames: 0, under: [false; 2] })
+        let detector = EventDetector::new(info.events, info.design_safety_factor);
+        Ok(Self { sink: file.start()?, channels, info, next_s: 0.0, frames: 0, detector })
     }
 
     /// Writes `frame` if a frame is due (one every 1/rate s of simulation time); `wind` gives the
@@ -204,9 +209,15 @@ impl<W: Write + Seek + Send + 'static> MotionLog<W> {
             Message::next(c.profile, ns, to_json(&self.profile(frame, &tensions))?),
             c.tf.message(Sequence::Next, ns, vec![])?,
         ];
-        let events = self.channels.events;
-        for (level, message) in self.events(&state) {
-            messages.push(Message::next(events, ns, encode(&event_log(level, message, ns))?));
+        let channel = self.channels.events;
+        if self.frames == 1 {
+            let note = event_log(EventLevel::Info, format!("t = 0 s: {}", self.info.description), ns);
+            messages.push(Message::next(channel, ns, encode(&note)?));
+        }
+        let reading = self.reading(frame, wind);
+        for event in self.detector.events(&reading) {
+            let log = event_log(event.level(), format!("t = {t:.1} s: {event}"), ns);
+            messages.push(Message::next(channel, ns, encode(&log)?));
         }
         self.sink.send(messages)
     }
@@ -290,27 +301,30 @@ impl<W: Write + Seek + Send + 'static> MotionLog<W> {
         SceneUpdate { deletions: vec![], entities }
     }
 
-    fn events(&mut self, state: &MotionStateMessage) -> Vec<(log::Level, String)> {
-        let mut events = Vec::new();
-        let t = state.time_s;
-        if self.frames == 1 {
-            events.push((log::Level::Info, format!("t = 0 s: {}", self.info.description)));
+    /// What the events are decided from: the frame's tension, angle and winch, and each
+    /// balloon's gas where it is (a dynamic run vents no helium).
+    fn reading(&self, frame: &Frame<'_>, wind: &dyn WindField) -> Reading {
+        let s = &frame.snapshot;
+        let system = &self.info.system;
+        let gas = |balloon: EventBalloon, b: &Balloon, altitude_m: f64| BalloonReading {
+            balloon,
+            altitude_m: Some(altitude_m),
+            vented_now_kg: 0.0,
+            vented_kg: 0.0,
+            gas: Some(b.gas_state(&wind.air(altitude_m))),
+        };
+        let mut balloons = vec![gas(EventBalloon::Top, &system.top, s.top_position_m.z)];
+        if let (Some(m), Some(r)) = (&system.middle, s.middle_position_m) {
+            balloons.push(gas(EventBalloon::Middle, &m.balloon, r.z));
         }
-        let ksf_under = self.info.events.ksf_warning.is_some_and(|w| state.ksf < w);
-        if ksf_under && !self.under[0] {
-            let w = self.info.events.ksf_warning.unwrap_or(0.0);
-            events.push((log::Level::Warning, format!("t = {t:.1} s: K_SF {:.3} under the warning {w}", state.ksf)));
+        Reading {
+            failure: None,
+            max_tension_n: Some(s.max_tension_n),
+            breaking_force_n: system.tether.breaking_force_n,
+            theta_ground_deg: Some(s.ground_angle_deg()),
+            payout_rate_m_per_h: Some(s.winch_rate_m_s * 3600.0),
+            balloons,
         }
-        let theta_under = state.theta_ground_deg < state.theta_warning_deg;
-        if theta_under && !self.under[1] {
-            let message = format!(
-                "t = {t:.1} s: θ(h_gnd) {:.1}° under the warning {}°",
-                state.theta_ground_deg, state.theta_warning_deg
-            );
-            events.push((log::Level::Warning, message));
-        }
-        self.under = [ksf_under, theta_under];
-        events
     }
 
     /// Messages handed to the writer so far.

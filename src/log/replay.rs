@@ -5,9 +5,11 @@
 //! `/tether/scene` (`foxglove.SceneUpdate`: the tether as a line strip coloured by tension on the
 //! scale of [`super::draw::tension_color`], both balloons as spheres of their real size with a
 //! label giving altitude and tension, the winch), `/tf` (`foxglove.FrameTransforms`: world →
-//! site), `/tether/profile` and `/wind/profile` (JSON arrays), `/events` (`foxglove.Log`: a failed
-//! instant as an error; K_SF, θ(h_gnd) and winch speed against the scenario's `[events]`
-//! thresholds as warnings). The metadata record carries the provenance.
+//! site), `/tether/profile` and `/wind/profile` (JSON arrays), `/events` (`foxglove.Log`: the
+//! [`Event`]s of [`crate::mission::events`], each the start or the end of a condition — a failure
+//! or a broken tether as an error, K_SF, θ(h_gnd), winch speed and burst risk against the
+//! scenario's `[events]` thresholds as warnings, their ends and venting as information — as
+//! "`2019-07-18T00:00:00Z`: what happened"). The metadata record carries the provenance.
 //!
 //! The instants of a replay window are encoded in parallel (rayon) on the replay's thread and
 //! handed in order to the [`McapSink`], whose thread writes them while the next window is solved.
@@ -18,11 +20,12 @@ use super::sink::{
     encode, encode_into, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, SinkBuilder, Tf,
 };
 use super::state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
-use crate::mission::events::EventThresholds;
+use crate::mission::events::{Event, EventDetector, EventThresholds, Reading};
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::equilibrium::TetherSystem;
 use crate::physics::wind::WindProfile;
-use foxglove::messages::{log, Log, SceneUpdate};
+use crate::weather::time::utc_rfc3339;
+use foxglove::messages::{Log, SceneUpdate};
 use std::io::{Seek, Write};
 
 /// What the replay log records about where it came from, and what it flags.
@@ -54,6 +57,7 @@ struct Channels {
 /// closed the sink, after a completed, stopped or failed run alike; dropping the log closes it too.
 pub struct McapLog<W: Write + Seek + Send + 'static> {
     encoder: InstantEncoder,
+    detector: EventDetector,
     sink: McapSink<W>,
 }
 
@@ -77,8 +81,9 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
             tf: file.tf(info.ground_altitude_m)?,
             events: file.protobuf_channel::<Log>("/events")?,
         };
+        let detector = EventDetector::new(info.events, info.design_safety_factor);
         let encoder = InstantEncoder { channels, info, profile_every: 1 };
-        Ok(Self { encoder, sink: file.start()? })
+        Ok(Self { encoder, detector, sink: file.start()? })
     }
 
     /// Logs the profiles (`/tether/scene`, `/tether/profile`, `/wind/profile`) only at every
@@ -91,7 +96,8 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
 
     /// Writes every channel's message for one instant (after every instant handed over before).
     pub fn write_instant(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), McapLogError> {
-        let messages = self.encoder.encode(record, wind)?;
+        let events = self.detector.events(&Reading::of_instant(record));
+        let messages = self.encoder.encode(record, wind, &events)?;
         self.sink.send(messages)
     }
 
@@ -109,7 +115,12 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
 
 impl InstantEncoder {
     /// The messages of one instant, in the order they are written.
-    fn encode(&self, record: &InstantRecord, wind: &WindProfile) -> Result<Vec<Message>, McapLogError> {
+    fn encode(
+        &self,
+        record: &InstantRecord,
+        wind: &WindProfile,
+        events: &[Event],
+    ) -> Result<Vec<Message>, McapLogError> {
         let ns = unix_ns(record.time);
         let (info, channels) = (&self.info, &self.channels);
         let sequence = record.index as u32;
@@ -135,64 +146,12 @@ impl InstantEncoder {
             let capacity = 256 + 7 * json_numbers_capacity(wind.altitude_m.len());
             out.push(Message::given(channels.wind, sequence, ns, json_of(capacity, |o| wind.write_json(o))));
         }
-        for (level, message) in self.events(record) {
-            out.push(Message::next(channels.events, ns, encode(&event_log(level, message, ns))?));
+        let time = utc_rfc3339(record.time);
+        for event in events {
+            let log = event_log(event.level(), format!("{time}: {event}"), ns);
+            out.push(Message::next(channels.events, ns, encode(&log)?));
         }
         Ok(out)
-    }
-
-    fn events(&self, record: &InstantRecord) -> Vec<(log::Level, String)> {
-        let time = record.time.to_rfc3339();
-        let mut events = Vec::new();
-        if let Some(f) = record.failure() {
-            events.push((log::Level::Error, format!("{time}: cannot hold: {f}")));
-        }
-        for (name, gas) in [("top", Some(&record.top_gas)), ("middle", record.middle_gas.as_ref())] {
-            let Some(gas) = gas else { continue };
-            if let Some(state) = gas.state.filter(|s| s.is_over_rating()) {
-                let message = format!(
-                    "{time}: {name} balloon overpressure {:.0} Pa above its rating by {:.0} Pa (burst risk)",
-                    state.superpressure_pa,
-                    -state.superpressure_margin_pa.unwrap_or(0.0)
-                );
-                events.push((log::Level::Warning, message));
-            }
-            if gas.vented_now_kg > 0.0 {
-                let message = format!(
-                    "{time}: {name} balloon vented {:.3} kg of helium at {:.0} m ({:.3} kg in all)",
-                    gas.vented_now_kg,
-                    gas.altitude_m.unwrap_or(f64::NAN),
-                    gas.vented_kg
-                );
-                events.push((log::Level::Info, message));
-            }
-        }
-        let limits = &self.info.events;
-        if let Some(s) = record.solution() {
-            if let Some(warning) = limits.ksf_warning {
-                if s.safety_factor() < warning {
-                    let design = self.info.design_safety_factor.map_or(String::new(), |d| format!(", design {d}"));
-                    let message = format!("{time}: K_SF {:.3} under the warning {warning}{design}", s.safety_factor());
-                    events.push((log::Level::Warning, message));
-                }
-            }
-            if s.ground_angle_deg() < limits.theta_warning_deg {
-                let message = format!(
-                    "{time}: θ(h_gnd) {:.1}° under the warning {}°",
-                    s.ground_angle_deg(),
-                    limits.theta_warning_deg
-                );
-                events.push((log::Level::Warning, message));
-            }
-        }
-        if let (Some(rate), Some(limit)) = (record.payout_rate_m_per_h, limits.max_winch_rate_m_per_h) {
-            if rate.abs() > limit {
-                let way = if rate > 0.0 { "paying out" } else { "reeling in" };
-                let message = format!("{time}: winch {way} at {:.0} m/h, above the limit {limit} m/h", rate.abs());
-                events.push((log::Level::Warning, message));
-            }
-        }
-        events
     }
 }
 
@@ -201,14 +160,19 @@ impl<W: Write + Seek + Send + 'static> ReplayObserver for McapLog<W> {
         Ok(self.write_instant(record, wind)?)
     }
 
-    /// Encodes the batch's instants in parallel (rayon) and hands them to the sink, whose thread
-    /// writes them (zstd compressing the chunks on its own workers) while the replay goes on to
-    /// the next batch.
+    /// Decides the batch's events in time order, encodes its instants in parallel (rayon) and
+    /// hands them to the sink, whose thread writes them (zstd compressing the chunks on its own
+    /// workers) while the replay goes on to the next batch.
     fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
         use rayon::prelude::*;
+        let detector = &mut self.detector;
+        let events: Vec<Vec<Event>> = records.iter().map(|(r, _)| detector.events(&Reading::of_instant(r))).collect();
         let encoder = &self.encoder;
-        let encoded =
-            records.par_iter().map(|(r, wind)| encoder.encode(r, wind)).collect::<Result<Vec<_>, McapLogError>>()?;
+        let encoded = records
+            .par_iter()
+            .zip(&events)
+            .map(|((r, wind), events)| encoder.encode(r, wind, events))
+            .collect::<Result<Vec<_>, McapLogError>>()?;
         Ok(self.sink.send(encoded.into_iter().flatten().collect())?)
     }
 

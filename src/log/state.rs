@@ -10,7 +10,7 @@ use crate::mission::events::EventThresholds;
 use crate::mission::replay::InstantRecord;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::wind::{wind_direction_deg, WindProfile};
-use chrono::SecondsFormat;
+use crate::weather::time::utc_rfc3339;
 use schemars::JsonSchema;
 use serde::Serialize;
 
@@ -138,7 +138,7 @@ impl MissionState {
         let f = record.failure();
         let middle = s.and_then(|s| s.middle);
         Self {
-            time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            time: utc_rfc3339(record.time),
             index: record.index as u64,
             status: if s.is_some() { "ok" } else { "failed" }.into(),
             failure_reason: f.map(|f| f.reason.code().to_string()),
@@ -237,7 +237,7 @@ impl TetherProfileMessage {
         let column =
             |f: &dyn Fn(&crate::physics::equilibrium::TetherNode) -> f64| nodes.iter().map(f).collect::<Vec<f64>>();
         Self {
-            time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            time: utc_rfc3339(record.time),
             arc_length_m: column(&|n| n.arc_length_m),
             altitude_m: column(&|n| n.position_enu_m.z),
             east_m: column(&|n| n.position_enu_m.x),
@@ -276,7 +276,7 @@ impl WindProfileMessage {
     pub fn new(record: &InstantRecord, profile: &WindProfile) -> Self {
         let (u, v) = (profile.u_m_s(), profile.v_m_s());
         Self {
-            time: record.time.to_rfc3339_opts(SecondsFormat::AutoSi, true),
+            time: utc_rfc3339(record.time),
             altitude_m: profile.altitudes_m().to_vec(),
             u_m_s: u.to_vec(),
             v_m_s: v.to_vec(),

@@ -141,8 +141,19 @@ fn a_failed_instant_is_logged_and_the_replay_goes_on() {
     assert_eq!(failure.reason.code(), "tether_horizontal");
     assert_eq!(records[2].payout_m, None, "no pay-out across a failed instant");
     let messages = read_messages(&bytes);
-    let events: Vec<_> = messages.iter().filter(|m| m.0 == "/events").collect();
-    assert_eq!(events.len(), 1);
+    // One error where it starts failing, one note where it holds again (an event marks a change).
+    let events: Vec<foxglove::messages::Log> = messages
+        .iter()
+        .filter(|m| m.0 == "/events")
+        .map(|m| <foxglove::messages::Log as foxglove::Decode>::decode(&m.3[..]).unwrap())
+        .collect();
+    let texts: Vec<&str> = events.iter().map(|e| e.message.as_str()).collect();
+    assert_eq!(texts.len(), 2, "{texts:?}");
+    assert!(texts[0].starts_with("2019-07-01T06:00:00Z: cannot hold: "), "{texts:?}");
+    assert_eq!(texts[1], "2019-07-01T12:00:00Z: holds the target altitude again, after 1 instant that could not");
+    let levels: Vec<i32> = events.iter().map(|e| e.level).collect();
+    use foxglove::messages::log::Level;
+    assert_eq!(levels, [Level::Error as i32, Level::Info as i32]);
     let states: Vec<Value> =
         messages.iter().filter(|m| m.0 == "/mission/state").map(|m| serde_json::from_slice(&m.3).unwrap()).collect();
     assert_eq!(states[1]["status"], "failed");
