@@ -9,6 +9,7 @@
 
 use super::sink::timestamp;
 use crate::mission::events::EventLevel;
+use crate::numerics::text::grouped;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
@@ -80,14 +81,41 @@ pub(crate) fn entity(id: &str, ns: u64) -> SceneEntity {
     SceneEntity { timestamp: Some(timestamp(ns)), frame_id: SITE_FRAME.into(), id: id.into(), ..Default::default() }
 }
 
-/// The winch: a grey 100 m cube on the ground at the site's origin.
+/// Screen size of a balloon's marker, px: seen at any camera distance (T1's 108 m top balloon is
+/// 2 px wide from the replay layout's 42 km).
+pub const BALLOON_MARKER_PX: f64 = 16.0;
+/// Screen size of the winch's marker, px.
+pub const WINCH_MARKER_PX: f64 = 12.0;
+
+/// A dot of `size_px` on the screen at `(x, y, z)`, whatever the camera's distance: a
+/// scale-invariant line 1 cm long, as thick as the dot.
+pub(crate) fn marker(x: f64, y: f64, z: f64, size_px: f64, c: Color) -> LinePrimitive {
+    LinePrimitive {
+        r#type: line_primitive::Type::LineList as i32,
+        pose: Some(pose(x, y, z)),
+        thickness: size_px,
+        scale_invariant: true,
+        points: vec![Point3 { x: 0.0, y: 0.0, z: 0.0 }, Point3 { x: 0.0, y: 0.0, z: 0.01 }],
+        color: Some(c),
+        colors: vec![],
+        indices: vec![],
+    }
+}
+
+/// The winch: a grey 100 m cube on the ground at the site's origin, and a marker of
+/// [`WINCH_MARKER_PX`] on it.
 pub(crate) fn winch_entity(ns: u64) -> SceneEntity {
     let mut winch = entity("winch", ns);
+    let grey = color(0.55, 0.55, 0.55, 1.0);
     winch.cubes.push(CubePrimitive {
         pose: Some(pose(0.0, 0.0, 50.0)),
         size: Some(Vector3 { x: 100.0, y: 100.0, z: 100.0 }),
-        color: Some(color(0.35, 0.35, 0.35, 1.0)),
+        color: Some(grey),
     });
+    winch.lines.push(marker(0.0, 0.0, 0.0, WINCH_MARKER_PX, grey));
+    winch
+        .metadata
+        .push(KeyValuePair { key: "size_m".into(), value: "100 (drawn; the winch itself is not modelled)".into() });
     winch
 }
 
@@ -127,18 +155,35 @@ pub(crate) struct BalloonDrawing<'a> {
     pub tension_kgf: f64,
 }
 
-/// A balloon as a sphere resting on its tether point, labelled with its altitude and tension.
+/// A balloon: a sphere of its true size resting on its tether point, a marker of
+/// [`BALLOON_MARKER_PX`] at its centre so that it is seen at any distance, and a label of its
+/// altitude and tension beside the marker (the label is centred on its point, so it is padded on
+/// the left by its own width: the text starts just right of the marker and never hides it). The
+/// true sizes are on the entity's metadata.
 pub(crate) fn balloon_entity(b: &BalloonDrawing<'_>, ground_altitude_m: f64, ns: u64) -> SceneEntity {
     let (d, x, y) = (b.diameter_m, b.east_m, b.north_m);
     let z = b.altitude_m - ground_altitude_m;
+    let centre = z + 0.3 * d;
+    let white = color(0.95, 0.95, 0.9, 0.9);
     let mut e = entity(b.id, ns);
     e.spheres.push(SpherePrimitive {
-        pose: Some(pose(x, y, z + 0.3 * d)),
+        pose: Some(pose(x, y, centre)),
         size: Some(Vector3 { x: d, y: d, z: 0.6 * d }),
-        color: Some(color(0.95, 0.95, 0.9, 0.9)),
+        color: Some(white),
     });
-    let text = format!("{} {:.0} m, {:.0} kgf", b.name, b.altitude_m, b.tension_kgf);
-    e.texts.push(label(text, x, y, z + d));
+    e.lines.push(marker(x, y, centre, BALLOON_MARKER_PX, color(0.95, 0.95, 0.9, 1.0)));
+    let text = format!("{} {} m, {} kgf", b.name, grouped(b.altitude_m, 0), grouped(b.tension_kgf, 0));
+    let padded = format!("{}{text}", " ".repeat(text.chars().count() + 10));
+    e.texts.push(label(padded, x, y, centre));
+    for (key, value) in [
+        ("diameter_m", format!("{d:.1}")),
+        ("height_m", format!("{:.1}", 0.6 * d)),
+        ("altitude_m", format!("{:.1}", b.altitude_m)),
+        ("tension_kgf", format!("{:.1}", b.tension_kgf)),
+        ("marker", format!("{BALLOON_MARKER_PX} px at any distance; the sphere is the true size")),
+    ] {
+        e.metadata.push(KeyValuePair { key: key.into(), value });
+    }
     e
 }
 
@@ -157,6 +202,26 @@ pub(crate) fn event_log(level: EventLevel, message: String, ns: u64) -> Log {
         file: String::new(),
         line: 0,
     }
+}
+
+/// Characters a line of the failure text holds: a failure explained in full (`t1-undersized`'s:
+/// 126 characters) then fits a 3D panel half a screen wide at its 18 px font, in three lines.
+const STATUS_LINE_CHARS: usize = 44;
+
+/// `text` broken into lines of at most `width` characters at its spaces (a longer word keeps its
+/// own line).
+fn wrapped(text: &str, width: usize) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split(' ') {
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + 1 + word.chars().count() <= width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines.join("\n")
 }
 
 /// The scene of one equilibrium in the site frame: the tether as a line strip coloured by tension
@@ -180,12 +245,12 @@ pub fn tether_scene(
     let Some(solution) = solution else {
         let mut status = entity("status", ns);
         status.texts.push(TextPrimitive {
-            pose: Some(pose(0.0, 0.0, 2_000.0)),
+            pose: Some(pose(0.0, 0.0, 8_000.0)),
             billboard: true,
             font_size: 18.0,
             scale_invariant: true,
             color: Some(color(1.0, 0.2, 0.2, 1.0)),
-            text: failure_text.to_string(),
+            text: wrapped(failure_text, STATUS_LINE_CHARS),
         });
         let deletions = ["tether", "top_balloon", "middle_balloon"].iter().map(|id| delete(id)).collect();
         return SceneUpdate { deletions, entities: vec![winch, status] };
@@ -248,6 +313,16 @@ pub fn tether_scene(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_failure_text_is_wrapped_at_its_spaces() {
+        assert_eq!(
+            wrapped("cannot hold: T_z fell to zero at 3,223 m", 16),
+            "cannot hold: T_z\nfell to zero at\n3,223 m"
+        );
+        assert_eq!(wrapped("a verylongword b", 4), "a\nverylongword\nb");
+        assert_eq!(wrapped("", 10), "");
+    }
 
     #[test]
     fn the_tension_colour_scale_has_the_stated_stops() {

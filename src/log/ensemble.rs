@@ -17,6 +17,7 @@ use super::json::to_json;
 use super::sink::{unix_ns, Channel, McapLogError, McapSink, Message, SinkBuilder};
 use crate::mission::ensemble::{InstantSpread, MemberInstant, Spread};
 use crate::weather::time::utc_rfc3339;
+use chrono::{DateTime, Utc};
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -44,6 +45,8 @@ impl From<Spread> for SpreadMessage {
 pub struct EnsembleSpreadMessage {
     /// Valid time, RFC 3339 UTC.
     pub time: String,
+    /// Days since the first valid time logged.
+    pub elapsed_days: f64,
     /// Members replayed.
     pub members: u32,
     /// Members that held the target altitude.
@@ -97,6 +100,7 @@ pub struct EnsembleLog<W: Write + Seek + Send + 'static> {
     sink: McapSink<W>,
     spread: Channel,
     member: Channel,
+    first: Option<DateTime<Utc>>,
 }
 
 impl<W: Write + Seek + Send + 'static> EnsembleLog<W> {
@@ -106,7 +110,7 @@ impl<W: Write + Seek + Send + 'static> EnsembleLog<W> {
         let mut file = SinkBuilder::new(writer, metadata)?;
         let spread = file.json_channel::<EnsembleSpreadMessage>("/ensemble/spread", "stratotether.EnsembleSpread")?;
         let member = file.json_channel::<EnsembleMemberMessage>("/ensemble/member", "stratotether.EnsembleMember")?;
-        Ok(Self { sink: file.start()?, spread, member })
+        Ok(Self { sink: file.start()?, spread, member, first: None })
     }
 
     /// Logs one valid time: its spread and each (member, values) there, in time order after the
@@ -118,8 +122,10 @@ impl<W: Write + Seek + Send + 'static> EnsembleLog<W> {
     ) -> Result<(), McapLogError> {
         let ns = unix_ns(spread.time);
         let time = utc_rfc3339(spread.time);
+        let first = *self.first.get_or_insert(spread.time);
         let message = EnsembleSpreadMessage {
             time: time.clone(),
+            elapsed_days: (spread.time - first).as_seconds_f64() / 86_400.0,
             members: spread.members as u32,
             held: spread.held as u32,
             max_tension_kgf: spread.max_tension_kgf.map(Into::into),

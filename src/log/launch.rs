@@ -1,24 +1,31 @@
 //! Lift-offs as an MCAP file, so that a chosen launch can be watched in Foxglove.
 //!
-//! Each screened profile's ascent is logged from its valid time on, one step per second of log
-//! time (so consecutive profiles, hours apart, never overlap): `/launch/scene`
-//! (`foxglove.SceneUpdate`, the tether and the slack balloons as they rise), `/launch/state`
-//! (JSON: the step's top altitude, tether length and tension against the allowable),
-//! `/launch/ascent` (JSON, one message at the start of each ascent: its whole tension against
-//! top-balloon altitude as arrays, for an X-Y plot of the current ascent), and `/tf`: world → site,
-//! and site → `ascent_view`, a frame at the middle of the winch-to-top-balloon segment that a 3D
-//! panel can follow as the system rises. The log is a [`LaunchObserver`] of the screen, which
-//! finishes the file itself; each ascent's messages go to the [`McapSink`] in one batch.
+//! Each screened profile's ascent is logged from its valid time on, at one second of log time per
+//! 100 m that the top balloon has climbed since the first step (a 500 m step lasts 5 s, an ascent
+//! to 30 km about 285 s; squeezed to 90 % of the time to the next profile where that is shorter,
+//! so that consecutive ascents never overlap). To scrub through one ascent, log its profile alone
+//! (`launch --from T --to T --mcap …`): the timeline then spans that ascent only. Channels:
+//! `/tf` first at every step (world → site, and site → `ascent_view`, a frame at the middle of the
+//! winch-to-top-balloon segment that a 3D panel can follow as the system rises), `/launch/ascent`
+//! (JSON, one message at the start of each ascent: its whole tension against top-balloon altitude
+//! as arrays for an X-Y plot, and its peak, class and day of the series for a plot of the whole
+//! screen), `/launch/scene` (`foxglove.SceneUpdate`, the tether and the balloons as they rise),
+//! `/launch/state` (JSON: the step's top altitude, tether length and tension against the
+//! allowable) and `/launch/progress` (JSON: the ascent's tension up to this step, the steps
+//! ahead "NaN", for the X-Y plot to mark where the ascent is). The log is a [`LaunchObserver`] of
+//! the screen, which finishes the file itself; each ascent's messages go to the [`McapSink`] in
+//! one batch.
 
 use super::draw::{frame, tether_scene, SITE_FRAME};
 use super::json::to_json;
 use super::sink::{encode, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, Sequence, SinkBuilder, Tf};
 use crate::launch::liftoff::Ascent;
 use crate::launch::observer::LaunchObserver;
-use crate::launch::screen::{LaunchClass, ScreenedLaunch};
+use crate::launch::screen::ScreenedLaunch;
 use crate::mission::replay::ObserverError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
+use crate::weather::series::WindSeries;
 use crate::weather::time::utc_rfc3339;
 use chrono::{DateTime, Utc};
 use foxglove::messages::SceneUpdate;
@@ -45,6 +52,8 @@ pub struct LaunchStepMessage {
     pub middle_attached: bool,
     /// The class of the whole ascent.
     pub class: String,
+    /// Steps of the whole ascent.
+    pub steps: u64,
 }
 
 /// One whole lift-off (`/launch/ascent`), logged at its start.
@@ -62,6 +71,30 @@ pub struct LaunchAscentMessage {
     pub allowable_tension_kgf: Vec<f64>,
     /// Tether paid out at each step, m.
     pub tether_length_m: Vec<f64>,
+    /// Days of this profile since the first profile of the screen.
+    pub elapsed_days: f64,
+    /// The peak tension that decides the class (the dynamic one when screened dynamically), kgf;
+    /// left out when no step held.
+    pub peak_tension_kgf: Option<f64>,
+    /// Allowable tension F_break/K_SF_design, kgf.
+    pub allowable_kgf: f64,
+    /// Log time the ascent's steps span, s.
+    pub duration_s: f64,
+}
+
+/// The ascent up to one step (`/launch/progress`), for the X-Y plot of `/launch/ascent` to show
+/// where the ascent is: one entry per step of the whole ascent, the steps ahead `"NaN"`. The
+/// numbers are strings because the plot pairs this array with the ascent's altitudes by index and
+/// the array must keep their length: Lichtblick reads a string as a number (`+value`), and `NaN`
+/// leaves the steps ahead undrawn.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct LaunchProgressMessage {
+    /// Valid time of the profile, RFC 3339 UTC.
+    pub profile_time: String,
+    /// Step number from 1.
+    pub step: u64,
+    /// Largest tension of each step so far, kgf, then `"NaN"` for the steps ahead.
+    pub max_tension_so_far_kgf: Vec<String>,
 }
 
 /// The frame a 3D panel follows during the ascent.
@@ -73,12 +106,21 @@ pub struct LaunchLog<W: Write + Seek + Send + 'static> {
     scene: Channel,
     state: Channel,
     ascent: Channel,
+    progress: Channel,
     tf: Tf,
     system: TetherSystem,
     ground_altitude_m: f64,
     allowable_tension_n: f64,
     design_safety_factor: f64,
+    /// The valid times of the series screened (from the observer's start hook), for the time to
+    /// the next profile; empty when the log is written without it.
+    times: Vec<DateTime<Utc>>,
+    /// The first profile logged (the origin of `elapsed_days`).
+    first: Option<DateTime<Utc>>,
 }
+
+/// Log time per metre the top balloon climbs, s.
+const LOG_S_PER_M: f64 = 0.01;
 
 impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
     /// Starts the file, with `provenance` as its metadata record.
@@ -94,40 +136,78 @@ impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
         let state = file.json_channel::<LaunchStepMessage>("/launch/state", "stratotether.LaunchStep")?;
         let ascent = file.json_channel::<LaunchAscentMessage>("/launch/ascent", "stratotether.LaunchAscent")?;
         let tf = file.tf(ground_altitude_m)?;
+        let progress = file.json_channel::<LaunchProgressMessage>("/launch/progress", "stratotether.LaunchProgress")?;
         let allowable_tension_n = system.tether.breaking_force_n / design_safety_factor;
         Ok(Self {
             sink: file.start()?,
             scene,
             state,
             ascent,
+            progress,
             tf,
             system,
             ground_altitude_m,
             allowable_tension_n,
             design_safety_factor,
+            times: Vec::new(),
+            first: None,
         })
     }
 
-    /// Logs the steps of `ascent` (kept with their solutions) through the profile of `time`.
-    pub fn write_ascent(
-        &mut self,
-        time: DateTime<Utc>,
-        ascent: &Ascent,
-        class: LaunchClass,
-    ) -> Result<(), McapLogError> {
+    /// The log times of `ascent`'s steps from `time`, ns: one second per 100 m climbed, squeezed
+    /// into 90 % of the time to the next profile of the series, and at least 1 ms apart.
+    fn step_times_ns(&self, time: DateTime<Utc>, ascent: &Ascent) -> Vec<u64> {
+        let start = unix_ns(time);
+        let first = ascent.steps.first().map_or(0.0, |s| s.top_altitude_m);
+        let climb = ascent.steps.last().map_or(0.0, |s| s.top_altitude_m) - first;
+        let next = self.times.iter().find(|t| **t > time).map(|t| (*t - time).as_seconds_f64());
+        let s_per_m = match next {
+            Some(gap_s) if climb * LOG_S_PER_M > 0.9 * gap_s => 0.9 * gap_s / climb,
+            _ => LOG_S_PER_M,
+        };
+        let mut last = None;
+        ascent
+            .steps
+            .iter()
+            .map(|s| {
+                let ns = start + ((s.top_altitude_m - first).max(0.0) * s_per_m * 1e9).round() as u64;
+                let ns = last.map_or(ns, |l: u64| ns.max(l + 1_000_000));
+                last = Some(ns);
+                ns
+            })
+            .collect()
+    }
+
+    /// Logs the steps of `launch`'s ascent (kept with their solutions) from its valid time.
+    pub fn write_ascent(&mut self, launch: &ScreenedLaunch) -> Result<(), McapLogError> {
+        let (time, ascent, class) = (launch.time, &launch.ascent, launch.class);
+        let first = *self.first.get_or_insert(time);
+        let times = self.step_times_ns(time, ascent);
         let start = unix_ns(time);
         let allowable_kgf = self.allowable_tension_n / G;
+        let tensions_kgf: Vec<f64> = ascent.steps.iter().map(|s| s.max_tension_n / G).collect();
         let whole = LaunchAscentMessage {
             profile_time: utc_rfc3339(time),
             class: class.name().into(),
             top_altitude_m: ascent.steps.iter().map(|s| s.top_altitude_m).collect(),
-            max_tension_kgf: ascent.steps.iter().map(|s| s.max_tension_n / G).collect(),
+            max_tension_kgf: tensions_kgf.clone(),
             allowable_tension_kgf: vec![allowable_kgf; ascent.steps.len()],
             tether_length_m: ascent.steps.iter().map(|s| s.tether_length_m).collect(),
+            elapsed_days: (time - first).as_seconds_f64() / 86_400.0,
+            peak_tension_kgf: launch.max_tension_n().map(|t| t / G),
+            allowable_kgf,
+            duration_s: times.last().map_or(0.0, |t| (t - start) as f64 / 1e9),
         };
-        let mut messages = vec![Message::next(self.ascent, start, to_json(&whole)?)];
-        for (k, step) in ascent.steps.iter().enumerate() {
-            let ns = start + k as u64 * 1_000_000_000;
+        let mut messages = Vec::with_capacity(1 + 4 * ascent.steps.len());
+        for (k, (step, &ns)) in ascent.steps.iter().zip(&times).enumerate() {
+            // The middle of the winch-to-top segment (the top's drift is known only when solved).
+            let (east, north) = step.solution.as_ref().map_or((0.0, 0.0), |s| (s.top_offset_m.x, s.top_offset_m.y));
+            let up = step.top_altitude_m - self.ground_altitude_m;
+            let view = frame(SITE_FRAME, ASCENT_VIEW_FRAME, [0.5 * east, 0.5 * north, 0.5 * up], ns);
+            messages.push(self.tf.message(Sequence::Next, ns, vec![view])?);
+            if k == 0 {
+                messages.push(Message::next(self.ascent, ns, to_json(&whole)?));
+            }
             let scene = tether_scene(
                 step.solution.as_ref(),
                 &self.system,
@@ -143,16 +223,42 @@ impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
                 top_altitude_m: step.top_altitude_m,
                 tether_length_m: step.tether_length_m,
                 max_tension_kgf: step.max_tension_n / G,
-                allowable_tension_kgf: self.allowable_tension_n / G,
+                allowable_tension_kgf: allowable_kgf,
                 middle_attached: step.middle_attached,
                 class: class.name().into(),
+                steps: ascent.steps.len() as u64,
             };
             messages.push(Message::next(self.state, ns, to_json(&message)?));
-            // The middle of the winch-to-top segment (the top's drift is known only when solved).
-            let (east, north) = step.solution.as_ref().map_or((0.0, 0.0), |s| (s.top_offset_m.x, s.top_offset_m.y));
-            let up = step.top_altitude_m - self.ground_altitude_m;
-            let view = frame(SITE_FRAME, ASCENT_VIEW_FRAME, [0.5 * east, 0.5 * north, 0.5 * up], ns);
-            messages.push(self.tf.message(Sequence::Next, ns, vec![view])?);
+            let so_far = tensions_kgf
+                .iter()
+                .enumerate()
+                .map(|(j, t)| if j <= k { format!("{t:.1}") } else { "NaN".into() })
+                .collect();
+            let progress = LaunchProgressMessage {
+                profile_time: utc_rfc3339(time),
+                step: k as u64 + 1,
+                max_tension_so_far_kgf: so_far,
+            };
+            messages.push(Message::next(self.progress, ns, to_json(&progress)?));
+        }
+        if ascent.steps.is_empty() {
+            messages.push(self.tf.message(Sequence::Next, start, vec![])?);
+            messages.push(Message::next(self.ascent, start, to_json(&whole)?));
+        }
+        // The last step's frames once more just before the next profile: a viewer that preloads
+        // `/tf` interpolates between two transforms, and would otherwise move the camera through
+        // the hours between this ascent's top and the next one's first step.
+        let next = self.times.iter().find(|t| **t > time).map(|t| unix_ns(*t));
+        if let (Some(next), Some(&last)) = (next, times.last()) {
+            if next > last + 1_000_000 {
+                let hold = next - 1_000_000;
+                let (east, north, up) = ascent.steps.last().map_or((0.0, 0.0, 0.0), |step| {
+                    let (e, n) = step.solution.as_ref().map_or((0.0, 0.0), |s| (s.top_offset_m.x, s.top_offset_m.y));
+                    (e, n, step.top_altitude_m - self.ground_altitude_m)
+                });
+                let view = frame(SITE_FRAME, ASCENT_VIEW_FRAME, [0.5 * east, 0.5 * north, 0.5 * up], hold);
+                messages.push(self.tf.message(Sequence::Next, hold, vec![view])?);
+            }
         }
         self.sink.send(messages)
     }
@@ -170,8 +276,15 @@ impl<W: Write + Seek + Send + 'static> LaunchObserver for LaunchLog<W> {
         true
     }
 
+    /// Keeps the series' valid times: each ascent's log time ends before the next profile's.
+    fn start(&mut self, series: &WindSeries) -> Result<(), ObserverError> {
+        self.times = series.instants().iter().map(|i| i.time).collect();
+        self.first = self.times.first().copied();
+        Ok(())
+    }
+
     fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
-        Ok(self.write_ascent(launch.time, &launch.ascent, launch.class)?)
+        Ok(self.write_ascent(launch)?)
     }
 
     /// Writes the summary, indexes and footer, whether the screen completed or failed: every

@@ -1,11 +1,14 @@
 //! The logs a run writes: one MCAP sink ([`sink`]: the file, its channels, sequence numbers,
 //! metadata, `/tf` and a writer thread), one mapper per kind of run that turns its records into
 //! messages ([`replay`], [`launch`], [`motion`], [`ensemble`]), the drawing helpers of the 3D
-//! scenes ([`draw`]), the viewer-safe JSON ([`json`]) and the flat view of a replay instant
-//! ([`state`]), and the CSV writers ([`replay_csv`], [`profile_csv`]).
+//! scenes ([`draw`]), the events as the viewer shows them ([`events`]: the operator's events are
+//! decided in [`crate::mission::events`]), the viewer-safe JSON ([`json`]) and the flat view of a
+//! replay instant ([`state`]), and the CSV writers ([`replay_csv`], [`profile_csv`]). What each
+//! log holds for the real viewer, and why: docs/guide/foxglove.md.
 
 pub mod draw;
 pub mod ensemble;
+pub mod events;
 pub mod json;
 pub mod launch;
 pub mod motion;

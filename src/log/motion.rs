@@ -16,15 +16,14 @@
 //! rated overpressure, the largest tension at the breaking force). Node tensions are the mean of
 //! the two segments meeting there (the end nodes take their one segment's).
 
-use super::draw::{balloon_entity, event_log, tension_color, tether_entity, winch_entity, BalloonDrawing};
+use super::draw::{balloon_entity, tension_color, tether_entity, winch_entity, BalloonDrawing};
+use super::events::{EventListMessage, EventLog};
 use super::json::to_json;
 use super::sink::{encode, Channel, McapLogError, McapSink, Message, Sequence, SinkBuilder, Tf};
 use super::state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
 use crate::dynamics::run::Frame;
-use crate::mission::events::{
-    Balloon as EventBalloon, BalloonReading, EventDetector, EventLevel, EventThresholds, Reading,
-};
+use crate::mission::events::{Balloon as EventBalloon, BalloonReading, EventDetector, EventThresholds, Reading};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
@@ -125,7 +124,6 @@ struct Channels {
     scene: Channel,
     profile: Channel,
     tf: Tf,
-    events: Channel,
 }
 
 /// The motion MCAP log: each frame due mapped to its messages, written by an [`McapSink`].
@@ -136,6 +134,7 @@ pub struct MotionLog<W: Write + Seek + Send + 'static> {
     next_s: f64,
     frames: u64,
     detector: EventDetector,
+    events: EventLog,
 }
 
 fn balloon_message(balloon: &Balloon, altitude_m: f64, wind: &dyn WindField) -> MotionBalloonMessage {
@@ -181,10 +180,12 @@ impl<W: Write + Seek + Send + 'static> MotionLog<W> {
             profile: file.json_channel::<TetherProfileMessage>("/tether/profile", "stratotether.TetherProfile")?,
             scene: file.protobuf_channel::<SceneUpdate>("/tether/scene")?,
             tf: file.tf(info.ground_altitude_m)?,
-            events: file.protobuf_channel::<Log>("/events")?,
         };
+        let log = file.protobuf_channel::<Log>("/events")?;
+        let list = file.json_channel::<EventListMessage>("/events/list", "stratotether.EventList")?;
         let detector = EventDetector::new(info.events, info.design_safety_factor);
-        Ok(Self { sink: file.start()?, channels, info, next_s: 0.0, frames: 0, detector })
+        let events = EventLog::new(log, list);
+        Ok(Self { sink: file.start()?, channels, info, next_s: 0.0, frames: 0, detector, events })
     }
 
     /// Writes `frame` if a frame is due (one every 1/rate s of simulation time); `wind` gives the
@@ -203,22 +204,17 @@ impl<W: Write + Seek + Send + 'static> MotionLog<W> {
         let state = self.state(frame, wind);
         let tensions = node_tensions_n(frame);
         let scene = self.scene(frame, &tensions, wind, ns);
+        // `/tf` first, so that a viewer knows the site frame before the scene drawn in it.
         let mut messages = vec![
+            c.tf.message(Sequence::Next, ns, vec![])?,
             Message::next(c.state, ns, to_json(&state)?),
             Message::next(c.scene, ns, encode(&scene)?),
             Message::next(c.profile, ns, to_json(&self.profile(frame, &tensions))?),
-            c.tf.message(Sequence::Next, ns, vec![])?,
         ];
-        let channel = self.channels.events;
-        if self.frames == 1 {
-            let note = event_log(EventLevel::Info, format!("t = 0 s: {}", self.info.description), ns);
-            messages.push(Message::next(channel, ns, encode(&note)?));
-        }
-        let reading = self.reading(frame, wind);
-        for event in self.detector.events(&reading) {
-            let log = event_log(event.level(), format!("t = {t:.1} s: {event}"), ns);
-            messages.push(Message::next(channel, ns, encode(&log)?));
-        }
+        let notes = if self.frames == 1 { vec![self.info.description.clone()] } else { vec![] };
+        let events = self.detector.events(&self.reading(frame, wind));
+        let time = if self.frames == 1 { "t = 0 s".to_string() } else { format!("t = {t:.1} s") };
+        messages.extend(self.events.messages(&time, ns, &notes, &events)?);
         self.sink.send(messages)
     }
 

@@ -14,13 +14,14 @@
 //! The instants of a replay window are encoded in parallel (rayon) on the replay's thread and
 //! handed in order to the [`McapSink`], whose thread writes them while the next window is solved.
 
-use super::draw::{event_log, tether_scene};
+use super::draw::tether_scene;
+use super::events::{EventListMessage, EventLog};
 use super::json::{json_numbers_capacity, json_of};
 use super::sink::{
-    encode, encode_into, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, SinkBuilder, Tf,
+    encode_into, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, Sequence, SinkBuilder, Tf,
 };
 use super::state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
-use crate::mission::events::{Event, EventDetector, EventThresholds, Reading};
+use crate::mission::events::{EventDetector, EventThresholds, Reading};
 use crate::mission::replay::{InstantRecord, ObserverError, ReplayObserver, ReplaySummary};
 use crate::physics::equilibrium::TetherSystem;
 use crate::physics::wind::WindProfile;
@@ -49,7 +50,6 @@ struct Channels {
     tf: Tf,
     profile: Channel,
     wind: Channel,
-    events: Channel,
 }
 
 /// The MCAP observer of a replay: each instant mapped to its messages, written by an
@@ -58,6 +58,7 @@ struct Channels {
 pub struct McapLog<W: Write + Seek + Send + 'static> {
     encoder: InstantEncoder,
     detector: EventDetector,
+    events: EventLog,
     sink: McapSink<W>,
 }
 
@@ -79,11 +80,12 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
             wind: file.json_channel::<WindProfileMessage>("/wind/profile", "stratotether.WindProfile")?,
             scene: file.protobuf_channel::<SceneUpdate>("/tether/scene")?,
             tf: file.tf(info.ground_altitude_m)?,
-            events: file.protobuf_channel::<Log>("/events")?,
         };
+        let log = file.protobuf_channel::<Log>("/events")?;
+        let list = file.json_channel::<EventListMessage>("/events/list", "stratotether.EventList")?;
         let detector = EventDetector::new(info.events, info.design_safety_factor);
         let encoder = InstantEncoder { channels, info, profile_every: 1 };
-        Ok(Self { encoder, detector, sink: file.start()? })
+        Ok(Self { encoder, detector, events: EventLog::new(log, list), sink: file.start()? })
     }
 
     /// Logs the profiles (`/tether/scene`, `/tether/profile`, `/wind/profile`) only at every
@@ -96,9 +98,16 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
 
     /// Writes every channel's message for one instant (after every instant handed over before).
     pub fn write_instant(&mut self, record: &InstantRecord, wind: &WindProfile) -> Result<(), McapLogError> {
-        let events = self.detector.events(&Reading::of_instant(record));
-        let messages = self.encoder.encode(record, wind, &events)?;
+        let mut messages = self.encoder.encode(record, wind)?;
+        messages.extend(self.events_of(record)?);
         self.sink.send(messages)
+    }
+
+    /// The events of `record` (decided in time order) as the `/events` and `/events/list`
+    /// messages.
+    fn events_of(&mut self, record: &InstantRecord) -> Result<Vec<Message>, McapLogError> {
+        let events = self.detector.events(&Reading::of_instant(record));
+        self.events.messages(&utc_rfc3339(record.time), unix_ns(record.time), &[], &events)
     }
 
     /// Messages handed to the writer so far; once the replay's finish hook has run without an
@@ -115,16 +124,14 @@ impl<W: Write + Seek + Send + 'static> McapLog<W> {
 
 impl InstantEncoder {
     /// The messages of one instant, in the order they are written.
-    fn encode(
-        &self,
-        record: &InstantRecord,
-        wind: &WindProfile,
-        events: &[Event],
-    ) -> Result<Vec<Message>, McapLogError> {
+    /// The messages of one instant but its events, in the order they are written: `/tf` first,
+    /// so that a viewer knows the site frame before the scene drawn in it.
+    fn encode(&self, record: &InstantRecord, wind: &WindProfile) -> Result<Vec<Message>, McapLogError> {
         let ns = unix_ns(record.time);
         let (info, channels) = (&self.info, &self.channels);
         let sequence = record.index as u32;
         let mut out = Vec::with_capacity(6);
+        out.push(channels.tf.message(Sequence::Given(sequence), ns, vec![])?);
         let state = MissionStateMessage::new(record, info.design_safety_factor, &info.events);
         out.push(Message::given(channels.state, sequence, ns, json_of(2048, |o| state.write_json(o))));
         let with_profile = record.index % self.profile_every == 0 || record.failure().is_some();
@@ -137,7 +144,6 @@ impl InstantEncoder {
             let data = encode_into(Vec::with_capacity(1024 + 80 * nodes), &scene)?;
             out.push(Message::given(channels.scene, sequence, ns, data));
         }
-        out.push(channels.tf.message(super::sink::Sequence::Given(sequence), ns, vec![])?);
         if with_profile {
             let profile = TetherProfileMessage::new(record);
             let capacity = 256 + 6 * json_numbers_capacity(profile.arc_length_m.len());
@@ -145,11 +151,6 @@ impl InstantEncoder {
             let wind = WindProfileMessage::new(record, wind);
             let capacity = 256 + 7 * json_numbers_capacity(wind.altitude_m.len());
             out.push(Message::given(channels.wind, sequence, ns, json_of(capacity, |o| wind.write_json(o))));
-        }
-        let time = utc_rfc3339(record.time);
-        for event in events {
-            let log = event_log(event.level(), format!("{time}: {event}"), ns);
-            out.push(Message::next(channels.events, ns, encode(&log)?));
         }
         Ok(out)
     }
@@ -165,15 +166,11 @@ impl<W: Write + Seek + Send + 'static> ReplayObserver for McapLog<W> {
     /// workers) while the replay goes on to the next batch.
     fn records(&mut self, records: &[(InstantRecord, &WindProfile)]) -> Result<(), ObserverError> {
         use rayon::prelude::*;
-        let detector = &mut self.detector;
-        let events: Vec<Vec<Event>> = records.iter().map(|(r, _)| detector.events(&Reading::of_instant(r))).collect();
+        let events = records.iter().map(|(r, _)| self.events_of(r)).collect::<Result<Vec<_>, _>>()?;
         let encoder = &self.encoder;
-        let encoded = records
-            .par_iter()
-            .zip(&events)
-            .map(|((r, wind), events)| encoder.encode(r, wind, events))
-            .collect::<Result<Vec<_>, McapLogError>>()?;
-        Ok(self.sink.send(encoded.into_iter().flatten().collect())?)
+        let encoded =
+            records.par_iter().map(|(r, wind)| encoder.encode(r, wind)).collect::<Result<Vec<_>, McapLogError>>()?;
+        Ok(self.sink.send(encoded.into_iter().zip(events).flat_map(|(m, e)| m.into_iter().chain(e)).collect())?)
     }
 
     /// Lets the writer thread write every batch handed over, then the summary, indexes and

@@ -11,6 +11,7 @@ mod invariants;
 mod launch;
 mod layouts;
 mod limits;
+mod logs;
 mod observers;
 mod reference;
 mod replay;

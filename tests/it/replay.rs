@@ -434,6 +434,7 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
         ("/tether/scene", ("foxglove.SceneUpdate", "protobuf", "protobuf")),
         ("/tf", ("foxglove.FrameTransforms", "protobuf", "protobuf")),
         ("/events", ("foxglove.Log", "protobuf", "protobuf")),
+        ("/events/list", ("stratotether.EventList", "jsonschema", "json")),
     ]
     .into_iter()
     .collect();
@@ -460,7 +461,7 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
         assert!(logged.windows(2).all(|w| w[1] > w[0]), "{topic}: strictly increasing");
         assert!(on_topic.iter().enumerate().all(|(k, m)| m.4 == k as u32), "{topic}: sequence = instant index");
     }
-    for topic in ["/mission/state", "/tether/profile", "/wind/profile"] {
+    for topic in ["/mission/state", "/tether/profile", "/wind/profile", "/events/list"] {
         let schema_data = &summary.channels.values().find(|c| c.topic == topic).unwrap().schema.as_ref().unwrap().data;
         let schema: Value = serde_json::from_slice(schema_data).unwrap();
         for m in messages.iter().filter(|m| m.0 == topic) {
