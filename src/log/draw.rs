@@ -9,7 +9,6 @@
 
 use super::sink::timestamp;
 use crate::mission::events::EventLevel;
-use crate::numerics::text::grouped;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::diameter_m;
 use crate::physics::equilibrium::{Solution, TetherSystem};
@@ -155,11 +154,29 @@ pub(crate) struct BalloonDrawing<'a> {
     pub tension_kgf: f64,
 }
 
+/// `value` rounded to a whole number with thousands separators (`30,000`): the labels of every
+/// scene, so without the float formatting of [`crate::numerics::text::grouped`] (a quarter of a
+/// launch log's scene encoding).
+fn thousands(value: f64) -> String {
+    let digits = (value.round() as i64).unsigned_abs().to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3 + 1);
+    if value.round() < 0.0 {
+        out.push('-');
+    }
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// A balloon: a sphere of its true size resting on its tether point, a marker of
 /// [`BALLOON_MARKER_PX`] at its centre so that it is seen at any distance, and a label of its
 /// altitude and tension beside the marker (the label is centred on its point, so it is padded on
 /// the left by its own width: the text starts just right of the marker and never hides it). The
-/// true sizes are on the entity's metadata.
+/// true size is on the entity's metadata (`diameter_m`, `height_m`).
 pub(crate) fn balloon_entity(b: &BalloonDrawing<'_>, ground_altitude_m: f64, ns: u64) -> SceneEntity {
     let (d, x, y) = (b.diameter_m, b.east_m, b.north_m);
     let z = b.altitude_m - ground_altitude_m;
@@ -172,16 +189,11 @@ pub(crate) fn balloon_entity(b: &BalloonDrawing<'_>, ground_altitude_m: f64, ns:
         color: Some(white),
     });
     e.lines.push(marker(x, y, centre, BALLOON_MARKER_PX, color(0.95, 0.95, 0.9, 1.0)));
-    let text = format!("{} {} m, {} kgf", b.name, grouped(b.altitude_m, 0), grouped(b.tension_kgf, 0));
+    let text = format!("{} {} m, {} kgf", b.name, thousands(b.altitude_m), thousands(b.tension_kgf));
     let padded = format!("{}{text}", " ".repeat(text.chars().count() + 10));
     e.texts.push(label(padded, x, y, centre));
-    for (key, value) in [
-        ("diameter_m", format!("{d:.1}")),
-        ("height_m", format!("{:.1}", 0.6 * d)),
-        ("altitude_m", format!("{:.1}", b.altitude_m)),
-        ("tension_kgf", format!("{:.1}", b.tension_kgf)),
-        ("marker", format!("{BALLOON_MARKER_PX} px at any distance; the sphere is the true size")),
-    ] {
+    // The true size (the label has the altitude and tension): a selected balloon shows it.
+    for (key, value) in [("diameter_m", format!("{d:.1}")), ("height_m", format!("{:.1}", 0.6 * d))] {
         e.metadata.push(KeyValuePair { key: key.into(), value });
     }
     e
@@ -313,6 +325,13 @@ pub fn tether_scene(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_group_thousands_as_the_tables_do() {
+        for v in [0.0, 7.4, 999.5, 1_000.0, 30_000.0, 4_855.4, 1_234_567.0, -12_345.6, f64::MIN_POSITIVE] {
+            assert_eq!(thousands(v), crate::numerics::text::grouped(v, 0), "{v}");
+        }
+    }
 
     #[test]
     fn a_failure_text_is_wrapped_at_its_spaces() {

@@ -184,6 +184,20 @@ impl<'a> JsonObject<'a> {
         self.out.push(b']');
     }
 
+    /// An array-of-strings member, each escaped as serde_json escapes it.
+    pub(crate) fn strings<'s>(&mut self, name: &str, values: impl IntoIterator<Item = &'s str>) {
+        self.key(name);
+        self.out.push(b'[');
+        for (k, value) in values.into_iter().enumerate() {
+            if k > 0 {
+                self.out.push(b',');
+            }
+            // A Vec takes every byte, and a str always serialises.
+            let _ = serde_json::to_writer(&mut *self.out, value);
+        }
+        self.out.push(b']');
+    }
+
     /// An object member; written until the returned object is [ended](Self::end).
     pub(crate) fn object(&mut self, name: &str) -> JsonObject<'_> {
         self.key(name);

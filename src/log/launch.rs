@@ -17,7 +17,7 @@
 //! one batch.
 
 use super::draw::{frame, tether_scene, SITE_FRAME};
-use super::json::to_json;
+use super::json::{json_of, to_json, JsonObject};
 use super::sink::{encode, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, Sequence, SinkBuilder, Tf};
 use crate::launch::liftoff::Ascent;
 use crate::launch::observer::LaunchObserver;
@@ -119,6 +119,20 @@ pub struct LaunchLog<W: Write + Seek + Send + 'static> {
     first: Option<DateTime<Utc>>,
 }
 
+/// The JSON of the [`LaunchProgressMessage`] of step `k` (from 0) of an ascent whose steps' max
+/// tensions read `shown_kgf`, written straight into its buffer (the month's screen writes 7,192 of
+/// them, 58 entries each): byte for byte [`to_json`] of the message (tested).
+fn progress_json(profile_time: &str, k: usize, shown_kgf: &[String]) -> Vec<u8> {
+    json_of(64 + 8 * shown_kgf.len(), |out| {
+        let mut o = JsonObject::new(out);
+        o.string("profile_time", profile_time);
+        o.integer("step", k as u64 + 1);
+        let so_far = shown_kgf.iter().enumerate().map(|(j, t)| if j <= k { t.as_str() } else { "NaN" });
+        o.strings("max_tension_so_far_kgf", so_far);
+        o.end();
+    })
+}
+
 /// Log time per metre the top balloon climbs, s.
 const LOG_S_PER_M: f64 = 0.01;
 
@@ -186,6 +200,9 @@ impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
         let start = unix_ns(time);
         let allowable_kgf = self.allowable_tension_n / G;
         let tensions_kgf: Vec<f64> = ascent.steps.iter().map(|s| s.max_tension_n / G).collect();
+        // Formatted once: every step's progress message repeats the steps before it.
+        let shown_kgf: Vec<String> = tensions_kgf.iter().map(|t| format!("{t:.1}")).collect();
+        let profile_time = utc_rfc3339(time);
         let whole = LaunchAscentMessage {
             profile_time: utc_rfc3339(time),
             class: class.name().into(),
@@ -229,17 +246,7 @@ impl<W: Write + Seek + Send + 'static> LaunchLog<W> {
                 steps: ascent.steps.len() as u64,
             };
             messages.push(Message::next(self.state, ns, to_json(&message)?));
-            let so_far = tensions_kgf
-                .iter()
-                .enumerate()
-                .map(|(j, t)| if j <= k { format!("{t:.1}") } else { "NaN".into() })
-                .collect();
-            let progress = LaunchProgressMessage {
-                profile_time: utc_rfc3339(time),
-                step: k as u64 + 1,
-                max_tension_so_far_kgf: so_far,
-            };
-            messages.push(Message::next(self.progress, ns, to_json(&progress)?));
+            messages.push(Message::next(self.progress, ns, progress_json(&profile_time, k, &shown_kgf)));
         }
         if ascent.steps.is_empty() {
             messages.push(self.tf.message(Sequence::Next, start, vec![])?);
@@ -291,5 +298,25 @@ impl<W: Write + Seek + Send + 'static> LaunchObserver for LaunchLog<W> {
     /// delivered ascent stays readable. [`LaunchLog::finish`] after this only hands back the writer.
     fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
         Ok(self.sink.close()?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_progress_json_is_the_messages_and_marks_the_step() {
+        let shown: Vec<String> = ["4918.2", "4920.0", "5\"1"].iter().map(|s| s.to_string()).collect();
+        for k in 0..3 {
+            let message = LaunchProgressMessage {
+                profile_time: "2019-07-10T00:00:00Z".into(),
+                step: k as u64 + 1,
+                max_tension_so_far_kgf: (0..3).map(|j| if j <= k { shown[j].clone() } else { "NaN".into() }).collect(),
+            };
+            assert_eq!(progress_json("2019-07-10T00:00:00Z", k, &shown), to_json(&message).unwrap());
+        }
+        let json = String::from_utf8(progress_json("T", 0, &shown)).unwrap();
+        assert_eq!(json, r#"{"profile_time":"T","step":1,"max_tension_so_far_kgf":["4918.2","NaN","NaN"]}"#);
     }
 }
