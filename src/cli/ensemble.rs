@@ -1,6 +1,6 @@
 //! `replay --members all`: every ensemble member replayed, the per-instant spread reported
 //! (table, `--format json`, `--csv`, and an MCAP log for Foxglove); the work is
-//! [`stratotether::mission::ensemble`], the log [`stratotether::io::mcap_ensemble`].
+//! [`stratotether::mission::ensemble`], the log [`stratotether::log::ensemble`].
 
 use super::args::{Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::write_atomically;
@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 use std::io::BufWriter;
 use std::path::Path;
 use stratotether::io::ensemble_csv::write_ensemble_csv;
-use stratotether::io::mcap_ensemble::write_ensemble_mcap;
+use stratotether::log::ensemble::EnsembleLog;
 use stratotether::mission::ensemble::Spread;
 use stratotether::plan::flight::Flight;
 use stratotether::plan::replay::{EnsembleReplayPlan, EnsembleReport};
@@ -55,9 +55,15 @@ pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> 
     }
     let (mcap_file, file) = AtomicFile::create(output)?;
     let metadata = mcap_metadata(&done.flight, &done.ensemble.members);
-    let (writer, mcap_messages) = write_ensemble_mcap(BufWriter::new(file), metadata, &done.ensemble)
-        .with_context(|| format!("{}: cannot write the MCAP file", output.display()))?;
-    mcap_file.commit_buffered(writer)?;
+    let cannot = || format!("{}: cannot write the MCAP file", output.display());
+    let mut log = EnsembleLog::new(BufWriter::new(file), metadata).with_context(cannot)?;
+    let ensemble = &done.ensemble;
+    for (k, spread) in ensemble.spread.iter().enumerate() {
+        let members = ensemble.members.iter().zip(&ensemble.values).map(|(m, v)| (*m, v[k]));
+        log.write_instant(spread, members).with_context(cannot)?;
+    }
+    let mcap_messages = log.messages();
+    mcap_file.commit_buffered(log.finish().with_context(cannot)?)?;
     let report = ReportJson {
         report: done.report(),
         csv: args.csv.as_ref().map(|p| p.display().to_string()),

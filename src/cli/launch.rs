@@ -11,10 +11,10 @@ use anyhow::{anyhow, Context, Result};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
-use stratotether::io::mcap_launch::LaunchLog;
 use stratotether::launch::liftoff::AscentStep;
 use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
+use stratotether::log::launch::LaunchLog;
 use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::plan::screen::{

@@ -7,7 +7,7 @@ use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
 use anyhow::Result;
-use stratotether::io::profile_csv::write_profile;
+use stratotether::log::profile_csv::write_profile;
 use stratotether::plan::solve::{SolveDone, SolveOverrides, SolvePlan, SolveReport};
 use stratotether::scenario::load::Scenario;
 

@@ -12,8 +12,8 @@
 
 use super::PlanError;
 use crate::io::era5::Era5Options;
-use crate::io::mcap_log::Provenance;
 use crate::io::wind_file::{read_wind_file, read_wind_members, survey_wind_file, SurveyedWind};
+use crate::log::sink::Provenance;
 use crate::mission::flight::Mission;
 use crate::numerics::text::grouped;
 use crate::physics::environment::DensitySource;

@@ -27,7 +27,7 @@ use crate::mission::replay::{replay, replay_stream, Range, Replay, ReplaySetting
 use crate::observe::Observer;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::weather::series::WindSeries;
-use crate::weather::time::utc_text;
+use crate::weather::time::{utc_rfc3339, utc_text};
 use serde::Serialize;
 use std::sync::atomic::AtomicBool;
 
@@ -298,7 +298,7 @@ impl ReplayDone {
             over_rating_instants: summary
                 .over_rating
                 .iter()
-                .map(|(t, balloon, dp)| OverRatingInstant { time: t.to_rfc3339(), balloon, superpressure_pa: *dp })
+                .map(|(t, balloon, dp)| OverRatingInstant { time: utc_rfc3339(*t), balloon, superpressure_pa: *dp })
                 .collect(),
             solves: summary.solves,
         }

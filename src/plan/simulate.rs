@@ -36,9 +36,9 @@ use crate::dynamics::integrator::IntegrationSettings;
 use crate::dynamics::model::DynamicsError;
 use crate::dynamics::run::{elastic_static, frozen_profile, run_from_static, Frame, RunResult, RunSettings};
 use crate::dynamics::winch::Winch;
-use crate::io::mcap_motion::{MotionInfo, MotionLog};
 use crate::io::simulate_csv::SimulateCsv;
 use crate::io::wind_file::read_wind_file;
+use crate::log::motion::{MotionInfo, MotionLog};
 use crate::observe::{Observer, ObserverError, RunKind};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::environment::Environment;
@@ -93,7 +93,7 @@ impl<W: Write> Observer<Motion> for SimulateCsv<W> {
     }
 }
 
-impl<W: Write + Seek> Observer<Motion> for MotionLog<W> {
+impl<W: Write + Seek + Send + 'static> Observer<Motion> for MotionLog<W> {
     fn record(&mut self, record: &MotionFrame<'_>) -> Result<(), ObserverError> {
         Ok(self.write_frame(&record.frame, record.wind)?)
     }
@@ -182,7 +182,7 @@ impl Default for SimulateOverrides {
             winch_rate_m_s: Winch::default().max_rate_m_s,
             winch_acceleration_m_s2: Winch::default().max_acceleration_m_s2,
             every_s: 1.0,
-            mcap_rate_hz: crate::io::mcap_motion::DEFAULT_RATE_HZ,
+            mcap_rate_hz: crate::log::motion::DEFAULT_RATE_HZ,
             mcap: false,
         }
     }

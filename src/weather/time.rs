@@ -1,10 +1,13 @@
 //! The one time format of every table, message and file name the program writes: RFC 3339 in
 //! UTC with a `Z`, to the minute when the seconds are zero (`2019-07-01T06:00Z`), else to the
-//! second (`2019-07-01T06:00:30Z`). The readers accept this and every RFC 3339 form, and the
+//! second (`2019-07-01T06:00:30Z`). The records of the logs (the MCAP messages and events, the
+//! replay CSV, the replay's JSON instants) always carry the seconds, as RFC 3339 asks
+//! (`2019-07-01T06:00:00Z`, [`utc_rfc3339`]), so that every record of a log has the same width and
+//! parses as RFC 3339 everywhere. The readers accept both and every RFC 3339 form, and the
 //! options a user types (`--from`, `--every`) are parsed here too, so that every front reads them
 //! alike.
 
-use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, Timelike, Utc};
+use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, SecondsFormat, TimeDelta, Timelike, Utc};
 use thiserror::Error;
 
 /// A time or span a user typed that is not one.
@@ -74,6 +77,12 @@ pub fn utc_text(time: DateTime<Utc>) -> String {
     }
 }
 
+/// `time` as `2019-07-01T06:00:00Z` (fractions of a second only when it has them), the time of
+/// every log record.
+pub fn utc_rfc3339(time: DateTime<Utc>) -> String {
+    time.to_rfc3339_opts(SecondsFormat::AutoSi, true)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +92,12 @@ mod tests {
     fn minutes_unless_there_are_seconds() {
         assert_eq!(utc_text(Utc.with_ymd_and_hms(2019, 7, 1, 6, 0, 0).unwrap()), "2019-07-01T06:00Z");
         assert_eq!(utc_text(Utc.with_ymd_and_hms(2019, 7, 1, 6, 0, 30).unwrap()), "2019-07-01T06:00:30Z");
+    }
+
+    #[test]
+    fn log_records_always_carry_the_seconds_and_a_z() {
+        let t = Utc.with_ymd_and_hms(2019, 7, 1, 6, 0, 0).unwrap();
+        assert_eq!(utc_rfc3339(t), "2019-07-01T06:00:00Z");
+        assert_eq!(utc_rfc3339(t + chrono::Duration::milliseconds(500)), "2019-07-01T06:00:00.500Z");
     }
 }

@@ -13,6 +13,7 @@ mod invariants;
 mod launch;
 mod layouts;
 mod limits;
+mod logs;
 mod observers;
 mod plans;
 mod reference;

@@ -11,8 +11,8 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use stratotether::io::mcap_log::{McapInfo, McapLog};
 use stratotether::io::wind_csv::read_wind_csv_path;
+use stratotether::log::replay::{McapInfo, McapLog};
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{replay, InstantRecord, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
 use stratotether::observe::{Observer, ObserverError, Observers};
@@ -54,7 +54,7 @@ fn run_logging_profiles_every(
 ) -> (ReplaySummary, Vec<InstantRecord>, Vec<u8>) {
     let (_, design) = t1_mission();
     let info = McapInfo {
-        provenance: stratotether::io::mcap_log::Provenance {
+        provenance: stratotether::log::sink::Provenance {
             scenario_name: "T1".into(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: "name = \"T1\"".into(),
@@ -140,8 +140,19 @@ fn a_failed_instant_is_logged_and_the_replay_goes_on() {
     assert_eq!(failure.reason.code(), "tether_horizontal");
     assert_eq!(records[2].payout_m, None, "no pay-out across a failed instant");
     let messages = read_messages(&bytes);
-    let events: Vec<_> = messages.iter().filter(|m| m.0 == "/events").collect();
-    assert_eq!(events.len(), 1);
+    // One error where it starts failing, one note where it holds again (an event marks a change).
+    let events: Vec<foxglove::messages::Log> = messages
+        .iter()
+        .filter(|m| m.0 == "/events")
+        .map(|m| <foxglove::messages::Log as foxglove::Decode>::decode(&m.3[..]).unwrap())
+        .collect();
+    let texts: Vec<&str> = events.iter().map(|e| e.message.as_str()).collect();
+    assert_eq!(texts.len(), 2, "{texts:?}");
+    assert!(texts[0].starts_with("2019-07-01T06:00:00Z: cannot hold: "), "{texts:?}");
+    assert_eq!(texts[1], "2019-07-01T12:00:00Z: holds the target altitude again, after 1 instant that could not");
+    let levels: Vec<i32> = events.iter().map(|e| e.level).collect();
+    use foxglove::messages::log::Level;
+    assert_eq!(levels, [Level::Error as i32, Level::Info as i32]);
     let states: Vec<Value> =
         messages.iter().filter(|m| m.0 == "/mission/state").map(|m| serde_json::from_slice(&m.3).unwrap()).collect();
     assert_eq!(states[1]["status"], "failed");
@@ -425,6 +436,7 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
         ("/tether/scene", ("foxglove.SceneUpdate", "protobuf", "protobuf")),
         ("/tf", ("foxglove.FrameTransforms", "protobuf", "protobuf")),
         ("/events", ("foxglove.Log", "protobuf", "protobuf")),
+        ("/events/list", ("stratotether.EventList", "jsonschema", "json")),
     ]
     .into_iter()
     .collect();
@@ -451,7 +463,7 @@ fn the_mcap_file_reads_back_as_foxglove_expects() {
         assert!(logged.windows(2).all(|w| w[1] > w[0]), "{topic}: strictly increasing");
         assert!(on_topic.iter().enumerate().all(|(k, m)| m.4 == k as u32), "{topic}: sequence = instant index");
     }
-    for topic in ["/mission/state", "/tether/profile", "/wind/profile"] {
+    for topic in ["/mission/state", "/tether/profile", "/wind/profile", "/events/list"] {
         let schema_data = &summary.channels.values().find(|c| c.topic == topic).unwrap().schema.as_ref().unwrap().data;
         let schema: Value = serde_json::from_slice(schema_data).unwrap();
         for m in messages.iter().filter(|m| m.0 == topic) {
