@@ -6,7 +6,9 @@ use crate::common::{envelope, held, scenario};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use stratotether::physics::environment::Environment;
-use stratotether::physics::equilibrium::{solve_equilibrium, Solution, SolveOutcome, SolverSettings, TetherSystem};
+use stratotether::physics::equilibrium::{
+    solve_equilibrium, FailureReason, Solution, SolveOutcome, SolverSettings, TetherSystem,
+};
 use stratotether::physics::tether::Tether;
 use stratotether::physics::wind::WindProfile;
 
@@ -292,9 +294,16 @@ proptest! {
             SolveOutcome::CannotHold(f) => {
                 prop_assert!(f.altitude_m.is_finite() && f.arc_length_m.is_finite());
                 prop_assert!(f.altitude_m >= GROUND_M && f.altitude_m <= TOP_M);
-                // The profile covers 0–32 km and T1's balloons lift: the only way to fail is the
-                // tether turning horizontal (any other reason is a solver bug).
-                prop_assert_eq!(f.reason.code(), "tether_horizontal", "{}", f);
+                // The profile covers 0–32 km and T1's balloons lift: the only ways to fail are the
+                // tether turning horizontal, or a wind that pulls it past its breaking force (any
+                // other reason is a solver bug).
+                match f.reason {
+                    FailureReason::TetherBreaks { tension_n, breaking_force_n } => {
+                        prop_assert!(tension_n > breaking_force_n, "{}", f);
+                        prop_assert_eq!(breaking_force_n, system.tether.breaking_force_n);
+                    }
+                    _ => prop_assert_eq!(f.reason.code(), "tether_horizontal", "{}", f),
+                }
             }
         }
     }
