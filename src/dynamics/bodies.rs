@@ -13,7 +13,7 @@
 
 use crate::physics::atmosphere::AirState;
 use crate::physics::balloon::Balloon;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Added-mass coefficient of a sphere, dimensionless.
 pub const SPHERE_ADDED_MASS_COEFFICIENT: f64 = 0.5;
@@ -54,6 +54,27 @@ impl BalloonBody {
         let displaced_kg = air.density_kg_m3 * load.gas_volume_m3;
         load.force_n + wind_acceleration_m_s2 * ((1.0 + self.added_mass_coefficient) * displaced_kg)
     }
+
+    /// ∂F/∂v, N·s/m: the derivative of [`BalloonBody::force_n`] in the body's velocity, from the
+    /// drag ½·ρ·V^⅔·C_bd·|w_r|·w_r and the lift ½·ρ·V^⅔·C_bl·|w_r|²·k on the relative wind
+    /// w_r = w − v (what the implicit step treats implicitly).
+    pub fn velocity_derivative_n_s_m(
+        &self,
+        air: &AirState,
+        wind_m_s: &Vector3<f64>,
+        velocity_m_s: &Vector3<f64>,
+    ) -> Matrix3<f64> {
+        let b = &self.balloon;
+        let relative = wind_m_s - velocity_m_s;
+        let speed = relative.norm();
+        if speed == 0.0 {
+            return Matrix3::zeros();
+        }
+        let a = 0.5 * air.density_kg_m3 * b.gas_volume_m3(air).powf(2.0 / 3.0);
+        let drag = (Matrix3::identity() * speed + relative * relative.transpose() / speed) * (a * b.drag_coefficient);
+        let lift = Vector3::z() * relative.transpose() * (2.0 * a * b.lift_coefficient);
+        -(drag + lift)
+    }
 }
 
 #[cfg(test)]
@@ -78,6 +99,21 @@ mod tests {
         let at_rest = b.force_n(&air, &wind, &Vector3::zeros(), &Vector3::zeros());
         let expected = b.balloon.load(&air, &wind).force_n;
         assert!((at_rest - expected).norm() <= 1e-9 * expected.norm());
+    }
+
+    #[test]
+    fn the_velocity_derivative_matches_a_difference_quotient() {
+        let b = top();
+        let air = standard_air(12_000.0);
+        let (wind, v) = (Vector3::new(30.0, -4.0, 0.0), Vector3::new(3.0, 1.0, 5.0));
+        let exact = b.velocity_derivative_n_s_m(&air, &wind, &v);
+        for k in 0..3 {
+            let h = 1e-5;
+            let dv = Vector3::ith(k, h);
+            let f = |v: Vector3<f64>| b.force_n(&air, &wind, &Vector3::zeros(), &v);
+            let numeric = (f(v + dv) - f(v - dv)) / (2.0 * h);
+            assert!((numeric - exact.column(k)).norm() <= 1e-6 * exact.norm(), "column {k}");
+        }
     }
 
     #[test]

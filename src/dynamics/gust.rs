@@ -96,6 +96,12 @@ impl<W: WindField> WindField for Gusty<W> {
     fn wind_acceleration_m_s2(&self, altitude_m: f64, time_s: f64) -> Vector3<f64> {
         self.base.wind_acceleration_m_s2(altitude_m, time_s) + self.gust.acceleration_m_s2(altitude_m, time_s)
     }
+    fn air_at(&self, altitude_m: f64, time_s: f64) -> AirState {
+        self.base.air_at(altitude_m, time_s)
+    }
+    fn air_density_at_kg_m3(&self, altitude_m: f64, time_s: f64) -> f64 {
+        self.base.air_density_at_kg_m3(altitude_m, time_s)
+    }
 }
 
 #[cfg(test)]

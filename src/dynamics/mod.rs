@@ -19,9 +19,11 @@
 pub mod bodies;
 pub mod field;
 pub mod gust;
+pub mod implicit;
 pub mod integrator;
 pub mod liftoff;
 pub mod line;
 pub mod model;
 pub mod run;
+pub mod schedule;
 pub mod winch;

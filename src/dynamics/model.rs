@@ -64,6 +64,35 @@ pub struct DynamicState {
     pub winch: WinchState,
 }
 
+/// The most tether segments a run may have.
+pub const MAX_SEGMENTS: usize = 2000;
+
+/// The longest simulated time of a run, s (11.6 days).
+pub const MAX_DURATION_S: f64 = 1e6;
+
+/// The most time steps a run may take.
+pub const MAX_STEPS: f64 = 1e7;
+
+/// The most segment-steps (steps × segments) a run may take: about a minute of one core at the
+/// explicit step's ≈ 25 ns a segment.
+pub const MAX_SEGMENT_STEPS: f64 = 2e9;
+
+/// The largest static strain |T|/EA the dynamic model accepts, dimensionless (10 %: a DM20 braid
+/// breaks at 2.8 %, so a larger strain means an axial stiffness no cable has).
+pub const MAX_STRAIN: f64 = 0.1;
+
+/// The smallest static strain |T|/EA the dynamic model accepts, dimensionless (10⁻⁴; T1's 12 mm
+/// DM20 takes 0.9 %, a steel rope of its size 0.25 %). A cable stiffer than that for its tension
+/// loses to the implicit step's linearisation: a node moving sideways by δ in a step stretches
+/// its segment by δ²/2l, which the step sees only at its second stage, and which passes the static
+/// strain for δ ≳ l·√(2·T/EA) (at 10⁻⁴ that is 4 m of a 300 m segment, ten times a step's motion).
+pub const MIN_STRAIN: f64 = 1e-4;
+
+/// The largest axial stiffness EA the dynamic model accepts, N (10⁵ times the 12 mm DM20
+/// estimate, 5.57 MN; a 12 mm steel rope has 2·10⁷ N): beyond it the strains of any tension are
+/// lost in the rounding of the positions.
+pub const MAX_AXIAL_STIFFNESS_N: f64 = 1e12;
+
 /// A dynamic system that cannot be built or run.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum DynamicsError {
@@ -74,6 +103,83 @@ pub enum DynamicsError {
         segments: usize,
         /// The least that works (2, or 4 with a middle balloon).
         minimum: usize,
+    },
+    /// Too many segments.
+    #[error("`segments` = {segments} is too many: at most {maximum} tether segments")]
+    TooManySegments {
+        /// Segments asked for.
+        segments: usize,
+        /// [`MAX_SEGMENTS`].
+        maximum: usize,
+    },
+    /// The run would take more steps than the work limit allows.
+    #[error(
+        "`{setting}` = {value} gives {steps:.3e} time steps of {time_step_s:.3e} s on {segments} segments \
+         ({segment_steps:.3e} segment-steps): above the limit of {max_steps:.0e} steps and {max_segment_steps:.0e} \
+         segment-steps"
+    )]
+    TooMuchWork {
+        /// The setting that makes the work (its name and unit).
+        setting: &'static str,
+        /// Its value.
+        value: f64,
+        /// Estimated steps.
+        steps: f64,
+        /// The time step, s.
+        time_step_s: f64,
+        /// Segments.
+        segments: usize,
+        /// steps × segments.
+        segment_steps: f64,
+        /// [`MAX_STEPS`].
+        max_steps: f64,
+        /// [`MAX_SEGMENT_STEPS`].
+        max_segment_steps: f64,
+    },
+    /// The time step is longer than the run.
+    #[error("`time_step_s` = {time_step_s} s is longer than the run's `duration_s` = {duration_s} s")]
+    TimeStepBeyondDuration {
+        /// The step, s.
+        time_step_s: f64,
+        /// The duration, s.
+        duration_s: f64,
+    },
+    /// The tether's static strain is outside [[`MIN_STRAIN`], [`MAX_STRAIN`]].
+    #[error(
+        "the tether's axial stiffness EA ([tether] axial_stiffness_n) = {axial_stiffness_n} N stretches it by \
+         {percent:.3e} % under its static tension of {tension_n:.0} N: {min_percent} % to {max_percent} % is accepted",
+        percent = 100.0 * strain,
+        min_percent = 100.0 * min,
+        max_percent = 100.0 * max
+    )]
+    StrainOutOfRange {
+        /// |T|/EA.
+        strain: f64,
+        /// The static tension, N.
+        tension_n: f64,
+        /// EA, N.
+        axial_stiffness_n: f64,
+        /// [`MIN_STRAIN`].
+        min: f64,
+        /// [`MAX_STRAIN`].
+        max: f64,
+    },
+    /// The lift-off would take longer than the limit.
+    #[error(
+        "`{setting}` = {value} m/s would take about {duration_s:.3e} s ({hours:.1} h) to lift off: at most \
+         {limit_s} s ({limit_hours:.0} h) is accepted",
+        hours = duration_s / 3600.0,
+        limit_hours = limit_s / 3600.0
+    )]
+    LiftoffTooLong {
+        /// The setting (a payout rate).
+        setting: &'static str,
+        /// Its value, m/s.
+        value: f64,
+        /// Estimated duration, s.
+        duration_s: f64,
+        /// The limit, s.
+        limit_s: f64,
     },
     /// The static solution has no tether profile to start from.
     #[error("the static solution has no tether profile (solve with record_profile)")]
@@ -114,6 +220,47 @@ pub(crate) fn check(name: &'static str, value: f64, expected: &'static str, ok: 
     }
 }
 
+/// EA in (0, [`MAX_AXIAL_STIFFNESS_N`]].
+pub(crate) fn check_axial_stiffness(ea: f64) -> Result<(), DynamicsError> {
+    check("axial_stiffness_n", ea, "in (0, 1e12] N", ea > 0.0 && ea <= MAX_AXIAL_STIFFNESS_N)
+}
+
+/// The static strain `tension_n`/EA within [[`MIN_STRAIN`], [`MAX_STRAIN`]].
+pub fn check_strain(tension_n: f64, axial_stiffness_n: f64) -> Result<(), DynamicsError> {
+    let strain = tension_n / axial_stiffness_n;
+    if strain.is_finite() && (MIN_STRAIN..=MAX_STRAIN).contains(&strain) {
+        Ok(())
+    } else {
+        Err(DynamicsError::StrainOutOfRange { strain, tension_n, axial_stiffness_n, min: MIN_STRAIN, max: MAX_STRAIN })
+    }
+}
+
+/// A run of `steps` steps of `time_step_s` on `segments` segments within [`MAX_STEPS`] and
+/// [`MAX_SEGMENT_STEPS`]; `setting` = `value` names what made it.
+pub fn check_work(
+    setting: &'static str,
+    value: f64,
+    steps: f64,
+    time_step_s: f64,
+    segments: usize,
+) -> Result<(), DynamicsError> {
+    let segment_steps = steps * segments as f64;
+    if steps.is_finite() && steps <= MAX_STEPS && segment_steps <= MAX_SEGMENT_STEPS {
+        Ok(())
+    } else {
+        Err(DynamicsError::TooMuchWork {
+            setting,
+            value,
+            steps,
+            time_step_s,
+            segments,
+            segment_steps,
+            max_steps: MAX_STEPS,
+            max_segment_steps: MAX_SEGMENT_STEPS,
+        })
+    }
+}
+
 impl DynamicSystem {
     /// The system of `system` on `segments` segments, with the middle balloon's node placed for a
     /// paid-out length `tether_length_m` (n₁ = round(N·L₁₂/L), at least 1 and at most N − 1).
@@ -127,9 +274,11 @@ impl DynamicSystem {
         if segments < minimum {
             return Err(DynamicsError::TooFewSegments { segments, minimum });
         }
+        if segments > MAX_SEGMENTS {
+            return Err(DynamicsError::TooManySegments { segments, maximum: MAX_SEGMENTS });
+        }
         check("tether_length_m", tether_length_m, "> 0", tether_length_m > 0.0)?;
-        let ea = system.tether.axial_stiffness_n;
-        check("axial_stiffness_n", ea, "> 0", ea > 0.0)?;
+        check_axial_stiffness(system.tether.axial_stiffness_n)?;
         let middle = match &system.middle {
             None => None,
             Some(m) => {
@@ -157,6 +306,18 @@ impl DynamicSystem {
             Some(m) if j < m.node => m.arc_length_m / m.node as f64,
             Some(m) => (tether_length_m - m.arc_length_m) / (self.segments - m.node) as f64,
             None => tether_length_m / self.segments as f64,
+        }
+    }
+
+    /// Rate of growth of segment `j`'s unstretched length, m/s, when the winch pays out at
+    /// `payout_rate_m_s`: its share of the payout if it is below the middle balloon (all
+    /// segments without one), else 0.
+    #[inline]
+    pub fn segment_length_rate_m_s(&self, j: usize, payout_rate_m_s: f64) -> f64 {
+        match &self.middle {
+            Some(m) if j < m.node => 0.0,
+            Some(m) => payout_rate_m_s / (self.segments - m.node) as f64,
+            None => payout_rate_m_s / self.segments as f64,
         }
     }
 

@@ -11,9 +11,11 @@
 //! wind and the wind [`frozen_profile`] at a gust's peak. No I/O here.
 
 use super::field::WindField;
-use super::integrator::{IntegrationSettings, Simulation, Snapshot, TensionPeak};
+use super::integrator::{IntegrationSettings, Scheme, Simulation, Snapshot, TensionPeak, TetherBreak};
 use super::line::SegmentState;
-use super::model::{check, DynamicState, DynamicSystem, DynamicsError};
+use super::model::{
+    check, check_strain, check_work, DynamicState, DynamicSystem, DynamicsError, MAX_DURATION_S, MAX_SEGMENTS,
+};
 use super::winch::Winch;
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, SolveError, SolveOutcome, SolverSettings, TetherSystem};
@@ -26,21 +28,47 @@ pub const STATIC_STEP_M: f64 = 25.0;
 /// A node speed below which the system counts as settled, m/s.
 pub const SETTLED_SPEED_M_S: f64 = 0.05;
 
-/// How a run is made.
+/// How a run is made. Every bound is checked before any step ([`RunSettings::validate`], and the
+/// work estimate of [`run_from_static`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings {
-    /// Tether segments N.
+    /// Tether segments N, 2 (4 with a middle balloon) to [`MAX_SEGMENTS`] (the CLI's default 100).
     pub segments: usize,
-    /// Time step and Courant number.
+    /// The scheme, its time step and Courant numbers (default implicit).
     pub integration: IntegrationSettings,
     /// The winch's limits.
     pub winch: Winch,
-    /// Tether paid out (positive) or hauled in (negative) from the start length, m.
+    /// Tether paid out (positive) or hauled in (negative) from the start length, m (finite).
     pub payout_m: f64,
-    /// Simulated time, s.
+    /// Simulated time, s, in (0, [`MAX_DURATION_S`]]; the run takes at most
+    /// [`super::model::MAX_STEPS`] steps and [`super::model::MAX_SEGMENT_STEPS`] segment-steps.
     pub duration_s: f64,
-    /// Interval between observations, s.
+    /// Interval between observations, s (> 0); also the longest time step (every frame is a
+    /// state of the run).
     pub every_s: f64,
+}
+
+impl RunSettings {
+    /// Checks every setting but the work (which needs the system), naming the bad one and its bound.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        let d = self.duration_s;
+        check("duration_s", d, "in (0, 1e6] s", d > 0.0 && d <= MAX_DURATION_S)?;
+        check("every_s", self.every_s, "> 0 s", self.every_s > 0.0)?;
+        check("payout_m", self.payout_m, "finite", true)?;
+        let w = &self.winch;
+        check("winch max_rate_m_s", w.max_rate_m_s, "> 0 m/s", w.max_rate_m_s > 0.0)?;
+        check("winch max_acceleration_m_s2", w.max_acceleration_m_s2, "> 0 m/s²", w.max_acceleration_m_s2 > 0.0)?;
+        if self.segments > MAX_SEGMENTS {
+            return Err(DynamicsError::TooManySegments { segments: self.segments, maximum: MAX_SEGMENTS });
+        }
+        self.integration.validate()?;
+        if let Some(dt) = self.integration.time_step_s {
+            if dt > d {
+                return Err(DynamicsError::TimeStepBeyondDuration { time_step_s: dt, duration_s: d });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// What an observer sees at one instant.
@@ -74,7 +102,7 @@ pub struct RunExtremes {
 impl RunExtremes {
     fn starting_at(s: &Snapshot) -> Self {
         Self {
-            tension: TensionPeak { tension_n: 0.0, time_s: 0.0, arc_length_m: 0.0 },
+            tension: TensionPeak { tension_n: 0.0, time_s: 0.0, arc_length_m: 0.0, altitude_m: 0.0 },
             min_theta_ground_deg: s.ground_angle_deg(),
             top_altitude_range_m: [s.top_position_m.z; 2],
             max_top_offset_m: s.top_position_m.x.hypot(s.top_position_m.y),
@@ -86,7 +114,7 @@ impl RunExtremes {
     fn include<W: WindField + ?Sized>(&mut self, sim: &Simulation<'_, W>) {
         let state = sim.state();
         let top = state.positions_m[0];
-        if let Some(t) = sim.segment_states().last().map(SegmentState::tension_vector_n) {
+        if let Some(t) = sim.segment_states().last().map(SegmentState::lower_end_tension_n) {
             self.min_theta_ground_deg = self.min_theta_ground_deg.min(t.z.atan2(t.x.hypot(t.y)).to_degrees());
         }
         let [lo, hi] = self.top_altitude_range_m;
@@ -107,6 +135,11 @@ pub struct RunResult {
     pub time_step_s: f64,
     /// Steps taken.
     pub steps: u64,
+    /// The scheme used.
+    pub scheme: Scheme,
+    /// The first time the tension passed the cable's breaking force: the run stops there (the
+    /// tether has parted; `end` is the state then).
+    pub tether_break: Option<TetherBreak>,
 }
 
 impl RunResult {
@@ -159,12 +192,15 @@ pub fn frozen_profile(field: &dyn WindField, profile: &WindProfile, time_s: f64)
     Ok(WindProfile::new(altitudes, winds.iter().map(|w| w.x).collect(), winds.iter().map(|w| w.y).collect())?)
 }
 
-fn frame<'s, W: WindField + ?Sized>(sim: &'s Simulation<'_, W>) -> Frame<'s> {
+/// The frame of `sim`'s current state.
+pub(crate) fn frame<'s, W: WindField + ?Sized>(sim: &'s Simulation<'_, W>) -> Frame<'s> {
     Frame { snapshot: sim.snapshot(), state: sim.state(), segments: sim.segment_states(), system: sim.system() }
 }
 
 /// Runs `system` released at rest on the static solution `start` in `wind`, calling `observe`
-/// every `settings.every_s` (and at the end).
+/// every `settings.every_s` (and at the end). Refused before any step: a bad setting, a static
+/// strain above [`super::model::MAX_STRAIN`], a step longer than the run, or more work than the
+/// limits. The run stops at the tether's first break.
 pub fn run_from_static<W: WindField + ?Sized>(
     system: &TetherSystem,
     start: &crate::physics::equilibrium::Solution,
@@ -172,13 +208,26 @@ pub fn run_from_static<W: WindField + ?Sized>(
     settings: &RunSettings,
     mut observe: impl FnMut(&Frame<'_>),
 ) -> Result<RunResult, DynamicsError> {
+    settings.validate()?;
     let d = settings.duration_s;
-    check("duration_s", d, "> 0", d > 0.0)?;
-    check("every_s", settings.every_s, "> 0", settings.every_s > 0.0)?;
-    check("payout_m", settings.payout_m, "finite", true)?;
     let model = DynamicSystem::from_tether_system(system, settings.segments, start.tether_length_m, settings.winch)?;
+    check_strain(start.max_tension_n, system.tether.axial_stiffness_n)?;
+    let integration = &settings.integration;
+    let winch = super::winch::WinchState::holding(start.tether_length_m);
+    // The step is at most the observation interval, so that every frame is a state of the run.
+    let dt = integration.time_step_for(&model, &winch, start.max_tension_n).min(settings.every_s);
+    if dt > d {
+        return Err(DynamicsError::TimeStepBeyondDuration { time_step_s: dt, duration_s: d });
+    }
+    let (setting, value) = match (integration.time_step_s, integration.scheme) {
+        (Some(dt), _) => ("time_step_s", dt),
+        (None, Scheme::Explicit) => ("axial_stiffness_n", system.tether.axial_stiffness_n),
+        (None, Scheme::Implicit) => ("duration_s", d),
+    };
+    check_work(setting, value, (d / dt).ceil(), dt, settings.segments)?;
     let state = model.state_from_static(start)?;
-    let mut sim = Simulation::new(model, state, wind, &settings.integration)?;
+    let integration = IntegrationSettings { time_step_s: Some(dt), ..*integration };
+    let mut sim = Simulation::new(model, state, wind, &integration)?;
     sim.set_winch_target_m(start.tether_length_m + settings.payout_m);
     let mut extremes = RunExtremes::starting_at(&sim.snapshot());
     observe(&frame(&sim));
@@ -189,14 +238,25 @@ pub fn run_from_static<W: WindField + ?Sized>(
         sim.step()?;
         extremes.include(&sim);
         let t = sim.state().time_s;
-        if t >= next - half_step || t >= d - half_step {
+        let broken = sim.tether_break().is_some();
+        if t >= next - half_step || t >= d - half_step || broken {
             observe(&frame(&sim));
             next = ((t + half_step) / every).floor() * every + every;
+        }
+        if broken {
+            break;
         }
     }
     let end = sim.snapshot();
     extremes.tension = sim.peak();
-    Ok(RunResult { end, extremes, time_step_s: sim.time_step_s(), steps: sim.steps() })
+    Ok(RunResult {
+        end,
+        extremes,
+        time_step_s: sim.time_step_s(),
+        steps: sim.steps(),
+        scheme: sim.scheme(),
+        tether_break: sim.tether_break(),
+    })
 }
 
 #[cfg(test)]

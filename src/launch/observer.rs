@@ -88,8 +88,9 @@ fn deliver(
     let per_thread = if keep_for_observers { 4 } else { 16 };
     let batch = per_thread * rayon::current_num_threads().max(1);
     let mut launches = Vec::with_capacity(series.len());
-    for instants in series.instants().chunks(batch) {
-        let mut screened = screen_batch(mission, instants, density, &settings, thresholds, &|| {})?;
+    for start in (0..series.len()).step_by(batch) {
+        let range = start..(start + batch).min(series.len());
+        let mut screened = screen_batch(mission, series.instants(), range, density, &settings, thresholds, &|| {})?;
         for launch in &mut screened {
             for observer in observers.iter_mut() {
                 observer.record(launch).map_err(ScreenError::Observer)?;

@@ -7,11 +7,17 @@
 //! carries the criterion that decided its class ([`ClassReason`]). With
 //! [`ScreenSettings::dynamic`] each lift-off is also flown in time
 //! ([`crate::dynamics::liftoff`]) and the class is by its dynamic peak, the quasi-static class kept
-//! beside it. Runs of consecutive safe instants are the launch windows, so they honour every
+//! beside it; the dynamic lift-off starting at a profile's valid time flies through the wind
+//! interpolated in time toward the series' next profiles (unless its settings hold the profile
+//! steady), and one whose tension passes the breaking force is dangerous for that reason. Runs of consecutive safe instants are the launch windows, so they honour every
 //! criterion. Profiles are screened in parallel (rayon); results keep the series' time order.
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
-use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
+use crate::dynamics::field::SeriesWind;
+use crate::dynamics::integrator::TetherBreak;
+use crate::dynamics::liftoff::{
+    dynamic_lift_off, dynamic_lift_off_in, DynamicAscent, DynamicFailure, DynamicLiftoffError, DynamicLiftoffSettings,
+};
 use crate::mission::flight::Mission;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::weather::series::{WindInstant, WindSeries};
@@ -102,6 +108,8 @@ pub enum ClassReason {
     },
     /// The ascent cannot be held (or the cable came down) before the target.
     AscentFails,
+    /// The dynamic lift-off's tension passed the tether's breaking force.
+    TetherBreaks(TetherBreak),
     /// The wind at the winch is above the limit.
     SurfaceWind {
         /// Wind speed at the winch, m/s.
@@ -126,6 +134,7 @@ impl ClassReason {
         match self {
             Self::Tension { .. } => "tension",
             Self::AscentFails => "ascent_fails",
+            Self::TetherBreaks(_) => "tether_breaks",
             Self::SurfaceWind { .. } => "surface_wind",
             Self::LowLevelWind { .. } => "low_level_wind",
         }
@@ -137,6 +146,7 @@ impl std::fmt::Display for ClassReason {
         match self {
             Self::Tension { ratio_to_allowable } => write!(f, "tension {ratio_to_allowable:.2} × allowable"),
             Self::AscentFails => write!(f, "the ascent fails"),
+            Self::TetherBreaks(at) => write!(f, "{at}"),
             Self::SurfaceWind { wind_m_s, limit_m_s } => {
                 write!(f, "surface wind {wind_m_s:.1} m/s > {limit_m_s} m/s")
             }
@@ -290,7 +300,8 @@ pub fn screen_launches(
     screen_launches_with(mission, series, density, &settings, thresholds, progress)
 }
 
-/// One instant screened: the quasi-static ascent, the dynamic one if asked, the winds, the class.
+/// One instant screened: the quasi-static ascent, the dynamic one if asked (through the profile
+/// held steady), the winds, the class.
 pub fn screen_instant(
     mission: &Mission,
     time: DateTime<Utc>,
@@ -298,7 +309,6 @@ pub fn screen_instant(
     settings: &ScreenSettings,
     thresholds: &Thresholds,
 ) -> Result<ScreenedLaunch, ScreenError> {
-    let ascent = lift_off(mission, environment, &settings.liftoff)?;
     let dynamic = settings
         .dynamic
         .as_ref()
@@ -307,13 +317,100 @@ pub fn screen_instant(
             dynamic_lift_off(&mission.system, ground_m, target_m, environment, d)
         })
         .transpose()?;
+    classified(mission, time, environment, settings, thresholds, dynamic)
+}
+
+/// The instant `instants[0]` screened, its dynamic lift-off (if asked) through the wind
+/// interpolated in time toward the following instants (the profile held when
+/// [`DynamicLiftoffSettings::steady_wind`] is set, or when it is the last).
+pub fn screen_instant_in(
+    mission: &Mission,
+    instants: &[WindInstant],
+    density: DensitySource,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+) -> Result<ScreenedLaunch, ScreenError> {
+    let Some(first) = instants.first() else {
+        return Err(ScreenError::Dynamic(DynamicLiftoffError::Dynamics(
+            crate::dynamics::model::DynamicsError::InvalidParameter {
+                name: "instants",
+                value: 0.0,
+                expected: "at least one profile",
+            },
+        )));
+    };
+    let environment = Environment::new(&first.profile, density)?;
+    let dynamic = match &settings.dynamic {
+        None => None,
+        Some(d) if d.steady_wind || instants.len() == 1 => {
+            let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
+            Some(dynamic_lift_off(&mission.system, ground_m, target_m, &environment, d)?)
+        }
+        Some(d) => Some(dynamic_through_series(mission, instants, density, d)?),
+    };
+    classified(mission, first.time, &environment, settings, thresholds, dynamic)
+}
+
+/// The dynamic lift-off from `instants[0]`'s valid time through the series interpolated in time:
+/// the profiles up to twice the lift-off's estimated duration and the first one beyond.
+fn dynamic_through_series(
+    mission: &Mission,
+    instants: &[WindInstant],
+    density: DensitySource,
+    settings: &DynamicLiftoffSettings,
+) -> Result<DynamicAscent, ScreenError> {
+    let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
+    let horizon_s = 2.0 * settings.duration_estimate_s(ground_m, target_m);
+    let t0 = instants[0].time;
+    let mut times_s = Vec::new();
+    let mut environments = Vec::new();
+    for instant in instants {
+        let t = (instant.time - t0).num_milliseconds() as f64 / 1000.0;
+        environments.push(Environment::new(&instant.profile, density)?);
+        times_s.push(t);
+        if t > horizon_s {
+            break;
+        }
+    }
+    let series = SeriesWind::new(&environments, times_s).map_err(|e| {
+        ScreenError::Dynamic(DynamicLiftoffError::Dynamics(crate::dynamics::model::DynamicsError::InvalidParameter {
+            name: "wind series times",
+            value: f64::NAN,
+            expected: match e {
+                crate::dynamics::field::SeriesWindError::MixedDensity { .. } => "one density source",
+                _ => "increasing valid times",
+            },
+        }))
+    })?;
+    Ok(dynamic_lift_off_in(&mission.system, ground_m, target_m, series.first(), &series, settings, None)?)
+}
+
+/// The class of an instant from its quasi-static ascent (solved here) and its dynamic one.
+fn classified(
+    mission: &Mission,
+    time: DateTime<Utc>,
+    environment: &Environment<'_>,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+    dynamic: Option<DynamicAscent>,
+) -> Result<ScreenedLaunch, ScreenError> {
+    let ascent = lift_off(mission, environment, &settings.liftoff)?;
     let winds = LowWinds::of(environment, mission.ground_altitude_m, &settings.criteria);
     let criteria = &settings.criteria;
     let quasi_peak_n = ascent.peak().map(|p| p.max_tension_n);
     let (quasi_static_class, quasi_reason) =
         thresholds.classify_launch(quasi_peak_n, ascent.failure.is_some(), &winds, criteria);
     let (class, reason) = match &dynamic {
-        Some(d) => thresholds.classify_launch(d.peak.map(|p| p.tension_n), d.failure.is_some(), &winds, criteria),
+        Some(d) => {
+            let (class, reason) =
+                thresholds.classify_launch(d.peak.map(|p| p.tension_n), d.failure.is_some(), &winds, criteria);
+            match (reason, d.failure) {
+                (ClassReason::AscentFails, Some(DynamicFailure::TetherBreaks { at, .. })) => {
+                    (class, ClassReason::TetherBreaks(at))
+                }
+                _ => (class, reason),
+            }
+        }
         None => (quasi_static_class, quasi_reason),
     };
     Ok(ScreenedLaunch { time, ascent, dynamic, winds, class, reason, quasi_static_class })
@@ -329,24 +426,24 @@ pub fn screen_launches_with(
     thresholds: &Thresholds,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
-    screen_batch(mission, series.instants(), density, settings, thresholds, progress)
+    screen_batch(mission, series.instants(), 0..series.len(), density, settings, thresholds, progress)
 }
 
-/// Screens `instants` in parallel, results in their order; `progress` is called once per
-/// finished profile.
+/// Screens `instants[range]` in parallel, results in their order (a dynamic lift-off sees the
+/// instants after its own too); `progress` is called once per finished profile.
 pub(crate) fn screen_batch(
     mission: &Mission,
     instants: &[WindInstant],
+    range: std::ops::Range<usize>,
     density: DensitySource,
     settings: &ScreenSettings,
     thresholds: &Thresholds,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
-    instants
-        .par_iter()
-        .map(|instant| {
-            let environment = Environment::new(&instant.profile, density)?;
-            let launch = screen_instant(mission, instant.time, &environment, settings, thresholds)?;
+    range
+        .into_par_iter()
+        .map(|k| {
+            let launch = screen_instant_in(mission, &instants[k..], density, settings, thresholds)?;
             progress();
             Ok(launch)
         })

@@ -184,6 +184,15 @@ fn calm() -> WindProfile {
 
 #[test]
 fn transverse_waves_on_a_taut_segment_travel_at_the_square_root_of_t_over_lambda() {
+    // Both schemes: the explicit at its axial Courant step, the implicit at its default step (one
+    // transverse Courant number: 0.034 s on these 25 m segments, 25 steps a period).
+    // The implicit step's phase error at 79 steps a period: 0.8 % (ROS2's error constant is large).
+    for (integration, tolerance) in [(IntegrationSettings::explicit(), 2e-3), (IntegrationSettings::default(), 1e-2)] {
+        transverse_wave_period(integration, tolerance);
+    }
+}
+
+fn transverse_wave_period(integration: IntegrationSettings, tolerance: f64) {
     // The fundamental of a string fixed at both ends has period 2·L/c, c = √(T/λ') with λ' = λ/(1+ε)
     // the stretched line density; gravity varies T along 1 km by λ·g·L = 0.9 kN of 50 kN.
     let tether = Tether::from_catalogue(12.0, 1.17).unwrap();
@@ -192,7 +201,7 @@ fn transverse_waves_on_a_taut_segment_travel_at_the_square_root_of_t_over_lambda
     let profile = calm();
     let environment = Environment::standard(&profile);
     let wind = SteadyWind { environment: &environment };
-    let mut sim = Simulation::new(system, state, &wind, &IntegrationSettings::default()).unwrap();
+    let mut sim = Simulation::new(system, state, &wind, &integration).unwrap();
     let mut crossings = Vec::new();
     let mut previous = (0.0, sim.state().positions_m[20].y);
     while sim.state().time_s < 12.0 {
@@ -207,7 +216,7 @@ fn transverse_waves_on_a_taut_segment_travel_at_the_square_root_of_t_over_lambda
     let period = (crossings[periods] - crossings[0]) / periods as f64;
     let c = (50_000.0 * (1.0 + strain) / tether.linear_density_kg_m).sqrt();
     assert!(periods >= 3);
-    assert_relative_eq!(period, 2.0 * 1000.0 / c, max_relative = 2e-3);
+    assert_relative_eq!(period, 2.0 * 1000.0 / c, max_relative = tolerance);
 }
 
 /// Largest |E(t) − E(0)| over `duration_s`, relative to the initial elastic energy.
@@ -218,7 +227,7 @@ fn energy_drift(time_step_s: f64, duration_s: f64) -> f64 {
     let profile = calm();
     let environment = Environment::standard(&profile);
     let wind = SteadyWind { environment: &environment };
-    let settings = IntegrationSettings { time_step_s: Some(time_step_s), ..IntegrationSettings::default() };
+    let settings = IntegrationSettings { time_step_s: Some(time_step_s), ..IntegrationSettings::explicit() };
     let mut sim = Simulation::new(system, state, &wind, &settings).unwrap();
     let elastic = 0.5 * tether.axial_stiffness_n * 1000.0 * 0.005f64.powi(2);
     let e0 = sim.tether_energy_j();
@@ -247,7 +256,7 @@ fn a_step_beyond_the_courant_limit_is_a_named_divergence_not_a_panic() {
     let profile = calm();
     let environment = Environment::standard(&profile);
     let wind = SteadyWind { environment: &environment };
-    let settings = IntegrationSettings { time_step_s: Some(0.01), ..IntegrationSettings::default() };
+    let settings = IntegrationSettings { time_step_s: Some(0.01), ..IntegrationSettings::explicit() };
     let mut sim = Simulation::new(system, state, &wind, &settings).unwrap();
     let error = sim.run_until(100.0, 1e9, |_| {}).unwrap_err();
     assert!(matches!(error, stratotether::dynamics::model::DynamicsError::Diverged { .. }), "{error}");
@@ -396,7 +405,7 @@ fn moordyn_result() -> (std::collections::HashMap<String, f64>, Vec<[f64; 5]>) {
 /// stratotether's run of the cross-check's configuration against MoorDyn's rows, with the balloon's
 /// added-mass coefficient `added_mass`: the largest differences of the top and anchor tensions
 /// (relative), the body's x and z (m), and the rise of the top tension over the run, N.
-fn moordyn_differences(added_mass: Option<f64>) -> ([f64; 4], f64) {
+fn moordyn_differences(added_mass: Option<f64>, integration: &IntegrationSettings) -> ([f64; 4], f64) {
     use stratotether::dynamics::bodies::BalloonBody;
     use stratotether::dynamics::field::UniformFlow;
     use stratotether::physics::atmosphere::AirState;
@@ -451,7 +460,7 @@ fn moordyn_differences(added_mass: Option<f64>) -> ([f64; 4], f64) {
         fluid_inertia: false,
     };
     let state = DynamicState::at_rest(positions, length);
-    let mut sim = Simulation::new(system, state, &flow, &IntegrationSettings::default()).unwrap();
+    let mut sim = Simulation::new(system, state, &flow, integration).unwrap();
     let mut worst = [0.0f64; 4];
     for row in &md {
         sim.run_until(row[0], 1e9, |_| {}).unwrap();
@@ -480,14 +489,22 @@ fn moordyn_current_step_tension_agrees() {
     // 0.1 % of the tension (18 N, 2.7 % of the rise) and 0.5 m, for what differs between the models
     // (MoorDyn's drag at the nodes on the mean tangent against ours at segment midpoints, its RK2
     // against our symplectic Euler); measured: 0.009 % and 0.016 m.
-    let ([top, anchor, x, z], rise) = moordyn_differences(None);
-    println!("top {top:.2e}, anchor {anchor:.2e}, x {x:.4} m, z {z:.4} m, rise {rise:.1} N");
-    assert!((660.0..680.0).contains(&rise), "MoorDyn's top tension rises by {rise} N");
-    assert!(top < 1e-3 && anchor < 1e-3, "tensions differ by {top:.2e}, {anchor:.2e}");
-    assert!(x < 0.5 && z < 0.5, "the body is {x} m, {z} m off");
+    // Both schemes; the implicit one at a step of 0.05 s, so that MoorDyn's rows every 0.5 s are
+    // met within a step. The current's step at t = 0 rings the cable's axial modes, which MoorDyn
+    // and the explicit scheme resolve and the L-stable implicit step damps: its tensions are
+    // within 0.3 % (measured 0.16 % and 0.17 %), the body's motion as close as the explicit's.
+    let implicit = IntegrationSettings { time_step_s: Some(0.05), ..IntegrationSettings::default() };
+    for (integration, tolerance) in [(IntegrationSettings::explicit(), 1e-3), (implicit, 3e-3)] {
+        let ([top, anchor, x, z], rise) = moordyn_differences(None, &integration);
+        let scheme = integration.scheme.name();
+        println!("{scheme}: top {top:.2e}, anchor {anchor:.2e}, x {x:.4} m, z {z:.4} m, rise {rise:.1} N");
+        assert!((660.0..680.0).contains(&rise), "MoorDyn's top tension rises by {rise} N");
+        assert!(top < tolerance && anchor < tolerance, "{scheme}: tensions differ by {top:.2e}, {anchor:.2e}");
+        assert!(x < 0.5 && z < 0.5, "{scheme}: the body is {x} m, {z} m off");
+    }
     // The check sees the body's inertia: without its added mass (C_a = 0, MoorDyn keeps 0.5) the
     // transient is off by more than the tolerance.
-    let ([top, _, x, _], _) = moordyn_differences(Some(0.0));
+    let ([top, _, x, _], _) = moordyn_differences(Some(0.0), &IntegrationSettings::explicit());
     println!("C_a = 0: top {top:.2e}, x {x:.3} m");
     assert!(top > 1e-3 || x > 0.5, "C_a = 0 passes too: top {top:.2e}, x {x} m");
 }
@@ -659,4 +676,149 @@ fn simulate_mcap_logs_the_nodes_at_ten_hertz_in_simulation_time() {
     // The CSV: a row every second (t = 0 … 20 s).
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert_eq!(rows, 1 + 21);
+}
+
+/// T1's elastic static solution at the 90 % wind with a 25 m step and its run settings.
+fn t1_run(
+    segments: usize,
+    duration_s: f64,
+) -> (TetherSystem, Solution, WindProfile, stratotether::dynamics::run::RunSettings) {
+    let system = t1_system();
+    let profile = envelope().max_profile().scaled(0.745);
+    let start = solve(&system, &profile, &SolverSettings { max_step_m: 25.0, ..elastic() });
+    let settings = stratotether::dynamics::run::RunSettings {
+        segments,
+        integration: IntegrationSettings::default(),
+        winch: Winch::default(),
+        payout_m: 0.0,
+        duration_s,
+        every_s: 1.0,
+    };
+    (system, start, profile, settings)
+}
+
+/// The settled state reads the static solution's largest tension: the tension at a node (the
+/// segment's tension extrapolated to its end by half its load), not a segment's own, which sits at
+/// its midpoint λ·g·l/2 below (13 kgf on T1's 100 segments).
+#[test]
+fn a_settled_run_reads_the_static_maximum_tension_at_a_node() {
+    use stratotether::dynamics::run::run_from_static;
+    let (system, start, profile, settings) = t1_run(100, 600.0);
+    let environment = Environment::standard(&profile);
+    let wind = SteadyWind { environment: &environment };
+    let mut segment_max: f64 = 0.0;
+    let result = run_from_static(&system, &start, &wind, &settings, |f| {
+        segment_max = f.segments.iter().map(|s| s.tension_n).fold(0.0, f64::max);
+    })
+    .unwrap();
+    assert!(result.settled(), "{:?}", result.end);
+    let end = result.end.max_tension_n;
+    println!(
+        "static {:.2} kgf, settled node maximum {:.2} kgf, largest segment tension {:.2} kgf",
+        start.max_tension_n / G,
+        end / G,
+        segment_max / G
+    );
+    assert!((end / start.max_tension_n - 1.0).abs() < 2e-4, "{} against {} kgf", end / G, start.max_tension_n / G);
+    let half_segment = 0.5 * system.tether.weight_per_length_n_m() * start.tether_length_m / 100.0;
+    let below = start.max_tension_n - segment_max;
+    assert!(below > 0.5 * half_segment && below < 1.5 * half_segment, "{below} N against λ·g·l/2 = {half_segment} N");
+    assert!(result.tether_break.is_none());
+}
+
+/// Every `simulate` setting is bounded before any step, each error naming the setting, its value
+/// and its bound; `usize::MAX` segments is an error, not a capacity overflow.
+#[test]
+fn run_settings_beyond_their_bounds_are_refused_before_any_step() {
+    use stratotether::dynamics::model::DynamicsError;
+    use stratotether::dynamics::run::{run_from_static, RunSettings};
+    let (system, start, profile, settings) = t1_run(100, 600.0);
+    let environment = Environment::standard(&profile);
+    let wind = SteadyWind { environment: &environment };
+    let run = |s: &RunSettings, system: &TetherSystem| {
+        let mut frames = 0;
+        let e = run_from_static(system, &start, &wind, s, |_| frames += 1).unwrap_err();
+        assert_eq!(frames, 0, "{e}: no work before the refusal");
+        e
+    };
+    for segments in [0, 1, 3, 2_001, 100_000, usize::MAX] {
+        let e = run(&RunSettings { segments, ..settings }, &system);
+        assert!(matches!(e, DynamicsError::TooFewSegments { .. } | DynamicsError::TooManySegments { .. }), "{e}");
+        assert!(e.to_string().contains(&segments.to_string()), "{e}");
+    }
+    let tiny = |dt: f64| RunSettings {
+        integration: IntegrationSettings { time_step_s: Some(dt), ..settings.integration },
+        ..settings
+    };
+    let e = run(&tiny(1e-9), &system);
+    assert!(matches!(e, DynamicsError::TooMuchWork { setting: "time_step_s", .. }), "{e}");
+    assert!(e.to_string().contains("limit"), "{e}");
+    for duration_s in [0.0, -5.0, f64::NAN, 1e12] {
+        let e = run(&RunSettings { duration_s, ..settings }, &system);
+        assert!(e.to_string().contains("duration_s") && e.to_string().contains("1e6"), "{e}");
+    }
+    let e = run(&RunSettings { duration_s: 5.0, ..tiny(10.0) }, &system);
+    assert!(matches!(e, DynamicsError::TimeStepBeyondDuration { .. }), "{e}");
+    // A cable too stiff for its tension (strain 5e-7 at 1e11 N), or absurdly stiff, is refused.
+    let mut stiff = system;
+    for ea in [1e11, 1e30] {
+        stiff.tether.axial_stiffness_n = ea;
+        let e = run(&settings, &stiff);
+        assert!(e.to_string().contains("axial_stiffness_n"), "{e}");
+    }
+    // The explicit step of a cable near the stiffest accepted (strain 1.2e-4 at 4e8 N: a step of
+    // 2.3e-3 s on 300 m segments) on a day-long run is refused by the work estimate.
+    stiff.tether.axial_stiffness_n = 4e8;
+    let explicit = RunSettings { integration: IntegrationSettings::explicit(), duration_s: 1e5, ..settings };
+    let e = run(&explicit, &stiff);
+    assert!(matches!(e, DynamicsError::TooMuchWork { setting: "axial_stiffness_n", .. }), "{e}");
+    let mut soft = system;
+    soft.tether.axial_stiffness_n = 1.0;
+    let e = run(&settings, &soft);
+    assert!(
+        matches!(e, DynamicsError::StrainOutOfRange { .. }) && e.to_string().contains("[tether] axial_stiffness_n"),
+        "{e}"
+    );
+    // The implicit step takes that stiff cable in its stride: released on its own static solution
+    // it stays there (60 s of ≈ 0.45 s steps).
+    let mut stiff = system;
+    stiff.tether.axial_stiffness_n = 4e8;
+    let stiff_start = solve(&stiff, &profile, &SolverSettings { max_step_m: 25.0, ..elastic() });
+    let short = RunSettings { duration_s: 60.0, ..settings };
+    let ok = run_from_static(&stiff, &stiff_start, &wind, &short, |_| {}).unwrap();
+    assert!(ok.steps < 1_000, "{ok:?}");
+    assert!((ok.end.max_tension_n / stiff_start.max_tension_n - 1.0).abs() < 1e-3, "{ok:?}");
+}
+
+/// A gust that pulls the tether past its breaking force parts it: the run stops at the first
+/// instant any node's tension passes F_break and says when, where and how hard.
+#[test]
+fn a_run_stops_where_the_tether_breaks() {
+    use stratotether::dynamics::gust::{Gust, Gusty};
+    use stratotether::dynamics::run::run_from_static;
+    let (mut system, start, profile, settings) = t1_run(40, 120.0);
+    // F_break 1 % above the settled maximum: the 1-cosine gust (≈ 10 % on the tension) breaks it.
+    system.tether.breaking_force_n = 1.01 * start.max_tension_n;
+    let environment = Environment::standard(&profile);
+    let base = SteadyWind { environment: &environment };
+    let gust = Gust {
+        amplitude_m_s: 10.0,
+        direction_deg: 270.0,
+        start_s: 10.0,
+        duration_s: 40.0,
+        bottom_m: 8_000.0,
+        top_m: 15_000.0,
+        edge_m: 500.0,
+    };
+    let wind = Gusty { base, gust };
+    let result = run_from_static(&system, &start, &wind, &settings, |_| {}).unwrap();
+    let at = result.tether_break.expect("the gust breaks the tether");
+    println!("{at}");
+    assert!(at.time_s > 10.0 && at.time_s < 50.0, "{at:?}");
+    assert!(at.tension_n > at.breaking_force_n && at.tension_n < 1.01 * at.breaking_force_n);
+    assert!((result.end.time_s - at.time_s).abs() < 1e-9, "the run stops at the break");
+    assert!(at.to_string().contains(" m below the top"), "{at}");
+    // Without the gust it holds.
+    let calm = run_from_static(&system, &start, &base, &settings, |_| {}).unwrap();
+    assert!(calm.tether_break.is_none() && (calm.end.time_s - 120.0).abs() < 1.0);
 }

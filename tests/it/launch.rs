@@ -242,8 +242,11 @@ fn month_profile(time: &str) -> WindProfile {
     i.unwrap().profile.clone()
 }
 
-fn dynamic(profile: &WindProfile, max_segment_length_m: f64, courant_number: f64) -> DynamicAscent {
-    let settings = DynamicLiftoffSettings { max_segment_length_m, courant_number, ..Default::default() };
+/// A T1 lift-off through `profile` with segments up to `max_segment_length_m` and the default
+/// implicit step scaled by `step_factor` (its transverse Courant number times the factor).
+fn dynamic(profile: &WindProfile, max_segment_length_m: f64, step_factor: f64) -> DynamicAscent {
+    let mut settings = DynamicLiftoffSettings { max_segment_length_m, ..Default::default() };
+    settings.integration.transverse_courant_number *= step_factor;
     let m = t1();
     dynamic_lift_off(&m.system, m.ground_altitude_m, m.target_altitude_m, &Environment::standard(profile), &settings)
         .unwrap()
@@ -251,13 +254,13 @@ fn dynamic(profile: &WindProfile, max_segment_length_m: f64, courant_number: f64
 
 /// Convergence of one T1 lift-off through the jet of 3 July 12:00 (its peak with both balloons
 /// on comes as the top crosses the jet): the peak changes by under 1 % from segments of 1,000 m to
-/// 500 m (N to 2N) and from Δt to Δt/2 (Courant number 0.5 to 0.25). About 5 s.
+/// 500 m (N to 2N) and from Δt to Δt/2 (the implicit step's Courant number halved).
 #[test]
 fn dynamic_lift_off_peak_converges_in_segments_and_time_step() {
     let profile = month_profile("2019-07-03T12:00:00Z");
-    let base = dynamic(&profile, 1000.0, 0.5);
-    let fine = dynamic(&profile, 500.0, 0.5);
-    let short = dynamic(&profile, 1000.0, 0.25);
+    let base = dynamic(&profile, 1000.0, 1.0);
+    let fine = dynamic(&profile, 500.0, 1.0);
+    let short = dynamic(&profile, 1000.0, 0.5);
     assert!(base.failure.is_none() && fine.segments == 2 * base.segments, "{base:?} / {fine:?}");
     let peak = |a: &DynamicAscent| a.peak_with_middle.unwrap().tension_n;
     println!(
@@ -282,12 +285,14 @@ fn dynamic_lift_off_peak_converges_in_segments_and_time_step() {
 }
 
 /// In calm air the dynamic lift-off climbs at the payout rate: the largest tension is the start's
-/// (the top balloon's free lift less 200 m of cable, as the quasi-static first step), the middle
-/// balloon joins when L₁₂ is paid out, and a slower payout takes proportionally longer.
+/// (the top balloon's free lift less 200 m of cable, as the quasi-static first step) or, as here,
+/// the braking at the target, where the balloons stop climbing and their drag no longer holds
+/// back their lift (0.5 % above it), the middle balloon joins when L₁₂ is paid out, and a slower
+/// payout takes proportionally longer.
 #[test]
 fn a_calm_dynamic_lift_off_climbs_at_the_payout_rate() {
     let calm = WindProfile::new(vec![0.0, 40_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
-    let a = dynamic(&calm, 1000.0, 0.5);
+    let a = dynamic(&calm, 1000.0, 1.0);
     assert!(a.failure.is_none(), "{a:?}");
     let l12 = t1().system.middle.unwrap().tether_length_below_top_m;
     let join = a.middle_join_top_altitude_m.unwrap();
@@ -302,8 +307,10 @@ fn a_calm_dynamic_lift_off_climbs_at_the_payout_rate() {
     .unwrap();
     let first = start.steps[0].max_tension_n;
     let peak = a.peak.unwrap();
-    assert!((peak.tension_n / first - 1.0).abs() < 2e-3, "{} vs {} kgf", peak.tension_n / G, first / G);
-    assert_eq!(peak.time_s, 0.0);
+    println!("peak {peak:?}; quasi-static first step {} kgf", first / G);
+    let ratio = peak.tension_n / first;
+    assert!((0.998..1.01).contains(&ratio), "{} vs {} kgf", peak.tension_n / G, first / G);
+    assert!(peak.time_s == 0.0 || peak.top_altitude_m >= 30_000.0, "{peak:?}");
     // 28.6 km of climb at 5 m/s (≈ 5,700 s) plus acceleration, braking and 120 s of settling.
     assert!((5_700.0..6_300.0).contains(&a.duration_s), "{} s", a.duration_s);
 }

@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod dynamic_liftoff;
 mod dynamics;
 mod ensemble;
 mod era5_real;

@@ -1,0 +1,286 @@
+//! The dynamic lift-off an operator can act on: the growing segment's strain rate (mesh
+//! convergence), the implicit step against the explicit one, the wind in time, the tether's
+//! break, the bounds on its settings, and its observed motion.
+
+use crate::common::{scenario, G};
+use stratotether::dynamics::field::{ProfileWind, SeriesWind, WindField};
+use stratotether::dynamics::integrator::{IntegrationSettings, Scheme};
+use stratotether::dynamics::liftoff::{
+    dynamic_lift_off, dynamic_lift_off_in, DynamicAscent, DynamicFailure, DynamicLiftoffError, DynamicLiftoffSettings,
+    LiftoffObserver,
+};
+use stratotether::dynamics::model::DynamicsError;
+use stratotether::dynamics::run::Frame;
+use stratotether::launch::screen::{screen_launches_with, LaunchClass, ScreenSettings, Thresholds};
+use stratotether::mission::flight::Mission;
+use stratotether::physics::environment::{DensitySource, Environment};
+use stratotether::physics::wind::WindProfile;
+use stratotether::weather::series::{WindInstant, WindSeries};
+
+pub(crate) fn t1() -> Mission {
+    Mission { top_leak_kg_per_day: 0.0, middle_leak_kg_per_day: 0.0, ..scenario("t1").mission().unwrap() }
+}
+
+pub(crate) fn month() -> WindSeries {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wind/siziwangqi-2019-07-synthetic.csv");
+    stratotether::io::wind_csv::read_wind_csv_path(&path).unwrap().0
+}
+
+pub(crate) fn profile_at(month: &WindSeries, time: &str) -> WindProfile {
+    let i = month.instants().iter().find(|i| i.time.to_rfc3339_opts(chrono::SecondsFormat::Secs, true) == time);
+    i.unwrap().profile.clone()
+}
+
+pub(crate) fn fly(mission: &Mission, profile: &WindProfile, settings: &DynamicLiftoffSettings) -> DynamicAscent {
+    let (ground, target) = (mission.ground_altitude_m, mission.target_altitude_m);
+    dynamic_lift_off(&mission.system, ground, target, &Environment::standard(profile), settings).unwrap()
+}
+
+fn peak_kgf(a: &DynamicAscent) -> f64 {
+    a.peak.unwrap().tension_n / G
+}
+
+/// 19 July 06:00 peaked exactly at the mesh's splits while the damping read the payout as
+/// stretching (8,602 / 8,604 / 8,573 kgf at segments ≤ 1,000 / 500 / 250 m); with the growing
+/// segment's strain rate the peak converges with the mesh, at the top of the tether below the
+/// top balloon as the other profiles do. Measured: 8,560.5 / 8,560.4 / 8,560.6 kgf.
+#[test]
+fn the_19_july_peak_converges_with_the_mesh() {
+    let profile = profile_at(&month(), "2019-07-19T06:00:00Z");
+    let peaks: Vec<(f64, DynamicAscent)> = [1000.0, 500.0, 250.0]
+        .iter()
+        .map(|&l| {
+            let a = fly(&t1(), &profile, &DynamicLiftoffSettings { max_segment_length_m: l, ..Default::default() });
+            (peak_kgf(&a), a)
+        })
+        .collect();
+    println!("19 July 06:00 peaks: {:?} kgf", peaks.iter().map(|p| p.0).collect::<Vec<_>>());
+    let (d1, d2) = ((peaks[1].0 - peaks[0].0).abs(), (peaks[2].0 - peaks[1].0).abs());
+    // The finest two agree to 0.02 % (1.7 kgf), and every mesh reads the same peak to 0.05 %.
+    assert!(d2 <= 2e-4 * peaks[2].0, "500 → 250 m: {d2} kgf");
+    assert!(d1 <= 5e-4 * peaks[2].0, "1,000 → 500 m: {d1} kgf");
+    for (kgf, a) in &peaks {
+        let p = a.peak.unwrap();
+        // The top of the tether, as the top balloon crosses the jet's base, not at a split.
+        assert!(p.arc_length_m < 1.0 && (7_800.0..8_600.0).contains(&p.top_altitude_m), "{kgf} kgf at {p:?}");
+    }
+}
+
+/// The implicit step (the default) against the explicit one kept for cross-checks, on the five
+/// profiles of the speed target: the peak within 0.2 % (measured ≤ 0.02 %), and the peak once the
+/// middle balloon is on (on calm days in the braking at the target) within 0.2 % too (≤ 0.06 %),
+/// in ≥ 40 times fewer steps.
+#[test]
+fn the_implicit_step_agrees_with_the_explicit_one_on_five_profiles() {
+    let month = month();
+    let explicit =
+        DynamicLiftoffSettings { integration: IntegrationSettings::explicit(), ..DynamicLiftoffSettings::default() };
+    for time in [
+        "2019-07-03T12:00:00Z",
+        "2019-07-15T00:00:00Z",
+        "2019-07-15T12:00:00Z",
+        "2019-07-19T06:00:00Z",
+        "2019-07-24T06:00:00Z",
+    ] {
+        let profile = profile_at(&month, time);
+        let (i, e) = (fly(&t1(), &profile, &DynamicLiftoffSettings::default()), fly(&t1(), &profile, &explicit));
+        let with_middle = |a: &DynamicAscent| a.peak_with_middle.unwrap().tension_n / G;
+        println!(
+            "{time}: peak {:.1} / {:.1} kgf, with the middle balloon {:.1} / {:.1} kgf, steps {} / {}",
+            peak_kgf(&i),
+            peak_kgf(&e),
+            with_middle(&i),
+            with_middle(&e),
+            i.steps,
+            e.steps
+        );
+        assert!(i.failure.is_none() && e.failure.is_none(), "{time}");
+        assert!((peak_kgf(&i) / peak_kgf(&e) - 1.0).abs() < 2e-3, "{time}: peak");
+        assert!((with_middle(&i) / with_middle(&e) - 1.0).abs() < 2e-3, "{time}: with the middle balloon");
+        assert!(40 * i.steps < e.steps, "{time}: {} against {} steps", i.steps, e.steps);
+    }
+}
+
+fn series_of(profiles: &[(i64, &WindProfile)]) -> WindSeries {
+    let t0 = chrono::DateTime::parse_from_rfc3339("2019-07-03T12:00:00Z").unwrap().to_utc();
+    let instants = profiles
+        .iter()
+        .map(|&(hours, p)| WindInstant { time: t0 + chrono::TimeDelta::hours(hours), profile: p.clone() })
+        .collect();
+    WindSeries::new(instants).unwrap()
+}
+
+fn thresholds() -> Thresholds {
+    Thresholds { allowable_tension_n: 16_157.0 * G / 3.1, safe_factor: 1.0, marginal_factor: 1.2 }
+}
+
+/// The lift-off starting at a profile's valid time sees the wind interpolated in time toward the
+/// next profile: with consecutive profiles equal it is the steady lift-off to the bit; toward a
+/// calmer profile six hours later its peak falls.
+#[test]
+fn the_wind_in_time_equals_the_steady_wind_when_the_profiles_are_equal() {
+    let month = month();
+    let jet = profile_at(&month, "2019-07-03T12:00:00Z");
+    let calm = profile_at(&month, "2019-07-15T00:00:00Z");
+    let dynamic = DynamicLiftoffSettings::default();
+    let screen = |series: &WindSeries, steady_wind: bool| {
+        let settings = ScreenSettings {
+            dynamic: Some(DynamicLiftoffSettings { steady_wind, ..dynamic }),
+            ..ScreenSettings::default()
+        };
+        let launches = screen_launches_with(&t1(), series, DensitySource::Standard, &settings, &thresholds(), &|| {});
+        launches.unwrap()[0].dynamic.unwrap()
+    };
+    let equal = series_of(&[(0, &jet), (6, &jet), (12, &jet)]);
+    let (moving, steady) = (screen(&equal, false), screen(&equal, true));
+    assert_eq!(moving, steady);
+    assert_eq!(steady, fly(&t1(), &jet, &dynamic));
+    // Toward the calm profile: the jet weakens while the balloons cross it (the 1.6 h lift-off
+    // passes 27 % of the way to it).
+    let calming = series_of(&[(0, &jet), (6, &calm)]);
+    let (moving, steady) = (screen(&calming, false), screen(&calming, true));
+    println!("toward calm: {:.1} kgf against steady {:.1} kgf", peak_kgf(&moving), peak_kgf(&steady));
+    assert!(peak_kgf(&moving) < peak_kgf(&steady) - 50.0);
+    // The library call with the series directly gives the same.
+    let environments: Vec<Environment> = [&jet, &calm].iter().map(|p| Environment::standard(p)).collect();
+    let series = SeriesWind::new(&environments, vec![0.0, 21_600.0]).unwrap();
+    let m = t1();
+    let direct = dynamic_lift_off_in(
+        &m.system,
+        m.ground_altitude_m,
+        m.target_altitude_m,
+        series.first(),
+        &series,
+        &dynamic,
+        None,
+    )
+    .unwrap();
+    assert_eq!(direct, moving);
+}
+
+/// A tether pulled past its breaking force parts: the lift-off stops there with the reason
+/// `tether_breaks` (when, where, how hard) and the screen classes it dangerous for that reason.
+#[test]
+fn a_thin_tether_breaks_in_the_jet_and_the_launch_is_dangerous() {
+    let month = month();
+    let jet = profile_at(&month, "2019-07-03T12:00:00Z");
+    let mut thin = t1();
+    // The 10 mm DM20 (11,309 kgf) derated to 7,000 kgf: the start holds (4,900 kgf), the jet not.
+    thin.system.tether = stratotether::physics::tether::Tether::from_catalogue(10.0, 1.17).unwrap();
+    thin.system.tether.breaking_force_n = 7_000.0 * G;
+    let a = fly(&thin, &jet, &DynamicLiftoffSettings::default());
+    let Some(DynamicFailure::TetherBreaks { at, top_altitude_m }) = a.failure else { panic!("{a:?}") };
+    println!("{at}; top at {top_altitude_m:.0} m");
+    assert_eq!(a.failure.unwrap().code(), "tether_breaks");
+    assert!(at.tension_n > at.breaking_force_n && at.tension_n < 1.01 * at.breaking_force_n, "{at:?}");
+    assert!(at.time_s > 600.0 && (a.duration_s - at.time_s).abs() < 5.0, "stops at the break: {a:?}");
+    assert!(top_altitude_m > 5_000.0 && top_altitude_m < 16_000.0, "{top_altitude_m}");
+    assert!(at.altitude_m > 1_440.0 && at.arc_length_m >= 0.0);
+    assert!(at.to_string().contains("the tether breaks at t = "), "{at}");
+    let settings = ScreenSettings { dynamic: Some(DynamicLiftoffSettings::default()), ..ScreenSettings::default() };
+    let thresholds = Thresholds { allowable_tension_n: at.breaking_force_n / 3.1, ..thresholds() };
+    let series = series_of(&[(0, &jet)]);
+    let launch =
+        &screen_launches_with(&thin, &series, DensitySource::Standard, &settings, &thresholds, &|| {}).unwrap()[0];
+    assert_eq!(launch.class, LaunchClass::Dangerous);
+    assert_eq!(launch.reason.code(), "tether_breaks");
+    assert!(launch.reason.to_string().contains("breaks"), "{}", launch.reason);
+}
+
+fn refused(settings: &DynamicLiftoffSettings, mission: &Mission) -> DynamicsError {
+    let calm = WindProfile::new(vec![0.0, 40_000.0], vec![0.0; 2], vec![0.0; 2]).unwrap();
+    let (ground, target) = (mission.ground_altitude_m, mission.target_altitude_m);
+    match dynamic_lift_off(&mission.system, ground, target, &Environment::standard(&calm), settings) {
+        Err(DynamicLiftoffError::Dynamics(e)) => e,
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+}
+
+/// Every lift-off setting is bounded before any work: a payout so slow the lift-off would take
+/// days, an explicit step too short for the work limit, a cable so stiff or so soft that its
+/// static strain is absurd; each error names the setting, its value and the bound.
+#[test]
+fn lift_off_settings_beyond_their_bounds_are_refused_before_any_work() {
+    let m = t1();
+    for rate in [0.001, 1e-300] {
+        let mut slow = DynamicLiftoffSettings::default();
+        slow.winch.max_rate_m_s = rate;
+        let e = refused(&slow, &m);
+        assert!(matches!(e, DynamicsError::LiftoffTooLong { .. }), "{e}");
+        let text = e.to_string();
+        assert!(text.contains("payout_rate_m_s") && text.contains("172800 s"), "{text}");
+    }
+    let mut stiff = m;
+    stiff.system.tether.axial_stiffness_n = 1e11;
+    let explicit = DynamicLiftoffSettings { integration: IntegrationSettings::explicit(), ..Default::default() };
+    let e = refused(&explicit, &stiff);
+    assert!(matches!(e, DynamicsError::TooMuchWork { setting: "axial_stiffness_n", .. }), "{e}");
+    stiff.system.tether.axial_stiffness_n = 1e30;
+    assert!(refused(&DynamicLiftoffSettings::default(), &stiff).to_string().contains("axial_stiffness_n"));
+    let mut soft = m;
+    soft.system.tether.axial_stiffness_n = 1.0;
+    let e = refused(&DynamicLiftoffSettings::default(), &soft);
+    assert!(matches!(e, DynamicsError::StrainOutOfRange { .. }), "{e}");
+    assert!(e.to_string().contains("[tether] axial_stiffness_n"), "{e}");
+    let tiny = DynamicLiftoffSettings { max_segment_length_m: 1.0, ..Default::default() };
+    assert!(refused(&tiny, &m).to_string().contains("max_segment_length_m"));
+    let long = DynamicLiftoffSettings { settle_s: 1e9, ..Default::default() };
+    assert!(refused(&long, &m).to_string().contains("settle_s"));
+}
+
+/// An observer of the lift-off's motion gets a frame of the whole tether every interval (at most
+/// one a step) and changes nothing in the run; an observer's error stops it.
+#[test]
+fn an_observed_lift_off_gives_frames_and_the_same_result() {
+    struct Record {
+        times: Vec<f64>,
+        nodes: Vec<usize>,
+        fail_after: Option<usize>,
+    }
+    impl LiftoffObserver for Record {
+        fn interval_s(&self) -> f64 {
+            10.0
+        }
+        fn frame(
+            &mut self,
+            f: &Frame<'_>,
+            wind: &dyn WindField,
+        ) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+            assert!(wind.air_density_kg_m3(f.snapshot.top_position_m.z) > 0.0);
+            self.times.push(f.snapshot.time_s);
+            self.nodes.push(f.state.positions_m.len());
+            if self.fail_after.is_some_and(|n| self.times.len() >= n) {
+                return Err("disk full".into());
+            }
+            Ok(())
+        }
+    }
+    let month = month();
+    let profile = profile_at(&month, "2019-07-03T12:00:00Z");
+    let environment = Environment::standard(&profile);
+    let wind = ProfileWind::new(&environment);
+    let m = t1();
+    let settings = DynamicLiftoffSettings::default();
+    let mut record = Record { times: Vec::new(), nodes: Vec::new(), fail_after: None };
+    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
+    let observed = dynamic_lift_off_in(&m.system, g, t, &environment, &wind, &settings, Some(&mut record)).unwrap();
+    assert_eq!(observed, fly(&m, &profile, &settings));
+    assert_eq!(record.times[0], 0.0);
+    let last = *record.times.last().unwrap();
+    assert!((last - observed.duration_s).abs() < 5.0, "{last} against {}", observed.duration_s);
+    // One frame per 10 s mark (the steps are up to 4 s long).
+    assert!(record.times.windows(2).all(|w| w[1] - w[0] > 5.0 && w[1] - w[0] < 15.0), "{:?}", record.times);
+    assert!((observed.duration_s / 10.0 - record.times.len() as f64).abs() < 3.0);
+    assert_eq!(*record.nodes.last().unwrap(), observed.segments + 1);
+    let mut failing = Record { times: Vec::new(), nodes: Vec::new(), fail_after: Some(3) };
+    let e = dynamic_lift_off_in(&m.system, g, t, &environment, &wind, &settings, Some(&mut failing)).unwrap_err();
+    assert!(e.to_string().contains("disk full"), "{e}");
+    assert_eq!(failing.times.len(), 3);
+}
+
+/// The explicit scheme is still there for cross-checks, and says so.
+#[test]
+fn the_scheme_is_a_setting() {
+    assert_eq!(DynamicLiftoffSettings::default().integration.scheme, Scheme::Implicit);
+    assert_eq!(IntegrationSettings::explicit().scheme.name(), "explicit");
+}
