@@ -1,23 +1,35 @@
 //! One lift-off in time: the dynamic counterpart of the quasi-static ascent of
-//! [`crate::launch::liftoff`] (§5.3, Figs. 33–34; docs/model.md "Dynamic lift-off").
+//! [`crate::launch::liftoff`] (§5.3, Figs. 33–34; docs/guide/dynamics.md).
 //!
 //! Start: the top balloon on [`DynamicLiftoffSettings::start_height_m`] of tether above the winch,
 //! at rest on its elastic static solution (the middle balloon still at the winch), the winch at
 //! rest. The winch then pays out toward an unbounded length under its rate and acceleration limits
-//! (the scenario's `[launch]` payout keys) and the top balloon climbs as the cable lets it. The
-//! middle balloon leaves the winch when its attachment point, L₁₂ below the top, is one segment
-//! above it: from then on its body rides on the node at L₁₂ with the cable's velocity there. When
-//! the top balloon reaches the target altitude the winch brakes to a stop (at its acceleration
-//! limit) and the run goes on for [`DynamicLiftoffSettings::settle_s`]. The peak is the largest
-//! segment tension over the whole run.
+//! (the scenario's `[launch]` payout keys), at the rate of a [`PayoutSchedule`] for the band the
+//! top balloon is in if one is given, and the top balloon climbs as the cable and its drag on the
+//! relative wind let it. The middle balloon leaves the winch when its attachment point, L₁₂ below
+//! the top, is 2 m above it: from then on its body rides on the node at L₁₂ with the cable's
+//! velocity there. When the top balloon reaches the target altitude the winch brakes to a stop (at
+//! its acceleration limit) and the run goes on for [`DynamicLiftoffSettings::settle_s`]. A step
+//! that would cross the target or a schedule band's edge is shortened to land on it, so that the
+//! winch brakes or changes rate where the top crosses it, whatever the step. The peak is the
+//! largest node-end tension over the whole run ([`super::line`]); the tension passing the cable's
+//! breaking force stops the lift-off with [`DynamicFailure::TetherBreaks`].
+//!
+//! The wind is any [`WindField`]: [`dynamic_lift_off`] holds one profile
+//! ([`super::field::ProfileWind`]); the launch screen gives a series' profiles interpolated in
+//! time from the launch's valid time on ([`super::field::SeriesWind`]), and
+//! [`turbulent_lift_offs`] adds each seed's gust field ([`super::turbulence`]).
 //!
 //! The mesh follows the paid-out cable: segments are at most
 //! [`DynamicLiftoffSettings::max_segment_length_m`] long (N ≈ L/l_max to 2·L/l_max at the end). The
 //! payout stretches the segments below the middle balloon in their material coordinate
-//! ([`crate::dynamics::model`]); when they grow beyond l_max each is split at its midpoint, which
-//! keeps every strain, tension and velocity exactly (the segments are straight). The time step
-//! follows the shortest segment at the Courant number of [`crate::dynamics::integrator`],
-//! re-chosen every second of simulated time. Memory is O(N), no history is kept.
+//! ([`crate::dynamics::model`]), at the strain rate of a growing segment ([`super::line`]); when
+//! they grow beyond l_max each is split at its midpoint, which keeps every strain, tension and
+//! velocity exactly (the segments are straight). The step (implicit by default,
+//! [`super::integrator`]) follows the transverse wave on the longest segment and is re-chosen every
+//! second of simulated time; once the winch brakes at the target it is cut to a quarter
+//! ([`BRAKING_COURANT_FACTOR`]). Memory is O(N), no history is kept; an observer
+//! ([`LiftoffObserver`]) sees the motion frame by frame.
 //!
 //! Assumptions: a zero-pressure balloon above its fill altitude loses the lift of the helium it
 //! cannot hold (the balloon's load) but does not vent for good (the ascent is monotone, so this
@@ -32,6 +44,7 @@ use super::line::LineProperties;
 use super::model::{check, check_strain, check_work, DynamicState, DynamicSystem, DynamicsError, MiddleBody, TopEnd};
 use super::run::Frame;
 use super::schedule::{PayoutSchedule, ScheduleError, MAX_BANDS};
+use super::turbulence::{percentile, TurbulenceError, TurbulenceField, TurbulenceSettings, Turbulent};
 use super::winch::Winch;
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, Failure, SolveError, SolveOutcome, SolverSettings, TetherSystem};
@@ -65,6 +78,14 @@ pub struct DynamicLiftoffSettings {
     /// time between the series' profiles (default `false`; a lift-off given one profile holds it
     /// either way).
     pub steady_wind: bool,
+    /// Turbulence (`None`, the default: laminar): the launch screen then also flies the lift-off
+    /// through the seeds' gust fields ([`turbulent_lift_offs`]) and classes it by their peaks'
+    /// percentile.
+    pub turbulence: Option<TurbulenceSettings>,
+    /// The payout optimiser (`None`, the default: the settings' own payout): the launch screen then
+    /// searches each lift-off's best schedule ([`super::optimize::optimize_payout`]) and classes it
+    /// by that schedule's peak (and flies the turbulence, if asked, with it).
+    pub optimize_payout: Option<super::optimize::PayoutOptimizer>,
 }
 
 impl Default for DynamicLiftoffSettings {
@@ -81,16 +102,20 @@ impl Default for DynamicLiftoffSettings {
             settle_s: 120.0,
             solver: SolverSettings::default(),
             steady_wind: false,
+            turbulence: None,
+            optimize_payout: None,
         }
     }
 }
 
-/// Default payout rate, m/s: 5 m/s (300 m/min), the upper end of the line speeds of the winches
-/// of large tethered aerostats, and fast enough to carry the balloons through the jet in a
-/// quarter of an hour. It is no free balloon's ascent rate: T1's top balloon with its free lift
-/// would climb at 21–29 m/s untethered, so the tether, not the balloon, sets the climb.
-/// [`super::optimize`] finds the schedule that minimises a lift-off's peak within the winch's
-/// limits, which is the rate to recommend for a given day.
+/// Default payout rate, m/s: 5 m/s (300 m/min), a convention kept from the first dynamic screen.
+/// It is not a free balloon's ascent rate: T1's top balloon with its free lift would climb at
+/// 21–29 m/s untethered, so the tether, not the balloon, sets the climb. No published line speed
+/// of a winch for a tether of this size was found (a stratospheric balloon-borne winch reeling a
+/// 1.75 mm Kevlar line was flight-tested at 5–9 m/s, within a 0–9 m/s range); the peak depends
+/// strongly on the rate (docs/guide/dynamics.md), so the rate to recommend for a given day is the
+/// schedule the payout optimiser finds ([`super::optimize::optimize_payout`]) within the winch's
+/// limits, not this default.
 pub const DEFAULT_PAYOUT_RATE_M_S: f64 = 5.0;
 /// Default payout acceleration limit, m/s² (the dynamic model's winch default: 50 s to 5 m/s).
 pub const DEFAULT_PAYOUT_ACCELERATION_M_S2: f64 = 0.1;
@@ -247,6 +272,9 @@ pub enum DynamicLiftoffError {
     /// An observer of the motion failed (the lift-off stopped there).
     #[error("an observer of the dynamic lift-off failed: {0}")]
     Observer(Box<dyn std::error::Error + Send + Sync>),
+    /// The turbulence settings are out of range.
+    #[error(transparent)]
+    Turbulence(#[from] TurbulenceError),
 }
 
 /// Receives the motion of a dynamic lift-off: the same [`Frame`] that [`super::run`] gives a
@@ -277,6 +305,18 @@ impl DynamicLiftoffSettings {
         check("start_height_m", h, "in [10, 5000]", (10.0..=5_000.0).contains(&h))?;
         self.integration.validate()?;
         check("settle_s", self.settle_s, "in [0, 3600] s", (0.0..=3_600.0).contains(&self.settle_s))
+    }
+
+    /// [`DynamicLiftoffSettings::validate`], the schedule against the winch and the turbulence.
+    pub fn validate_all(&self) -> Result<(), DynamicLiftoffError> {
+        self.validate()?;
+        if let Some(schedule) = &self.schedule {
+            schedule.check_within(&self.winch)?;
+        }
+        if let Some(t) = &self.turbulence {
+            t.validate()?;
+        }
+        Ok(())
     }
 
     /// The payout rate for a top balloon at `top_altitude_m`, m/s.
@@ -382,10 +422,7 @@ pub fn dynamic_lift_off_in<W: WindField>(
     settings: &DynamicLiftoffSettings,
     observer: Option<&mut dyn LiftoffObserver>,
 ) -> Result<DynamicAscent, DynamicLiftoffError> {
-    settings.validate()?;
-    if let Some(schedule) = &settings.schedule {
-        schedule.check_within(&settings.winch)?;
-    }
+    settings.validate_all()?;
     check("target_altitude_m", target_m, "above the start", target_m > ground_m + settings.start_height_m)?;
     super::model::check_axial_stiffness(system.tether.axial_stiffness_n)?;
     settings.check_work(ground_m, target_m, system)?;
@@ -431,6 +468,92 @@ pub fn dynamic_lift_off_in<W: WindField>(
     let mut state = model.state_from_static(&start)?;
     state.winch.target_length_m = settings.solver.max_tether_length_m;
     Run { system: &system, target_m, settings, wind, ground_m, start_m }.go(model, state, observer)
+}
+
+/// A lift-off flown through the gust fields of several seeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurbulentAscents {
+    /// The settings flown.
+    pub settings: TurbulenceSettings,
+    /// Each seed and its lift-off.
+    pub ascents: Vec<(u64, DynamicAscent)>,
+    /// The seeds' peaks, N, ascending; a lift-off that failed counts as an infinite peak.
+    pub sorted_peaks_n: Vec<f64>,
+}
+
+impl TurbulentAscents {
+    /// The peaks' percentile `p`, N (infinite when it falls on failed lift-offs).
+    pub fn percentile_n(&self, p: f64) -> f64 {
+        percentile(&self.sorted_peaks_n, p)
+    }
+
+    /// The median peak, N.
+    pub fn p50_n(&self) -> f64 {
+        self.percentile_n(50.0)
+    }
+
+    /// The 95th percentile of the peaks, N.
+    pub fn p95_n(&self) -> f64 {
+        self.percentile_n(95.0)
+    }
+
+    /// The peak at the settings' deciding percentile, N (infinite: see [`Self::deciding_failure`]).
+    pub fn deciding_n(&self) -> f64 {
+        self.percentile_n(self.settings.percentile)
+    }
+
+    /// Lift-offs that failed.
+    pub fn failed(&self) -> usize {
+        self.ascents.iter().filter(|(_, a)| a.failure.is_some()).count()
+    }
+
+    /// The failure that decides the class when the deciding percentile falls on failed lift-offs
+    /// (the first seed's that failed).
+    pub fn deciding_failure(&self) -> Option<DynamicFailure> {
+        if self.deciding_n().is_finite() {
+            return None;
+        }
+        self.ascents.iter().find_map(|(_, a)| a.failure)
+    }
+}
+
+/// The lift-off of [`dynamic_lift_off_in`] flown through the gust field of each of the
+/// `turbulence` settings' seeds added to `wind` (in parallel), with the peaks' distribution. The
+/// gust fields cover the column to 1 km above the target and 1.2 times the estimated duration and
+/// 5 minutes (held after it).
+#[allow(clippy::too_many_arguments)]
+pub fn turbulent_lift_offs<W: WindField + Sync>(
+    system: &TetherSystem,
+    ground_m: f64,
+    target_m: f64,
+    start: &Environment<'_>,
+    wind: &W,
+    settings: &DynamicLiftoffSettings,
+    turbulence: &TurbulenceSettings,
+) -> Result<TurbulentAscents, DynamicLiftoffError> {
+    use rayon::prelude::*;
+    turbulence.validate()?;
+    settings.validate_all()?;
+    let duration_s = 1.2 * settings.duration_estimate_s(ground_m, target_m) + 300.0;
+    let seeds: Vec<u64> = (0..turbulence.seeds as u64).map(|k| turbulence.first_seed.wrapping_add(k)).collect();
+    let ascents = seeds
+        .par_iter()
+        .map(|&seed| {
+            let top_m = target_m + 1_000.0;
+            let climb_m_s = settings.schedule.map_or(settings.winch.max_rate_m_s, |s| s.max_rate_m_s());
+            let start_m = ground_m + settings.start_height_m;
+            let field =
+                TurbulenceField::generate(turbulence, seed, start, ground_m, top_m, duration_s, start_m, climb_m_s);
+            let gusty = Turbulent { base: wind, field: &field };
+            dynamic_lift_off_in(system, ground_m, target_m, start, &gusty, settings, None).map(|a| (seed, a))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut sorted_peaks_n: Vec<f64> = ascents
+        .iter()
+        .map(|(_, a)| if a.failure.is_some() { f64::INFINITY } else { a.peak.map_or(0.0, |p| p.tension_n) })
+        .collect();
+    sorted_peaks_n.sort_by(f64::total_cmp);
+    Ok(TurbulentAscents { settings: *turbulence, ascents, sorted_peaks_n })
 }
 
 struct Run<'a, W> {

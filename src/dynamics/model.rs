@@ -116,7 +116,8 @@ pub enum DynamicsError {
     #[error(
         "`{setting}` = {value} gives {steps:.3e} time steps of {time_step_s:.3e} s on {segments} segments \
          ({segment_steps:.3e} segment-steps): above the limit of {max_steps:.0e} steps and {max_segment_steps:.0e} \
-         segment-steps"
+         segment-steps",
+        value = shown(*value)
     )]
     TooMuchWork {
         /// The setting that makes the work (its name and unit).
@@ -137,7 +138,11 @@ pub enum DynamicsError {
         max_segment_steps: f64,
     },
     /// The time step is longer than the run.
-    #[error("`time_step_s` = {time_step_s} s is longer than the run's `duration_s` = {duration_s} s")]
+    #[error(
+        "`time_step_s` = {} s is longer than the run's `duration_s` = {} s",
+        shown(*time_step_s),
+        shown(*duration_s)
+    )]
     TimeStepBeyondDuration {
         /// The step, s.
         time_step_s: f64,
@@ -146,9 +151,10 @@ pub enum DynamicsError {
     },
     /// The tether's static strain is outside [[`MIN_STRAIN`], [`MAX_STRAIN`]].
     #[error(
-        "the tether's axial stiffness EA ([tether] axial_stiffness_n) = {axial_stiffness_n} N stretches it by \
-         {percent:.3e} % under its static tension of {tension_n:.0} N: {min_percent} % to {max_percent} % is accepted",
-        percent = 100.0 * strain,
+        "the tether's axial stiffness EA ([tether] axial_stiffness_n) = {ea} N stretches it by \
+         {percent} % under its static tension of {tension_n:.0} N: {min_percent} % to {max_percent} % is accepted",
+        ea = shown(*axial_stiffness_n),
+        percent = shown(100.0 * strain),
         min_percent = 100.0 * min,
         max_percent = 100.0 * max
     )]
@@ -166,9 +172,11 @@ pub enum DynamicsError {
     },
     /// The lift-off would take longer than the limit.
     #[error(
-        "`{setting}` = {value} m/s would take about {duration_s:.3e} s ({hours:.1} h) to lift off: at most \
+        "`{setting}` = {value} m/s would take about {duration} s ({hours} h) to lift off: at most \
          {limit_s} s ({limit_hours:.0} h) is accepted",
-        hours = duration_s / 3600.0,
+        value = shown(*value),
+        duration = shown(*duration_s),
+        hours = shown(duration_s / 3600.0),
         limit_hours = limit_s / 3600.0
     )]
     LiftoffTooLong {
@@ -193,7 +201,7 @@ pub enum DynamicsError {
         tether_length_m: f64,
     },
     /// A parameter is NaN, infinite or out of range.
-    #[error("`{name}` = {value} is not valid ({expected})")]
+    #[error("`{name}` = {} is not valid ({expected})", shown(*value))]
     InvalidParameter {
         /// The parameter with its unit.
         name: &'static str,
@@ -210,6 +218,27 @@ pub enum DynamicsError {
         /// The step, s.
         time_step_s: f64,
     },
+}
+
+/// A number for a message: plain when it reads well (|v| in [10⁻³, 10⁷), or 0), else in
+/// scientific notation (1e-300, not three hundred zeros).
+pub fn shown(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-3..1e7).contains(&a) {
+        let plain = format!("{v}");
+        if plain.len() <= 10 {
+            return plain;
+        }
+        let rounded = if a >= 100.0 { format!("{v:.1}") } else { format!("{v:.4}") };
+        return rounded.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    let scientific = format!("{v:.3e}");
+    match scientific.split_once('e') {
+        Some((mantissa, exponent)) => {
+            format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+        }
+        None => scientific,
+    }
 }
 
 pub(crate) fn check(name: &'static str, value: f64, expected: &'static str, ok: bool) -> Result<(), DynamicsError> {

@@ -14,10 +14,13 @@
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
 use crate::dynamics::field::SeriesWind;
+use crate::dynamics::field::{ProfileWind, WindField};
 use crate::dynamics::integrator::TetherBreak;
 use crate::dynamics::liftoff::{
-    dynamic_lift_off, dynamic_lift_off_in, DynamicAscent, DynamicFailure, DynamicLiftoffError, DynamicLiftoffSettings,
+    dynamic_lift_off_in, turbulent_lift_offs, DynamicAscent, DynamicFailure, DynamicLiftoffError,
+    DynamicLiftoffSettings, TurbulentAscents,
 };
+use crate::dynamics::optimize::{optimize_payout, OptimizeError, OptimizedPayout};
 use crate::mission::flight::Mission;
 use crate::physics::environment::{DensitySource, Environment, EnvironmentError};
 use crate::weather::series::{WindInstant, WindSeries};
@@ -224,8 +227,15 @@ pub struct ScreenedLaunch {
     pub time: DateTime<Utc>,
     /// The quasi-static ascent.
     pub ascent: Ascent,
-    /// The dynamic lift-off, when screened dynamically (its peak then decides the class).
+    /// The dynamic lift-off, when screened dynamically (its peak then decides the class, unless
+    /// it is flown through turbulence too).
     pub dynamic: Option<DynamicAscent>,
+    /// The payout schedule that minimises the dynamic peak, when asked: its peak then decides the
+    /// class (unless turbulence does).
+    pub optimized: Option<OptimizedPayout>,
+    /// The dynamic lift-off through each seed's turbulence (with the optimised schedule, if
+    /// any), when asked: the peaks' deciding percentile then decides the class.
+    pub turbulence: Option<TurbulentAscents>,
     /// The winds at the winch and in the low-level band.
     pub winds: LowWinds,
     /// Its class.
@@ -240,6 +250,12 @@ pub struct ScreenedLaunch {
 impl ScreenedLaunch {
     /// The peak tension that decides the class, N: the dynamic one when screened dynamically.
     pub fn max_tension_n(&self) -> Option<f64> {
+        if let Some(t) = &self.turbulence {
+            return Some(t.deciding_n()).filter(|n| n.is_finite());
+        }
+        if let Some(o) = &self.optimized {
+            return o.ascent.peak.map(|p| p.tension_n);
+        }
         match &self.dynamic {
             Some(d) => d.peak.map(|p| p.tension_n),
             None => self.ascent.peak().map(|p| p.max_tension_n),
@@ -281,6 +297,9 @@ pub enum ScreenError {
     /// Bad dynamic lift-off settings, or its motion diverged.
     #[error(transparent)]
     Dynamic(#[from] DynamicLiftoffError),
+    /// The payout optimiser's settings, or one of its lift-offs.
+    #[error(transparent)]
+    Optimize(#[from] OptimizeError),
     /// A sink of the screen failed ([`super::observer::LaunchObserver`]).
     #[error("{0}")]
     Observer(crate::mission::replay::ObserverError),
@@ -309,15 +328,37 @@ pub fn screen_instant(
     settings: &ScreenSettings,
     thresholds: &Thresholds,
 ) -> Result<ScreenedLaunch, ScreenError> {
-    let dynamic = settings
-        .dynamic
-        .as_ref()
-        .map(|d| {
-            let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
-            dynamic_lift_off(&mission.system, ground_m, target_m, environment, d)
-        })
-        .transpose()?;
+    let dynamic = match &settings.dynamic {
+        Some(d) => Some(fly(mission, environment, &ProfileWind::new(environment), d)?),
+        None => None,
+    };
     classified(mission, time, environment, settings, thresholds, dynamic)
+}
+
+/// What the dynamic screen flies for one instant: the lift-off, its optimised schedule, its
+/// turbulence.
+type Flown = (DynamicAscent, Option<OptimizedPayout>, Option<TurbulentAscents>);
+
+/// The dynamic lift-off of `mission` from `start` through `wind`, its best payout schedule and its
+/// turbulence (with that schedule) if `settings` asks for them.
+fn fly<W: WindField + Sync>(
+    mission: &Mission,
+    start: &Environment<'_>,
+    wind: &W,
+    settings: &DynamicLiftoffSettings,
+) -> Result<Flown, ScreenError> {
+    let (system, ground_m, target_m) = (&mission.system, mission.ground_altitude_m, mission.target_altitude_m);
+    let laminar = dynamic_lift_off_in(system, ground_m, target_m, start, wind, settings, None)?;
+    let optimized = match &settings.optimize_payout {
+        Some(o) => Some(optimize_payout(system, ground_m, target_m, start, wind, settings, o)?),
+        None => None,
+    };
+    let flown = optimized.as_ref().map_or(*settings, |o| o.settings);
+    let turbulent = match &settings.turbulence {
+        Some(t) => Some(turbulent_lift_offs(system, ground_m, target_m, start, wind, &flown, t)?),
+        None => None,
+    };
+    Ok((laminar, optimized, turbulent))
 }
 
 /// The instant `instants[0]` screened, its dynamic lift-off (if asked) through the wind
@@ -343,8 +384,7 @@ pub fn screen_instant_in(
     let dynamic = match &settings.dynamic {
         None => None,
         Some(d) if d.steady_wind || instants.len() == 1 => {
-            let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
-            Some(dynamic_lift_off(&mission.system, ground_m, target_m, &environment, d)?)
+            Some(fly(mission, &environment, &ProfileWind::new(&environment), d)?)
         }
         Some(d) => Some(dynamic_through_series(mission, instants, density, d)?),
     };
@@ -358,7 +398,7 @@ fn dynamic_through_series(
     instants: &[WindInstant],
     density: DensitySource,
     settings: &DynamicLiftoffSettings,
-) -> Result<DynamicAscent, ScreenError> {
+) -> Result<Flown, ScreenError> {
     let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
     let horizon_s = 2.0 * settings.duration_estimate_s(ground_m, target_m);
     let t0 = instants[0].time;
@@ -382,7 +422,7 @@ fn dynamic_through_series(
             },
         }))
     })?;
-    Ok(dynamic_lift_off_in(&mission.system, ground_m, target_m, series.first(), &series, settings, None)?)
+    fly(mission, series.first(), &series, settings)
 }
 
 /// The class of an instant from its quasi-static ascent (solved here) and its dynamic one.
@@ -392,19 +432,28 @@ fn classified(
     environment: &Environment<'_>,
     settings: &ScreenSettings,
     thresholds: &Thresholds,
-    dynamic: Option<DynamicAscent>,
+    dynamic: Option<Flown>,
 ) -> Result<ScreenedLaunch, ScreenError> {
+    let (dynamic, optimized, turbulence) = match dynamic {
+        Some((d, o, t)) => (Some(d), o, t),
+        None => (None, None, None),
+    };
     let ascent = lift_off(mission, environment, &settings.liftoff)?;
     let winds = LowWinds::of(environment, mission.ground_altitude_m, &settings.criteria);
     let criteria = &settings.criteria;
     let quasi_peak_n = ascent.peak().map(|p| p.max_tension_n);
     let (quasi_static_class, quasi_reason) =
         thresholds.classify_launch(quasi_peak_n, ascent.failure.is_some(), &winds, criteria);
-    let (class, reason) = match &dynamic {
-        Some(d) => {
-            let (class, reason) =
-                thresholds.classify_launch(d.peak.map(|p| p.tension_n), d.failure.is_some(), &winds, criteria);
-            match (reason, d.failure) {
+    let deciding = match (&turbulence, &optimized, &dynamic) {
+        (Some(t), _, _) => Some((Some(t.deciding_n()).filter(|n| n.is_finite()), t.deciding_failure())),
+        (None, Some(o), _) => Some((o.ascent.peak.map(|p| p.tension_n), o.ascent.failure)),
+        (None, None, Some(d)) => Some((d.peak.map(|p| p.tension_n), d.failure)),
+        (None, None, None) => None,
+    };
+    let (class, reason) = match deciding {
+        Some((peak_n, failure)) => {
+            let (class, reason) = thresholds.classify_launch(peak_n, failure.is_some(), &winds, criteria);
+            match (reason, failure) {
                 (ClassReason::AscentFails, Some(DynamicFailure::TetherBreaks { at, .. })) => {
                     (class, ClassReason::TetherBreaks(at))
                 }
@@ -413,7 +462,7 @@ fn classified(
         }
         None => (quasi_static_class, quasi_reason),
     };
-    Ok(ScreenedLaunch { time, ascent, dynamic, winds, class, reason, quasi_static_class })
+    Ok(ScreenedLaunch { time, ascent, dynamic, optimized, turbulence, winds, class, reason, quasi_static_class })
 }
 
 /// Screens every profile of `series` under `settings` (in parallel, results in time order);

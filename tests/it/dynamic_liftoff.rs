@@ -284,3 +284,156 @@ fn the_scheme_is_a_setting() {
     assert_eq!(DynamicLiftoffSettings::default().integration.scheme, Scheme::Implicit);
     assert_eq!(IntegrationSettings::explicit().scheme.name(), "explicit");
 }
+
+/// A payout schedule by top-balloon altitude is followed within the winch's limits: the rate
+/// never above the limit, changed at most at the acceleration limit, each band's rate reached
+/// within its ramp once the top is in the band; the climb rates are reported per band.
+#[test]
+fn a_payout_schedule_is_followed_within_the_winch_limits() {
+    use stratotether::dynamics::schedule::PayoutSchedule;
+    struct Rates(Vec<(f64, f64, f64)>);
+    impl LiftoffObserver for Rates {
+        fn interval_s(&self) -> f64 {
+            1e-3
+        }
+        fn frame(&mut self, f: &Frame<'_>, _: &dyn WindField) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+            let s = &f.snapshot;
+            self.0.push((s.time_s, s.top_position_m.z, s.winch_rate_m_s));
+            Ok(())
+        }
+    }
+    let month = month();
+    let profile = profile_at(&month, "2019-07-03T12:00:00Z");
+    let environment = Environment::standard(&profile);
+    let schedule: PayoutSchedule = "8000:3,15000:6,30000:5".parse().unwrap();
+    let mut settings = DynamicLiftoffSettings { schedule: Some(schedule), ..Default::default() };
+    settings.winch.max_rate_m_s = 6.0;
+    let m = t1();
+    let mut rates = Rates(Vec::new());
+    let wind = ProfileWind::new(&environment);
+    let a = dynamic_lift_off_in(
+        &m.system,
+        m.ground_altitude_m,
+        m.target_altitude_m,
+        &environment,
+        &wind,
+        &settings,
+        Some(&mut rates),
+    )
+    .unwrap();
+    assert!(a.failure.is_none(), "{a:?}");
+    let acceleration = settings.winch.max_acceleration_m_s2;
+    for w in rates.0.windows(2) {
+        let ((t0, _, r0), (t1, _, r1)) = (w[0], w[1]);
+        assert!(r1 <= 6.0 + 1e-9, "rate {r1} at {t1} s");
+        assert!((r1 - r0).abs() <= acceleration * (t1 - t0) + 1e-9, "{r0} → {r1} m/s in {} s", t1 - t0);
+    }
+    // Once a band's ramp (≤ 30 s at 0.1 m/s²) is over, its rate; until the target.
+    let reached = a.climb_duration_s.unwrap();
+    let entered = |z: f64| rates.0.iter().find(|r| r.1 >= z).unwrap().0;
+    for (from, to, rate) in [(0.0, 8_000.0, 3.0), (8_000.0, 15_000.0, 6.0), (15_000.0, 30_000.0, 5.0)] {
+        let start = if from == 0.0 { 0.0 } else { entered(from) };
+        for r in rates.0.iter().filter(|r| r.0 > start + 31.0 && r.1 < to && r.0 < reached) {
+            assert!((r.2 - rate).abs() < 1e-9, "band to {to} m: {r:?}");
+        }
+    }
+    // The climb per band: the balloons climb no faster than the cable allows on average.
+    assert_eq!(a.climb.bands, 3);
+    let bands: Vec<f64> = a.climb.band_mean_m_s[..3].iter().map(|b| b.unwrap()).collect();
+    println!("climb by band {bands:?} m/s, mean {:.2}, fastest {:.2} m/s", a.climb.top_mean_m_s, a.climb.top_max_m_s);
+    assert!(bands[0] > 2.0 && bands[0] < 3.3 && bands[1] > 3.0 && bands[1] < 6.6, "{bands:?}");
+    // A rate above the winch's limit is refused, naming the band.
+    settings.winch.max_rate_m_s = 5.5;
+    let g = m.ground_altitude_m;
+    let e = dynamic_lift_off_in(&m.system, g, m.target_altitude_m, &environment, &wind, &settings, None).unwrap_err();
+    assert!(e.to_string().contains("band 2 (up to 15000 m) asks 6 m/s"), "{e}");
+}
+
+/// The optimiser's schedule, flown again from its text, gives its peak to the bit; it is no worse
+/// than the constant default (here, through the jet of 3 July, far better), and its ascent is
+/// physical: it reaches the target with the cable off the ground.
+#[test]
+fn the_optimised_payout_flown_again_reproduces_its_peak() {
+    use stratotether::dynamics::optimize::{optimize_payout, PayoutOptimizer};
+    use stratotether::dynamics::schedule::PayoutSchedule;
+    let month = month();
+    let profile = profile_at(&month, "2019-07-03T12:00:00Z");
+    let environment = Environment::standard(&profile);
+    let wind = ProfileWind::new(&environment);
+    let m = t1();
+    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
+    let defaults = DynamicLiftoffSettings::default();
+    let optimizer = PayoutOptimizer { bands: 3, max_lift_offs: 24, ..PayoutOptimizer::default() };
+    let best = optimize_payout(&m.system, g, t, &environment, &wind, &defaults, &optimizer).unwrap();
+    let default = fly(&m, &profile, &defaults);
+    println!(
+        "{}: {:.1} kgf against {:.1} kgf at 5 m/s, climb {:.0} s, {} lift-offs",
+        best.schedule,
+        peak_kgf(&best.ascent),
+        peak_kgf(&default),
+        best.ascent.climb_duration_s.unwrap(),
+        best.lift_offs
+    );
+    assert_eq!(best.default_ascent, default);
+    assert!(peak_kgf(&best.ascent) <= peak_kgf(&default));
+    assert!(peak_kgf(&best.ascent) < 0.95 * peak_kgf(&default), "the jet's peak falls with a faster payout");
+    assert!(best.ascent.failure.is_none() && best.ascent.climb_duration_s.is_some());
+    assert!(best.lift_offs <= 24);
+    // Flown again from the string an operator would type.
+    let text = best.schedule.to_string();
+    let again = DynamicLiftoffSettings {
+        schedule: Some(text.parse::<PayoutSchedule>().unwrap()),
+        winch: stratotether::dynamics::winch::Winch { max_rate_m_s: optimizer.max_rate_m_s, ..defaults.winch },
+        ..defaults
+    };
+    assert_eq!(fly(&m, &profile, &again), best.ascent, "{text}");
+    let c = &best.ascent.climb;
+    assert!(c.top_mean_m_s > 1.0 && c.top_max_m_s < 15.0, "{c:?}");
+    assert!((1..=3).contains(&c.bands));
+}
+
+/// Turbulence: a seed gives one lift-off, zero intensity gives the laminar one, the peaks' p50
+/// and p95 are ordered, and the screen classes by the stated percentile.
+#[test]
+fn turbulent_lift_offs_are_reproducible_and_zero_intensity_is_laminar() {
+    use stratotether::dynamics::liftoff::turbulent_lift_offs;
+    use stratotether::dynamics::turbulence::TurbulenceSettings;
+    let month = month();
+    let profile = profile_at(&month, "2019-07-03T12:00:00Z");
+    let environment = Environment::standard(&profile);
+    let wind = ProfileWind::new(&environment);
+    let m = t1();
+    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
+    let settings = DynamicLiftoffSettings::default();
+    let severe = TurbulenceSettings { seeds: 3, ..TurbulenceSettings::severity("severe").unwrap() };
+    let a = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &settings, &severe).unwrap();
+    let b = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &settings, &severe).unwrap();
+    assert_eq!(a, b);
+    let laminar = fly(&m, &profile, &settings);
+    let peaks: Vec<f64> = a.sorted_peaks_n.iter().map(|p| p / G).collect();
+    println!(
+        "severe: {peaks:?} kgf against laminar {:.1}; p50 {:.1}, p95 {:.1}",
+        peak_kgf(&laminar),
+        a.p50_n() / G,
+        a.p95_n() / G
+    );
+    assert!(a.p50_n() <= a.p95_n() && a.p95_n() <= a.sorted_peaks_n[2]);
+    assert!(a.p95_n() > laminar.peak.unwrap().tension_n, "severe gusts raise the peak");
+    assert_ne!(a.ascents[0].1, a.ascents[1].1, "two seeds, two lift-offs");
+    let calm = TurbulenceSettings { intensity_scale: 0.0, seeds: 2, ..severe };
+    let zero = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &settings, &calm).unwrap();
+    assert!(zero.ascents.iter().all(|(_, ascent)| *ascent == laminar));
+    // The screen classes by the deciding percentile (here the median of three).
+    let median = TurbulenceSettings { percentile: 50.0, ..severe };
+    let screen = ScreenSettings {
+        dynamic: Some(DynamicLiftoffSettings { turbulence: Some(median), ..settings }),
+        ..ScreenSettings::default()
+    };
+    let series = series_of(&[(0, &profile)]);
+    let launch =
+        &screen_launches_with(&m, &series, DensitySource::Standard, &screen, &thresholds(), &|| {}).unwrap()[0];
+    let turbulent = launch.turbulence.as_ref().unwrap();
+    assert_eq!(turbulent.ascents, a.ascents);
+    assert_eq!(launch.max_tension_n(), Some(a.p50_n()));
+    assert_eq!(launch.dynamic.unwrap(), laminar);
+}

@@ -3,6 +3,7 @@
 mod cli;
 mod common;
 mod dynamic_liftoff;
+mod dynamic_study;
 mod dynamics;
 mod ensemble;
 mod era5_real;
