@@ -394,6 +394,52 @@ pub fn default_liftoff_integration() -> IntegrationSettings {
 /// there, m.
 const LANDING_M: f64 = 0.01;
 
+/// What a lift-off flies: the system (fresh balloons), the winch's altitude, the top balloon's
+/// target altitude, the launch profile (its elastic static solution is the start) and the wind
+/// the ascent flies through (time 0 the launch).
+#[derive(Debug)]
+pub struct Launch<'a, W> {
+    /// The system.
+    pub system: &'a TetherSystem,
+    /// Winch altitude, m.
+    pub ground_m: f64,
+    /// The top balloon's target altitude, m.
+    pub target_m: f64,
+    /// The launch profile and its atmosphere.
+    pub start: &'a Environment<'a>,
+    /// The wind in time.
+    pub wind: &'a W,
+}
+
+impl<W> Clone for Launch<'_, W> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<W> Copy for Launch<'_, W> {}
+
+impl<'a, W> Launch<'a, W> {
+    /// The launch of `system` from a winch at `ground_m` to `target_m`, started in `start`, in `wind`.
+    pub fn new(
+        system: &'a TetherSystem,
+        ground_m: f64,
+        target_m: f64,
+        start: &'a Environment<'a>,
+        wind: &'a W,
+    ) -> Self {
+        Self { system, ground_m, target_m, start, wind }
+    }
+
+    /// The same launch in another wind.
+    pub fn in_wind<'b, V>(&self, wind: &'b V) -> Launch<'b, V>
+    where
+        'a: 'b,
+    {
+        Launch { system: self.system, ground_m: self.ground_m, target_m: self.target_m, start: self.start, wind }
+    }
+}
+
 /// The lift-off of `system` (fresh balloons) from a winch at `ground_m` to a top altitude
 /// `target_m` through the wind of `environment`, held for the whole ascent.
 pub fn dynamic_lift_off(
@@ -404,24 +450,20 @@ pub fn dynamic_lift_off(
     settings: &DynamicLiftoffSettings,
 ) -> Result<DynamicAscent, DynamicLiftoffError> {
     let wind = ProfileWind::new(environment);
-    dynamic_lift_off_in(system, ground_m, target_m, environment, &wind, settings, None)
+    dynamic_lift_off_in(&Launch::new(system, ground_m, target_m, environment, &wind), settings, None)
 }
 
-/// The lift-off of `system` (fresh balloons) from a winch at `ground_m` to a top altitude
-/// `target_m` in the wind field `wind` (time 0 the launch), started on the elastic static
-/// solution in `start` (the launch profile), with an optional `observer` of its motion. Refused
-/// before any work: a bad setting, a schedule beyond the winch, a duration beyond
-/// [`MAX_LIFTOFF_DURATION_S`], more work than the run limits, a static strain beyond
-/// [`super::model::MAX_STRAIN`].
+/// The lift-off of `launch` (fresh balloons) in its wind field, started on the elastic static
+/// solution in its launch profile, with an optional `observer` of its motion. Refused before any
+/// work: a bad setting, a schedule beyond the winch, a duration beyond
+/// [`MAX_LIFTOFF_DURATION_S`], more work than the run limits, a static strain outside
+/// [[`super::model::MIN_STRAIN`], [`super::model::MAX_STRAIN`]].
 pub fn dynamic_lift_off_in<W: WindField>(
-    system: &TetherSystem,
-    ground_m: f64,
-    target_m: f64,
-    start: &Environment<'_>,
-    wind: &W,
+    launch: &Launch<'_, W>,
     settings: &DynamicLiftoffSettings,
     observer: Option<&mut dyn LiftoffObserver>,
 ) -> Result<DynamicAscent, DynamicLiftoffError> {
+    let Launch { system, ground_m, target_m, start, wind } = *launch;
     settings.validate_all()?;
     check("target_altitude_m", target_m, "above the start", target_m > ground_m + settings.start_height_m)?;
     super::model::check_axial_stiffness(system.tether.axial_stiffness_n)?;
@@ -518,20 +560,16 @@ impl TurbulentAscents {
 }
 
 /// The lift-off of [`dynamic_lift_off_in`] flown through the gust field of each of the
-/// `turbulence` settings' seeds added to `wind` (in parallel), with the peaks' distribution. The
-/// gust fields cover the column to 1 km above the target and 1.2 times the estimated duration and
-/// 5 minutes (held after it).
-#[allow(clippy::too_many_arguments)]
+/// `turbulence` settings' seeds added to the launch's wind (in parallel), with the peaks'
+/// distribution. The gust fields cover the column to 1 km above the target and 1.2 times the
+/// estimated duration and 5 minutes (held after it).
 pub fn turbulent_lift_offs<W: WindField + Sync>(
-    system: &TetherSystem,
-    ground_m: f64,
-    target_m: f64,
-    start: &Environment<'_>,
-    wind: &W,
+    launch: &Launch<'_, W>,
     settings: &DynamicLiftoffSettings,
     turbulence: &TurbulenceSettings,
 ) -> Result<TurbulentAscents, DynamicLiftoffError> {
     use rayon::prelude::*;
+    let Launch { ground_m, target_m, start, wind, .. } = *launch;
     turbulence.validate()?;
     settings.validate_all()?;
     let duration_s = 1.2 * settings.duration_estimate_s(ground_m, target_m) + 300.0;
@@ -545,7 +583,7 @@ pub fn turbulent_lift_offs<W: WindField + Sync>(
             let field =
                 TurbulenceField::generate(turbulence, seed, start, ground_m, top_m, duration_s, start_m, climb_m_s);
             let gusty = Turbulent { base: wind, field: &field };
-            dynamic_lift_off_in(system, ground_m, target_m, start, &gusty, settings, None).map(|a| (seed, a))
+            dynamic_lift_off_in(&launch.in_wind(&gusty), settings, None).map(|a| (seed, a))
         })
         .collect::<Result<Vec<_>, _>>()?;
     let mut sorted_peaks_n: Vec<f64> = ascents

@@ -147,11 +147,24 @@ pub fn segment_load_n(
     relative_wind_m_s: &Vector3<f64>,
     density_kg_m3: f64,
 ) -> Vector3<f64> {
-    let normal = relative_wind_m_s - tangent * tangent.dot(relative_wind_m_s);
-    let k = 0.5 * tether.normal_drag_coefficient * density_kg_m3 * tether.diameter_m * normal.norm() * length_m;
-    let mut load = normal * k;
+    let (normal, k) = normal_wind_and_drag_factor(tether, length_m, tangent, relative_wind_m_s, density_kg_m3);
+    let mut load = normal * (k * normal.norm());
     load.z -= tether.linear_density_kg_m * STANDARD_GRAVITY_M_S2 * length_m;
     load
+}
+
+/// The part of the relative wind normal to `tangent`, w_n, and k = ½·C_n·ρ·d·l: the drag of a
+/// segment is k·|w_n|·w_n.
+#[inline]
+fn normal_wind_and_drag_factor(
+    tether: &Tether,
+    length_m: f64,
+    tangent: &Vector3<f64>,
+    relative_wind_m_s: &Vector3<f64>,
+    density_kg_m3: f64,
+) -> (Vector3<f64>, f64) {
+    let normal = relative_wind_m_s - tangent * tangent.dot(relative_wind_m_s);
+    (normal, 0.5 * tether.normal_drag_coefficient * density_kg_m3 * tether.diameter_m * length_m)
 }
 
 /// The derivative of [`segment_load_n`]'s drag in the relative wind, N·s/m:
@@ -164,12 +177,11 @@ pub fn segment_drag_derivative_n_s_m(
     relative_wind_m_s: &Vector3<f64>,
     density_kg_m3: f64,
 ) -> Matrix3<f64> {
-    let normal = relative_wind_m_s - tangent * tangent.dot(relative_wind_m_s);
+    let (normal, k) = normal_wind_and_drag_factor(tether, length_m, tangent, relative_wind_m_s, density_kg_m3);
     let speed = normal.norm();
     if speed == 0.0 {
         return Matrix3::zeros();
     }
-    let k = 0.5 * tether.normal_drag_coefficient * density_kg_m3 * tether.diameter_m * length_m;
     let projection = Matrix3::identity() - tangent * tangent.transpose();
     (projection * speed + normal * normal.transpose() / speed) * k
 }

@@ -16,10 +16,8 @@
 //! The two neighbours of a coordinate are flown in parallel.
 
 use super::field::WindField;
-use super::liftoff::{dynamic_lift_off_in, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
+use super::liftoff::{dynamic_lift_off_in, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings, Launch};
 use super::schedule::{PayoutBand, PayoutSchedule};
-use crate::physics::environment::Environment;
-use crate::physics::equilibrium::TetherSystem;
 use thiserror::Error;
 
 /// How the schedule is searched.
@@ -131,20 +129,15 @@ struct Point {
     edges: Vec<f64>,
 }
 
-/// The schedule that minimises the peak tension of the lift-off of `system` from `ground_m` to
-/// `target_m` in `wind` (started on `start`), searched as the module notes say; `settings` give
-/// everything else (the start, the mesh, the integration, the acceleration limit; their schedule
-/// is replaced, their rate is the constant start).
-#[allow(clippy::too_many_arguments)]
+/// The schedule that minimises the peak tension of the lift-off of `launch`, searched as the
+/// module notes say; `settings` give everything else (the start, the mesh, the integration, the
+/// acceleration limit; their schedule is replaced, their rate is the constant start).
 pub fn optimize_payout<W: WindField + Sync>(
-    system: &TetherSystem,
-    ground_m: f64,
-    target_m: f64,
-    start: &Environment<'_>,
-    wind: &W,
+    launch: &Launch<'_, W>,
     settings: &DynamicLiftoffSettings,
     optimizer: &PayoutOptimizer,
 ) -> Result<OptimizedPayout, OptimizeError> {
+    let (ground_m, target_m) = (launch.ground_m, launch.target_m);
     optimizer.validate()?;
     settings.validate_all()?;
     let o = optimizer;
@@ -174,7 +167,7 @@ pub fn optimize_payout<W: WindField + Sync>(
     let fly = |p: &Point| -> Result<(DynamicAscent, PayoutSchedule), OptimizeError> {
         let schedule = schedule_of(p)?;
         let s = DynamicLiftoffSettings { schedule: Some(schedule), ..base };
-        Ok((dynamic_lift_off_in(system, ground_m, target_m, start, wind, &s, None)?, schedule))
+        Ok((dynamic_lift_off_in(launch, &s, None)?, schedule))
     };
     let (default_ascent, mut schedule) = fly(&point)?;
     let mut best = (cost(&default_ascent), default_ascent);

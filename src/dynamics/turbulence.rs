@@ -244,7 +244,13 @@ impl TurbulenceField {
         let mut drawn = 0;
         for k in 0..times {
             let ceiling_m = start_top_m + max_climb_m_s * (k as f64 * GRID_DT_S) + CEILING_MARGIN_M;
-            let active = (((ceiling_m - ground_m) / GRID_DZ_M).ceil().max(1.0) as usize + 1).min(levels);
+            let rows = ((ceiling_m - ground_m) / GRID_DZ_M).ceil() + 1.0;
+            // An infinite climb (or a NaN from it at t = 0) draws the whole column.
+            let active = if rows.is_finite() && max_climb_m_s.is_finite() {
+                (rows.max(2.0) as usize).min(levels)
+            } else {
+                levels
+            };
             for c in 0..2 {
                 let fresh = (1.0 - rho[c] * rho[c]).sqrt();
                 let mut innovation: f64 = rng.sample(StandardNormal);

@@ -18,7 +18,7 @@ use crate::dynamics::field::{ProfileWind, WindField};
 use crate::dynamics::integrator::TetherBreak;
 use crate::dynamics::liftoff::{
     dynamic_lift_off_in, turbulent_lift_offs, DynamicAscent, DynamicFailure, DynamicLiftoffError,
-    DynamicLiftoffSettings, TurbulentAscents,
+    DynamicLiftoffSettings, Launch, TurbulentAscents,
 };
 use crate::dynamics::optimize::{optimize_payout, OptimizeError, OptimizedPayout};
 use crate::mission::flight::Mission;
@@ -347,15 +347,15 @@ fn fly<W: WindField + Sync>(
     wind: &W,
     settings: &DynamicLiftoffSettings,
 ) -> Result<Flown, ScreenError> {
-    let (system, ground_m, target_m) = (&mission.system, mission.ground_altitude_m, mission.target_altitude_m);
-    let laminar = dynamic_lift_off_in(system, ground_m, target_m, start, wind, settings, None)?;
+    let launch = Launch::new(&mission.system, mission.ground_altitude_m, mission.target_altitude_m, start, wind);
+    let laminar = dynamic_lift_off_in(&launch, settings, None)?;
     let optimized = match &settings.optimize_payout {
-        Some(o) => Some(optimize_payout(system, ground_m, target_m, start, wind, settings, o)?),
+        Some(o) => Some(optimize_payout(&launch, settings, o)?),
         None => None,
     };
     let flown = optimized.as_ref().map_or(*settings, |o| o.settings);
     let turbulent = match &settings.turbulence {
-        Some(t) => Some(turbulent_lift_offs(system, ground_m, target_m, start, wind, &flown, t)?),
+        Some(t) => Some(turbulent_lift_offs(&launch, &flown, t)?),
         None => None,
     };
     Ok((laminar, optimized, turbulent))

@@ -7,7 +7,7 @@ use stratotether::dynamics::field::{ProfileWind, SeriesWind, WindField};
 use stratotether::dynamics::integrator::{IntegrationSettings, Scheme};
 use stratotether::dynamics::liftoff::{
     dynamic_lift_off, dynamic_lift_off_in, DynamicAscent, DynamicFailure, DynamicLiftoffError, DynamicLiftoffSettings,
-    LiftoffObserver,
+    Launch, LiftoffObserver,
 };
 use stratotether::dynamics::model::DynamicsError;
 use stratotether::dynamics::run::Frame;
@@ -36,7 +36,20 @@ pub(crate) fn fly(mission: &Mission, profile: &WindProfile, settings: &DynamicLi
     dynamic_lift_off(&mission.system, ground, target, &Environment::standard(profile), settings).unwrap()
 }
 
-fn peak_kgf(a: &DynamicAscent) -> f64 {
+/// `f` with T1's launch at the profile of `time` held steady, the mission and the profile.
+pub(crate) fn with_launch<R>(
+    time: &str,
+    f: impl FnOnce(&Launch<'_, ProfileWind<'_>>, &Mission, &WindProfile) -> R,
+) -> R {
+    let profile = profile_at(&month(), time);
+    let environment = Environment::standard(&profile);
+    let wind = ProfileWind::new(&environment);
+    let m = t1();
+    let launch = Launch::new(&m.system, m.ground_altitude_m, m.target_altitude_m, &environment, &wind);
+    f(&launch, &m, &profile)
+}
+
+pub(crate) fn peak_kgf(a: &DynamicAscent) -> f64 {
     a.peak.unwrap().tension_n / G
 }
 
@@ -145,16 +158,8 @@ fn the_wind_in_time_equals_the_steady_wind_when_the_profiles_are_equal() {
     let environments: Vec<Environment> = [&jet, &calm].iter().map(|p| Environment::standard(p)).collect();
     let series = SeriesWind::new(&environments, vec![0.0, 21_600.0]).unwrap();
     let m = t1();
-    let direct = dynamic_lift_off_in(
-        &m.system,
-        m.ground_altitude_m,
-        m.target_altitude_m,
-        series.first(),
-        &series,
-        &dynamic,
-        None,
-    )
-    .unwrap();
+    let launch = Launch::new(&m.system, m.ground_altitude_m, m.target_altitude_m, series.first(), &series);
+    let direct = dynamic_lift_off_in(&launch, &dynamic, None).unwrap();
     assert_eq!(direct, moving);
 }
 
@@ -263,7 +268,8 @@ fn an_observed_lift_off_gives_frames_and_the_same_result() {
     let settings = DynamicLiftoffSettings::default();
     let mut record = Record { times: Vec::new(), nodes: Vec::new(), fail_after: None };
     let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
-    let observed = dynamic_lift_off_in(&m.system, g, t, &environment, &wind, &settings, Some(&mut record)).unwrap();
+    let launch = Launch::new(&m.system, g, t, &environment, &wind);
+    let observed = dynamic_lift_off_in(&launch, &settings, Some(&mut record)).unwrap();
     assert_eq!(observed, fly(&m, &profile, &settings));
     assert_eq!(record.times[0], 0.0);
     let last = *record.times.last().unwrap();
@@ -273,7 +279,7 @@ fn an_observed_lift_off_gives_frames_and_the_same_result() {
     assert!((observed.duration_s / 10.0 - record.times.len() as f64).abs() < 3.0);
     assert_eq!(*record.nodes.last().unwrap(), observed.segments + 1);
     let mut failing = Record { times: Vec::new(), nodes: Vec::new(), fail_after: Some(3) };
-    let e = dynamic_lift_off_in(&m.system, g, t, &environment, &wind, &settings, Some(&mut failing)).unwrap_err();
+    let e = dynamic_lift_off_in(&launch, &settings, Some(&mut failing)).unwrap_err();
     assert!(e.to_string().contains("disk full"), "{e}");
     assert_eq!(failing.times.len(), 3);
 }
@@ -311,16 +317,8 @@ fn a_payout_schedule_is_followed_within_the_winch_limits() {
     let m = t1();
     let mut rates = Rates(Vec::new());
     let wind = ProfileWind::new(&environment);
-    let a = dynamic_lift_off_in(
-        &m.system,
-        m.ground_altitude_m,
-        m.target_altitude_m,
-        &environment,
-        &wind,
-        &settings,
-        Some(&mut rates),
-    )
-    .unwrap();
+    let launch = Launch::new(&m.system, m.ground_altitude_m, m.target_altitude_m, &environment, &wind);
+    let a = dynamic_lift_off_in(&launch, &settings, Some(&mut rates)).unwrap();
     assert!(a.failure.is_none(), "{a:?}");
     let acceleration = settings.winch.max_acceleration_m_s2;
     for w in rates.0.windows(2) {
@@ -344,8 +342,7 @@ fn a_payout_schedule_is_followed_within_the_winch_limits() {
     assert!(bands[0] > 2.0 && bands[0] < 3.3 && bands[1] > 3.0 && bands[1] < 6.6, "{bands:?}");
     // A rate above the winch's limit is refused, naming the band.
     settings.winch.max_rate_m_s = 5.5;
-    let g = m.ground_altitude_m;
-    let e = dynamic_lift_off_in(&m.system, g, m.target_altitude_m, &environment, &wind, &settings, None).unwrap_err();
+    let e = dynamic_lift_off_in(&launch, &settings, None).unwrap_err();
     assert!(e.to_string().contains("band 2 (up to 15000 m) asks 6 m/s"), "{e}");
 }
 
@@ -356,40 +353,36 @@ fn a_payout_schedule_is_followed_within_the_winch_limits() {
 fn the_optimised_payout_flown_again_reproduces_its_peak() {
     use stratotether::dynamics::optimize::{optimize_payout, PayoutOptimizer};
     use stratotether::dynamics::schedule::PayoutSchedule;
-    let month = month();
-    let profile = profile_at(&month, "2019-07-03T12:00:00Z");
-    let environment = Environment::standard(&profile);
-    let wind = ProfileWind::new(&environment);
-    let m = t1();
-    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
-    let defaults = DynamicLiftoffSettings::default();
-    let optimizer = PayoutOptimizer { bands: 3, max_lift_offs: 24, ..PayoutOptimizer::default() };
-    let best = optimize_payout(&m.system, g, t, &environment, &wind, &defaults, &optimizer).unwrap();
-    let default = fly(&m, &profile, &defaults);
-    println!(
-        "{}: {:.1} kgf against {:.1} kgf at 5 m/s, climb {:.0} s, {} lift-offs",
-        best.schedule,
-        peak_kgf(&best.ascent),
-        peak_kgf(&default),
-        best.ascent.climb_duration_s.unwrap(),
-        best.lift_offs
-    );
-    assert_eq!(best.default_ascent, default);
-    assert!(peak_kgf(&best.ascent) <= peak_kgf(&default));
-    assert!(peak_kgf(&best.ascent) < 0.95 * peak_kgf(&default), "the jet's peak falls with a faster payout");
-    assert!(best.ascent.failure.is_none() && best.ascent.climb_duration_s.is_some());
-    assert!(best.lift_offs <= 24);
-    // Flown again from the string an operator would type.
-    let text = best.schedule.to_string();
-    let again = DynamicLiftoffSettings {
-        schedule: Some(text.parse::<PayoutSchedule>().unwrap()),
-        winch: stratotether::dynamics::winch::Winch { max_rate_m_s: optimizer.max_rate_m_s, ..defaults.winch },
-        ..defaults
-    };
-    assert_eq!(fly(&m, &profile, &again), best.ascent, "{text}");
-    let c = &best.ascent.climb;
-    assert!(c.top_mean_m_s > 1.0 && c.top_max_m_s < 15.0, "{c:?}");
-    assert!((1..=3).contains(&c.bands));
+    with_launch("2019-07-03T12:00:00Z", |launch, m, profile| {
+        let defaults = DynamicLiftoffSettings::default();
+        let optimizer = PayoutOptimizer { bands: 3, max_lift_offs: 24, ..PayoutOptimizer::default() };
+        let best = optimize_payout(launch, &defaults, &optimizer).unwrap();
+        let default = fly(m, profile, &defaults);
+        println!(
+            "{}: {:.1} kgf against {:.1} kgf at 5 m/s, climb {:.0} s, {} lift-offs",
+            best.schedule,
+            peak_kgf(&best.ascent),
+            peak_kgf(&default),
+            best.ascent.climb_duration_s.unwrap(),
+            best.lift_offs
+        );
+        assert_eq!(best.default_ascent, default);
+        assert!(peak_kgf(&best.ascent) <= peak_kgf(&default));
+        assert!(peak_kgf(&best.ascent) < 0.95 * peak_kgf(&default), "the jet's peak falls with a faster payout");
+        assert!(best.ascent.failure.is_none() && best.ascent.climb_duration_s.is_some());
+        assert!(best.lift_offs <= 24);
+        // Flown again from the string an operator would type.
+        let text = best.schedule.to_string();
+        let again = DynamicLiftoffSettings {
+            schedule: Some(text.parse::<PayoutSchedule>().unwrap()),
+            winch: stratotether::dynamics::winch::Winch { max_rate_m_s: optimizer.max_rate_m_s, ..defaults.winch },
+            ..defaults
+        };
+        assert_eq!(fly(m, profile, &again), best.ascent, "{text}");
+        let c = &best.ascent.climb;
+        assert!(c.top_mean_m_s > 1.0 && c.top_max_m_s < 15.0, "{c:?}");
+        assert!((1..=3).contains(&c.bands));
+    });
 }
 
 /// Turbulence: a seed gives one lift-off, zero intensity gives the laminar one, the peaks' p50
@@ -398,42 +391,38 @@ fn the_optimised_payout_flown_again_reproduces_its_peak() {
 fn turbulent_lift_offs_are_reproducible_and_zero_intensity_is_laminar() {
     use stratotether::dynamics::liftoff::turbulent_lift_offs;
     use stratotether::dynamics::turbulence::TurbulenceSettings;
-    let month = month();
-    let profile = profile_at(&month, "2019-07-03T12:00:00Z");
-    let environment = Environment::standard(&profile);
-    let wind = ProfileWind::new(&environment);
-    let m = t1();
-    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
-    let settings = DynamicLiftoffSettings::default();
-    let severe = TurbulenceSettings { seeds: 3, ..TurbulenceSettings::severity("severe").unwrap() };
-    let a = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &settings, &severe).unwrap();
-    let b = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &settings, &severe).unwrap();
-    assert_eq!(a, b);
-    let laminar = fly(&m, &profile, &settings);
-    let peaks: Vec<f64> = a.sorted_peaks_n.iter().map(|p| p / G).collect();
-    println!(
-        "severe: {peaks:?} kgf against laminar {:.1}; p50 {:.1}, p95 {:.1}",
-        peak_kgf(&laminar),
-        a.p50_n() / G,
-        a.p95_n() / G
-    );
-    assert!(a.p50_n() <= a.p95_n() && a.p95_n() <= a.sorted_peaks_n[2]);
-    assert!(a.p95_n() > laminar.peak.unwrap().tension_n, "severe gusts raise the peak");
-    assert_ne!(a.ascents[0].1, a.ascents[1].1, "two seeds, two lift-offs");
-    let calm = TurbulenceSettings { intensity_scale: 0.0, seeds: 2, ..severe };
-    let zero = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &settings, &calm).unwrap();
-    assert!(zero.ascents.iter().all(|(_, ascent)| *ascent == laminar));
-    // The screen classes by the deciding percentile (here the median of three).
-    let median = TurbulenceSettings { percentile: 50.0, ..severe };
-    let screen = ScreenSettings {
-        dynamic: Some(DynamicLiftoffSettings { turbulence: Some(median), ..settings }),
-        ..ScreenSettings::default()
-    };
-    let series = series_of(&[(0, &profile)]);
-    let launch =
-        &screen_launches_with(&m, &series, DensitySource::Standard, &screen, &thresholds(), &|| {}).unwrap()[0];
-    let turbulent = launch.turbulence.as_ref().unwrap();
-    assert_eq!(turbulent.ascents, a.ascents);
-    assert_eq!(launch.max_tension_n(), Some(a.p50_n()));
-    assert_eq!(launch.dynamic.unwrap(), laminar);
+    with_launch("2019-07-03T12:00:00Z", |launch, m, profile| {
+        let settings = DynamicLiftoffSettings::default();
+        let severe = TurbulenceSettings { seeds: 3, ..TurbulenceSettings::severity("severe").unwrap() };
+        let a = turbulent_lift_offs(launch, &settings, &severe).unwrap();
+        let b = turbulent_lift_offs(launch, &settings, &severe).unwrap();
+        assert_eq!(a, b);
+        let laminar = fly(m, profile, &settings);
+        let peaks: Vec<f64> = a.sorted_peaks_n.iter().map(|p| p / G).collect();
+        println!(
+            "severe: {peaks:?} kgf against laminar {:.1}; p50 {:.1}, p95 {:.1}",
+            peak_kgf(&laminar),
+            a.p50_n() / G,
+            a.p95_n() / G
+        );
+        assert!(a.p50_n() <= a.p95_n() && a.p95_n() <= a.sorted_peaks_n[2]);
+        assert!(a.p95_n() > laminar.peak.unwrap().tension_n, "severe gusts raise the peak");
+        assert_ne!(a.ascents[0].1, a.ascents[1].1, "two seeds, two lift-offs");
+        let calm = TurbulenceSettings { intensity_scale: 0.0, seeds: 2, ..severe };
+        let zero = turbulent_lift_offs(launch, &settings, &calm).unwrap();
+        assert!(zero.ascents.iter().all(|(_, ascent)| *ascent == laminar));
+        // The screen classes by the deciding percentile (here the median of three).
+        let median = TurbulenceSettings { percentile: 50.0, ..severe };
+        let screen = ScreenSettings {
+            dynamic: Some(DynamicLiftoffSettings { turbulence: Some(median), ..settings }),
+            ..ScreenSettings::default()
+        };
+        let series = series_of(&[(0, profile)]);
+        let screened =
+            &screen_launches_with(m, &series, DensitySource::Standard, &screen, &thresholds(), &|| {}).unwrap()[0];
+        let turbulent = screened.turbulence.as_ref().unwrap();
+        assert_eq!(turbulent.ascents, a.ascents);
+        assert_eq!(screened.max_tension_n(), Some(a.p50_n()));
+        assert_eq!(screened.dynamic.unwrap(), laminar);
+    });
 }

@@ -3,11 +3,11 @@
 //! `cargo test --release --test it dynamic_study -- --ignored --nocapture --test-threads 1`.
 
 use crate::common::G;
-use crate::dynamic_liftoff::{month, t1};
-use stratotether::dynamics::field::{ProfileWind, SeriesWind, WindField};
+use crate::dynamic_liftoff::{month, t1, with_launch};
+use stratotether::dynamics::field::{SeriesWind, WindField};
 use stratotether::dynamics::integrator::IntegrationSettings;
 use stratotether::dynamics::liftoff::{
-    dynamic_lift_off, dynamic_lift_off_in, turbulent_lift_offs, DynamicLiftoffSettings, LiftoffObserver,
+    dynamic_lift_off, dynamic_lift_off_in, turbulent_lift_offs, DynamicLiftoffSettings, Launch, LiftoffObserver,
 };
 use stratotether::dynamics::optimize::{optimize_payout, PayoutOptimizer};
 use stratotether::dynamics::run::Frame;
@@ -42,20 +42,14 @@ impl LiftoffObserver for Track {
 #[test]
 #[ignore = "the guide's numbers (docs/guide/dynamics.md), a few seconds"]
 fn study_the_mechanism_of_3_july_12_00() {
-    let month = month();
-    let k = index(&month, "2019-07-03T12");
-    let environment = Environment::standard(&month.instants()[k].profile);
-    let m = t1();
-    let quasi = lift_off(&m, &environment, &LiftoffSettings::default()).unwrap();
-    let q = quasi.peak().unwrap().clone();
-    let wind = ProfileWind::new(&environment);
-    let mut track = Track(Vec::new());
-    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
-    let a =
-        dynamic_lift_off_in(&m.system, g, t, &environment, &wind, &DynamicLiftoffSettings::default(), Some(&mut track))
-            .unwrap();
-    let p = a.peak.unwrap();
-    println!(
+    with_launch("2019-07-03T12:00:00Z", |launch, m, _| {
+        let environment = launch.start;
+        let quasi = lift_off(m, environment, &LiftoffSettings::default()).unwrap();
+        let q = quasi.peak().unwrap().clone();
+        let mut track = Track(Vec::new());
+        let a = dynamic_lift_off_in(launch, &DynamicLiftoffSettings::default(), Some(&mut track)).unwrap();
+        let p = a.peak.unwrap();
+        println!(
         "quasi-static peak {:.1} kgf, top at {:.0} m, wind there {:.1} m/s; dynamic {:.1} kgf ({:.3} of it), top at {:.0} m, \
          t = {:.0} s, climbing {:.2} m/s, payout {:.2} m/s, relative wind {:.1} m/s",
         q.max_tension_n / G,
@@ -69,11 +63,11 @@ fn study_the_mechanism_of_3_july_12_00() {
         p.payout_rate_m_s,
         p.top_relative_wind_m_s
     );
-    for (low, high) in [(8e3, 10e3), (10e3, 12e3), (12e3, 13e3), (13e3, 15e3), (15e3, 20e3), (20e3, 30e3)] {
-        let w: Vec<&[f64; 6]> = track.0.iter().filter(|r| r[1] >= low && r[1] < high).collect();
-        let mean = |k: usize| w.iter().map(|r| r[k]).sum::<f64>() / w.len() as f64;
-        let (lo, hi) = w.iter().fold((f64::MAX, f64::MIN), |(l, h), r| (l.min(r[2]), h.max(r[2])));
-        println!(
+        for (low, high) in [(8e3, 10e3), (10e3, 12e3), (12e3, 13e3), (13e3, 15e3), (15e3, 20e3), (20e3, 30e3)] {
+            let w: Vec<&[f64; 6]> = track.0.iter().filter(|r| r[1] >= low && r[1] < high).collect();
+            let mean = |k: usize| w.iter().map(|r| r[k]).sum::<f64>() / w.len() as f64;
+            let (lo, hi) = w.iter().fold((f64::MAX, f64::MIN), |(l, h), r| (l.min(r[2]), h.max(r[2])));
+            println!(
             "  top {low:.0}–{high:.0} m for {:.0} s: climbing {:.2} m/s ({lo:.2}–{hi:.2}), payout {:.2} m/s, relative wind {:.1} m/s, wind {:.1} m/s",
             w.last().unwrap()[0] - w[0][0],
             mean(2),
@@ -81,12 +75,13 @@ fn study_the_mechanism_of_3_july_12_00() {
             mean(4),
             mean(5)
         );
-        if low == 12e3 {
-            assert!(hi < 2.0 && mean(3) > 4.9, "the top lags the payout in the jet");
-            assert!(mean(4) < mean(5) - 3.0, "the drift cuts the relative wind");
+            if low == 12e3 {
+                assert!(hi < 2.0 && mean(3) > 4.9, "the top lags the payout in the jet");
+                assert!(mean(4) < mean(5) - 3.0, "the drift cuts the relative wind");
+            }
         }
-    }
-    assert!((12_500.0..13_500.0).contains(&p.top_altitude_m) && p.tension_n < 0.8 * q.max_tension_n);
+        assert!((12_500.0..13_500.0).contains(&p.top_altitude_m) && p.tension_n < 0.8 * q.max_tension_n);
+    });
 }
 
 /// The dynamic peak of 3 July 12:00 against the quasi-static one by payout rate, and the wind in
@@ -124,7 +119,7 @@ fn study_the_payout_rate_and_the_wind_in_time() {
     let times = month.instants()[k..k + 3].iter().map(|i| (i.time - t0).num_seconds() as f64).collect();
     let series = SeriesWind::new(&environments, times).unwrap();
     let s = DynamicLiftoffSettings::default();
-    let moving = dynamic_lift_off_in(&m.system, g, t, series.first(), &series, &s, None).unwrap();
+    let moving = dynamic_lift_off_in(&Launch::new(&m.system, g, t, series.first(), &series), &s, None).unwrap();
     let steady = dynamic_lift_off(&m.system, g, t, &environment, &s).unwrap();
     println!(
         "toward 18:00: {:.1} kgf, steady {:.1} kgf",
@@ -138,55 +133,39 @@ fn study_the_payout_rate_and_the_wind_in_time() {
 #[test]
 #[ignore = "the guide's numbers (docs/guide/dynamics.md), about 10 s"]
 fn study_turbulence_on_3_july_12_00() {
-    let month = month();
-    let environment = Environment::standard(&month.instants()[index(&month, "2019-07-03T12")].profile);
-    let m = t1();
-    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
-    let s = DynamicLiftoffSettings::default();
-    let laminar = dynamic_lift_off(&m.system, g, t, &environment, &s).unwrap().peak.unwrap().tension_n;
-    let mut p95 = Vec::new();
-    for severity in ["light", "moderate", "severe"] {
-        let turbulence = TurbulenceSettings::severity(severity).unwrap();
-        let wind = ProfileWind::new(&environment);
-        let r = turbulent_lift_offs(&m.system, g, t, &environment, &wind, &s, &turbulence).unwrap();
-        println!(
-            "{severity}: p50 {:.1} kgf, p95 {:.1} kgf (seeds from {:.1} to {:.1}; laminar {:.1}), {} failed",
-            r.p50_n() / G,
-            r.p95_n() / G,
-            r.sorted_peaks_n[0] / G,
-            r.sorted_peaks_n.last().unwrap() / G,
-            laminar / G,
-            r.failed()
-        );
-        p95.push(r.p95_n());
-    }
-    assert!(p95[0] < p95[1] && p95[1] < p95[2] && p95[0] > laminar);
+    with_launch("2019-07-03T12:00:00Z", |launch, _, _| {
+        let s = DynamicLiftoffSettings::default();
+        let laminar = dynamic_lift_off_in(launch, &s, None).unwrap().peak.unwrap().tension_n;
+        let mut p95 = Vec::new();
+        for severity in ["light", "moderate", "severe"] {
+            let turbulence = TurbulenceSettings::severity(severity).unwrap();
+            let r = turbulent_lift_offs(launch, &s, &turbulence).unwrap();
+            println!(
+                "{severity}: p50 {:.1} kgf, p95 {:.1} kgf (seeds from {:.1} to {:.1}; laminar {:.1}), {} failed",
+                r.p50_n() / G,
+                r.p95_n() / G,
+                r.sorted_peaks_n[0] / G,
+                r.sorted_peaks_n.last().unwrap() / G,
+                laminar / G,
+                r.failed()
+            );
+            p95.push(r.p95_n());
+        }
+        assert!(p95[0] < p95[1] && p95[1] < p95[2] && p95[0] > laminar);
+    });
 }
 
 /// The payout optimiser (4 bands, 1–10 m/s) on the two windiest of the five profiles and a calm one.
 #[test]
 #[ignore = "the guide's numbers (docs/guide/dynamics.md), about a minute"]
 fn study_the_payout_optimiser() {
-    let month = month();
-    let m = t1();
-    let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
-    for time in ["2019-07-03T12", "2019-07-19T06", "2019-07-15T00"] {
-        let environment = Environment::standard(&month.instants()[index(&month, time)].profile);
-        let wind = ProfileWind::new(&environment);
-        let r = optimize_payout(
-            &m.system,
-            g,
-            t,
-            &environment,
-            &wind,
-            &DynamicLiftoffSettings::default(),
-            &PayoutOptimizer::default(),
-        )
-        .unwrap();
-        let c = &r.ascent.climb;
-        let bands: Vec<String> =
-            c.band_mean_m_s[..c.bands].iter().map(|b| format!("{:.2}", b.unwrap_or(f64::NAN))).collect();
-        println!(
+    for time in ["2019-07-03T12:00:00Z", "2019-07-19T06:00:00Z", "2019-07-15T00:00:00Z"] {
+        with_launch(time, |launch, _, _| {
+            let r = optimize_payout(launch, &DynamicLiftoffSettings::default(), &PayoutOptimizer::default()).unwrap();
+            let c = &r.ascent.climb;
+            let bands: Vec<String> =
+                c.band_mean_m_s[..c.bands].iter().map(|b| format!("{:.2}", b.unwrap_or(f64::NAN))).collect();
+            println!(
             "{time}: 5 m/s {:.1} kgf, climb {:.0} s; optimum `{}` {:.1} kgf, climb {:.0} s, the top climbing {:.2} m/s on \
              average ({} by band), at most {:.2} m/s; the middle balloon {:.2} m/s; {} lift-offs",
             r.default_ascent.peak.unwrap().tension_n / G,
@@ -200,7 +179,8 @@ fn study_the_payout_optimiser() {
             c.middle_mean_m_s.unwrap(),
             r.lift_offs
         );
-        assert!(r.ascent.peak.unwrap().tension_n <= r.default_ascent.peak.unwrap().tension_n);
+            assert!(r.ascent.peak.unwrap().tension_n <= r.default_ascent.peak.unwrap().tension_n);
+        });
     }
 }
 
