@@ -380,8 +380,9 @@ const CHUNK_S: f64 = 1.0;
 /// The implicit step's transverse Courant number once the winch brakes at the target, as a
 /// fraction of the climb's: the balloons' deceleration is the lift-off's sharpest transient (their
 /// drag relaxes their climb in ≈ 5 s at 30 km). Measured on the five profiles of the speed test
-/// (the peak once the middle balloon is on, which on calm days comes in this braking): with the
-/// climb's own 2 s steps 0.28 % from the explicit scheme's, with a quarter of them 0.05 %.
+/// (the peak once the middle balloon is on, which on calm days comes in this braking): with steps
+/// of 2 s through the braking 0.28 % from the explicit scheme's, with the default climb's steps cut
+/// to a quarter there 0.05 %.
 pub const BRAKING_COURANT_FACTOR: f64 = 0.25;
 
 /// The lift-off's default integration: implicit, a transverse Courant number of 3 (steps of

@@ -29,9 +29,11 @@
 //! started in its stationary state, so every grid value has unit variance and the correlations
 //! above. The first component blows along the mean wind of the launch profile at that height, the
 //! second across it; each is scaled by σ(h) and the gust between grid points interpolated
-//! bilinearly (which lowers the variance between grid points by at most (1 − exp(−Δ/L))/2: 7 % for
-//! the lateral component at 100 m). The tether's horizontal offsets from the column (a few
-//! correlation lengths) are not used: nodes at one height see one gust.
+//! bilinearly, which lowers the variance between grid points: midway between two values of
+//! correlation ρ it is (1 + ρ)/2 of theirs, so 8.5 % less for the longitudinal component and 16 %
+//! less for the lateral one midway between two heights, 2–10 % less midway between two times at
+//! 20–60 m/s of wind. The tether's horizontal offsets from the column (a few correlation lengths)
+//! are not used: nodes at one height see one gust.
 //!
 //! Left out: the vertical gust, and the fluid-inertia force of the gust's changes on the balloons
 //! (a Dryden process is not differentiable in time: the field reports ∂w/∂t of its base wind only).
