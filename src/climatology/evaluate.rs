@@ -10,13 +10,13 @@ use super::units::Site;
 use crate::launch::screen::{screen_instant, ClassReason, LaunchClass};
 use crate::mission::flight::Mission;
 use crate::mission::replay::{replay, Replay, ReplayInstant};
+use crate::numerics::parallel::*;
 use crate::observe::{Observer, ObserverError};
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::SolveOutcome;
 use crate::weather::series::{WindInstant, WindSeries};
 use crate::weather::time::utc_text;
 use chrono::{DateTime, Utc};
-use rayon::prelude::*;
 use std::sync::atomic::AtomicBool;
 
 /// Profiles evaluated in parallel at a time (each is a lift-off and a solve; the batch bounds

@@ -69,8 +69,9 @@ fn deliver(
     let per_thread = if keep_for_observers { 4 } else { 16 };
     let batch = per_thread * crate::numerics::parallel::current_num_threads().max(1);
     let mut launches = Vec::with_capacity(series.len());
-    for instants in series.instants().chunks(batch) {
-        let mut screened = screen_batch(mission, instants, density, &settings, thresholds, &|| {})?;
+    for start in (0..series.len()).step_by(batch) {
+        let range = start..(start + batch).min(series.len());
+        let mut screened = screen_batch(mission, series.instants(), range, density, &settings, thresholds, &|| {})?;
         observer.records(&screened).map_err(ScreenError::Observer)?;
         for launch in &mut screened {
             if keep_for_observers {

@@ -7,11 +7,20 @@
 //! carries the criterion that decided its class ([`ClassReason`]). With
 //! [`ScreenSettings::dynamic`] each lift-off is also flown in time
 //! ([`crate::dynamics::liftoff`]) and the class is by its dynamic peak, the quasi-static class kept
-//! beside it. Runs of consecutive safe instants are the launch windows, so they honour every
+//! beside it; the dynamic lift-off starting at a profile's valid time flies through the wind
+//! interpolated in time toward the series' next profiles (unless its settings hold the profile
+//! steady), and one whose tension passes the breaking force is dangerous for that reason. Runs of consecutive safe instants are the launch windows, so they honour every
 //! criterion. Profiles are screened in parallel (rayon); results keep the series' time order.
 
 use super::liftoff::{lift_off, Ascent, LiftoffError, LiftoffSettings};
-use crate::dynamics::liftoff::{dynamic_lift_off, DynamicAscent, DynamicLiftoffError, DynamicLiftoffSettings};
+use crate::dynamics::field::SeriesWind;
+use crate::dynamics::field::{ProfileWind, WindField};
+use crate::dynamics::integrator::TetherBreak;
+use crate::dynamics::liftoff::{
+    dynamic_lift_off_in, turbulent_lift_offs, DynamicAscent, DynamicFailure, DynamicLiftoffError,
+    DynamicLiftoffSettings, Launch, TurbulentAscents,
+};
+use crate::dynamics::optimize::{optimize_payout, OptimizeError, OptimizedPayout};
 use crate::mission::flight::Mission;
 use crate::numerics::parallel::*;
 use crate::numerics::text::grouped;
@@ -114,6 +123,8 @@ pub enum ClassReason {
         /// The top balloon's altitude at that step, m.
         top_altitude_m: f64,
     },
+    /// The dynamic lift-off's tension passed the tether's breaking force.
+    TetherBreaksInMotion(TetherBreak),
     /// The wind at the winch is above the limit.
     SurfaceWind {
         /// Wind speed at the winch, m/s.
@@ -139,6 +150,7 @@ impl ClassReason {
             Self::Tension { .. } => "tension",
             Self::AscentFails => "ascent_fails",
             Self::TetherBreaks { .. } => "tether_breaks",
+            Self::TetherBreaksInMotion(_) => "tether_breaks",
             Self::SurfaceWind { .. } => "surface_wind",
             Self::LowLevelWind { .. } => "low_level_wind",
         }
@@ -157,6 +169,7 @@ impl std::fmt::Display for ClassReason {
                 grouped(breaking_force_n / STANDARD_GRAVITY_M_S2, 0),
                 grouped(*top_altitude_m, 0)
             ),
+            Self::TetherBreaksInMotion(at) => write!(f, "{at}"),
             Self::SurfaceWind { wind_m_s, limit_m_s } => {
                 write!(f, "surface wind {wind_m_s:.1} m/s > {limit_m_s} m/s")
             }
@@ -234,8 +247,15 @@ pub struct ScreenedLaunch {
     pub time: DateTime<Utc>,
     /// The quasi-static ascent.
     pub ascent: Ascent,
-    /// The dynamic lift-off, when screened dynamically (its peak then decides the class).
+    /// The dynamic lift-off, when screened dynamically (its peak then decides the class, unless
+    /// it is flown through turbulence too).
     pub dynamic: Option<DynamicAscent>,
+    /// The payout schedule that minimises the dynamic peak, when asked: its peak then decides the
+    /// class (unless turbulence does).
+    pub optimized: Option<OptimizedPayout>,
+    /// The dynamic lift-off through each seed's turbulence (with the optimised schedule, if
+    /// any), when asked: the peaks' deciding percentile then decides the class.
+    pub turbulence: Option<TurbulentAscents>,
     /// The winds at the winch and in the low-level band.
     pub winds: LowWinds,
     /// Its class.
@@ -250,6 +270,12 @@ pub struct ScreenedLaunch {
 impl ScreenedLaunch {
     /// The peak tension that decides the class, N: the dynamic one when screened dynamically.
     pub fn max_tension_n(&self) -> Option<f64> {
+        if let Some(t) = &self.turbulence {
+            return Some(t.deciding_n()).filter(|n| n.is_finite());
+        }
+        if let Some(o) = &self.optimized {
+            return o.ascent.peak.map(|p| p.tension_n);
+        }
         match &self.dynamic {
             Some(d) => d.peak.map(|p| p.tension_n),
             None => self.ascent.peak().map(|p| p.max_tension_n),
@@ -291,6 +317,9 @@ pub enum ScreenError {
     /// Bad dynamic lift-off settings, or its motion diverged.
     #[error(transparent)]
     Dynamic(#[from] DynamicLiftoffError),
+    /// The payout optimiser's settings, or one of its lift-offs.
+    #[error(transparent)]
+    Optimize(#[from] OptimizeError),
     /// A sink of the screen failed ([`super::observer::LaunchObserver`]).
     #[error("{0}")]
     Observer(crate::observe::ObserverError),
@@ -310,7 +339,8 @@ pub fn screen_launches(
     screen_launches_with(mission, series, density, &settings, thresholds, progress)
 }
 
-/// One instant screened: the quasi-static ascent, the dynamic one if asked, the winds, the class.
+/// One instant screened: the quasi-static ascent, the dynamic one if asked (through the profile
+/// held steady), the winds, the class.
 pub fn screen_instant(
     mission: &Mission,
     time: DateTime<Utc>,
@@ -318,15 +348,117 @@ pub fn screen_instant(
     settings: &ScreenSettings,
     thresholds: &Thresholds,
 ) -> Result<ScreenedLaunch, ScreenError> {
+    let dynamic = match &settings.dynamic {
+        Some(d) => Some(fly(mission, environment, &ProfileWind::new(environment), d)?),
+        None => None,
+    };
+    classified(mission, time, environment, settings, thresholds, dynamic)
+}
+
+/// What the dynamic screen flies for one instant: the lift-off, its optimised schedule, its
+/// turbulence.
+type Flown = (DynamicAscent, Option<OptimizedPayout>, Option<TurbulentAscents>);
+
+/// The dynamic lift-off of `mission` from `start` through `wind`, its best payout schedule and its
+/// turbulence (with that schedule) if `settings` asks for them.
+fn fly<W: WindField + Sync>(
+    mission: &Mission,
+    start: &Environment<'_>,
+    wind: &W,
+    settings: &DynamicLiftoffSettings,
+) -> Result<Flown, ScreenError> {
+    let launch = Launch::new(&mission.system, mission.ground_altitude_m, mission.target_altitude_m, start, wind);
+    let laminar = dynamic_lift_off_in(&launch, settings, None)?;
+    let optimized = match &settings.optimize_payout {
+        Some(o) => Some(optimize_payout(&launch, settings, o)?),
+        None => None,
+    };
+    let flown = optimized.as_ref().map_or(*settings, |o| o.settings);
+    let turbulent = match &settings.turbulence {
+        Some(t) => Some(turbulent_lift_offs(&launch, &flown, t)?),
+        None => None,
+    };
+    Ok((laminar, optimized, turbulent))
+}
+
+/// The instant `instants[0]` screened, its dynamic lift-off (if asked) through the wind
+/// interpolated in time toward the following instants (the profile held when
+/// [`DynamicLiftoffSettings::steady_wind`] is set, or when it is the last).
+pub fn screen_instant_in(
+    mission: &Mission,
+    instants: &[WindInstant],
+    density: DensitySource,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+) -> Result<ScreenedLaunch, ScreenError> {
+    let Some(first) = instants.first() else {
+        return Err(ScreenError::Dynamic(DynamicLiftoffError::Dynamics(
+            crate::dynamics::model::DynamicsError::InvalidParameter {
+                name: "instants",
+                value: 0.0,
+                expected: "at least one profile",
+            },
+        )));
+    };
+    let environment = Environment::new(&first.profile, density)?;
+    let dynamic = match &settings.dynamic {
+        None => None,
+        Some(d) if d.steady_wind || instants.len() == 1 => {
+            Some(fly(mission, &environment, &ProfileWind::new(&environment), d)?)
+        }
+        Some(d) => Some(dynamic_through_series(mission, instants, density, d)?),
+    };
+    classified(mission, first.time, &environment, settings, thresholds, dynamic)
+}
+
+/// The dynamic lift-off from `instants[0]`'s valid time through the series interpolated in time:
+/// the profiles up to twice the lift-off's estimated duration and the first one beyond.
+fn dynamic_through_series(
+    mission: &Mission,
+    instants: &[WindInstant],
+    density: DensitySource,
+    settings: &DynamicLiftoffSettings,
+) -> Result<Flown, ScreenError> {
+    let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
+    let horizon_s = 2.0 * settings.duration_estimate_s(ground_m, target_m);
+    let t0 = instants[0].time;
+    let mut times_s = Vec::new();
+    let mut environments = Vec::new();
+    for instant in instants {
+        let t = (instant.time - t0).num_milliseconds() as f64 / 1000.0;
+        environments.push(Environment::new(&instant.profile, density)?);
+        times_s.push(t);
+        if t > horizon_s {
+            break;
+        }
+    }
+    let series = SeriesWind::new(&environments, times_s).map_err(|e| {
+        ScreenError::Dynamic(DynamicLiftoffError::Dynamics(crate::dynamics::model::DynamicsError::InvalidParameter {
+            name: "wind series times",
+            value: f64::NAN,
+            expected: match e {
+                crate::dynamics::field::SeriesWindError::MixedDensity { .. } => "one density source",
+                _ => "increasing valid times",
+            },
+        }))
+    })?;
+    fly(mission, series.first(), &series, settings)
+}
+
+/// The class of an instant from its quasi-static ascent (solved here) and its dynamic one.
+fn classified(
+    mission: &Mission,
+    time: DateTime<Utc>,
+    environment: &Environment<'_>,
+    settings: &ScreenSettings,
+    thresholds: &Thresholds,
+    dynamic: Option<Flown>,
+) -> Result<ScreenedLaunch, ScreenError> {
+    let (dynamic, optimized, turbulence) = match dynamic {
+        Some((d, o, t)) => (Some(d), o, t),
+        None => (None, None, None),
+    };
     let ascent = lift_off(mission, environment, &settings.liftoff)?;
-    let dynamic = settings
-        .dynamic
-        .as_ref()
-        .map(|d| {
-            let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
-            dynamic_lift_off(&mission.system, ground_m, target_m, environment, d)
-        })
-        .transpose()?;
     let winds = LowWinds::of(environment, mission.ground_altitude_m, &settings.criteria);
     let criteria = &settings.criteria;
     let quasi_peak_n = ascent.peak().map(|p| p.max_tension_n);
@@ -338,11 +470,25 @@ pub fn screen_instant(
             quasi_reason = ClassReason::TetherBreaks { tension_n, breaking_force_n, top_altitude_m: *top_altitude_m };
         }
     }
-    let (class, reason) = match &dynamic {
-        Some(d) => thresholds.classify_launch(d.peak.map(|p| p.tension_n), d.failure.is_some(), &winds, criteria),
+    let deciding = match (&turbulence, &optimized, &dynamic) {
+        (Some(t), _, _) => Some((Some(t.deciding_n()).filter(|n| n.is_finite()), t.deciding_failure())),
+        (None, Some(o), _) => Some((o.ascent.peak.map(|p| p.tension_n), o.ascent.failure)),
+        (None, None, Some(d)) => Some((d.peak.map(|p| p.tension_n), d.failure)),
+        (None, None, None) => None,
+    };
+    let (class, reason) = match deciding {
+        Some((peak_n, failure)) => {
+            let (class, reason) = thresholds.classify_launch(peak_n, failure.is_some(), &winds, criteria);
+            match (reason, failure) {
+                (ClassReason::AscentFails, Some(DynamicFailure::TetherBreaks { at, .. })) => {
+                    (class, ClassReason::TetherBreaksInMotion(at))
+                }
+                _ => (class, reason),
+            }
+        }
         None => (quasi_static_class, quasi_reason),
     };
-    Ok(ScreenedLaunch { time, ascent, dynamic, winds, class, reason, quasi_static_class })
+    Ok(ScreenedLaunch { time, ascent, dynamic, optimized, turbulence, winds, class, reason, quasi_static_class })
 }
 
 /// Screens every profile of `series` under `settings` (in parallel, results in time order);
@@ -356,24 +502,24 @@ pub fn screen_launches_with(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
     super::liftoff::check_liftoff_profiles(series.instants())?;
-    screen_batch(mission, series.instants(), density, settings, thresholds, progress)
+    screen_batch(mission, series.instants(), 0..series.len(), density, settings, thresholds, progress)
 }
 
-/// Screens `instants` in parallel, results in their order; `progress` is called once per
-/// finished profile.
+/// Screens `instants[range]` in parallel, results in their order (a dynamic lift-off sees the
+/// instants after its own too); `progress` is called once per finished profile.
 pub(crate) fn screen_batch(
     mission: &Mission,
     instants: &[WindInstant],
+    range: std::ops::Range<usize>,
     density: DensitySource,
     settings: &ScreenSettings,
     thresholds: &Thresholds,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScreenedLaunch>, ScreenError> {
-    instants
-        .par_iter()
-        .map(|instant| {
-            let environment = Environment::new(&instant.profile, density)?;
-            let launch = screen_instant(mission, instant.time, &environment, settings, thresholds)?;
+    range
+        .into_par_iter()
+        .map(|k| {
+            let launch = screen_instant_in(mission, &instants[k..], density, settings, thresholds)?;
             progress();
             Ok(launch)
         })

@@ -4,6 +4,8 @@ mod bounds;
 mod cli;
 mod climatology;
 mod common;
+mod dynamic_liftoff;
+mod dynamic_study;
 mod dynamics;
 mod ensemble;
 mod era5_real;
