@@ -100,7 +100,7 @@ pub fn evaluate_profile(
     let at = || (site.name.clone(), utc_text(instant.time));
     let screen_error = |source| {
         let (site, time) = at();
-        ClimatologyError::Screen { site, time, source }
+        ClimatologyError::Screen { site, time, source: Box::new(source) }
     };
     let environment = Environment::new(&instant.profile, plan.hold.density).map_err(|e| screen_error(e.into()))?;
     let launch =

@@ -96,8 +96,8 @@ pub enum ClimatologyError {
         site: String,
         /// The profile's valid time.
         time: String,
-        /// The screen's error.
-        source: ScreenError,
+        /// The screen's error (boxed: it is the largest variant by far).
+        source: Box<ScreenError>,
     },
     /// The hold check failed on a profile.
     #[error("site {site}, profile at {time}: hold check: {source}")]
