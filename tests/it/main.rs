@@ -4,6 +4,7 @@ mod bounds;
 mod cli;
 mod climatology;
 mod common;
+mod docs;
 mod dynamic_liftoff;
 mod dynamic_study;
 mod dynamics;
