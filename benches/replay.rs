@@ -1,6 +1,6 @@
 //! Speed of the main job: the T1 replay of the bundled month with MCAP output (in memory), and
 //! of a synthetic year of hourly profiles, from memory and streamed from its CSV text as the
-//! `replay` command reads a long file (issue #16); the month again with zero-pressure balloons
+//! `replay` command reads a long file; the month again with zero-pressure balloons
 //! (venting).
 
 use chrono::{TimeDelta, TimeZone, Utc};
@@ -60,7 +60,7 @@ fn bench_replay(c: &mut Criterion) {
     write_wind_csv(&mut year_csv, &year, &[]).unwrap();
 
     // The same month with zero-pressure balloons: every new highest altitude vents, and the batch
-    // after a venting instant is solved again (the gas state's cost, issue #13).
+    // after a venting instant is solved again (the gas state's cost).
     let zero_pressure = Scenario::load(&root.join("scenarios/t1-zero-pressure.toml")).unwrap().mission().unwrap();
 
     let mut group = c.benchmark_group("replay");

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""MoorDyn cross-check of stratotether's lumped-mass tether dynamics (issue #14).
+"""MoorDyn cross-check of stratotether's lumped-mass tether dynamics.
 
 A configuration both codes can model: one fluid of uniform density (air at sea level, 1.225 kg/m³),
 a uniform horizontal current, a 1 km 12 mm DM20 cable anchored at the ground, and a buoyant end

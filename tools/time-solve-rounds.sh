@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Times the criterion case `t1_flight_solve_max_wind` of two or more builds in alternated rounds
 # and prints each round's ratio of the first build to the last, then the minimum and median of
-# every build (issue #16's solve row: this VM's speed drifts by 20–30 % within minutes, so only
+# every build (docs/performance.md's solve row: this VM's speed drifts by 20–30 % within minutes, so only
 # ratios taken within one round are comparable).
 #
 #   tools/time-solve-rounds.sh ROUNDS BENCH_BIN BENCH_BIN …

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Times the rows of issue #16's speed table for two builds on one machine, before and after
+# Times the rows of the speed table (docs/performance.md) for two builds on one machine, before and after
 # alternated so that both see the same load, and prints a Markdown table of medians.
 #
 #   tools/time-speed-rows.sh BEFORE_BIN AFTER_BIN [REPEATS]     # REPEATS: default 5

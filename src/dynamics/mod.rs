@@ -1,5 +1,5 @@
 //! Tether dynamics in time: a 3-D lumped-mass model of the tether with the balloons as point
-//! bodies and a ground winch (issue #14), beyond the quasi-static equilibria of
+//! bodies and a ground winch, beyond the quasi-static equilibria of
 //! [`crate::physics::equilibrium`].
 //!
 //! The tether is cut into segments of unstretched length l_j joined at nodes that carry half of

@@ -174,7 +174,7 @@ pub fn read_wind_csv(reader: impl Read, source_name: &str) -> Result<(WindSeries
 }
 
 /// Reads a wind series from `reader` into `survey`, holding one profile at a time (the first
-/// pass of a replay too long to hold, issue #16); returns the file's `#` comment lines. The rules
+/// pass of a replay too long to hold); returns the file's `#` comment lines. The rules
 /// and messages are those of [`read_wind_csv`].
 pub fn survey_wind_csv(
     reader: impl Read,
@@ -266,7 +266,7 @@ fn finite(bytes: &[u8]) -> Option<f64> {
 }
 
 /// Increasing times kept as runs of equal steps (start, step, count): an hourly decade is one
-/// run, not 87,600 times, so a streamed file's reader does not grow with its length (issue #16).
+/// run, not 87,600 times, so a streamed file's reader does not grow with its length.
 #[derive(Default)]
 struct PastTimes {
     runs: Vec<(DateTime<Utc>, i64, usize)>,
@@ -311,7 +311,7 @@ type RowValues = (DateTime<Utc>, [f64; 4], Option<(f64, f64)>);
 /// pass ([`WindCsvReader::comments`]).
 ///
 /// The lines are split at commas by hand: the csv crate's general record machine and its UTF-8
-/// check of every record took a third of the reading time (issue #16). A line holding a `"` goes
+/// check of every record took a third of the reading time. A line holding a `"` goes
 /// through the csv crate, so quoted fields read as before.
 pub struct WindCsvReader<R: BufRead> {
     reader: R,

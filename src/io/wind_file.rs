@@ -181,7 +181,7 @@ pub fn read_wind_members(
         .collect()
 }
 
-/// A wind file surveyed for a replay (issue #16): what its checks need ([`SeriesSurvey`]), its
+/// A wind file surveyed for a replay: what its checks need ([`SeriesSurvey`]), its
 /// comment lines, and how to read its profiles in the survey's range. A CSV file is read twice, a
 /// profile at a time — the survey, then the replay — so that a decade of hourly profiles is never
 /// held; a NetCDF or GRIB file, read whole by its reader (a month at a site is small), is held.

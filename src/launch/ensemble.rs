@@ -1,4 +1,4 @@
-//! Ensemble launch screens (issue #12, deliverable 5): per profile, how many members of an
+//! Ensemble launch screens: per profile, how many members of an
 //! ensemble wind file class its quasi-static lift-off safe, marginal or dangerous.
 //!
 //! Each member is screened with [`crate::launch::screen::screen_launches`] unchanged; the members

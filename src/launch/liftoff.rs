@@ -33,7 +33,7 @@
 //! with an unbreakable tether (the march does not use F_break), so that a search solve past it
 //! still gives its tension. 22 ascents of the bundled month break T1's 12 mm tether in the jet.
 //!
-//! The gas is that of the replay ([`crate::physics::gas`], issue #13): a balloon is slack until it
+//! The gas is that of the replay ([`crate::physics::gas`]): a balloon is slack until it
 //! fills; a superpressure balloon that overshoots is reported with its overpressure
 //! ([`AscentStep::top_gas`]); a zero-pressure balloon vents what does not fit, for good. The vented
 //! helium is carried up the ascent although the peak search solves out of order: the helium a

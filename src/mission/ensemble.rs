@@ -1,4 +1,4 @@
-//! Ensemble replays (issue #12, deliverable 5): the same fixed system replayed over every member
+//! Ensemble replays: the same fixed system replayed over every member
 //! of an ensemble wind file (ERA5 EDA's `number` dimension), and the per-instant spread.
 //!
 //! Each member is replayed with [`crate::mission::replay::replay`] unchanged (§5.3, helium state

@@ -10,7 +10,7 @@
 //! goes on. The driver knows no observer: the MCAP and CSV writers and the progress bar sit
 //! outside, and a stop flag ends the run between batches with every finished record delivered.
 //!
-//! The gas state is carried through time (issue #13): each balloon's helium is
+//! The gas state is carried through time: each balloon's helium is
 //! filled − leaked − vented. The gas temperature is the air's plus a superheat that follows the
 //! sun at the site ([`crate::physics::solar`]). A zero-pressure balloon holds at most what fills
 //! its design volume at the altitude where the equilibrium puts it; the excess vents for good.
@@ -285,7 +285,7 @@ fn finish(
 }
 
 /// A wind source read as the replay goes: a file streamed in batches, so that a decade of hourly
-/// profiles is never held at once (issue #16).
+/// profiles is never held at once (a decade of hourly profiles replays in the memory of a month).
 pub type InstantStream<'a> = dyn Iterator<Item = Result<WindInstant, ObserverError>> + 'a;
 
 /// Where the driver takes its instants from.

@@ -1014,8 +1014,8 @@ impl<'a> TetherMarch<'a> {
             node.position_enu_m.x -= ground.x;
             node.position_enu_m.y -= ground.y;
         }
-        // The march starts at the top balloon, recorded nodes or not (issue #11: not the
-        // altitude of the maximum tension).
+        // The march starts at the top balloon, recorded nodes or not (not the
+        // altitude of the maximum tension, as a profile without nodes once reported).
         let top_altitude_m = self.top_altitude_m;
         Solution {
             nodes: self.nodes,
@@ -1087,7 +1087,7 @@ mod tests {
         }
     }
 
-    /// The work of the T1 solve at the envelope maximum (issue #16): a guard against a change
+    /// The work of the T1 solve at the envelope maximum (the speed work's solve): a guard against a change
     /// that silently costs steps (before DOP853: 75 steps, about 540 evaluations).
     /// Every kink between the ground and the top is landed on exactly (the short step in
     /// altitude across an aimed step's gap), and the state there agrees with a solve at a

@@ -1,5 +1,5 @@
 //! The helium inside a balloon: zero-pressure or superpressure, its volume, overpressure and
-//! what it must vent (docs/model.md §2–3, revised §3; issue #13).
+//! what it must vent (docs/model.md §2–3 and "Gas state").
 //!
 //! The helium density at ambient pressure and gas temperature T_gas is docs/model.md §2's law,
 //! ρ_he = (M_he/M_air)·ρ_air·T_air/T_gas (p_air/(R_he·T_gas) when the air obeys p = ρ·R_d·T,
@@ -74,7 +74,7 @@ impl GasModel {
     }
 }
 
-/// The gas temperature's excess over the air's, by day and by night (issue #13): with the sun
+/// The gas temperature's excess over the air's, by day and by night: with the sun
 /// above the balloon's horizon the envelope absorbs sunlight and the gas runs warmer than the air;
 /// at night it radiates to the cold sky and runs cooler.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

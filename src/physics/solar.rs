@@ -1,4 +1,4 @@
-//! The sun's position at a site and time, and whether a balloon aloft sees it (issue #13, day
+//! The sun's position at a site and time, and whether a balloon aloft sees it (the day
 //! and night of the gas temperature).
 //!
 //! Solar elevation and azimuth by NOAA's solar-calculator equations (the spreadsheet of the NOAA

@@ -6,7 +6,7 @@
 //! exerts on the part below, dT/ds = ½·C_n·ρ·d·|w_n|·w_n − λ·g·k (docs/model.md §4). Table 1 gives the
 //! UHMWPE DM20 cables.
 //!
-//! Axial elasticity (issue #14): the cable stretches by |T|/EA per unit unstretched length. The
+//! Axial elasticity (the elastic solve and the dynamics): the cable stretches by |T|/EA per unit unstretched length. The
 //! paper's tether is inextensible; EA matters to the elastic option of the static solve and to the
 //! dynamic model (`crate::dynamics`). Its default for the DM20 braid is
 //! [`DM20_EFFECTIVE_MODULUS_PA`] over the fibre cross-section λ/ρ_fibre (see there for the source).

@@ -167,7 +167,7 @@ pub struct MissionSection {
 }
 
 /// A balloon section: its own keys, then the keys every balloon section shares (the helium leak,
-/// §5.3, and the gas model, issue #13) written out as keys of the same table. The shared keys are spliced in by this macro rather than a `#[serde(flatten)]` field
+/// §5.3, and the gas model) written out as keys of the same table. The shared keys are spliced in by this macro rather than a `#[serde(flatten)]` field
 /// because serde's `flatten` is not supported together with `deny_unknown_fields` (serde's
 /// attribute documentation): a misspelt key would no longer be rejected with its name.
 /// `gas_keys()` hands the shared keys to the loader as one value.
@@ -187,7 +187,7 @@ macro_rules! balloon_section {
             /// Helium density converting the volumetric leak, kg/m³ (with helium_leak_l_per_m2_day).
             #[serde(default)]
             pub leak_helium_density_kg_m3: Option<f64>,
-            /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md §3, issue #13).
+            /// Gas model: `superpressure` (default) or `zero-pressure` (docs/model.md, "Gas state").
             #[serde(default)]
             pub gas: crate::physics::gas::GasKind,
             /// Rated overpressure of a superpressure envelope, Pa (default 180).

@@ -141,7 +141,7 @@ impl TimeRange {
 }
 
 /// What the checks of a replay need to know of a series, gathered one profile at a time so that a
-/// file too long to hold can be checked in a first pass (issue #16): the whole file's count and
+/// file too long to hold can be checked in a first pass: the whole file's count and
 /// its first profile without temperature and pressure, and of the profiles in `range` their
 /// count, time span, highest top and how many start above the ground.
 #[derive(Debug, Clone, PartialEq)]

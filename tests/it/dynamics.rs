@@ -1,4 +1,4 @@
-//! Issue #14: the elastic static solve and the lumped-mass dynamic model, checked against the
+//! The elastic static solve and the lumped-mass dynamic model, checked against the
 //! elastic static solution, closed forms and their own convergence.
 
 use crate::common::{envelope, held, scenario, G};

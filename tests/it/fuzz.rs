@@ -1,4 +1,4 @@
-//! A bounded fuzz suite (issue #11): mutated bytes into every reader (scenario TOML, envelope CSV,
+//! A bounded fuzz suite: mutated bytes into every reader (scenario TOML, envelope CSV,
 //! series CSV, NetCDF) and hostile values into the numeric flags. No reader may panic; every run
 //! of the binary exits 0, 1 or 2, and an exit 2 carries a message.
 //!

@@ -1,4 +1,4 @@
-//! The gas model (issue #13) against independent formulas: helium conserved on every instant of
+//! The gas model against independent formulas: helium conserved on every instant of
 //! the replay, venting equal to the ideal-gas capacity, overpressure by the ideal-gas law, lift
 //! never rising as helium is lost, the venting fixed point, parallel = sequential, and §10 kept
 //! under superpressure.

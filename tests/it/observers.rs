@@ -1,4 +1,4 @@
-//! The replay observers' start / record / finish hooks (issue #15): the order of the calls, a
+//! The replay observers' start / record / finish hooks: the order of the calls, a
 //! finish after a stop and after an observer failure, and sinks that complete their files
 //! themselves (the MCAP file readable and the CSV complete without closing them by hand).
 

@@ -1,4 +1,4 @@
-//! Safety of outputs (issue #11): no input ever changes, no previous output is ever left corrupt,
+//! Safety of outputs: no input ever changes, no previous output is ever left corrupt,
 //! signals finish the replay's files, a closed stdout is a quiet end and a full one an error.
 //!
 //! Each test works on copies of the bundled scenario and wind files in its own scratch folder,

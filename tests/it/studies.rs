@@ -145,7 +145,7 @@ fn table4_measures_every_row_and_reports_the_disagreement() {
     };
     let rows = table4(&t1_base(&e, WindDirection::Actual), &count).unwrap();
     assert_eq!(rows.len(), 15);
-    // The progress bar's length (issue #11: it showed 1/0 … 19/0) is the number of points solved.
+    // The progress bar's length (it once showed 1/0 … 19/0) is the number of points solved.
     assert_eq!(calls.into_inner(), table4_points());
     let tandem = rows.iter().find(|r| r.output == "tandem max K_SF").unwrap();
     // With the reconstructed envelope the tandem's max K_SF peaks near 26 km instead of growing to 30 km.
