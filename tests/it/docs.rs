@@ -363,3 +363,21 @@ page_tests! {
     guide_verification => "docs/guide/verification.md",
     guide_python => "docs/guide/python.md",
 }
+
+/// docs/model.md §2 states how far the paper's fitted density is from the ideal-gas law in the
+/// US-1976 pressure and temperature: p − ρ_fit·R_d·T, the pressure a gas filled "just full" by the
+/// fitted density lacks. The figures it quotes (`-- --nocapture` prints them).
+#[test]
+fn the_fitted_density_and_the_us1976_pressure_differ_as_the_model_page_says() {
+    use stratotether::physics::atmosphere::{
+        paper_density_kg_m3, us1976_pressure_pa, us1976_temperature_k, DRY_AIR_GAS_CONSTANT_J_KG_K,
+    };
+    let gap_pa = |h: f64| us1976_pressure_pa(h) - paper_density_kg_m3(h) * DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h);
+    let relative = |h: f64| gap_pa(h) / us1976_pressure_pa(h);
+    for h in [11_000.0, 20_000.0, 25_000.0, 30_000.0] {
+        println!("{h} m: p − ρ_fit·R_d·T = {:.1} Pa ({:.2} % of p)", gap_pa(h), 100.0 * relative(h));
+    }
+    assert!((4.5..5.7).contains(&gap_pa(20_000.0)), "{}", gap_pa(20_000.0));
+    assert!((13.8..15.0).contains(&gap_pa(30_000.0)), "{}", gap_pa(30_000.0));
+    assert!((0.0115..0.0125).contains(&relative(30_000.0)), "{}", relative(30_000.0));
+}
