@@ -372,7 +372,8 @@ fn the_fitted_density_and_the_us1976_pressure_differ_as_the_model_page_says() {
     use stratotether::physics::atmosphere::{
         paper_density_kg_m3, us1976_pressure_pa, us1976_temperature_k, DRY_AIR_GAS_CONSTANT_J_KG_K,
     };
-    let gap_pa = |h: f64| us1976_pressure_pa(h) - paper_density_kg_m3(h) * DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h);
+    let gap_pa =
+        |h: f64| us1976_pressure_pa(h) - paper_density_kg_m3(h) * DRY_AIR_GAS_CONSTANT_J_KG_K * us1976_temperature_k(h);
     let relative = |h: f64| gap_pa(h) / us1976_pressure_pa(h);
     for h in [11_000.0, 20_000.0, 25_000.0, 30_000.0] {
         println!("{h} m: p − ρ_fit·R_d·T = {:.1} Pa ({:.2} % of p)", gap_pa(h), 100.0 * relative(h));
