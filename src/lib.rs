@@ -18,6 +18,7 @@ pub mod log;
 pub mod mission;
 pub mod numerics;
 pub mod observe;
+pub mod output;
 pub mod physics;
 pub mod plan;
 pub mod prelude;

@@ -13,9 +13,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
 use stratotether::log::json::viewer_schema;
+use stratotether::log::replay::McapInfo;
+use stratotether::log::replay_files::ReplayFiles;
 use stratotether::log::state::MissionState;
 use stratotether::mission::replay::{Replay, ReplayInstant};
 use stratotether::observe::{Observer, ObserverError, Observers};
+use stratotether::output::{OutputError, OutputPlan};
 use stratotether::plan::flight::{FlightOverrides, ReadOverrides, WindInput};
 use stratotether::plan::replay::{EnsembleReplayPlan, ReplayOverrides, ReplayPlan};
 use stratotether::plan::screen::{DynamicOverrides, EnsembleScreenPlan, ScreenOverrides, ScreenPlan};
@@ -141,26 +144,66 @@ pub fn replay<'py>(
     let read = ReadOverrides { nearest, altitude_from_pressure, member };
     let overrides =
         ReplayOverrides { flight: flight(wind, start_ns, end_ns, read)?, leak, theta_warning_deg, profile_every: 1 };
-    if mcap.is_some() || csv.is_some() {
-        return Err(raise(py, "OptionError", "mcap=, csv=: not wired yet".into()));
+    let mut outputs = OutputPlan::new();
+    if let Some(path) = &mcap {
+        outputs.seekable_output("mcap=", path);
     }
+    if let Some(path) = &csv {
+        outputs.output("csv=", path);
+    }
+    if let WindInput::File(path) = &overrides.flight.wind {
+        outputs.input("wind=", path);
+    }
+    outputs.scenario_inputs(&scenario.inner);
+    outputs.check().map_err(|e| raise(py, "OutputError", e.to_string()))?;
     let stop = AtomicBool::new(false);
     if members {
+        if mcap.is_some() || csv.is_some() {
+            return Err(raise(py, "OptionError", "mcap=, csv=: one replay's files; an ensemble has none".into()));
+        }
         let plan = py.detach(|| EnsembleReplayPlan::new(&scenario.inner, overrides)).map_err(to_py(py))?;
         let done = detached(py, threads, || plan.run(&stop))?.map_err(to_py(py))?;
         return Ok((json(py, &done.report())?, None));
     }
     let plan = py.detach(|| ReplayPlan::new(&scenario.inner, overrides)).map_err(to_py(py))?;
+    let mut files = if mcap.is_some() || csv.is_some() {
+        let f = plan.flight();
+        let info = McapInfo {
+            provenance: f.provenance(),
+            system: f.mission.system,
+            ground_altitude_m: f.mission.ground_altitude_m,
+            design_safety_factor: f.design_safety_factor,
+            events: plan.events(),
+        };
+        let files = ReplayFiles::create(info, plan.profile_every(), mcap.as_deref(), csv.as_deref());
+        Some(files.map_err(output_error(py))?)
+    } else {
+        None
+    };
     let mut columns = Collect::default();
     let mut interrupt = Interrupt::new(&stop);
     let result = detached(py, threads, || {
         let mut observers = Observers::new();
+        if let Some(files) = files.as_mut() {
+            files.observe(&mut observers);
+        }
         observers.push(&mut columns).push(&mut interrupt);
         plan.run(&mut observers, &stop)
     })?;
+    // An interrupted replay keeps its files (every delivered instant), then raises.
+    if result.is_ok() {
+        if let Some(files) = files {
+            files.commit().map_err(output_error(py))?;
+        }
+    }
     let done = finish(interrupt, result)?.map_err(to_py(py))?;
     let columns = columns.0.into_dict(py)?;
     Ok((json(py, &done.report(None))?, Some(columns)))
+}
+
+/// The `OutputError` exception of a file that could not be written.
+fn output_error(py: Python<'_>) -> impl Fn(OutputError) -> PyErr + '_ {
+    move |e| raise(py, "OutputError", e.to_string())
 }
 
 /// Every instant's state, as columns.
@@ -182,7 +225,7 @@ impl Observer<Replay> for Collect {
 
 /// Screens launch windows (`launch`): the report's JSON (one screen, or the ensemble's fractions).
 #[pyfunction]
-#[pyo3(signature = (scenario, wind = None, start_ns = None, end_ns = None, nearest = false, altitude_from_pressure = false, member = None, members = false, step_m = 500.0, design_ksf = None, safe_factor = 1.0, marginal_factor = 1.2, dynamic = false, payout_rate_m_s = None, max_segment_m = 1000.0, threads = None))]
+#[pyo3(signature = (scenario, wind = None, start_ns = None, end_ns = None, nearest = false, altitude_from_pressure = false, member = None, members = false, step_m = 500.0, design_ksf = None, safe_factor = 1.0, marginal_factor = 1.2, dynamic = false, payout_rate_m_s = None, max_segment_m = 1000.0, steady_wind = false, payout_schedule = None, optimize_max_rate_m_s = None, turbulence = None, turbulence_seeds = None, turbulence_percentile = None, threads = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn launch(
     py: Python<'_>,
@@ -201,6 +244,12 @@ pub fn launch(
     dynamic: bool,
     payout_rate_m_s: Option<f64>,
     max_segment_m: f64,
+    steady_wind: bool,
+    payout_schedule: Option<String>,
+    optimize_max_rate_m_s: Option<f64>,
+    turbulence: Option<String>,
+    turbulence_seeds: Option<usize>,
+    turbulence_percentile: Option<f64>,
     threads: Option<usize>,
 ) -> PyResult<String> {
     let read = ReadOverrides { nearest, altitude_from_pressure, member };
@@ -210,7 +259,16 @@ pub fn launch(
         design_ksf,
         safe_factor,
         marginal_factor,
-        dynamic: dynamic.then_some(DynamicOverrides { payout_rate_m_s, max_segment_m }),
+        dynamic: dynamic.then_some(DynamicOverrides {
+            payout_rate_m_s,
+            max_segment_m,
+            steady_wind,
+            payout_schedule,
+            turbulence,
+            turbulence_seeds,
+            turbulence_percentile,
+            optimize_max_rate_m_s,
+        }),
     };
     if members {
         let plan = py.detach(|| EnsembleScreenPlan::new(&scenario.inner, overrides)).map_err(to_py(py))?;

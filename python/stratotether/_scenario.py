@@ -250,6 +250,13 @@ class Scenario:
         marginal_factor=1.2,
         payout_rate_m_s=None,
         max_segment_m=1000.0,
+        steady_wind=False,
+        payout_schedule=None,
+        optimize_payout=False,
+        optimize_max_rate_m_s=10.0,
+        turbulence=None,
+        turbulence_seeds=None,
+        turbulence_percentile=None,
         member=None,
         nearest=False,
         altitude_from_pressure=False,
@@ -263,8 +270,14 @@ class Scenario:
         ``class_reason``, ``max_tension_kgf``, ``ratio_to_allowable``, …, the CLI's JSON
         ``instants``); ``.attrs["windows"]`` lists the launch windows (runs of safe profiles,
         longest first) and ``.attrs["summary"]`` the rest of the summary. ``dynamic=True`` flies
-        every lift-off in time and classes it by its dynamic peak. ``members="all"``: one row per
-        profile with the counts of members in each class and the safe fraction.
+        every lift-off in time and classes it by its dynamic peak, with the CLI's options:
+        ``steady_wind`` (hold each launch profile), ``payout_schedule="8000:3,15000:6,30000:5"``,
+        ``optimize_payout`` (each lift-off's schedule of least peak, up to
+        ``optimize_max_rate_m_s``; the ``payout_schedule`` column flies it again),
+        ``turbulence="moderate"`` (or a probability of exceedance) with ``turbulence_seeds`` and
+        ``turbulence_percentile`` (columns ``turbulent_p50_kgf``, ``turbulent_p95_kgf``).
+        ``members="all"``: one row per profile with the counts of members in each class and the
+        safe fraction.
         """
         ensemble = _members(members)
         report = json.loads(
@@ -284,6 +297,12 @@ class Scenario:
                 dynamic=dynamic,
                 payout_rate_m_s=payout_rate_m_s,
                 max_segment_m=max_segment_m,
+                steady_wind=steady_wind,
+                payout_schedule=payout_schedule,
+                optimize_max_rate_m_s=optimize_max_rate_m_s if optimize_payout else None,
+                turbulence=None if turbulence is None else str(turbulence),
+                turbulence_seeds=turbulence_seeds,
+                turbulence_percentile=turbulence_percentile,
                 threads=threads,
             )
         )

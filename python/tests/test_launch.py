@@ -80,3 +80,18 @@ def test_the_dynamic_screen_equals_the_clis():
     _, cli, _ = run_cli("launch", "scenarios/t1.toml", "--dynamic", "--from", "2019-07-03T12:00Z", "--to", "2019-07-03T18:00Z")
     assert_rows_equal(frame, cli["instants"])
     assert frame["dynamic_duration_s"].notna().all()
+
+
+def test_the_dynamic_operator_options_equal_the_clis():
+    t1 = st.Scenario.load("scenarios/t1.toml")
+    span = dict(start="2019-07-03T12:00Z", end="2019-07-03T12:00Z")
+    flags = ["--from", "2019-07-03T12:00Z", "--to", "2019-07-03T12:00Z"]
+    frame = t1.launch(dynamic=True, turbulence="light", turbulence_seeds=3, steady_wind=True, **span)
+    _, cli, _ = run_cli(
+        "launch", "scenarios/t1.toml", "--dynamic", *flags, "--turbulence", "light", "--turbulence-seeds", "3", "--steady-wind"
+    )
+    assert_rows_equal(frame, cli["instants"])
+    assert frame["turbulent_p95_kgf"].iloc[0] >= frame["turbulent_p50_kgf"].iloc[0]
+    assert frame.attrs["summary"]["dynamic"]["turbulence"]["seeds"] == 3
+    with pytest.raises(st.OptionError, match="--payout-schedule"):
+        t1.launch(dynamic=True, payout_schedule="8000:9,30000:5", **span)

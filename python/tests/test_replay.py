@@ -165,3 +165,19 @@ def test_the_ensemble_spread_equals_the_clis(tmp_path):
             if s[q] is not None:
                 assert float(ds[f"{q}_median"][k]) == s[q]["median"]
     assert list(ds.attrs["members"]) == cli["ensemble"]["members"]
+
+
+def test_the_mcap_and_csv_files_equal_the_clis(tmp_path, t1):
+    """`mcap=` and `csv=` write the CLI's files, byte for byte, through the library's writers."""
+    end = "2019-07-03T00:00Z"
+    ds = t1.replay(end=end, mcap=tmp_path / "py.mcap", csv=tmp_path / "py.csv")
+    run_cli("replay", "scenarios/t1.toml", "--to", end, "-o", tmp_path / "cli.mcap", "--csv", tmp_path / "cli.csv")
+    assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    assert (tmp_path / "py.mcap").read_bytes() == (tmp_path / "cli.mcap").read_bytes()
+    rows = (tmp_path / "py.csv").read_text().splitlines()
+    assert len(rows) == 1 + ds.sizes["time"]
+    # csv= alone, and an output onto an input is refused before any work.
+    t1.replay(end=end, csv=tmp_path / "only.csv")
+    assert (tmp_path / "only.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    with pytest.raises(st.OutputError, match="same file as input"):
+        t1.replay(end=end, csv="scenarios/wind/siziwangqi-2019-07-synthetic.csv")

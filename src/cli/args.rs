@@ -388,15 +388,19 @@ pub struct LaunchArgs {
     /// Log every ascent (tether scene and tension per step) to this MCAP file for Foxglove.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
-    /// Print the tension-versus-altitude table of the ascent at this valid time.
+    /// Print the ascent at this valid time: its tension-versus-altitude table, and with
+    /// --dynamic the lift-off's time history (flown again as screened; with --mcap, its motion
+    /// logged as `simulate --mcap` logs one).
     #[arg(long, value_name = "TIME")]
     pub detail: Option<String>,
     /// `all`: screen every ensemble member and report per profile the fraction classed safe.
     #[arg(long, value_name = "all", value_parser = ["all"], conflicts_with_all = ["member", "csv", "mcap", "detail"])]
     pub members: Option<String>,
     /// Also fly every lift-off in time with the dynamic model (payout from `[launch]`) and class
-    /// each instant by its dynamic peak tension.
-    #[arg(long, conflicts_with_all = ["mcap", "members"])]
+    /// each instant by its dynamic peak tension. The wind changes in time between the series'
+    /// profiles during the ascent (the lift-off starts at a profile's valid time; the last
+    /// profile is held).
+    #[arg(long)]
     pub dynamic: bool,
     /// Payout speed limit of the dynamic lift-off, m/s (default: the scenario's `[launch] payout_rate_m_s`, 5).
     #[arg(long, value_name = "M_S", requires = "dynamic", allow_hyphen_values = true)]
@@ -404,6 +408,33 @@ pub struct LaunchArgs {
     /// Longest tether segment of the dynamic lift-off, m (the mesh refines as the cable pays out).
     #[arg(long, default_value_t = 1000.0, value_name = "M", requires = "dynamic", allow_hyphen_values = true)]
     pub max_segment_m: f64,
+    /// Hold each launch profile for the whole ascent instead of the wind changing in time.
+    #[arg(long, requires = "dynamic")]
+    pub steady_wind: bool,
+    /// Payout rate by top-balloon altitude: `H:R,…`, R m/s until the top reaches H m, the last
+    /// rate above (e.g. `8000:3,15000:6,30000:5`; each rate within the payout limit). Takes the
+    /// `payout_schedule` that --optimize-payout reports, to fly it again.
+    #[arg(long, value_name = "H:R,…", requires = "dynamic", conflicts_with = "optimize_payout")]
+    pub payout_schedule: Option<String>,
+    /// Search each lift-off's payout schedule (4 altitude bands, 1 m/s to
+    /// --optimize-max-rate-m-s) of least peak tension and class it by that peak; reports the
+    /// schedule (`payout_schedule`), its peak, climb time and climb rates. 57–80 lift-offs each.
+    #[arg(long, requires = "dynamic")]
+    pub optimize_payout: bool,
+    /// The fastest payout rate the optimiser may choose, m/s (the winch the operator has).
+    #[arg(long, default_value_t = 10.0, value_name = "M_S", requires = "optimize_payout", allow_hyphen_values = true)]
+    pub optimize_max_rate_m_s: f64,
+    /// Also fly each lift-off through seeded Dryden turbulence of this severity (`light`,
+    /// `moderate`, `severe`, or a probability of exceedance 1e-2…1e-5 of MIL-F-8785C's intensity)
+    /// and class it by a percentile of the seeds' peaks (reports p50 and p95).
+    #[arg(long, value_name = "LEVEL|P", requires = "dynamic")]
+    pub turbulence: Option<String>,
+    /// Seeds flown through turbulence per lift-off (default: the scenario's, else 20).
+    #[arg(long, value_name = "N", requires = "dynamic")]
+    pub turbulence_seeds: Option<usize>,
+    /// The seeds' peak percentile that classes a lift-off (default: the scenario's, else 95).
+    #[arg(long, value_name = "P", requires = "dynamic", allow_hyphen_values = true)]
+    pub turbulence_percentile: Option<f64>,
 }
 
 /// `sweep`.

@@ -3,7 +3,7 @@
 //! parts are merged into the aggregate Parquet file (and the per-profile file, the HTML page).
 
 use super::args::{ClimatologyArgs, ClimatologyCommand, ClimatologyMergeArgs, ClimatologyRunArgs, Format, GlobalArgs};
-use super::common::write_atomically;
+use super::common::write_file;
 use super::output::{key_values, num, outln, print_json};
 use super::outputs::{stop_gracefully, OutputPlan};
 use super::progress::bar;
@@ -187,7 +187,7 @@ fn write_outputs(
         let title = format!("{scenario}: launch and operability climatology");
         let notices = synthetic_notice(inputs);
         let page = climatology_page(&title, aggregate, notices, metadata)?;
-        write_atomically(path, |w| Ok(w.write_all(page.as_bytes())?))?;
+        write_file(path, |w| w.write_all(page.as_bytes()))?;
     }
     Ok(())
 }

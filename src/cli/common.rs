@@ -4,33 +4,18 @@
 use super::args::{FlightArgs, ScenarioArgs};
 use super::outputs::OutputPlan;
 use anyhow::{Context, Result};
-use std::fs::File;
-use std::io::BufWriter;
-use std::path::Path;
 use stratotether::plan::flight::{Flight, FlightOverrides, WindInput};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::series::{TimeRange, WindSeries};
 
+pub use stratotether::output::write_file;
 pub use stratotether::weather::time::{parse_span, parse_utc};
-
-/// Writes `path` whole or not at all: into a temporary file beside it, synced and renamed at the
-/// end (see `outputs`).
-pub fn write_atomically(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
-    super::outputs::write_file(path, write)
-}
 
 /// The inputs of a flight command, for its [`OutputPlan`]: the scenario, the files it names and
 /// the `--wind` override.
 pub fn flight_plan(args: &FlightArgs) -> Result<OutputPlan> {
     let mut plan = OutputPlan::new();
-    plan.input("SCENARIO", &args.scenario);
-    let scenario = Scenario::load(&args.scenario)?;
-    if let Some(p) = &scenario.series_path {
-        plan.input("wind.series", p);
-    }
-    if let Some(p) = &scenario.envelope_path {
-        plan.input("wind.envelope", p);
-    }
+    plan.scenario_inputs(&Scenario::load(&args.scenario)?);
     if let Some(p) = &args.wind {
         plan.input("--wind", p);
     }

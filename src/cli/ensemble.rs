@@ -3,7 +3,7 @@
 //! [`stratotether::mission::ensemble`], the log [`stratotether::log::ensemble`].
 
 use super::args::{Format, GlobalArgs, LaunchArgs, ReplayArgs};
-use super::common::write_atomically;
+use super::common::write_file;
 use super::output::{errln, num, outln, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile};
 use super::Outcome;
@@ -51,7 +51,7 @@ pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> 
         return Ok(Outcome::Interrupted);
     }
     if let Some(path) = &args.csv {
-        write_atomically(path, |w| Ok(write_ensemble_csv(w, &done.ensemble.spread)?))?;
+        write_file(path, |w| write_ensemble_csv(w, &done.ensemble.spread))?;
     }
     let (mcap_file, file) = AtomicFile::create(output)?;
     let metadata = mcap_metadata(&done.flight, &done.ensemble.members);

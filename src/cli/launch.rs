@@ -7,7 +7,7 @@ use super::output::{key_values, num, print_json, Table};
 use super::outputs::AtomicFile;
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
@@ -18,7 +18,7 @@ use stratotether::log::launch::LaunchLog;
 use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::plan::screen::{
-    CriteriaSummary, DynamicOverrides, ScreenOverrides, ScreenPlan, ScreenSummary, ScreenedInstant,
+    CriteriaSummary, DynamicOverrides, DynamicSummary, ScreenOverrides, ScreenPlan, ScreenSummary, ScreenedInstant,
 };
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::time::utc_text;
@@ -31,9 +31,16 @@ pub(super) fn overrides(args: &LaunchArgs) -> Result<ScreenOverrides> {
         design_ksf: args.design_ksf,
         safe_factor: args.safe_factor,
         marginal_factor: args.marginal_factor,
-        dynamic: args
-            .dynamic
-            .then_some(DynamicOverrides { payout_rate_m_s: args.payout_rate_m_s, max_segment_m: args.max_segment_m }),
+        dynamic: args.dynamic.then(|| DynamicOverrides {
+            payout_rate_m_s: args.payout_rate_m_s,
+            max_segment_m: args.max_segment_m,
+            steady_wind: args.steady_wind,
+            payout_schedule: args.payout_schedule.clone(),
+            turbulence: args.turbulence.clone(),
+            turbulence_seeds: args.turbulence_seeds,
+            turbulence_percentile: args.turbulence_percentile,
+            optimize_max_rate_m_s: args.optimize_payout.then_some(args.optimize_max_rate_m_s),
+        }),
     })
 }
 
@@ -49,13 +56,18 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     if args.members.is_some() {
         return super::ensemble::launch_members(args, global);
     }
+    if args.dynamic && args.mcap.is_some() && args.detail.is_none() {
+        bail!("--mcap with --dynamic logs the motion of one lift-off: give its valid time with --detail TIME");
+    }
     let scenario = Scenario::load(&args.flight.scenario)?;
     let detail_time = args.detail.as_deref().map(parse_utc).transpose().context("--detail")?;
     let plan = ScreenPlan::new(&scenario, overrides(args)?)?;
     let (flight, setup) = (plan.flight(), *plan.setup());
     let what = if setup.settings.dynamic.is_some() { "dynamic lift-off" } else { "lift-off" };
     let mut progress = ProgressObserver(bar(flight.wind.len() as u64, what, global.quiet));
-    let mut mcap = args.mcap.as_deref().map(|path| mcap_sink(path, flight, setup.design_ksf)).transpose()?;
+    // With --dynamic the log is the detailed lift-off's motion, written after the screen.
+    let ascents_log = args.mcap.as_deref().filter(|_| !args.dynamic);
+    let mut mcap = ascents_log.map(|path| mcap_sink(path, flight, setup.design_ksf)).transpose()?;
     let mut csv =
         args.csv.as_deref().map(|path| CsvSink::create(path, setup.thresholds.allowable_tension_n)).transpose()?;
     let done = {
@@ -70,7 +82,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         plan.run(&mut observers)?
     };
     // The sinks finished themselves (the screen's finish hooks); the files are committed whole.
-    if let (Some((atomic, log)), Some(path)) = (mcap, &args.mcap) {
+    if let (Some((atomic, log)), Some(path)) = (mcap, ascents_log) {
         atomic.commit_buffered(log.finish().with_context(|| format!("{}: cannot finish", path.display()))?)?;
     }
     if let (Some(csv), Some(path)) = (csv, &args.csv) {
@@ -78,6 +90,7 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     }
     let detail = detail_time.map(|t| done.launch_at(t)).transpose()?;
     let report = done.report();
+    let table = global.format == Format::Table;
     match global.format {
         Format::Json => print_json(&report)?,
         Format::Table => {
@@ -86,6 +99,9 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
                 print_detail(launch, done.allowable_tension_n())?;
             }
         }
+    }
+    if let (Some(time), true) = (detail_time, args.dynamic) {
+        super::liftoff::show(&done, time, args.mcap.as_deref(), table)?;
     }
     Ok(Outcome::Done)
 }
@@ -117,7 +133,7 @@ impl CsvSink {
 
     fn commit(self, shown: String) -> Result<()> {
         let writer = self.writer.into_inner().map_err(|e| anyhow!("{shown}: cannot write: {}", e.error()))?;
-        self.atomic.commit_buffered(writer)
+        Ok(self.atomic.commit_buffered(writer)?)
     }
 }
 
@@ -146,16 +162,11 @@ fn print_table(s: &ScreenSummary, instants: &[ScreenedInstant]) -> Result<()> {
         s.design_ksf
     );
     if let Some(d) = &s.dynamic {
-        outln!(
-            "dynamic lift-off: payout ≤ {} m/s, ≤ {} m/s², segments ≤ {} m; classed by the dynamic peak",
-            d.payout_rate_m_s,
-            d.payout_acceleration_m_s2,
-            num(d.max_segment_length_m, 0)
-        );
+        outln!("{}", dynamic_line(d));
     }
     outln!("{}", criteria_line(&s.criteria));
     outln!();
-    outln!("{}", instants_table(instants, s.dynamic.is_some()).render());
+    outln!("{}", instants_table(instants, s.dynamic.as_ref()).render());
     outln!();
     let windows: Vec<String> = s
         .windows
@@ -176,6 +187,28 @@ fn print_table(s: &ScreenSummary, instants: &[ScreenedInstant]) -> Result<()> {
     Ok(())
 }
 
+fn dynamic_line(d: &DynamicSummary) -> String {
+    let mut line = format!(
+        "dynamic lift-off: payout ≤ {} m/s, ≤ {} m/s², segments ≤ {} m, wind {}",
+        d.payout_rate_m_s,
+        d.payout_acceleration_m_s2,
+        num(d.max_segment_length_m, 0),
+        if d.steady_wind { "held at the launch profile" } else { "changing in time" }
+    );
+    if let Some(schedule) = &d.payout_schedule {
+        line += &format!(", schedule {schedule}");
+    }
+    let decided = match (d.optimize_max_rate_m_s, d.turbulence) {
+        (_, Some(t)) => {
+            let p = t.probability_of_exceedance;
+            format!("the p{} of {} turbulent lift-offs (exceedance {p:e})", t.percentile, t.seeds)
+        }
+        (Some(rate), None) => format!("the peak of each lift-off's optimised payout (≤ {rate} m/s)"),
+        (None, None) => "the dynamic peak".into(),
+    };
+    format!("{line}; classed by {decided}")
+}
+
 fn criteria_line(c: &CriteriaSummary) -> String {
     let limit = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v} m/s"));
     format!(
@@ -186,10 +219,18 @@ fn criteria_line(c: &CriteriaSummary) -> String {
     )
 }
 
-fn instants_table(instants: &[ScreenedInstant], dynamic: bool) -> Table {
+fn instants_table(instants: &[ScreenedInstant], dynamic: Option<&DynamicSummary>) -> Table {
+    let turbulent = dynamic.and_then(|d| d.turbulence);
+    let optimized = dynamic.is_some_and(|d| d.optimize_max_rate_m_s.is_some());
     let mut head = vec!["time (UTC)", "max tension kgf"];
-    if dynamic {
+    if dynamic.is_some() {
         head.push("quasi-static kgf");
+    }
+    if optimized {
+        head.extend(["at the given payout kgf", "payout schedule (m:m/s)"]);
+    }
+    if turbulent.is_some() {
+        head.push("turbulent p50 / p95 kgf");
     }
     head.extend(["× allowable", "top altitude at max m", "class", "decided by"]);
     let mut t = Table::new(&head);
@@ -205,8 +246,15 @@ fn instants_table(instants: &[ScreenedInstant], dynamic: bool) -> Table {
             (c, _) => c.to_string(),
         };
         let mut row = vec![i.time.clone(), dash(i.max_tension_kgf, 0)];
-        if dynamic {
+        if dynamic.is_some() {
             row.push(dash(i.quasi_static_max_tension_kgf, 0));
+        }
+        if optimized {
+            row.push(dash(i.dynamic_laminar_max_tension_kgf, 0));
+            row.push(i.payout_schedule.clone().unwrap_or_else(|| "—".into()));
+        }
+        if turbulent.is_some() {
+            row.push(format!("{} / {}", dash(i.turbulent_p50_kgf, 0), dash(i.turbulent_p95_kgf, 0)));
         }
         row.extend([
             i.ratio_to_allowable.map_or("—".into(), |v| format!("{v:.2}")),

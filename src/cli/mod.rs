@@ -8,6 +8,7 @@ mod design;
 mod ensemble;
 mod hints;
 mod launch;
+mod liftoff;
 pub(crate) mod output;
 mod outputs;
 mod progress;

@@ -4,15 +4,15 @@ use super::args::{Format, GlobalArgs, ReplayArgs};
 use super::common::{flight_overrides, flight_plan};
 use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
-use super::outputs::{stop_gracefully, AtomicFile, STOP};
+use super::outputs::{stop_gracefully, STOP};
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::Serialize;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use stratotether::log::replay::{McapInfo, McapLog};
-use stratotether::log::replay_csv::ReplayCsv;
+use stratotether::log::replay::McapInfo;
+use stratotether::log::replay_files::ReplayFiles;
 use stratotether::log::state::MissionState;
 use stratotether::mission::replay::{Range, Replay, ReplayInstant};
 use stratotether::observe::{Observer, ObserverError, Observers};
@@ -92,11 +92,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         design_safety_factor: flight.design_safety_factor,
         events: plan.events(),
     };
-    let (mcap_file, file) = AtomicFile::create(&output)?;
-    let mut mcap = McapLog::new(BufWriter::new(file), info)
-        .with_context(|| format!("{}", output.display()))?
-        .with_profile_every(plan.profile_every());
-    let (csv_file, mut csv) = open_csv(args.csv.as_deref())?.unzip();
+    let mut files = ReplayFiles::create(info, plan.profile_every(), Some(&output), args.csv.as_deref())?;
     let mut pause = PauseForTest::from_env();
     if let Some(p) = pause.as_ref().filter(|p| p.after == 0) {
         p.pause();
@@ -106,10 +102,8 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
 
     let result = {
         let mut observers = Observers::new();
-        observers.push(&mut mcap).push(&mut progress);
-        if let Some(csv) = csv.as_mut() {
-            observers.push(csv);
-        }
+        files.observe(&mut observers);
+        observers.push(&mut progress);
         if global.format == Format::Json {
             observers.push(&mut collect);
         }
@@ -129,13 +123,7 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         errln!("interrupted before the first instant: no output was changed");
         return Ok(Outcome::Interrupted);
     }
-    let messages = mcap.messages();
-    let writer = mcap.finish().with_context(|| format!("{}: cannot finish the MCAP file", output.display()))?;
-    if let (Some(atomic), Some(csv)) = (csv_file, csv) {
-        let writer = csv.into_inner().with_context(|| format!("{}: cannot write", atomic_path(&args.csv)))?;
-        atomic.commit_buffered(writer)?;
-    }
-    mcap_file.commit_buffered(writer)?;
+    let messages = files.commit()?.mcap_messages.unwrap_or(0);
     // The table names the first five failed instants; only the JSON lists every one (a decade
     // can fail at tens of thousands, 18 MB of text for a table that shows five).
     let failed_shown = if global.format == Format::Json { None } else { Some(FAILED_IN_TABLE) };
@@ -265,17 +253,6 @@ fn summary_pairs(summary: &SummaryJson) -> Vec<(&'static str, String)> {
         ("MCAP for Foxglove", format!("{} ({} messages)", summary.mcap, summary.mcap_messages)),
         ("CSV", summary.csv.clone().unwrap_or_else(|| "— (--csv FILE)".into())),
     ]
-}
-
-/// The `--csv` file, created as a hidden temporary, and its writer.
-fn open_csv(path: Option<&Path>) -> Result<Option<(AtomicFile, ReplayCsv<BufWriter<std::fs::File>>)>> {
-    let Some(path) = path else { return Ok(None) };
-    let (atomic, file) = AtomicFile::create(path)?;
-    Ok(Some((atomic, ReplayCsv::named(BufWriter::new(file), &path.display().to_string()))))
-}
-
-fn atomic_path(path: &Option<PathBuf>) -> String {
-    path.as_ref().map_or(String::new(), |p| p.display().to_string())
 }
 
 /// For the integration tests only (compiled with the `test-hooks` feature, never in a release

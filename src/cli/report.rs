@@ -3,7 +3,7 @@
 //! PNG files.
 
 use super::args::{FlightArgs, Format, GlobalArgs, ReportArgs};
-use super::common::{flight_plan, parse_utc, write_atomically};
+use super::common::{flight_plan, parse_utc, write_file};
 use super::output::{errln, print_json};
 use super::outputs::OutputPlan;
 use super::progress::bar;
@@ -68,13 +68,13 @@ fn write_files(report: &Report, args: &ReportArgs, plan: &OutputPlan) -> Result<
         bail!("internal: figure `{}` is not in the report's list of figure files", f.id);
     }
     let html = report.render();
-    write_atomically(&args.output, |w| Ok(w.write_all(html.as_bytes())?))?;
+    write_file(&args.output, |w| w.write_all(html.as_bytes()))?;
     if let Some(dir) = &args.svg_dir {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         for figure in report.sections.iter().flat_map(|s| &s.figures) {
             let path = dir.join(format!("{}.svg", figure.id));
             plan.check_inside("--svg-dir", &path)?;
-            write_atomically(&path, |w| Ok(w.write_all(figure.svg.as_bytes())?))?;
+            write_file(&path, |w| w.write_all(figure.svg.as_bytes()))?;
         }
     }
     if let Some(dir) = &args.png_dir {
@@ -87,7 +87,7 @@ fn write_files(report: &Report, args: &ReportArgs, plan: &OutputPlan) -> Result<
             let png = renderer.png(&figure.id, &figure.svg)?;
             let path = dir.join(format!("{}.png", figure.id));
             plan.check_inside("--png-dir", &path)?;
-            write_atomically(&path, |w| Ok(w.write_all(&png)?))?;
+            write_file(&path, |w| w.write_all(&png))?;
         }
     }
     Ok(())

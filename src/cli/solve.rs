@@ -2,7 +2,7 @@
 //! ([`stratotether::plan::solve`]), a table or JSON, optionally the profile CSV.
 
 use super::args::{Format, GlobalArgs, SolveArgs};
-use super::common::{scenario_plan, write_atomically};
+use super::common::{scenario_plan, write_file};
 use super::output::outln;
 use super::output::{key_values, num, print_json};
 use super::Outcome;
@@ -25,7 +25,7 @@ pub fn run(args: &SolveArgs, global: &GlobalArgs) -> Result<Outcome> {
     };
     let done = SolvePlan::new(&Scenario::load(&args.scenario.scenario)?, overrides)?.run()?;
     if let (Some(path), Some(solution)) = (&args.profile_csv, done.solution()) {
-        write_atomically(path, |w| Ok(write_profile(w, solution)?))?;
+        write_file(path, |w| write_profile(w, solution))?;
     }
     let report = done.report();
     match global.format {

@@ -2,7 +2,7 @@
 //! ([`stratotether::plan::sweep`]): the flags parsed into values, the table, CSV and JSON.
 
 use super::args::{Format, GlobalArgs, SweepArgs, Table4Args};
-use super::common::{scenario_plan, write_atomically};
+use super::common::{scenario_plan, write_file};
 use super::output::outln;
 use super::output::{num, print_json, Table};
 use super::progress::bar;
@@ -78,7 +78,7 @@ pub fn run(args: &SweepArgs, global: &GlobalArgs) -> Result<Outcome> {
     let done = plan.run(&|| progress.inc(1))?;
     progress.finish_and_clear();
     if let Some(path) = &args.csv {
-        write_atomically(path, |w| Ok(write_sweep_csv(w, done.parameter(), &done.points)?))?;
+        write_file(path, |w| write_sweep_csv(w, done.parameter(), &done.points))?;
     }
     let report = done.report();
     match global.format {

@@ -1,7 +1,7 @@
 //! `stratotether wind synth | info | convert`: the wind data a mission replays.
 
 use super::args::{ConvertArgs, Format, GlobalArgs, InfoArgs, SiteArgs, SynthArgs, WindCommand};
-use super::common::{parse_span, parse_utc, write_atomically};
+use super::common::{parse_span, parse_utc, write_file};
 use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::OutputPlan;
@@ -50,7 +50,7 @@ fn synth(args: &SynthArgs, global: &GlobalArgs) -> Result<Outcome> {
         args.seed,
         args.output.display()
     );
-    write_atomically(&args.output, |w| Ok(done.write_csv(w, &command)?))?;
+    write_file(&args.output, |w| done.write_csv(w, &command))?;
     if global.format == Format::Json {
         print_json(&done.report(&args.output, &command))?;
     } else if !global.quiet {
@@ -169,7 +169,7 @@ fn convert(args: &ConvertArgs, global: &GlobalArgs) -> Result<Outcome> {
     }
     plan.output("-o", &args.output).check()?;
     let done = WindConvertPlan::new(&args.input, site(&args.site)?)?.run();
-    write_atomically(&args.output, |w| Ok(done.write_csv(w)?))?;
+    write_file(&args.output, |w| done.write_csv(w))?;
     if global.format == Format::Json {
         print_json(&done.report(&args.output))?;
     } else if !global.quiet {

@@ -5,12 +5,12 @@
 //! another plan is recognised on restart.
 
 use super::units::Site;
-use crate::dynamics::liftoff::DynamicLiftoffSettings;
-use crate::launch::liftoff::LiftoffSettings;
 use crate::launch::screen::{ScreenError, ScreenSettings, Thresholds};
 use crate::mission::flight::Mission;
 use crate::mission::replay::{ReplayError, ReplaySettings};
 use crate::physics::solar::GeoPosition;
+use crate::plan::screen::{DynamicOverrides, ScreenOverrides, ScreenSetup};
+use crate::plan::PlanError;
 use crate::scenario::load::{Scenario, ScenarioError};
 use crate::weather::series::SeriesError;
 use thiserror::Error;
@@ -83,12 +83,6 @@ pub enum ClimatologyError {
         /// What is expected.
         expected: &'static str,
     },
-    /// The scenario gives no K_SF_design and the settings none either.
-    #[error("{scenario}: set `mission.design_safety_factor` or give the design K_SF (--design-ksf)")]
-    NoDesignKsf {
-        /// The scenario file.
-        scenario: String,
-    },
     /// The launch screen failed on a profile (bad settings, profile density without thermo…).
     #[error("site {site}, profile at {time}: {source}")]
     Screen {
@@ -125,6 +119,9 @@ pub enum ClimatologyError {
         /// The time.
         time: String,
     },
+    /// The launch screen's settings (the launch screen plan's checks, option and value named).
+    #[error(transparent)]
+    Setup(Box<PlanError>),
     /// The wind input cannot be read (file, variable, key and value named).
     #[error("{0}")]
     Input(String),
@@ -168,7 +165,7 @@ impl ClimatologyPlan {
                 return Err(setting("percentiles (%)", p, "a percentile between 0 and 100"));
             }
         }
-        let (design_ksf, thresholds, screen) = screen_setup(scenario, &mission, &settings)?;
+        let (design_ksf, thresholds, screen) = screen_setup(scenario, &settings)?;
         let hold = ReplaySettings {
             leakage: false,
             density: scenario.density,
@@ -216,63 +213,29 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
-/// The launch screen's thresholds and settings from the scenario and the settings, checked as
-/// the `launch` command checks its flags.
-// TODO(lead): the run layer's screen plan should own this (the same checks live in
-// cli/launch.rs `thresholds` and `screen_settings`).
+/// The launch screen's thresholds and settings: the launch screen plan's own
+/// ([`ScreenSetup`]), so a climatology classes a profile as `launch` does. The dynamic lift-off
+/// holds each profile for its whole ascent (`steady_wind`): the climatology evaluates each
+/// profile on its own, which is what lets it stream, resume and spread over workers.
 fn screen_setup(
     scenario: &Scenario,
-    mission: &Mission,
     settings: &ClimatologySettings,
 ) -> Result<(f64, Thresholds, ScreenSettings), ClimatologyError> {
-    let design_ksf = settings
-        .design_ksf
-        .or(scenario.require_flight()?.design_safety_factor)
-        .ok_or_else(|| ClimatologyError::NoDesignKsf { scenario: scenario.path.display().to_string() })?;
-    if !(settings.step_m.is_finite() && settings.step_m > 0.0) {
-        return Err(setting("step_m (m)", settings.step_m, "a positive number of metres"));
-    }
-    for (name, value) in [
-        ("design_ksf", design_ksf),
-        ("safe_factor", settings.safe_factor),
-        ("marginal_factor", settings.marginal_factor),
-    ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(setting(name, value, "a positive number"));
-        }
-    }
-    if settings.marginal_factor < settings.safe_factor {
-        return Err(setting("marginal_factor", settings.marginal_factor, "at least the safe factor"));
-    }
-    let thresholds = Thresholds {
-        allowable_tension_n: mission.system.tether.breaking_force_n / design_ksf,
+    let overrides = ScreenOverrides {
+        step_m: settings.step_m,
+        design_ksf: settings.design_ksf,
         safe_factor: settings.safe_factor,
         marginal_factor: settings.marginal_factor,
+        dynamic: settings.dynamic.then(|| DynamicOverrides {
+            payout_rate_m_s: settings.payout_rate_m_s,
+            max_segment_m: settings.max_segment_m,
+            steady_wind: true,
+            ..DynamicOverrides::default()
+        }),
+        ..ScreenOverrides::default()
     };
-    let launch = scenario.launch;
-    let dynamic = if settings.dynamic {
-        let mut winch = launch.winch;
-        if let Some(rate) = settings.payout_rate_m_s {
-            if !(rate.is_finite() && rate > 0.0) {
-                return Err(setting("payout_rate_m_s (m/s)", rate, "a positive number of m/s"));
-            }
-            winch.max_rate_m_s = rate;
-        }
-        let d = DynamicLiftoffSettings {
-            winch,
-            max_segment_length_m: settings.max_segment_m,
-            solver: scenario.solver,
-            ..DynamicLiftoffSettings::default()
-        };
-        d.validate().map_err(|_| {
-            setting("max_segment_m (m)", settings.max_segment_m, "a segment length the dynamic lift-off accepts")
-        })?;
-        Some(d)
-    } else {
-        None
-    };
-    let liftoff = LiftoffSettings { step_m: settings.step_m, solver: scenario.solver, keep_solutions: false };
-    Ok((design_ksf, thresholds, ScreenSettings { liftoff, dynamic, criteria: launch.criteria }))
+    let setup = ScreenSetup::new(scenario, &overrides).map_err(|e| ClimatologyError::Setup(Box::new(e)))?;
+    Ok((setup.design_ksf, setup.thresholds, setup.settings))
 }
 
 #[cfg(test)]
@@ -294,7 +257,7 @@ mod tests {
         let bad = |s: ClimatologySettings| ClimatologyPlan::new(&t1(), s).unwrap_err().to_string();
         assert!(bad(ClimatologySettings { window_h: 0.0, ..Default::default() }).contains("window_h"));
         assert!(bad(ClimatologySettings { percentiles: vec![101.0], ..Default::default() }).contains("101"));
-        assert!(bad(ClimatologySettings { marginal_factor: 0.5, ..Default::default() }).contains("marginal_factor"));
+        assert!(bad(ClimatologySettings { marginal_factor: 0.5, ..Default::default() }).contains("--marginal-factor"));
     }
 
     #[test]

@@ -18,7 +18,7 @@ use crate::dynamics::field::{ProfileWind, WindField};
 use crate::dynamics::integrator::TetherBreak;
 use crate::dynamics::liftoff::{
     dynamic_lift_off_in, turbulent_lift_offs, DynamicAscent, DynamicFailure, DynamicLiftoffError,
-    DynamicLiftoffSettings, Launch, TurbulentAscents,
+    DynamicLiftoffSettings, Launch, LiftoffObserver, TurbulentAscents,
 };
 use crate::dynamics::optimize::{optimize_payout, OptimizeError, OptimizedPayout};
 use crate::mission::flight::Mission;
@@ -392,13 +392,7 @@ pub fn screen_instant_in(
     thresholds: &Thresholds,
 ) -> Result<ScreenedLaunch, ScreenError> {
     let Some(first) = instants.first() else {
-        return Err(ScreenError::Dynamic(DynamicLiftoffError::Dynamics(
-            crate::dynamics::model::DynamicsError::InvalidParameter {
-                name: "instants",
-                value: 0.0,
-                expected: "at least one profile",
-            },
-        )));
+        return Err(no_instants());
     };
     let environment = Environment::new(&first.profile, density)?;
     let dynamic = match &settings.dynamic {
@@ -411,14 +405,26 @@ pub fn screen_instant_in(
     classified(mission, first.time, &environment, settings, thresholds, dynamic)
 }
 
-/// The dynamic lift-off from `instants[0]`'s valid time through the series interpolated in time:
-/// the profiles up to twice the lift-off's estimated duration and the first one beyond.
+/// The dynamic lift-off from `instants[0]`'s valid time through the series interpolated in time.
 fn dynamic_through_series(
     mission: &Mission,
     instants: &[WindInstant],
     density: DensitySource,
     settings: &DynamicLiftoffSettings,
 ) -> Result<Flown, ScreenError> {
+    let (environments, times_s) = launch_environments(mission, instants, density, settings)?;
+    let series = series_wind(&environments, times_s)?;
+    fly(mission, series.first(), &series, settings)
+}
+
+/// The profiles a lift-off from `instants[0]`'s valid time meets: up to twice its estimated
+/// duration and the first one beyond, with their times from the launch, s.
+fn launch_environments<'a>(
+    mission: &Mission,
+    instants: &'a [WindInstant],
+    density: DensitySource,
+    settings: &DynamicLiftoffSettings,
+) -> Result<(Vec<Environment<'a>>, Vec<f64>), ScreenError> {
     let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
     let horizon_s = 2.0 * settings.duration_estimate_s(ground_m, target_m);
     let t0 = instants[0].time;
@@ -432,7 +438,12 @@ fn dynamic_through_series(
             break;
         }
     }
-    let series = SeriesWind::new(&environments, times_s).map_err(|e| {
+    Ok((environments, times_s))
+}
+
+/// The wind of `environments` interpolated in time.
+fn series_wind<'a>(environments: &'a [Environment<'a>], times_s: Vec<f64>) -> Result<SeriesWind<'a>, ScreenError> {
+    SeriesWind::new(environments, times_s).map_err(|e| {
         ScreenError::Dynamic(DynamicLiftoffError::Dynamics(crate::dynamics::model::DynamicsError::InvalidParameter {
             name: "wind series times",
             value: f64::NAN,
@@ -441,8 +452,43 @@ fn dynamic_through_series(
                 _ => "increasing valid times",
             },
         }))
-    })?;
-    fly(mission, series.first(), &series, settings)
+    })
+}
+
+/// The laminar dynamic lift-off from `instants[0]` with `settings` (e.g. an optimised
+/// schedule's), through the wind as the screen flies it (interpolated in time unless
+/// [`DynamicLiftoffSettings::steady_wind`]), its frames to `observer`: the motion behind a
+/// screened instant, for its log and its time history.
+pub fn lift_off_observed(
+    mission: &Mission,
+    instants: &[WindInstant],
+    density: DensitySource,
+    settings: &DynamicLiftoffSettings,
+    observer: &mut dyn LiftoffObserver,
+) -> Result<DynamicAscent, ScreenError> {
+    let Some(first) = instants.first() else {
+        return Err(no_instants());
+    };
+    let (ground_m, target_m) = (mission.ground_altitude_m, mission.target_altitude_m);
+    if settings.steady_wind || instants.len() == 1 {
+        let start = Environment::new(&first.profile, density)?;
+        let wind = ProfileWind::new(&start);
+        let launch = Launch::new(&mission.system, ground_m, target_m, &start, &wind);
+        return Ok(dynamic_lift_off_in(&launch, settings, Some(observer))?);
+    }
+    let (environments, times_s) = launch_environments(mission, instants, density, settings)?;
+    let series = series_wind(&environments, times_s)?;
+    let launch = Launch::new(&mission.system, ground_m, target_m, series.first(), &series);
+    Ok(dynamic_lift_off_in(&launch, settings, Some(observer))?)
+}
+
+/// The error of an empty list of instants.
+fn no_instants() -> ScreenError {
+    ScreenError::Dynamic(DynamicLiftoffError::Dynamics(crate::dynamics::model::DynamicsError::InvalidParameter {
+        name: "instants",
+        value: 0.0,
+        expected: "at least one profile",
+    }))
 }
 
 /// The class of an instant from its quasi-static ascent (solved here) and its dynamic one.

@@ -3,7 +3,8 @@
 //! messages ([`replay`], [`launch`], [`motion`], [`ensemble`]), the drawing helpers of the 3D
 //! scenes ([`draw`]), the events as the viewer shows them ([`events`]: the operator's events are
 //! decided in [`crate::mission::events`]), the viewer-safe JSON ([`json`]) and the flat view of a
-//! replay instant ([`state`]), and the CSV writers ([`replay_csv`], [`profile_csv`]). What each
+//! replay instant ([`state`]), the CSV writers ([`replay_csv`], [`profile_csv`]), and a replay's files written whole
+//! ([`replay_files`]). What each
 //! log holds for the real viewer, and why: docs/guide/foxglove.md.
 
 pub mod draw;
@@ -15,5 +16,6 @@ pub mod motion;
 pub mod profile_csv;
 pub mod replay;
 pub mod replay_csv;
+pub mod replay_files;
 pub mod sink;
 pub mod state;

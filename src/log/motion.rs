@@ -13,8 +13,8 @@
 //! of the nodes, for X-Y plots), `/tf` (world → site) and `/events` (`foxglove.Log`: the start,
 //! then the [`crate::mission::events`] of the frames by the replay's rule — each start and end of
 //! a condition: K_SF or θ(h_gnd) under its warning, the winch above its limit, a balloon over its
-//! rated overpressure, the largest tension at the breaking force). Node tensions are the mean of
-//! the two segments meeting there (the end nodes take their one segment's).
+//! rated overpressure, the largest tension at the breaking force). Node tensions are the segments'
+//! end tensions there (the mean of the two ends meeting at an inner node).
 
 use super::draw::{balloon_entity, tension_color, tether_entity, winch_entity, BalloonDrawing};
 use super::events::{EventListMessage, EventLog};
@@ -155,15 +155,17 @@ fn round_to(value: f64, step: f64) -> f64 {
     (value * per_unit).round() / per_unit
 }
 
-/// Node tensions, N: the mean of the segments meeting at each node.
+/// Node tensions, N: the segments' end tensions at each node (the mean of the two at an inner one).
 fn node_tensions_n(frame: &Frame<'_>) -> Vec<f64> {
-    let t: Vec<f64> = frame.segments.iter().map(|s| s.tension_n).collect();
-    let n = t.len();
+    let s = frame.segments;
+    let n = s.len();
+    let upper = |i: usize| s[i].upper_end_tension_n().norm();
+    let lower = |i: usize| s[i].lower_end_tension_n().norm();
     (0..=n)
         .map(|i| match i {
-            0 => t[0],
-            i if i == n => t[n - 1],
-            i => 0.5 * (t[i - 1] + t[i]),
+            0 => upper(0),
+            i if i == n => lower(n - 1),
+            i => 0.5 * (lower(i - 1) + upper(i)),
         })
         .collect()
 }

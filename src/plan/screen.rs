@@ -21,11 +21,16 @@
 
 use super::flight::{Flight, FlightOverrides};
 use super::PlanError;
-use crate::dynamics::liftoff::DynamicLiftoffSettings;
+use crate::dynamics::liftoff::{DynamicAscent, DynamicLiftoffSettings, LiftoffObserver};
+use crate::dynamics::optimize::PayoutOptimizer;
+use crate::dynamics::schedule::{PayoutSchedule, ScheduleError};
+use crate::dynamics::turbulence::TurbulenceSettings;
 use crate::launch::ensemble::{launch_fractions, LaunchFraction};
 use crate::launch::liftoff::LiftoffSettings;
 use crate::launch::observer::{screen_launches_observed, LaunchScreen};
-use crate::launch::screen::{launch_windows, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds};
+use crate::launch::screen::{
+    launch_windows, lift_off_observed, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
+};
 use crate::observe::Observer;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::scenario::load::Scenario;
@@ -34,20 +39,125 @@ use crate::weather::time::utc_text;
 use chrono::{DateTime, Utc};
 use serde::Serialize;
 
-/// The dynamic lift-off's options (`launch --dynamic`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The dynamic lift-off's options (`launch --dynamic`); each one unset keeps the scenario's
+/// `[launch]` key ([`crate::scenario::launch::LaunchConfig::dynamic_settings`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct DynamicOverrides {
     /// Payout speed limit, m/s (`--payout-rate-m-s`; default the scenario's
     /// `[launch] payout_rate_m_s`).
     pub payout_rate_m_s: Option<f64>,
     /// Longest tether segment, m (`--max-segment-m`, default 1,000).
     pub max_segment_m: f64,
+    /// Hold the launch profile for the whole ascent (`--steady-wind`; default the scenario's
+    /// `[launch] steady_wind`, else the wind interpolated in time between the series' profiles).
+    pub steady_wind: bool,
+    /// The payout rate by top-balloon altitude, `H:R,…` in m and m/s (`--payout-schedule`;
+    /// default the scenario's `[launch] payout_schedule`, else the rate limit throughout).
+    pub payout_schedule: Option<String>,
+    /// Turbulence: `light`, `moderate`, `severe` or a probability of exceedance
+    /// (`--turbulence`; default the scenario's `[launch] turbulence`, else none).
+    pub turbulence: Option<String>,
+    /// Seeds flown through turbulence (`--turbulence-seeds`; default the scenario's, else 20).
+    pub turbulence_seeds: Option<usize>,
+    /// The seeds' peak percentile that classes a lift-off (`--turbulence-percentile`; default the
+    /// scenario's, else 95).
+    pub turbulence_percentile: Option<f64>,
+    /// Search each lift-off's payout schedule of least peak tension between 1 m/s and this rate,
+    /// m/s (`--optimize-payout` with `--optimize-max-rate-m-s`, default 10), and class by its peak.
+    pub optimize_max_rate_m_s: Option<f64>,
 }
 
 impl Default for DynamicOverrides {
     fn default() -> Self {
-        Self { payout_rate_m_s: None, max_segment_m: DynamicLiftoffSettings::default().max_segment_length_m }
+        Self {
+            payout_rate_m_s: None,
+            max_segment_m: DynamicLiftoffSettings::default().max_segment_length_m,
+            steady_wind: false,
+            payout_schedule: None,
+            turbulence: None,
+            turbulence_seeds: None,
+            turbulence_percentile: None,
+            optimize_max_rate_m_s: None,
+        }
     }
+}
+
+impl DynamicOverrides {
+    /// The dynamic lift-off's settings: these options over the scenario's `[launch]` keys, checked.
+    pub fn settings(&self, scenario: &Scenario) -> Result<DynamicLiftoffSettings, PlanError> {
+        let invalid = |option: &'static str, value: String, rule: String| PlanError::Invalid { option, value, rule };
+        let mut settings = scenario.launch.dynamic_settings();
+        settings.solver = scenario.solver;
+        settings.max_segment_length_m = self.max_segment_m;
+        settings.steady_wind |= self.steady_wind;
+        if let Some(rate) = self.payout_rate_m_s {
+            settings.winch.max_rate_m_s = positive("--payout-rate-m-s", rate, "must be a positive number of m/s")?;
+        }
+        if let Some(text) = &self.payout_schedule {
+            let schedule: PayoutSchedule =
+                text.parse().map_err(|e: ScheduleError| invalid("--payout-schedule", text.clone(), e.to_string()))?;
+            schedule
+                .check_within(&settings.winch)
+                .map_err(|e| invalid("--payout-schedule", text.clone(), e.to_string()))?;
+            settings.schedule = Some(schedule);
+        } else if let Some(schedule) = &settings.schedule {
+            // The scenario's schedule against a rate limit lowered here.
+            schedule.check_within(&settings.winch).map_err(|e| {
+                invalid("--payout-rate-m-s", settings.winch.max_rate_m_s.to_string(), format!("[launch] {e}"))
+            })?;
+        }
+        let turbulence = match &self.turbulence {
+            Some(level) => Some(turbulence_level(level)?),
+            None => settings.turbulence,
+        };
+        if turbulence.is_none() && (self.turbulence_seeds.is_some() || self.turbulence_percentile.is_some()) {
+            return Err(invalid(
+                "--turbulence-seeds/--turbulence-percentile",
+                "set".into(),
+                "need --turbulence or the scenario's `[launch] turbulence`".into(),
+            ));
+        }
+        settings.turbulence = turbulence
+            .map(|t| {
+                let t = TurbulenceSettings {
+                    seeds: self.turbulence_seeds.unwrap_or(t.seeds),
+                    percentile: self.turbulence_percentile.unwrap_or(t.percentile),
+                    ..t
+                };
+                let what = format!("{} seeds, percentile {}", t.seeds, t.percentile);
+                t.validate().map(|()| t).map_err(|e| invalid("--turbulence", what, e.to_string()))
+            })
+            .transpose()?;
+        settings.optimize_payout = self
+            .optimize_max_rate_m_s
+            .map(|rate| {
+                let o = PayoutOptimizer { max_rate_m_s: rate, ..PayoutOptimizer::default() };
+                o.validate()
+                    .map(|()| o)
+                    .map_err(|e| invalid("--optimize-max-rate-m-s", rate.to_string(), e.to_string()))
+            })
+            .transpose()?;
+        settings.validate().map_err(|e| invalid("--max-segment-m", self.max_segment_m.to_string(), e.to_string()))?;
+        Ok(settings)
+    }
+}
+
+/// `light`, `moderate`, `severe` or a probability of exceedance, as `[launch] turbulence` takes.
+fn turbulence_level(level: &str) -> Result<TurbulenceSettings, PlanError> {
+    let settings = match level.trim().parse::<f64>() {
+        Ok(p) => TurbulenceSettings { probability_of_exceedance: p, ..TurbulenceSettings::default() },
+        Err(_) => TurbulenceSettings::severity(level.trim()).ok_or_else(|| PlanError::Invalid {
+            option: "--turbulence",
+            value: level.into(),
+            rule: "must be light, moderate, severe or a probability of exceedance".into(),
+        })?,
+    };
+    settings.validate().map_err(|e| PlanError::Invalid {
+        option: "--turbulence",
+        value: level.into(),
+        rule: e.to_string(),
+    })?;
+    Ok(settings)
 }
 
 /// What a launch screen takes besides the scenario.
@@ -130,27 +240,7 @@ impl ScreenSetup {
             marginal_factor: overrides.marginal_factor,
         };
         let launch = scenario.launch;
-        let dynamic = overrides
-            .dynamic
-            .map(|d| {
-                let mut winch = launch.winch;
-                if let Some(rate) = d.payout_rate_m_s {
-                    winch.max_rate_m_s = positive("--payout-rate-m-s", rate, "must be a positive number of m/s")?;
-                }
-                let settings = DynamicLiftoffSettings {
-                    winch,
-                    max_segment_length_m: d.max_segment_m,
-                    solver: scenario.solver,
-                    ..DynamicLiftoffSettings::default()
-                };
-                settings.validate().map_err(|e| PlanError::Invalid {
-                    option: "--max-segment-m",
-                    value: d.max_segment_m.to_string(),
-                    rule: e.to_string(),
-                })?;
-                Ok::<_, PlanError>(settings)
-            })
-            .transpose()?;
+        let dynamic = overrides.dynamic.as_ref().map(|d| d.settings(scenario)).transpose()?;
         // The scenario's [solver] section (the lift-off records the profile only when asked).
         let liftoff = LiftoffSettings { step_m: overrides.step_m, solver: scenario.solver, keep_solutions: false };
         let settings = ScreenSettings { liftoff, dynamic, criteria: launch.criteria };
@@ -195,15 +285,15 @@ impl ScreenPlan {
             &setup.thresholds,
             observer,
         )?;
-        Ok(ScreenDone { flight: flight.into_parts().0, setup, launches })
+        Ok(ScreenDone { flight, setup, launches })
     }
 }
 
 /// A finished launch screen.
 #[derive(Debug, Clone)]
 pub struct ScreenDone {
-    /// The flight without its wind.
-    pub flight: Flight<()>,
+    /// The flight and its wind.
+    pub flight: Flight<WindSeries>,
     /// The settings and thresholds it ran with.
     pub setup: ScreenSetup,
     /// Every screened instant, in time order.
@@ -245,6 +335,26 @@ pub struct ScreenedInstant {
     pub dynamic_duration_s: Option<f64>,
     /// The dynamic lift-off's segments at the end.
     pub dynamic_segments: Option<usize>,
+    /// The dynamic lift-off's peak at the payout given (before the optimiser and turbulence), kgf.
+    pub dynamic_laminar_max_tension_kgf: Option<f64>,
+    /// The deciding laminar lift-off's climb to the target (the optimised one when optimised), s.
+    pub climb_duration_s: Option<f64>,
+    /// Its top balloon's mean climb rate, m/s.
+    pub top_climb_mean_m_s: Option<f64>,
+    /// Its top balloon's fastest climb, m/s.
+    pub top_climb_max_m_s: Option<f64>,
+    /// Its middle balloon's mean climb rate from its join, m/s.
+    pub middle_climb_mean_m_s: Option<f64>,
+    /// The optimiser's payout schedule, as `--payout-schedule` takes it (`H:R,…`, m and m/s).
+    pub payout_schedule: Option<String>,
+    /// The optimised schedule's peak, kgf.
+    pub optimized_max_tension_kgf: Option<f64>,
+    /// The median of the turbulent lift-offs' peaks, kgf.
+    pub turbulent_p50_kgf: Option<f64>,
+    /// Their 95th percentile, kgf.
+    pub turbulent_p95_kgf: Option<f64>,
+    /// Turbulent lift-offs that failed (counted as infinite peaks).
+    pub turbulent_failed: Option<usize>,
 }
 
 impl ScreenedInstant {
@@ -268,6 +378,8 @@ impl ScreenedInstant {
             ),
         };
         let peak_n = launch.max_tension_n();
+        let deciding = launch.optimized.as_ref().map(|o| &o.ascent).or(launch.dynamic.as_ref());
+        let turbulence = launch.turbulence.as_ref();
         Self {
             time: utc_text(launch.time),
             max_tension_kgf: peak_n.map(|t| t / G),
@@ -285,21 +397,51 @@ impl ScreenedInstant {
             middle_join_top_altitude_m: join_m,
             dynamic_duration_s: launch.dynamic.map(|d| d.duration_s),
             dynamic_segments: launch.dynamic.map(|d| d.segments),
+            dynamic_laminar_max_tension_kgf: launch.dynamic.and_then(|d| d.peak).map(|p| p.tension_n / G),
+            climb_duration_s: deciding.and_then(|d| d.climb_duration_s),
+            top_climb_mean_m_s: deciding.map(|d| d.climb.top_mean_m_s),
+            top_climb_max_m_s: deciding.map(|d| d.climb.top_max_m_s),
+            middle_climb_mean_m_s: deciding.and_then(|d| d.climb.middle_mean_m_s),
+            payout_schedule: launch.optimized.map(|o| o.schedule.to_string()),
+            optimized_max_tension_kgf: launch.optimized.and_then(|o| o.ascent.peak).map(|p| p.tension_n / G),
+            turbulent_p50_kgf: turbulence.map(|t| t.p50_n() / G).filter(|v| v.is_finite()),
+            turbulent_p95_kgf: turbulence.map(|t| t.p95_n() / G).filter(|v| v.is_finite()),
+            turbulent_failed: turbulence.map(|t| t.failed()),
         }
     }
 }
 
 /// The dynamic lift-off's settings in the report.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DynamicSummary {
     /// Payout speed limit, m/s.
     pub payout_rate_m_s: f64,
+    /// The payout schedule flown (`H:R,…`), if any.
+    pub payout_schedule: Option<String>,
+    /// Whether the launch profile is held for the whole ascent (else the wind is interpolated in
+    /// time between the series' profiles).
+    pub steady_wind: bool,
+    /// The turbulence flown, if any.
+    pub turbulence: Option<TurbulenceSummary>,
+    /// The payout optimiser's fastest rate, m/s, when each lift-off's schedule is optimised.
+    pub optimize_max_rate_m_s: Option<f64>,
     /// Payout acceleration limit, m/s².
     pub payout_acceleration_m_s2: f64,
     /// Longest segment, m.
     pub max_segment_length_m: f64,
     /// Instants whose class differs from the quasi-static one.
     pub class_changed: usize,
+}
+
+/// The turbulence in the report.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TurbulenceSummary {
+    /// Probability of exceedance of the intensity (MIL-HDBK-1797's high-altitude curves).
+    pub probability_of_exceedance: f64,
+    /// Seeds flown per lift-off.
+    pub seeds: usize,
+    /// The peaks' percentile that classes a lift-off.
+    pub percentile: f64,
 }
 
 /// The wind limits in the report.
@@ -362,6 +504,28 @@ impl ScreenDone {
         self.launches.iter().find(|l| l.time == time).ok_or(PlanError::NoProfileAt { option: "--detail", time })
     }
 
+    /// The dynamic lift-off of the instant at `time` flown again as the screen flew it (with its
+    /// optimised schedule, if it was optimised; without turbulence), its frames to `observer`:
+    /// the motion behind the row, for `--detail` and `--mcap`.
+    pub fn fly_again(
+        &self,
+        time: DateTime<Utc>,
+        observer: &mut dyn LiftoffObserver,
+    ) -> Result<DynamicAscent, PlanError> {
+        let launch = self.launch_at(time)?;
+        let settings =
+            launch.optimized.map(|o| o.settings).or(self.setup.settings.dynamic).ok_or(PlanError::Invalid {
+                option: "--detail",
+                value: utc_text(time),
+                rule: "the motion of a lift-off needs --dynamic".into(),
+            })?;
+        let settings = DynamicLiftoffSettings { turbulence: None, optimize_payout: None, ..settings };
+        let instants = self.flight.wind.instants();
+        let from = instants.partition_point(|i| i.time < time);
+        let density = self.flight.scenario.density;
+        Ok(lift_off_observed(&self.flight.mission, &instants[from..], density, &settings, observer)?)
+    }
+
     /// The report.
     pub fn report(&self) -> ScreenReport {
         let allowable_n = self.allowable_tension_n();
@@ -378,6 +542,14 @@ impl ScreenDone {
             allowable_tension_kgf: allowable_n / G,
             dynamic: settings.dynamic.map(|d| DynamicSummary {
                 payout_rate_m_s: d.winch.max_rate_m_s,
+                payout_schedule: d.schedule.map(|s| s.to_string()),
+                steady_wind: d.steady_wind,
+                turbulence: d.turbulence.map(|t| TurbulenceSummary {
+                    probability_of_exceedance: t.probability_of_exceedance,
+                    seeds: t.seeds,
+                    percentile: t.percentile,
+                }),
+                optimize_max_rate_m_s: d.optimize_payout.map(|o| o.max_rate_m_s),
                 payout_acceleration_m_s2: d.winch.max_acceleration_m_s2,
                 max_segment_length_m: d.max_segment_length_m,
                 class_changed: self.launches.iter().filter(|l| l.class != l.quasi_static_class).count(),

@@ -486,7 +486,16 @@ fn bad_climatology_input_names_what_is_wrong() {
 fn the_dynamic_climatology_classes_each_profile_as_launch_dynamic_does() {
     let dir = scratch("clim-dynamic");
     let wind = synth(&dir, "two-synthetic", "2019-07-10T00:00Z", 2, "6h", 3);
-    let out = stratotether(&["launch", "scenarios/t1.toml", "--wind", s(&wind), "--dynamic", "--format", "json"]);
+    let out = stratotether(&[
+        "launch",
+        "scenarios/t1.toml",
+        "--wind",
+        s(&wind),
+        "--dynamic",
+        "--steady-wind",
+        "--format",
+        "json",
+    ]);
     let launch = succeeded_json(&out);
     let rows = dir.join("rows.parquet");
     climatology(&["--wind", s(&wind), "--dynamic", "-o", s(&dir.join("agg.parquet")), "--per-profile", s(&rows)]);

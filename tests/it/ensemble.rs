@@ -145,29 +145,32 @@ fn launch_members_all_safe_fraction_equals_separate_member_launches() {
         assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
         json(&run)
     };
-    let all = launch(&["--members", "all"]);
-    let classes: Vec<Vec<String>> = (0..3)
-        .map(|m| {
-            launch(&["--member", &m.to_string()])["instants"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|i| i["class"].as_str().unwrap().to_string())
-                .collect()
-        })
-        .collect();
-    let profiles = all["profiles"].as_array().unwrap();
-    assert_eq!(profiles.len(), 3);
-    let mut split = false;
-    for (k, p) in profiles.iter().enumerate() {
-        let count = |c: &str| classes.iter().filter(|m| m[k] == c).count() as u64;
-        assert_eq!(p["members"], 3);
-        assert_eq!(p["safe"].as_u64().unwrap(), count("safe"), "profile {k}");
-        assert_eq!(p["marginal"].as_u64().unwrap(), count("marginal"), "profile {k}");
-        assert_eq!(p["dangerous"].as_u64().unwrap(), count("dangerous"), "profile {k}");
-        let fraction = p["safe_fraction"].as_f64().unwrap();
-        assert!(close(fraction, count("safe") as f64 / 3.0), "profile {k}: {fraction}");
-        split |= fraction > 0.0 && fraction < 1.0;
+    // The quasi-static screen, then the dynamic one: each member's classes as its own screen's.
+    for mode in [&[][..], &["--dynamic"][..]] {
+        let all = launch(&[mode, &["--members", "all"]].concat());
+        let classes: Vec<Vec<String>> = (0..3)
+            .map(|m| {
+                launch(&[mode, &["--member", &m.to_string()]].concat())["instants"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|i| i["class"].as_str().unwrap().to_string())
+                    .collect()
+            })
+            .collect();
+        let profiles = all["profiles"].as_array().unwrap();
+        assert_eq!(profiles.len(), 3);
+        let mut split = false;
+        for (k, p) in profiles.iter().enumerate() {
+            let count = |c: &str| classes.iter().filter(|m| m[k] == c).count() as u64;
+            assert_eq!(p["members"], 3);
+            assert_eq!(p["safe"].as_u64().unwrap(), count("safe"), "{mode:?} profile {k}");
+            assert_eq!(p["marginal"].as_u64().unwrap(), count("marginal"), "{mode:?} profile {k}");
+            assert_eq!(p["dangerous"].as_u64().unwrap(), count("dangerous"), "{mode:?} profile {k}");
+            let fraction = p["safe_fraction"].as_f64().unwrap();
+            assert!(close(fraction, count("safe") as f64 / 3.0), "{mode:?} profile {k}: {fraction}");
+            split |= fraction > 0.0 && fraction < 1.0;
+        }
+        assert!(split || !mode.is_empty(), "the members should disagree at some profile: {profiles:?}");
     }
-    assert!(split, "the members should disagree at some profile: {profiles:?}");
 }

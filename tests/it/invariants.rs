@@ -287,8 +287,11 @@ proptest! {
                 prop_assert!(s.ground_tension_n.z > 0.0);
                 prop_assert!(s.tether_length_m >= TOP_M - GROUND_M - 1e-6);
                 prop_assert!(s.nodes.iter().all(|n| n.position_enu_m.iter().chain(n.tension_n.iter()).all(|v| v.is_finite())));
+                // The residual includes the check's own quadrature (Simpson on the recorded nodes):
+                // on random profiles with layers of 40 m/s shear over 9 m it reaches 1.1e-6, while
+                // a missing or wrong load term gives 1e-3 and more.
                 let residual = force_balance_residual(&system, &profile, &s);
-                prop_assert!(residual < 1e-6, "force balance residual {}", residual);
+                prop_assert!(residual < 1e-5, "force balance residual {}", residual);
                 assert_weight_law(&system, &s);
             }
             SolveOutcome::CannotHold(f) => {

@@ -442,3 +442,64 @@ fn launch_dynamic_command_json_csv_and_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("launch.payout_acceleration_m_s2"), "{}", stderr(&out));
 }
+
+/// The operator's options of the dynamic screen from the command line: the optimiser's schedule
+/// flown again with `--payout-schedule` gives its peak; turbulence reports its spread and classes
+/// by its percentile; the held profile differs from the wind changing in time; the detail prints
+/// the motion and logs it.
+#[test]
+fn launch_dynamic_operator_options() {
+    let dir = scratch("launch-dynamic-options");
+    let from = ["launch", "scenarios/t1.toml", "--dynamic", "--from", "2019-07-03T12:00Z"];
+    let one = [&from[..], &["--to", "2019-07-03T12:00Z"]].concat();
+    let run_to = |to: &str, extra: &[&str]| {
+        let v = succeeded_json(&stratotether(&[&from[..], &["--to", to], extra, &["--format", "json"]].concat()));
+        v["instants"][0].clone()
+    };
+    let run = |extra: &[&str]| run_to("2019-07-03T12:00Z", extra);
+    let optimized = run(&["--optimize-payout"]);
+    let schedule = optimized["payout_schedule"].as_str().unwrap().to_string();
+    let (best, given) = (
+        optimized["optimized_max_tension_kgf"].as_f64().unwrap(),
+        optimized["dynamic_laminar_max_tension_kgf"].as_f64().unwrap(),
+    );
+    assert_eq!(optimized["max_tension_kgf"].as_f64().unwrap(), best);
+    assert!(best < 0.9 * given, "the optimum {best} kgf against {given} kgf at 5 m/s");
+    assert!(optimized["top_climb_mean_m_s"].as_f64().unwrap() > 0.0);
+    // The schedule's top rate is within the optimiser's 10 m/s, which the winch must allow.
+    let again = run(&["--payout-schedule", &schedule, "--payout-rate-m-s", "10"]);
+    assert_eq!(again["max_tension_kgf"].as_f64().unwrap(), best, "{schedule}");
+
+    let turbulent = run(&["--turbulence", "moderate", "--turbulence-seeds", "4", "--turbulence-percentile", "50"]);
+    let (p50, p95) =
+        (turbulent["turbulent_p50_kgf"].as_f64().unwrap(), turbulent["turbulent_p95_kgf"].as_f64().unwrap());
+    assert!(p50 <= p95 && p50 > 0.9 * given, "{p50} {p95} {given}");
+    assert_eq!(turbulent["max_tension_kgf"].as_f64().unwrap(), p50);
+    assert_eq!(turbulent["dynamic_laminar_max_tension_kgf"].as_f64().unwrap(), given);
+
+    // One profile alone is held either way; with the next one the wind changes during the climb.
+    let changing = run_to("2019-07-03T18:00Z", &[]);
+    let steady = run_to("2019-07-03T18:00Z", &["--steady-wind"]);
+    assert_eq!(steady["max_tension_kgf"].as_f64().unwrap(), given);
+    assert_ne!(changing["max_tension_kgf"].as_f64().unwrap(), given);
+
+    let mcap = dir.join("liftoff.mcap");
+    let out = stratotether(&[&one[..], &["--detail", "2019-07-03T12:00Z", "--mcap", mcap.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("dynamic lift-off from 2019-07-03T12:00Z") && text.contains("peak "), "{text}");
+    let bytes = std::fs::read(&mcap).unwrap();
+    let topics: std::collections::BTreeSet<String> =
+        mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap().channel.topic.clone()).collect();
+    assert!(topics.contains("/tether/scene") && topics.contains("/mission/state"), "{topics:?}");
+
+    for (extra, message) in [
+        (&["--turbulence", "gusty"][..], "--turbulence gusty"),
+        (&["--payout-schedule", "8000:7,30000:5"][..], "--payout-schedule"),
+        (&["--mcap", "x.mcap"][..], "--detail TIME"),
+    ] {
+        let out = stratotether(&[&one[..], extra].concat());
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+        assert!(stderr(&out).contains(message), "{}", stderr(&out));
+    }
+}
