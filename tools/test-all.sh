@@ -8,9 +8,10 @@ cargo test --release --features test-hooks
 # The CLI the Python tests compare with (the test build above does not link the binary's
 # release profile artifacts on every platform, so build it explicitly).
 cargo build --release --features test-hooks --bin stratotether
-venv=target/python-venv
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+venv="$target/python-venv"
 rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet "./python[test]"
-STRATOTETHER_BIN="$PWD/target/release/stratotether" "$venv/bin/python" -m pytest -q python/tests
+STRATOTETHER_BIN="$target/release/stratotether" "$venv/bin/python" -m pytest -q python/tests

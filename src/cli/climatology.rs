@@ -82,36 +82,10 @@ fn run_climatology(args: &ClimatologyRunArgs, global: &GlobalArgs) -> Result<Out
         (None, Some(output)) => PathBuf::from(format!("{}.parts", output.display())),
         (None, None) => bail!("give -o FILE.parquet (the aggregate) or --parts DIR (the part files' folder)"),
     };
-    let mut outputs = OutputPlan::new();
-    outputs.input("SCENARIO", scenario_path);
-    args.wind.iter().for_each(|p| {
-        outputs.input("--wind", p);
-    });
-    outputs.output_folder("--parts", &parts_dir);
-    for (role, path) in [("-o", &args.output), ("--per-profile", &args.per_profile), ("--html", &args.html)] {
-        if let Some(path) = path {
-            outputs.output(role, path);
-        }
-    }
-    outputs.check()?;
+    check_outputs(args, scenario_path, &parts_dir)?;
     let scenario = Scenario::load(scenario_path)?;
     let plan = ClimatologyPlan::new(&scenario, settings(args))?;
-    let default_site = match (&args.sites, scenario_site(&scenario, scenario_path)) {
-        (Some(_), Err(_)) => Site {
-            name: scenario.name.clone(),
-            latitude_deg: 0.0,
-            longitude_deg: 0.0,
-            ground_altitude_m: scenario.site.ground_altitude_m,
-        },
-        (_, site) => site?,
-    };
-    let selection = match (&args.region, &args.sites) {
-        (Some(region), _) => region.parse::<SiteSelection>().context("--region")?,
-        (None, Some(path)) => {
-            SiteSelection::Sites(read_sites(path, scenario.site.ground_altitude_m).context("--sites")?)
-        }
-        (None, None) => SiteSelection::Scenario,
-    };
+    let (default_site, selection) = sites(args, &scenario, scenario_path)?;
     let source =
         WindSource::open(&args.wind, &selection, &default_site, args.read.overrides().options(scenario.wind_reading))
             .context("--wind")?;
@@ -143,6 +117,43 @@ fn run_climatology(args: &ClimatologyRunArgs, global: &GlobalArgs) -> Result<Out
         global,
     )?;
     Ok(if summary.interrupted { Outcome::Interrupted } else { Outcome::Done })
+}
+
+/// Every input and output of the run, checked before any work.
+fn check_outputs(args: &ClimatologyRunArgs, scenario_path: &Path, parts_dir: &Path) -> Result<()> {
+    let mut outputs = OutputPlan::new();
+    outputs.input("SCENARIO", scenario_path);
+    args.wind.iter().for_each(|p| {
+        outputs.input("--wind", p);
+    });
+    outputs.output_folder("--parts", parts_dir);
+    for (role, path) in [("-o", &args.output), ("--per-profile", &args.per_profile), ("--html", &args.html)] {
+        if let Some(path) = path {
+            outputs.output(role, path);
+        }
+    }
+    Ok(outputs.check()?)
+}
+
+/// The scenario's site (the default) and the sites the flags select.
+fn sites(args: &ClimatologyRunArgs, scenario: &Scenario, scenario_path: &Path) -> Result<(Site, SiteSelection)> {
+    let default_site = match (&args.sites, scenario_site(scenario, scenario_path)) {
+        (Some(_), Err(_)) => Site {
+            name: scenario.name.clone(),
+            latitude_deg: 0.0,
+            longitude_deg: 0.0,
+            ground_altitude_m: scenario.site.ground_altitude_m,
+        },
+        (_, site) => site?,
+    };
+    let selection = match (&args.region, &args.sites) {
+        (Some(region), _) => region.parse::<SiteSelection>().context("--region")?,
+        (None, Some(path)) => {
+            SiteSelection::Sites(read_sites(path, scenario.site.ground_altitude_m).context("--sites")?)
+        }
+        (None, None) => SiteSelection::Scenario,
+    };
+    Ok((default_site, selection))
 }
 
 fn run_with_progress(

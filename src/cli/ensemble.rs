@@ -6,6 +6,7 @@ use super::args::{Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::write_file;
 use super::output::{errln, num, outln, print_json, Table};
 use super::outputs::{stop_gracefully, AtomicFile};
+use super::overrides::{replay_overrides, screen_overrides};
 use super::Outcome;
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -40,7 +41,7 @@ fn mcap_metadata(flight: &Flight<()>, members: &[i64]) -> BTreeMap<String, Strin
 /// `replay --members all`, its outputs (the MCAP log `output`, `--csv`) already checked by `replay`.
 pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = Scenario::load(&args.flight.scenario)?;
-    let overrides = super::replay::overrides(args)?;
+    let overrides = replay_overrides(args)?;
     // A signal while the members are read ends the command at once; from the replay on, it stops
     // after the current batch and the files are still written.
     let plan = EnsembleReplayPlan::new(&scenario, overrides)?;
@@ -137,7 +138,7 @@ fn print_table(files: &ReportJson) -> Result<()> {
 /// fraction classed safe.
 pub fn launch_members(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = Scenario::load(&args.flight.scenario)?;
-    let plan = EnsembleScreenPlan::new(&scenario, super::launch::overrides(args)?)?;
+    let plan = EnsembleScreenPlan::new(&scenario, screen_overrides(args)?)?;
     let report = plan.run()?.report();
     match global.format {
         Format::Json => print_json(&report)?,

@@ -1,10 +1,11 @@
 //! `stratotether launch`: lift-off screening of launch windows over a wind series.
 
 use super::args::{Format, GlobalArgs, LaunchArgs};
-use super::common::{flight_overrides, flight_plan, parse_utc, FlightSeries};
+use super::common::{parse_utc, FlightSeries};
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::AtomicFile;
+use super::overrides::screen_overrides;
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
 use anyhow::{anyhow, bail, Context, Result};
@@ -16,52 +17,18 @@ use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
 use stratotether::log::launch::LaunchLog;
 use stratotether::observe::{Observer, ObserverError, Observers};
-use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
-use stratotether::plan::screen::{
-    CriteriaSummary, DynamicOverrides, DynamicSummary, ScreenOverrides, ScreenPlan, ScreenSummary, ScreenedInstant,
-};
+use stratotether::plan::screen::{CriteriaSummary, DynamicSummary, ScreenPlan, ScreenSummary, ScreenedInstant};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::time::utc_text;
 
-/// The screen's overrides from the flags.
-pub(super) fn overrides(args: &LaunchArgs) -> Result<ScreenOverrides> {
-    Ok(ScreenOverrides {
-        flight: flight_overrides(&args.flight)?,
-        step_m: args.step_m,
-        design_ksf: args.design_ksf,
-        safe_factor: args.safe_factor,
-        marginal_factor: args.marginal_factor,
-        dynamic: args.dynamic.then(|| DynamicOverrides {
-            payout_rate_m_s: args.payout_rate_m_s,
-            max_segment_m: args.max_segment_m,
-            steady_wind: args.steady_wind,
-            payout_schedule: args.payout_schedule.clone(),
-            turbulence: args.turbulence.clone(),
-            turbulence_seeds: args.turbulence_seeds,
-            turbulence_percentile: args.turbulence_percentile,
-            optimize_max_rate_m_s: args.optimize_payout.then_some(args.optimize_max_rate_m_s),
-        }),
-    })
-}
-
+/// `launch` of one series, its outputs already checked.
 pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
-    let mut outputs = flight_plan(&args.flight)?;
-    if let Some(path) = &args.csv {
-        outputs.output("--csv", path);
-    }
-    if let Some(path) = &args.mcap {
-        outputs.seekable_output("--mcap", path);
-    }
-    outputs.check()?;
-    if args.members.is_some() {
-        return super::ensemble::launch_members(args, global);
-    }
     if args.dynamic && args.mcap.is_some() && args.detail.is_none() {
         bail!("--mcap with --dynamic logs the motion of one lift-off: give its valid time with --detail TIME");
     }
     let scenario = Scenario::load(&args.flight.scenario)?;
     let detail_time = args.detail.as_deref().map(parse_utc).transpose().context("--detail")?;
-    let plan = ScreenPlan::new(&scenario, overrides(args)?)?;
+    let plan = ScreenPlan::new(&scenario, screen_overrides(args)?)?;
     let (flight, setup) = (plan.flight(), *plan.setup());
     let what = if setup.settings.dynamic.is_some() { "dynamic lift-off" } else { "lift-off" };
     let mut progress = ProgressObserver(bar(flight.wind.len() as u64, what, global.quiet));
@@ -286,7 +253,7 @@ fn print_detail(launch: &ScreenedLaunch, allowable_n: f64) -> Result<()> {
             t.row(vec![
                 format!("{}{}", num(step.top_altitude_m, 0), if peak { " ← peak" } else { "" }),
                 num(step.tether_length_m, 0),
-                num(step.max_tension_n / G, 0),
+                num(step.max_tension_kgf(), 0),
                 format!("{:.2}", step.max_tension_n / allowable_n),
                 if step.middle_attached { "yes" } else { "no" }.into(),
             ]);

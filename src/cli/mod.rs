@@ -11,6 +11,7 @@ mod launch;
 mod liftoff;
 pub(crate) mod output;
 mod outputs;
+mod overrides;
 mod progress;
 mod replay;
 mod report;
@@ -44,8 +45,20 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Design(args) => design::run(&args, &global),
         Command::Compare(args) => compare::run(&args, &global),
         Command::Wind(command) => wind::run(&command, &global),
-        Command::Replay(args) => replay::run(&args, &global),
-        Command::Launch(args) => launch::run(&args, &global),
+        Command::Replay(args) => {
+            let output = overrides::replay_outputs(&args)?;
+            match args.members {
+                Some(_) => ensemble::replay_members(&args, &output, &global),
+                None => replay::run(&args, &output, &global),
+            }
+        }
+        Command::Launch(args) => {
+            overrides::launch_outputs(&args)?;
+            match args.members {
+                Some(_) => ensemble::launch_members(&args, &global),
+                None => launch::run(&args, &global),
+            }
+        }
         Command::Sweep(args) => sweep::run(&args, &global),
         Command::Table4(args) => sweep::table4(&args, &global),
         Command::Report(args) => report::run(&args, &global),

@@ -1,22 +1,22 @@
 //! `stratotether replay`: a wind time series against a fixed system, logged to MCAP and CSV.
 
 use super::args::{Format, GlobalArgs, ReplayArgs};
-use super::common::{flight_overrides, flight_plan};
 use super::output::{errln, outln};
 use super::output::{key_values, num, print_json, Table};
 use super::outputs::{stop_gracefully, STOP};
+use super::overrides::replay_overrides;
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
 use anyhow::Result;
 use serde::Serialize;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use stratotether::log::replay::McapInfo;
 use stratotether::log::replay_files::ReplayFiles;
 use stratotether::log::state::MissionState;
 use stratotether::mission::replay::{Range, Replay, ReplayInstant};
 use stratotether::observe::{Observer, ObserverError, Observers};
-use stratotether::plan::replay::{ReplayDone, ReplayOverrides, ReplayPlan, ReplayReport};
+use stratotether::plan::replay::{ReplayDone, ReplayPlan, ReplayReport};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::time::utc_text;
 
@@ -45,61 +45,22 @@ struct ReplayJson {
     instants: Vec<MissionState>,
 }
 
-/// The MCAP file when `-o` is not given: the scenario's name with `suffix` (`.mcap`, or
-/// `-ensemble.mcap` for `--members all`), in the current folder.
-fn default_output(scenario: &Path, suffix: &str) -> PathBuf {
-    let stem = scenario.file_stem().map_or("replay".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from(format!("{stem}{suffix}"))
-}
-
-/// The replay's overrides from the flags.
-pub(super) fn overrides(args: &ReplayArgs) -> Result<ReplayOverrides> {
-    Ok(ReplayOverrides {
-        flight: flight_overrides(&args.flight)?,
-        leak: !args.no_leak,
-        theta_warning_deg: args.theta_warning_deg,
-        profile_every: usize::try_from(args.profile_every).unwrap_or(usize::MAX),
-    })
-}
-
-pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
-    // Every output checked before any work and before any file is touched.
-    let suffix = if args.members.is_some() { "-ensemble.mcap" } else { ".mcap" };
-    let output = args.output.clone().unwrap_or_else(|| default_output(&args.flight.scenario, suffix));
-    let mut outputs = flight_plan(&args.flight)?;
-    outputs.seekable_output("-o", &output);
-    if let Some(csv) = &args.csv {
-        outputs.output("--csv", csv);
-    }
-    outputs.check()?;
-    if args.members.is_some() {
-        return super::ensemble::replay_members(args, &output, global);
-    }
-    let scenario = Scenario::load(&args.flight.scenario)?;
-    let overrides = overrides(args)?;
+/// `replay` of one series, its outputs (the MCAP log `output`, `--csv`) already checked.
+pub fn run(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outcome> {
     // The plan surveys the series and keeps only what the checks and the summary need; the
     // replay reads the profiles again as it goes (a CSV file is never held). A signal during the
     // survey ends the command at once, touching no output.
-    let plan = ReplayPlan::new(&scenario, overrides)?;
+    let plan = ReplayPlan::new(&Scenario::load(&args.flight.scenario)?, replay_overrides(args)?)?;
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
     let stop = stop_gracefully();
-    let flight = plan.flight();
-    let info = McapInfo {
-        provenance: flight.provenance(),
-        system: flight.mission.system,
-        ground_altitude_m: flight.mission.ground_altitude_m,
-        design_safety_factor: flight.design_safety_factor,
-        events: plan.events(),
-    };
-    let mut files = ReplayFiles::create(info, plan.profile_every(), Some(&output), args.csv.as_deref())?;
+    let mut files = ReplayFiles::create(mcap_info(&plan), plan.profile_every(), Some(output), args.csv.as_deref())?;
     let mut pause = PauseForTest::from_env();
     if let Some(p) = pause.as_ref().filter(|p| p.after == 0) {
         p.pause();
     }
     let mut collect = Collect(Vec::new());
     let mut progress = ProgressObserver(bar(plan.instants() as u64, "replay", global.quiet));
-
     let result = {
         let mut observers = Observers::new();
         files.observe(&mut observers);
@@ -133,19 +94,28 @@ pub fn run(args: &ReplayArgs, global: &GlobalArgs) -> Result<Outcome> {
         mcap_messages: messages,
         csv: args.csv.as_ref().map(|p| p.display().to_string()),
     };
-    let r = &report.report;
-    let outcome = if r.interrupted {
-        Outcome::Interrupted
-    } else if r.held == 0 {
-        Outcome::NoGo
-    } else {
-        Outcome::Done
+    let outcome = match &report.report {
+        r if r.interrupted => Outcome::Interrupted,
+        r if r.held == 0 => Outcome::NoGo,
+        _ => Outcome::Done,
     };
     match global.format {
         Format::Json => print_json(&ReplayJson { summary: report, instants: collect.0 })?,
         Format::Table => print_summary(&report, &series_span(&done))?,
     }
     Ok(outcome)
+}
+
+/// What the replay's MCAP log records besides the instants.
+pub(super) fn mcap_info(plan: &ReplayPlan) -> McapInfo {
+    let flight = plan.flight();
+    McapInfo {
+        provenance: flight.provenance(),
+        system: flight.mission.system,
+        ground_altitude_m: flight.mission.ground_altitude_m,
+        design_safety_factor: flight.design_safety_factor,
+        events: plan.events(),
+    }
 }
 
 /// Failed instants the summary table names.
@@ -201,21 +171,24 @@ fn summary_pairs(summary: &SummaryJson) -> Vec<(&'static str, String)> {
             r.failed_instants.iter().take(FAILED_IN_TABLE).map(|f| format!("{} ({})", f.time, f.message)).collect();
         format!("{}: {}{}", r.failed, first.join("; "), if r.failed > FAILED_IN_TABLE { "; …" } else { "" })
     };
-    vec![
-        (
-            "instants held",
-            if r.delivered == r.instants {
-                format!("{} of {}", num(r.held as f64, 0), num(r.instants as f64, 0))
-            } else {
-                format!(
-                    "{} of {} ({} of {} solved)",
-                    num(r.held as f64, 0),
-                    num(r.delivered as f64, 0),
-                    num(r.delivered as f64, 0),
-                    num(r.instants as f64, 0)
-                )
-            },
+    let held = if r.delivered == r.instants {
+        format!("{} of {}", num(r.held as f64, 0), num(r.instants as f64, 0))
+    } else {
+        let (held, delivered, instants) =
+            (num(r.held as f64, 0), num(r.delivered as f64, 0), num(r.instants as f64, 0));
+        format!("{held} of {delivered} ({delivered} of {instants} solved)")
+    };
+    let over_rating = match r.over_rating_instants.first() {
+        None => "none".to_string(),
+        Some(first) => format!(
+            "{} instants (burst risk), first {} ({} balloon)",
+            r.over_rating_instants.len(),
+            first.time,
+            first.balloon
         ),
+    };
+    vec![
+        ("instants held", held),
         ("failed instants", failed),
         ("fastest winch", r.max_payout_rate_m_per_h.map_or("—".into(), |v| format!("{} m/h", num(v, 0)))),
         (
@@ -227,19 +200,7 @@ fn summary_pairs(summary: &SummaryJson) -> Vec<(&'static str, String)> {
             "helium vented",
             format!("top {} kg, middle {} kg", num(r.top_helium_vented_kg, 3), num(r.middle_helium_vented_kg, 3)),
         ),
-        (
-            "over the overpressure rating",
-            if r.over_rating_instants.is_empty() {
-                "none".to_string()
-            } else {
-                format!(
-                    "{} instants (burst risk), first {} ({} balloon)",
-                    r.over_rating_instants.len(),
-                    r.over_rating_instants[0].time,
-                    r.over_rating_instants[0].balloon
-                )
-            },
-        ),
+        ("over the overpressure rating", over_rating),
         ("equilibrium solves", format!("{} for {} instants", r.solves, r.delivered)),
         (
             "top net lift at target",

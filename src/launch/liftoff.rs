@@ -109,6 +109,13 @@ pub struct AscentStep {
     pub solution: Option<Solution>,
 }
 
+impl AscentStep {
+    /// The largest tension in kilograms-force, for display (the paper's unit).
+    pub fn max_tension_kgf(&self) -> f64 {
+        self.max_tension_n / crate::physics::atmosphere::STANDARD_GRAVITY_M_S2
+    }
+}
+
 /// The whole ascent.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ascent {

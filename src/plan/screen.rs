@@ -21,8 +21,10 @@
 
 use super::flight::{Flight, FlightOverrides};
 use super::PlanError;
+use crate::dynamics::field::WindField;
 use crate::dynamics::liftoff::{DynamicAscent, DynamicLiftoffSettings, LiftoffObserver};
 use crate::dynamics::optimize::PayoutOptimizer;
+use crate::dynamics::run::Frame;
 use crate::dynamics::schedule::{PayoutSchedule, ScheduleError};
 use crate::dynamics::turbulence::TurbulenceSettings;
 use crate::launch::ensemble::{launch_fractions, LaunchFraction};
@@ -31,6 +33,7 @@ use crate::launch::observer::{screen_launches_observed, LaunchScreen};
 use crate::launch::screen::{
     launch_windows, lift_off_observed, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
 };
+use crate::log::motion::{MotionInfo, MotionLog};
 use crate::observe::Observer;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::scenario::load::Scenario;
@@ -38,6 +41,7 @@ use crate::weather::series::WindSeries;
 use crate::weather::time::utc_text;
 use chrono::{DateTime, Utc};
 use serde::Serialize;
+use std::io::{Seek, Write};
 
 /// The dynamic lift-off's options (`launch --dynamic`); each one unset keeps the scenario's
 /// `[launch]` key ([`crate::scenario::launch::LaunchConfig::dynamic_settings`]).
@@ -504,6 +508,33 @@ impl ScreenDone {
         self.launches.iter().find(|l| l.time == time).ok_or(PlanError::NoProfileAt { option: "--detail", time })
     }
 
+    /// What the motion log of the lift-off at `time` records besides the frames (one a second).
+    pub fn motion_info(&self, time: DateTime<Utc>) -> MotionInfo {
+        let flight = &self.flight;
+        MotionInfo {
+            metadata: flight.provenance().metadata(),
+            system: flight.mission.system,
+            ground_altitude_m: flight.mission.ground_altitude_m,
+            design_safety_factor: Some(self.setup.design_ksf),
+            events: flight.scenario.events,
+            rate_hz: 1.0,
+            description: format!("{} lifted off at {}", flight.scenario.name, utc_text(time)),
+        }
+    }
+
+    /// The lift-off at `time` flown again ([`ScreenDone::fly_again`]): its time history every
+    /// `every_s` of simulated time, and every frame to `log` if given.
+    pub fn lift_off_history<W: Write + Seek + Send + 'static>(
+        &self,
+        time: DateTime<Utc>,
+        every_s: f64,
+        log: Option<&mut MotionLog<W>>,
+    ) -> Result<(DynamicAscent, Vec<LiftoffRow>), PlanError> {
+        let mut history = History { rows: Vec::new(), every_s, next_s: 0.0, log };
+        let ascent = self.fly_again(time, &mut history)?;
+        Ok((ascent, history.rows))
+    }
+
     /// The dynamic lift-off of the instant at `time` flown again as the screen flew it (with its
     /// optimised schedule, if it was optimised; without turbulence), its frames to `observer`:
     /// the motion behind the row, for `--detail` and `--mcap`.
@@ -565,6 +596,65 @@ impl ScreenDone {
             windows: launch_windows(&self.launches),
         };
         ScreenReport { summary, instants }
+    }
+}
+
+/// One row of a lift-off's time history.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LiftoffRow {
+    /// Simulated time from the start, s.
+    pub time_s: f64,
+    /// The top balloon's altitude, m.
+    pub top_altitude_m: f64,
+    /// The middle balloon's altitude, m (`None` while it waits at the winch).
+    pub middle_altitude_m: Option<f64>,
+    /// Tether paid out, m.
+    pub tether_length_m: f64,
+    /// Payout rate, m/s.
+    pub payout_rate_m_s: f64,
+    /// The largest node-end tension, kgf.
+    pub max_tension_kgf: f64,
+}
+
+/// The lift-off's frames: a row every `every_s`, every frame to the log.
+struct History<'l, W: Write + Seek + Send + 'static> {
+    rows: Vec<LiftoffRow>,
+    every_s: f64,
+    next_s: f64,
+    log: Option<&'l mut MotionLog<W>>,
+}
+
+impl<W: Write + Seek + Send + 'static> LiftoffObserver for History<'_, W> {
+    fn interval_s(&self) -> f64 {
+        // The motion log takes one frame a second; the rows alone need far fewer.
+        if self.log.is_some() {
+            1.0
+        } else {
+            self.every_s.min(10.0)
+        }
+    }
+
+    fn frame(
+        &mut self,
+        frame: &Frame<'_>,
+        wind: &dyn WindField,
+    ) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+        let s = &frame.snapshot;
+        if s.time_s >= self.next_s {
+            self.next_s += self.every_s;
+            self.rows.push(LiftoffRow {
+                time_s: s.time_s,
+                top_altitude_m: s.top_position_m.z,
+                middle_altitude_m: s.middle_position_m.map(|p| p.z),
+                tether_length_m: s.tether_length_m,
+                payout_rate_m_s: s.winch_rate_m_s,
+                max_tension_kgf: s.max_tension_n / G,
+            });
+        }
+        if let Some(log) = self.log.as_mut() {
+            log.write_frame(frame, wind)?;
+        }
+        Ok(())
     }
 }
 
