@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use stratotether::design::sweep::{Stage, SweepParameter, WindDirection};
-use stratotether::io::simulate_csv::SimulateCsv;
+use stratotether::log::simulate_csv::SimulateCsv;
 use stratotether::plan::design::{DesignOverrides, DesignPlan};
 use stratotether::plan::flight::ReadOverrides;
 use stratotether::plan::simulate::{MotionWind, SimulateOverrides, SimulatePlan};

@@ -9,7 +9,7 @@ use super::progress::bar;
 use super::Outcome;
 use anyhow::{anyhow, bail, Result};
 use stratotether::design::sweep::{Stage, SweepParameter, WindDirection};
-use stratotether::io::sweep_csv::write_sweep_csv;
+use stratotether::log::sweep_csv::write_sweep_csv;
 use stratotether::plan::sweep::Table4Report;
 use stratotether::plan::sweep::{SweepOverrides, SweepPlan, SweepReport, SweepValues, Table4Overrides, Table4Plan};
 use stratotether::scenario::load::Scenario;

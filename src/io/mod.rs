@@ -1,16 +1,14 @@
 //! File formats read at the edge: envelope CSV, wind-series CSV (and its writer), ERA5 NetCDF,
-//! GRIB and Zarr, ERA5 fields handed over as arrays; the tables written for other tools (sweep,
-//! motion and ensemble CSV, Parquet). The logs a run writes are in [`crate::log`].
+//! GRIB and Zarr, ERA5 fields handed over as arrays, and the climatology's Parquet tables. The
+//! logs and tables a run writes (MCAP, the replay's, launch's, simulate's, sweep's and ensemble's
+//! CSV) are in [`crate::log`].
 
-pub mod ensemble_csv;
 pub mod envelope_csv;
 pub mod era5;
 pub mod era5_grid;
 pub mod grib;
 #[cfg(feature = "parquet")]
 pub mod parquet;
-pub mod simulate_csv;
-pub mod sweep_csv;
 pub mod wind_csv;
 pub mod wind_file;
 #[cfg(feature = "zarr")]

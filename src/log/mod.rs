@@ -3,12 +3,13 @@
 //! messages ([`replay`], [`launch`], [`motion`], [`ensemble`]), the drawing helpers of the 3D
 //! scenes ([`draw`]), the events as the viewer shows them ([`events`]: the operator's events are
 //! decided in [`crate::mission::events`]), the viewer-safe JSON ([`json`]) and the flat view of a
-//! replay instant ([`state`]), the CSV writers ([`replay_csv`], [`profile_csv`]), and a replay's files written whole
-//! ([`replay_files`]). What each
-//! log holds for the real viewer, and why: docs/guide/foxglove.md.
+//! replay instant ([`state`]), the CSV tables ([`replay_csv`], [`profile_csv`], [`simulate_csv`],
+//! [`sweep_csv`], [`ensemble_csv`]), and a replay's files written whole ([`replay_files`]). What
+//! each log holds for the real viewer, and why: docs/guide/foxglove.md.
 
 pub mod draw;
 pub mod ensemble;
+pub mod ensemble_csv;
 pub mod events;
 pub mod json;
 pub mod launch;
@@ -17,5 +18,7 @@ pub mod profile_csv;
 pub mod replay;
 pub mod replay_csv;
 pub mod replay_files;
+pub mod simulate_csv;
 pub mod sink;
 pub mod state;
+pub mod sweep_csv;

@@ -34,8 +34,8 @@ pub struct CommittedReplay {
     pub mcap_messages: Option<u64>,
 }
 
-fn content(path: &Path, error: impl std::error::Error + Send + Sync + 'static) -> OutputError {
-    OutputError::Content { path: path.into(), error: Box::new(error) }
+fn content(path: &Path, error: impl std::error::Error + 'static) -> OutputError {
+    OutputError::content(path, &error)
 }
 
 impl ReplayFiles {

@@ -158,7 +158,7 @@ pub fn write_file<E: Into<Box<dyn std::error::Error + Send + Sync>>>(
 ) -> Result<(), OutputError> {
     let (atomic, file) = AtomicFile::create(path)?;
     let mut writer = BufWriter::new(file);
-    write(&mut writer).map_err(|e| OutputError::Content { path: path.into(), error: e.into() })?;
+    write(&mut writer).map_err(|e| OutputError::content(path, &*e.into()))?;
     writer.flush().map_err(|e| OutputError::io(path, "cannot write", e))?;
     atomic.commit_buffered(writer)
 }

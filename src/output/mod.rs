@@ -68,12 +68,23 @@ pub enum OutputError {
     Content {
         /// The path as given.
         path: PathBuf,
-        /// The writer's error (in the message).
-        error: Box<dyn std::error::Error + Send + Sync>,
+        /// The writer's error with its causes, `: `-separated (in the message, so printed once).
+        error: String,
     },
 }
 
 impl OutputError {
+    /// The content of `path` could not be produced: `error` and every cause under it.
+    pub fn content(path: &Path, error: &(dyn std::error::Error + 'static)) -> Self {
+        let mut text = error.to_string();
+        let mut cause = error.source();
+        while let Some(c) = cause {
+            text = format!("{text}: {c}");
+            cause = c.source();
+        }
+        Self::Content { path: path.into(), error: text }
+    }
+
     fn path(path: &Path, reason: &'static str) -> Self {
         Self::Path { path: path.into(), reason }
     }

@@ -5,7 +5,7 @@
 use crate::cli::scratch;
 use crate::common::{scenario, G};
 use stratotether::design::sweep::SweepParameter;
-use stratotether::io::simulate_csv::SimulateCsv;
+use stratotether::log::simulate_csv::SimulateCsv;
 use stratotether::observe::{Observer, ObserverError};
 use stratotether::plan::design::{DesignOverrides, DesignPlan};
 use stratotether::plan::envelope::EnvelopeScenario;
