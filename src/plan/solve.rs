@@ -14,7 +14,7 @@
 //! let scenario = Scenario::load("scenarios/t1.toml".as_ref())?;
 //! let overrides = SolveOverrides { level: "p90".into(), ..SolveOverrides::default() };
 //! let report = SolvePlan::new(&scenario, overrides)?.run()?.report();
-//! assert_eq!((report.status, report.envelope_scale), ("ok", 0.745));
+//! assert_eq!((report.status, report.envelope_scale), ("ok", Some(0.745)));
 //! assert!(report.ksf.unwrap() > 3.0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
