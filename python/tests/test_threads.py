@@ -28,28 +28,38 @@ def _screen(t1, wind, end):
     t1.launch(wind=wind, end=end, threads=1)
 
 
+def _timed(run):
+    """(wall seconds, CPU seconds of every thread of this process) of `run()`."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    run()
+    return time.perf_counter() - wall, time.process_time() - cpu
+
+
 def test_two_threads_on_two_cores_run_about_twice_as_fast(t1, long_series):
+    """Two screens on two threads do about twice the work of one in the same time: the GIL is
+    released for the whole call. Needs two free cores (CI's machine): on a machine shared with
+    other sessions the kernel's per-session share caps this process whatever its threads (both
+    the throughput and the CPU per second, printed, then stay near 1)."""
     wind = st.read_wind(long_series).isel(time=slice(0, 400))
-    end = None
-    _screen(t1, wind, end)  # warm up (first call loads the series)
-    best = 0.0
-    for _ in range(3):  # a shared machine: the best of three rounds
-        start = time.perf_counter()
-        _screen(t1, wind, end)
-        _screen(t1, wind, end)
-        serial = time.perf_counter() - start
-        workers = [threading.Thread(target=_screen, args=(t1, wind, end)) for _ in range(2)]
-        start = time.perf_counter()
+    _screen(t1, wind, None)  # warm up (first call loads the series)
+
+    def two_threads():
+        workers = [threading.Thread(target=_screen, args=(t1, wind, None)) for _ in range(2)]
         for w in workers:
             w.start()
         for w in workers:
             w.join()
-        parallel = time.perf_counter() - start
-        best = max(best, serial / parallel)
-        if best >= 1.6:
+
+    best_concurrency, best_speedup = 0.0, 0.0
+    for _ in range(3):  # a shared machine: the best of three rounds
+        serial_wall, serial_cpu = _timed(lambda: (_screen(t1, wind, None), _screen(t1, wind, None)))
+        parallel_wall, parallel_cpu = _timed(two_threads)
+        best_concurrency = max(best_concurrency, (parallel_cpu / parallel_wall) / (serial_cpu / serial_wall))
+        best_speedup = max(best_speedup, serial_wall / parallel_wall)
+        if best_concurrency >= 1.6 and best_speedup >= 1.6:
             break
-    print(f"two threads: {best:.2f}× one thread")
-    assert best >= 1.6, f"two threads did {best:.2f}× the work of one in the same time"
+    print(f"two threads: {best_speedup:.2f}× the throughput of one, {best_concurrency:.2f}× its CPU per second")
+    assert best_speedup >= 1.6, f"two threads did {best_speedup:.2f}× the work of one in the same time"
 
 
 def _ticks(seconds, during=None):
