@@ -365,7 +365,9 @@ impl ScreenedInstant {
     /// The row of `launch`, its peak compared with `allowable_n`.
     pub fn new(launch: &ScreenedLaunch, allowable_n: f64) -> Self {
         let quasi = launch.ascent.peak();
-        let (peak_altitude_m, peak_arc_m, failure_reason, failure_m, join_m) = match &launch.dynamic {
+        // The laminar lift-off that decides: the optimised schedule's when it was optimised.
+        let deciding = launch.optimized.as_ref().map(|o| &o.ascent).or(launch.dynamic.as_ref());
+        let (peak_altitude_m, peak_arc_m, failure_reason, failure_m, join_m) = match deciding {
             Some(d) => (
                 d.peak.map(|p| p.top_altitude_m),
                 d.peak.map(|p| p.arc_length_m),
@@ -382,7 +384,6 @@ impl ScreenedInstant {
             ),
         };
         let peak_n = launch.max_tension_n();
-        let deciding = launch.optimized.as_ref().map(|o| &o.ascent).or(launch.dynamic.as_ref());
         let turbulence = launch.turbulence.as_ref();
         Self {
             time: utc_text(launch.time),
