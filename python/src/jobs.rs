@@ -83,7 +83,7 @@ fn in_pool<T: Send>(threads: Option<usize>, job: impl FnOnce() -> T + Send) -> R
 }
 
 /// `job` with the GIL released, on `threads` threads.
-fn detached<T: Send>(py: Python<'_>, threads: Option<usize>, job: impl FnOnce() -> T + Send) -> PyResult<T> {
+pub(crate) fn detached<T: Send>(py: Python<'_>, threads: Option<usize>, job: impl FnOnce() -> T + Send) -> PyResult<T> {
     py.detach(|| in_pool(threads, job)).map_err(|e| raise(py, "OptionError", e))
 }
 

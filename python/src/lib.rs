@@ -5,6 +5,7 @@
 //! instants as numpy columns. The Python layer (`python/stratotether/`) turns those into xarray
 //! and pandas objects. Nothing here is physics: a new option is a plan override first.
 
+mod climatology;
 mod columns;
 mod errors;
 mod jobs;
@@ -30,5 +31,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::design, m)?)?;
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::simulate, m)?)?;
+    m.add_class::<climatology::Plan>()?;
+    m.add_class::<climatology::Part>()?;
+    m.add_class::<climatology::Source>()?;
+    m.add_function(wrap_pyfunction!(climatology::_climatology_part, m)?)?;
+    m.add_function(wrap_pyfunction!(climatology::climatology_units, m)?)?;
+    m.add_function(wrap_pyfunction!(climatology::climatology_region_sites, m)?)?;
+    m.add_function(wrap_pyfunction!(climatology::climatology_read_sites, m)?)?;
     Ok(())
 }

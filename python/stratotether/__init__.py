@@ -15,6 +15,7 @@ Every job is the command line's (same checks, messages and numbers); see docs/gu
 """
 
 from ._core import __version__
+from ._climatology import climatology, climatology_frame
 from ._errors import OptionError, OutputError, RunError, ScenarioError, StratotetherError, WindFileError
 from ._results import Equilibrium, Report, Simulation
 from ._scenario import Scenario
@@ -32,5 +33,7 @@ __all__ = [
     "StratotetherError",
     "WindFileError",
     "__version__",
+    "climatology",
+    "climatology_frame",
     "read_wind",
 ]

@@ -42,6 +42,15 @@ _DIMS = {
 }
 
 
+def contiguous(values, dtype=np.float64):
+    """``values`` as a C-contiguous, aligned array of ``dtype`` (``None`` stays ``None``): what the
+    engine reads without copying. Arrays received over a network (a Dask worker's) may be
+    unaligned, so ``np.ascontiguousarray`` alone is not enough."""
+    if values is None:
+        return None
+    return np.require(values, dtype=dtype, requirements=["C_CONTIGUOUS", "ALIGNED"])
+
+
 def _dataset(wind: "_core.Wind") -> xr.Dataset:
     arrays = wind.arrays()
     time = arrays["time"].astype("datetime64[ns]")
@@ -100,12 +109,12 @@ def _from_profiles(ds: xr.Dataset, name: str) -> "_core.Wind":
     def field(var):
         if var not in grid:
             return None
-        return np.ascontiguousarray(grid[var].broadcast_like(grid["u_m_s"]).values, dtype=np.float64)
+        return contiguous(grid[var].broadcast_like(grid["u_m_s"]).values)
 
     notices = [n for n in ds.attrs.get("notices", "").split("; ") if n]
     return _core.wind_from_profiles(
         name,
-        np.ascontiguousarray(grid["time"].values.astype("datetime64[ns]").astype(np.int64)),
+        contiguous(grid["time"].values.astype("datetime64[ns]").astype(np.int64), np.int64),
         field("altitude_m"),
         field("u_m_s"),
         field("v_m_s"),
@@ -115,9 +124,11 @@ def _from_profiles(ds: xr.Dataset, name: str) -> "_core.Wind":
     )
 
 
-def _from_era5(ds: xr.Dataset, name: str, site, member, nearest, altitude_from_pressure) -> "_core.Wind":
-    if site is None:
-        raise WindFileError(f"{name}: ERA5 fields are read at a site: the scenario needs [site] latitude_deg and longitude_deg")
+def era5_fields(ds: xr.Dataset, name: str, member=None):
+    """ERA5 pressure levels of ``ds`` ready to read: the Dataset with one ensemble member picked
+    and ERA5T folded in, the variables found (``u``, ``v``, ``t``, ``z`` → their names here, ``t``
+    and ``z`` ``None`` when absent) and the dimensions (``time``, ``level``, ``latitude``,
+    ``longitude`` → their names here)."""
     names = {short: _first(ds, long, f"`{short}`") if short in "uv" else next((n for n in long if n in ds), None) for short, long in _ERA5.items()}
     dims = {key: _first(ds, options, f"{key} dimension") for key, options in _DIMS.items()}
     if "number" in ds[names["u"]].dims:
@@ -134,21 +145,28 @@ def _from_era5(ds: xr.Dataset, name: str, site, member, nearest, altitude_from_p
         ds = parts[0]
         for part in parts[1:]:
             ds = ds.combine_first(part)
+    return ds, names, dims
+
+
+def _from_era5(ds: xr.Dataset, name: str, site, member, nearest, altitude_from_pressure) -> "_core.Wind":
+    if site is None:
+        raise WindFileError(f"{name}: ERA5 fields are read at a site: the scenario needs [site] latitude_deg and longitude_deg")
+    ds, names, dims = era5_fields(ds, name, member)
     order = (dims["time"], dims["level"], dims["latitude"], dims["longitude"])
 
     def field(short):
         var = names[short]
         if var is None:
             return None
-        return np.ascontiguousarray(ds[var].transpose(*order).values, dtype=np.float64)
+        return contiguous(ds[var].transpose(*order).values)
 
     latitude, longitude, ground_m = site
     return _core.wind_from_era5_grid(
         name,
-        np.ascontiguousarray(ds[dims["time"]].values.astype("datetime64[ns]").astype(np.int64)),
-        np.ascontiguousarray(ds[dims["level"]].values, dtype=np.float64),
-        np.ascontiguousarray(ds[dims["latitude"]].values, dtype=np.float64),
-        np.ascontiguousarray(ds[dims["longitude"]].values, dtype=np.float64),
+        contiguous(ds[dims["time"]].values.astype("datetime64[ns]").astype(np.int64), np.int64),
+        contiguous(ds[dims["level"]].values),
+        contiguous(ds[dims["latitude"]].values),
+        contiguous(ds[dims["longitude"]].values),
         field("u"),
         field("v"),
         field("t"),

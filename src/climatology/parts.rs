@@ -127,17 +127,16 @@ pub fn profile_table(results: &[&UnitResult], metadata: Vec<(String, String)>) -
     Table { columns, metadata }
 }
 
-/// Writes `result` (the unit `unit`'s rows) as its part file in `dir`, atomically.
-pub fn write_part(
-    dir: &Path,
+/// The part table of `result` (the unit of `year`'s rows): its rows and, in its metadata, the
+/// plan, the settings, the inputs and the unit, exactly as its part file holds them.
+pub fn part_table(
     result: &UnitResult,
     year: i32,
     plan_fingerprint: &str,
     scenario: &str,
     settings: &ClimatologySettings,
     inputs: &str,
-) -> Result<PathBuf, ClimatologyError> {
-    let path = part_path(dir, &result.site, year);
+) -> Table {
     let site = &result.site;
     let mut metadata = settings_metadata(plan_fingerprint, scenario, settings);
     metadata.extend([
@@ -149,7 +148,21 @@ pub fn write_part(
         (format!("{META}site_longitude_deg"), site.longitude_deg.to_string()),
         (format!("{META}site_ground_altitude_m"), site.ground_altitude_m.to_string()),
     ]);
-    let table = profile_table(&[result], metadata);
+    profile_table(&[result], metadata)
+}
+
+/// Writes `result` (the unit `unit`'s rows) as its part file in `dir`, atomically.
+pub fn write_part(
+    dir: &Path,
+    result: &UnitResult,
+    year: i32,
+    plan_fingerprint: &str,
+    scenario: &str,
+    settings: &ClimatologySettings,
+    inputs: &str,
+) -> Result<PathBuf, ClimatologyError> {
+    let path = part_path(dir, &result.site, year);
+    let table = part_table(result, year, plan_fingerprint, scenario, settings, inputs);
     let shown = path.display().to_string();
     write_atomically(&path, |file| {
         write_table(std::io::BufWriter::new(file), &table, &shown).map_err(|e| e.to_string())
@@ -241,8 +254,14 @@ pub fn read_part(path: &Path) -> Result<(PartInfo, UnitResult), ClimatologyError
     let shown = path.display().to_string();
     let file = std::fs::File::open(path).map_err(|e| output_error(path, format!("cannot read: {e}")))?;
     let table = read_table(file, &shown).map_err(|e| ClimatologyError::Output(e.to_string()))?;
-    let info = info_of(path, &table.metadata)?;
-    let rows = rows_of(path, &table)?;
+    part_from_table(&table, path)
+}
+
+/// A part's record and rows from its table ([`part_table`]), held in memory (a distributed
+/// worker's part); `source` names it in errors.
+pub fn part_from_table(table: &Table, source: &Path) -> Result<(PartInfo, UnitResult), ClimatologyError> {
+    let info = info_of(source, &table.metadata)?;
+    let rows = rows_of(source, table)?;
     Ok((info.clone(), UnitResult { site: info.site, rows }))
 }
 

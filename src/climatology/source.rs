@@ -465,6 +465,18 @@ fn check_unique(sites: &[Site]) -> Result<(), ClimatologyError> {
     Ok(())
 }
 
+/// The scenario's site as the climatology's default site (`None` without its coordinates): its
+/// `site.name`, else the grid-point name of its coordinates.
+pub fn scenario_site(scenario: &crate::scenario::load::Scenario) -> Option<Site> {
+    let (latitude_deg, longitude_deg) = scenario.site.latitude_deg.zip(scenario.site.longitude_deg)?;
+    Some(Site {
+        name: scenario.site.name.clone().unwrap_or_else(|| Site::grid_name(latitude_deg, longitude_deg)),
+        latitude_deg,
+        longitude_deg,
+        ground_altitude_m: scenario.site.ground_altitude_m,
+    })
+}
+
 /// The ERA5 reader's site of `site`.
 pub fn era5_site(site: &Site) -> Era5Site {
     Era5Site {

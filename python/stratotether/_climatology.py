@@ -1,0 +1,400 @@
+"""The launch and operability climatology (``stratotether climatology``) from Python, in-process or
+mapped over a ``dask.distributed`` cluster.
+
+The work is the engine's: its plan (``_core.ClimatologyPlan``, the command line's settings and
+checks), its units (one site × one calendar year, in its fixed order), its evaluation of a unit's
+profiles (the quasi-static or dynamic launch screen and the fresh-fill hold check) into a part —
+the rows a part file holds — and its merge of a site's parts into the site's aggregate rows. This
+module only decides where each unit's profiles come from and where it runs:
+
+- an ``xarray.Dataset`` of ERA5 pressure levels (ARCO-ERA5 or CDS short names; lazily opened from
+  Zarr or NetCDF, dask-chunked or not): each unit receives the year's slice of the grid points
+  around its site and reads it there with the file readers' interpolation;
+- a Dataset in ``read_wind``'s layout (``u_m_s`` over time × level): one site, the scenario's;
+- paths, as ``--wind`` takes them (one Zarr store, ERA5 NetCDF/GRIB files, CSV series): opened by
+  the engine's climatology source, once on the caller and once per worker process.
+
+With a client, every unit is a task (its profiles' arrays are its dependencies, read on the
+workers), every site's merge a task over its units' parts, and only the sites' aggregate rows come
+back. Without, the units run here one after another, each on all cores (or ``threads``).
+"""
+
+from __future__ import annotations
+
+import os
+import uuid
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from . import _core
+from ._errors import OptionError, WindFileError
+from ._scenario import Scenario
+from ._units import units_of
+from ._wind import contiguous, era5_fields
+
+# The settings ``stratotether climatology`` takes, with its defaults.
+_SETTINGS = {
+    "window_h": 6.0,
+    "percentiles": (5.0, 50.0, 95.0),
+    "dynamic": False,
+    "step_m": 500.0,
+    "design_ksf": None,
+    "safe_factor": 1.0,
+    "marginal_factor": 1.2,
+    "payout_rate_m_s": None,
+    "max_segment_m": 1000.0,
+    "nearest": False,
+    "altitude_from_pressure": False,
+    "member": None,
+}
+
+_LONG_NAMES = {
+    "profiles": "profiles in the bucket (all years)",
+    "safe_launch_fraction": "fraction of the bucket's profiles classed safe",
+    "marginal_launch_fraction": "fraction of the bucket's profiles classed marginal",
+    "dangerous_launch_fraction": "fraction of the bucket's profiles classed dangerous",
+    "hold_fraction": "fraction of the bucket's profiles held at the target (fresh fill)",
+    "days_with_window": "mean days of the month (over its years) on which a safe window of window_h starts",
+    "longest_window_h": "longest safe window starting in the month, any year",
+    "years": "years with profiles in the month",
+}
+
+# Each process's plans and opened sources, so that a worker builds them once, not once a unit.
+_PLANS: dict = {}
+_SOURCES: dict = {}
+
+
+class _Job:
+    """What every task needs to rebuild the plan: the scenario (pickled by its TOML text) and
+    the settings. Its plan is built once per process."""
+
+    def __init__(self, scenario: Scenario, settings: dict):
+        self.scenario = scenario
+        self.settings = settings
+
+    def __reduce__(self):
+        return (_Job, (self.scenario, self.settings))
+
+    def key(self):
+        return (self.scenario.toml, self.scenario.path, tuple(sorted((k, repr(v)) for k, v in self.settings.items())))
+
+    def plan(self) -> "_core.ClimatologyPlan":
+        key = self.key()
+        if key not in _PLANS:
+            settings = dict(self.settings, percentiles=[float(p) for p in self.settings["percentiles"]])
+            _PLANS[key] = _core.ClimatologyPlan(self.scenario._core, **settings)
+        return _PLANS[key]
+
+
+def _settings(given: dict) -> dict:
+    unknown = sorted(set(given) - set(_SETTINGS))
+    if unknown:
+        raise TypeError(f"climatology() got unknown setting(s) {', '.join(unknown)}; it takes {', '.join(_SETTINGS)}")
+    return {**_SETTINGS, **given}
+
+
+# ----------------------------------------------------------------------------------------------
+# The tasks (module-level functions, so that Dask pickles them by reference).
+
+
+def _unit_from_grid(job, site, year, inputs, threads, name, times_ns, levels, lats, lons, u, v, t, z):
+    """One unit from ERA5 fields on the grid points around ``site`` (``None``: no profile in
+    ``year``)."""
+    plan = job.plan()
+    wind = None
+    if len(times_ns):
+        nearest, from_pressure, _ = plan.reading
+        f64 = contiguous
+        wind = _core.wind_from_era5_grid(
+            name, contiguous(times_ns, np.int64), f64(levels), f64(lats), f64(lons),
+            f64(u), f64(v), f64(t), f64(z), float(site[1]), float(site[2]), float(site[3]),
+            nearest=nearest, altitude_from_pressure=from_pressure,
+        )
+    return plan.evaluate(site, wind, year, inputs, threads=threads)
+
+
+def _unit_from_profiles(job, site, year, inputs, threads, name, times_ns, altitude, u, v, t, p):
+    """One unit from profiles over (time, level) in ``read_wind``'s layout."""
+    wind = None
+    if len(times_ns):
+        f64 = contiguous
+        wind = _core.wind_from_profiles(name, f64(times_ns, np.int64), f64(altitude), f64(u), f64(v), f64(t), f64(p))
+    return job.plan().evaluate(site, wind, year, inputs, threads=threads)
+
+
+class _SourceSpec:
+    """How to open a path source again in another process: the paths and the site selection."""
+
+    def __init__(self, paths, region, sites):
+        self.paths, self.region, self.sites = list(paths), region, sites
+
+    def __reduce__(self):
+        return (_SourceSpec, (self.paths, self.region, self.sites))
+
+    def open(self, job: _Job) -> "_core.ClimatologySource":
+        key = (job.key(), tuple(self.paths), self.region, None if self.sites is None else tuple(self.sites))
+        if key not in _SOURCES:
+            _SOURCES[key] = _core.ClimatologySource(self.paths, job.plan(), region=self.region, sites=self.sites)
+        return _SOURCES[key]
+
+
+def _unit_from_source(job, spec, site_index, year, threads):
+    """One unit read by the engine's climatology source (the source opened once per process)."""
+    return job.plan().evaluate_source(spec.open(job), site_index, year, threads=threads)
+
+
+def _merge_site(job, *parts):
+    """A site's aggregate rows from its units' parts (the aggregate file's columns)."""
+    return job.plan().merge(list(parts))
+
+
+# ----------------------------------------------------------------------------------------------
+# Sites and the units' inputs.
+
+
+def _region_text(region):
+    if isinstance(region, str):
+        return region
+    try:
+        (lat0, lat1), (lon0, lon1) = region
+    except (TypeError, ValueError):
+        raise OptionError(f"region={region!r}: 'LAT0:LAT1,LON0:LON1' or ((lat0, lat1), (lon0, lon1)) in degrees") from None
+    return f"{float(lat0)}:{float(lat1)},{float(lon0)}:{float(lon1)}"
+
+
+def _site_list(sites, ground_m):
+    """``sites=`` as (name, latitude, longitude, ground) tuples: a sites CSV path, a DataFrame with
+    the file's columns, or an iterable of tuples / dicts."""
+    if sites is None:
+        return None
+    if isinstance(sites, (str, os.PathLike)):
+        return [tuple(s) for s in _core.climatology_read_sites(os.fspath(sites), float(ground_m))]
+    if isinstance(sites, pd.DataFrame):
+        sites = sites.to_dict("records")
+    out = []
+    for s in sites:
+        if isinstance(s, dict):
+            g = s.get("ground_altitude_m")
+            s = (s["name"], s["latitude_deg"], s["longitude_deg"], ground_m if g is None or pd.isna(g) else g)
+        elif len(s) == 3:
+            s = (*s, ground_m)
+        name, lat, lon, g = s
+        out.append((str(name), float(lat), float(lon), float(g)))
+    names = [s[0] for s in out]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated or not out:
+        raise OptionError(f"sites=: {'site ' + repeated[0] + ' is given twice' if repeated else 'no sites'}")
+    return out
+
+
+def _sites(plan, region, sites, lats=None, lons=None, name="xarray.Dataset"):
+    if region is not None and sites is not None:
+        raise OptionError("region=, sites=: give one of them")
+    if region is not None:
+        if lats is None:
+            raise OptionError(f"region=: {name} is one site's profiles, not a grid")
+        return [tuple(s) for s in _core.climatology_region_sites(list(lats), list(lons), _region_text(region), plan.ground_altitude_m, name)]
+    listed = _site_list(sites, plan.ground_altitude_m)
+    if listed is not None:
+        return listed
+    if plan.scenario_site is None:
+        raise OptionError(f"{plan.scenario_name}: the scenario has no site.latitude_deg and site.longitude_deg: pass sites= or region=")
+    return [tuple(plan.scenario_site)]
+
+
+def _years_of(times_ns):
+    return times_ns.astype("datetime64[ns]").astype("datetime64[Y]").astype(np.int64) + 1970
+
+
+def _window(axis, value, wraps):
+    """Indices of ``axis`` around ``value`` covering its interpolation cell: the nearest point ± 2
+    (the whole axis where a longitude window would run off an end, so that a cell across the
+    0°/360° seam is kept)."""
+    axis = np.asarray(axis, dtype=np.float64)
+    distance = np.abs((axis - value + 180.0) % 360.0 - 180.0) if wraps else np.abs(axis - value)
+    k = int(np.argmin(distance))
+    lo, hi = k - 2, k + 3
+    if wraps and (lo < 0 or hi > len(axis)):
+        return slice(0, len(axis))
+    return slice(max(lo, 0), min(hi, len(axis)))
+
+
+def _grid_tasks(ds, plan, job, region, sites, threads, inputs):
+    """The units of ERA5 fields: (sites, [(site index, year, function, arguments)])."""
+    name = str(ds.attrs.get("source", inputs))
+    _, _, member = plan.reading
+    ds, names, dims = era5_fields(ds, name, member)
+    lats, lons = ds[dims["latitude"]].values, ds[dims["longitude"]].values
+    site_list = _sites(plan, region, sites, lats, lons, name)
+    times = ds[dims["time"]].values.astype("datetime64[ns]").astype(np.int64)
+    levels = ds[dims["level"]].values
+    years = _years_of(times)
+    order = (dims["time"], dims["level"], dims["latitude"], dims["longitude"])
+    fields = {short: None if var is None else ds[var].transpose(*order) for short, var in names.items()}
+    tasks = []
+    for site_index, year in _core.climatology_units(len(site_list), int(years.min()), int(years.max())):
+        site = site_list[site_index]
+        index = np.nonzero(years == year)[0]
+        span = slice(int(index[0]), int(index[-1]) + 1) if len(index) else slice(0, 0)
+        lat_w = _window(lats, site[1], False)
+        lon_w = _window(lons, site[2] % 360.0 if (lons > 180.0).any() else site[2], True)
+        cut = {dims["time"]: span, dims["latitude"]: lat_w, dims["longitude"]: lon_w}
+        arrays = [None if f is None else f.isel(cut).data for f in (fields["u"], fields["v"], fields["t"], fields["z"])]
+        args = (job, site, year, inputs, threads, name, times[span], levels, lats[lat_w], lons[lon_w], *arrays)
+        tasks.append((site_index, year, _unit_from_grid, args))
+    return site_list, tasks
+
+
+def _profile_tasks(ds, plan, job, region, sites, threads, inputs):
+    """The units of a Dataset in ``read_wind``'s layout: one site."""
+    name = str(ds.attrs.get("source", inputs))
+    site_list = _sites(plan, region, sites, name=name)
+    if len(site_list) != 1:
+        raise OptionError(f"{name}: one site's profiles, but {len(site_list)} sites given")
+    level = [d for d in ds["u_m_s"].dims if d != "time"]
+    if "time" not in ds["u_m_s"].dims or len(level) != 1:
+        raise WindFileError(f"{name}: u_m_s must be over (time, one level dimension), not {ds['u_m_s'].dims}")
+    grid = ds.transpose("time", level[0], ...)
+    times = grid["time"].values.astype("datetime64[ns]").astype(np.int64)
+    years = _years_of(times)
+    tasks = []
+    for site_index, year in _core.climatology_units(1, int(years.min()), int(years.max())):
+        index = np.nonzero(years == year)[0]
+        span = slice(int(index[0]), int(index[-1]) + 1) if len(index) else slice(0, 0)
+        part = grid.isel(time=span)
+        arrays = [part[v].broadcast_like(part["u_m_s"]).data if v in part else None
+                  for v in ("altitude_m", "u_m_s", "v_m_s", "temperature_k", "pressure_pa")]
+        args = (job, site_list[0], year, inputs, threads, name, times[span], *arrays)
+        tasks.append((site_index, year, _unit_from_profiles, args))
+    return site_list, tasks
+
+
+def _source_tasks(paths, plan, job, region, sites, threads):
+    """The units of paths, read by the engine's source."""
+    spec = _SourceSpec([os.fspath(p) for p in paths], None if region is None else _region_text(region),
+                       _site_list(sites, plan.ground_altitude_m))
+    source = spec.open(job)
+    site_list = [tuple(s) for s in source.sites]
+    first, last = source.years
+    tasks = [(s, y, _unit_from_source, (job, spec, s, y, threads)) for s, y in _core.climatology_units(len(site_list), first, last)]
+    return site_list, tasks
+
+
+# ----------------------------------------------------------------------------------------------
+# The job.
+
+
+def climatology(scenario, wind, client=None, *, region=None, sites=None, threads=None, **settings) -> xr.Dataset:
+    """The launch and operability climatology (``stratotether climatology``) as an
+    ``xarray.Dataset`` over site × month × hour_utc, with the columns of the command line's
+    Parquet aggregate as variables (``profiles``, ``safe_launch_fraction``, …, ``ksf_p5``, …,
+    ``days_with_window``, ``longest_window_h``, ``years``; buckets without profiles hold 0 and
+    NaN) and its key-value metadata as attributes.
+
+    ``scenario``: a :class:`Scenario` or its path. ``wind``: an ``xarray.Dataset`` of ERA5
+    pressure levels (ARCO-ERA5 names ``u_component_of_wind``, … or the short names ``u v t z``;
+    lazily opened, dask-chunked or not), a Dataset in :func:`read_wind`'s layout (one site), or
+    what ``--wind`` takes: a path or a list of paths (one Zarr store, ERA5 NetCDF/GRIB files, CSV
+    series). ``region`` (``"LAT0:LAT1,LON0:LON1"`` or ``((lat0, lat1), (lon0, lon1))``): every grid
+    point inside; ``sites``: a sites CSV path, a DataFrame or tuples ``(name, lat, lon[, ground_m])``;
+    neither: the scenario's site. ``settings``: ``window_h``, ``percentiles``, ``dynamic``,
+    ``step_m``, ``design_ksf``, ``safe_factor``, ``marginal_factor``, ``payout_rate_m_s``,
+    ``max_segment_m``, ``nearest``, ``altitude_from_pressure``, ``member`` — the command line's
+    flags and defaults.
+
+    ``client``: a ``dask.distributed.Client``: each unit (site × year) is a task on its workers,
+    on ``threads`` threads each (default 1: the workers' threads are the parallelism); ``None``:
+    the units run in this process, each on ``threads`` threads (default: all cores), Ctrl-C
+    raising KeyboardInterrupt after the current batch of profiles. The result does not depend on
+    the client, the number of workers or the chunking.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.load(scenario)
+    job = _Job(scenario, _settings(settings))
+    plan = job.plan()
+    if client is not None and threads is None:
+        threads = 1
+    if isinstance(wind, xr.DataArray):
+        wind = wind.to_dataset()
+    if isinstance(wind, xr.Dataset):
+        inputs = str(wind.encoding.get("source", wind.attrs.get("source", "xarray.Dataset")))
+        make = _profile_tasks if "u_m_s" in wind else _grid_tasks
+        site_list, tasks = make(wind, plan, job, region, sites, threads, inputs)
+    elif isinstance(wind, (str, os.PathLike)) or (isinstance(wind, (list, tuple)) and wind):
+        paths = [wind] if isinstance(wind, (str, os.PathLike)) else list(wind)
+        inputs = " ".join(os.fspath(p) for p in paths)
+        site_list, tasks = _source_tasks(paths, plan, job, region, sites, threads)
+    else:
+        raise TypeError(f"wind= takes an xarray.Dataset, a path or a list of paths, not {type(wind).__name__}")
+    if client is None:
+        parts = {}
+        for site_index, _, function, args in tasks:
+            parts.setdefault(site_index, []).append(function(*args))
+        rows = [_merge_site(job, *parts[s]) for s in sorted(parts)]
+    else:
+        rows = _on_cluster(client, job, tasks)
+    return _dataset(plan, site_list, rows, inputs, len(tasks))
+
+
+def _on_cluster(client, job, tasks):
+    """The units as tasks of ``client``'s cluster, a merge task per site; the sites' rows."""
+    import dask
+
+    run = uuid.uuid4().hex[:12]
+    by_site = {}
+    for site_index, year, function, args in tasks:
+        unit = dask.delayed(function)(*args, dask_key_name=f"climatology-unit-{run}-{site_index}-{year}")
+        by_site.setdefault(site_index, []).append(unit)
+    merges = [dask.delayed(_merge_site)(job, *by_site[s], dask_key_name=f"climatology-site-{run}-{s}") for s in sorted(by_site)]
+    return client.gather(client.compute(merges))
+
+
+def _dataset(plan, site_list, rows, inputs, units):
+    """The sites' aggregate rows as a Dataset over site × month × hour_utc."""
+    names = [s[0] for s in site_list]
+    columns = list(rows[0]) if rows else []
+    table = {k: np.concatenate([np.asarray(r[k]) for r in rows]) for k in columns}
+    site_at = {n: k for k, n in enumerate(names)}
+    shape = (len(names), 12, 24)
+    index = (
+        np.array([site_at[s] for s in table.get("site", [])], dtype=np.int64),
+        np.asarray(table.get("month", []), dtype=np.int64) - 1,
+        np.asarray(table.get("hour_utc", []), dtype=np.int64),
+    )
+    data = {}
+    for name in columns:
+        if name in ("site", "latitude_deg", "longitude_deg", "month", "hour_utc"):
+            continue
+        values = np.asarray(table[name])
+        grid = np.zeros(shape, dtype=values.dtype) if values.dtype.kind in "iu" else np.full(shape, np.nan)
+        grid[index] = values
+        attrs = {"long_name": _LONG_NAMES.get(name, name.replace("_", " "))}
+        units_name = name.rsplit("_p", 1)[0] if "_p" in name and name.rsplit("_p", 1)[1][:1].isdigit() else name
+        if units_of(units_name) is not None and name not in ("profiles", "years"):
+            attrs["units"] = units_of(units_name)
+        data[name] = xr.Variable(("site", "month", "hour_utc"), grid, attrs)
+    metadata = dict(plan.provenance(inputs, [("sites", str(len(names))), ("units", str(units))]))
+    attrs = {"title": f"{plan.scenario_name}: launch and operability climatology", **metadata, "columns": ",".join(columns)}
+    coords = {
+        "site": ("site", np.array(names, dtype=str)),
+        "month": ("month", np.arange(1, 13, dtype=np.int32)),
+        "hour_utc": ("hour_utc", np.arange(24, dtype=np.int32), {"units": "h", "long_name": "hour of day, UTC"}),
+        "latitude_deg": ("site", np.array([s[1] for s in site_list]), {"units": "degree_north"}),
+        "longitude_deg": ("site", np.array([s[2] for s in site_list]), {"units": "degree_east"}),
+        "ground_altitude_m": ("site", np.array([s[3] for s in site_list]), {"units": "m", "long_name": "winch altitude"}),
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def climatology_frame(ds: xr.Dataset) -> pd.DataFrame:
+    """The rows of the command line's Parquet aggregate from :func:`climatology`'s Dataset: one row
+    per site × month × hour with profiles, its columns in the file's order (``.to_parquet(path)``
+    writes the same table; the metadata is in ``.attrs``)."""
+    frame = ds.drop_vars("ground_altitude_m").to_dataframe().reset_index()
+    frame = frame[frame["profiles"] > 0].reset_index(drop=True)
+    frame["site"] = frame["site"].astype(object)
+    frame = frame[ds.attrs["columns"].split(",")]
+    frame.attrs = {k: v for k, v in ds.attrs.items() if k.startswith("stratotether.")}
+    return frame
