@@ -211,7 +211,7 @@ impl Plan {
 
 impl Plan {
     /// `instants` (one unit, in time order) evaluated in batches with the GIL released; Ctrl-C
-    /// is checked between batches and raised as KeyboardInterrupt.
+    /// is checked between batches (with the GIL, on this thread) and raised as KeyboardInterrupt.
     fn evaluate_instants(
         &self,
         py: Python<'_>,
@@ -221,18 +221,14 @@ impl Plan {
         inputs: String,
         threads: Option<usize>,
     ) -> PyResult<Part> {
-        let run = detached(py, threads, || -> Result<Result<_, ClimatologyError>, PyErr> {
-            let mut rows = Vec::with_capacity(instants.len());
-            for batch in instants.chunks(BATCH_PROFILES) {
-                match evaluate_unit(&self.plan, &site, batch.iter().map(|&i| i.clone())) {
-                    Ok(part) => rows.extend(part.rows),
-                    Err(e) => return Ok(Err(e)),
-                }
-                Python::attach(|py| py.check_signals())?;
-            }
-            Ok(Ok(stratotether::climatology::evaluate::UnitResult { site: site.clone(), rows }))
-        })?;
-        let result = run?.map_err(|e| climatology_error(py, e))?;
+        let mut rows = Vec::with_capacity(instants.len());
+        for batch in instants.chunks(BATCH_PROFILES) {
+            let part = detached(py, threads, || evaluate_unit(&self.plan, &site, batch.iter().map(|&i| i.clone())))?
+                .map_err(|e| climatology_error(py, e))?;
+            rows.extend(part.rows);
+            py.check_signals()?;
+        }
+        let result = stratotether::climatology::evaluate::UnitResult { site, rows };
         let plan = &self.plan;
         let table = part_table(&result, year, &plan.fingerprint(), &plan.scenario_name, &plan.settings, &inputs);
         Ok(Part { table, site: result.site, year, profiles: result.rows.len() })

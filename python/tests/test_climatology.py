@@ -164,3 +164,23 @@ def test_bad_settings_and_inputs_raise_the_clis_errors(t1):
         st.climatology(t1, REAL, region="10:11,0:1")
     with pytest.raises(st.OptionError, match="given twice"):
         st.climatology(t1, REAL, sites=[("a", 39.5, -8.5), ("a", 39.25, -8.5)])
+
+
+def test_ctrl_c_stops_an_in_process_climatology_between_batches(t1):
+    import signal
+    import threading
+    import time
+
+    sites = [("p0-synthetic", 42.0, 111.75, 1439.0)]
+    start = time.perf_counter()
+    st.climatology(t1, SYNTHETIC, sites=sites, threads=1)  # 1,484 profiles
+    full = time.perf_counter() - start
+    timer = threading.Timer(0.15 * full, lambda: signal.pthread_kill(threading.main_thread().ident, signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        st.climatology(t1, SYNTHETIC, sites=sites, threads=1)
+    stopped = time.perf_counter() - start
+    timer.cancel()
+    # A batch is 512 profiles (about a third of the run): it stops after the batch in progress.
+    assert stopped < 0.75 * full, f"stopped after {stopped:.2f} s of a {full:.2f} s run"
