@@ -371,9 +371,11 @@ def _dataset(plan, site_list, rows, inputs, units):
         grid = np.zeros(shape, dtype=values.dtype) if values.dtype.kind in "iu" else np.full(shape, np.nan)
         grid[index] = values
         attrs = {"long_name": _LONG_NAMES.get(name, name.replace("_", " "))}
-        units_name = name.rsplit("_p", 1)[0] if "_p" in name and name.rsplit("_p", 1)[1][:1].isdigit() else name
-        if units_of(units_name) is not None and name not in ("profiles", "years"):
-            attrs["units"] = units_of(units_name)
+        # A percentile column has its quantity's units: ksf_p5 → ksf, theta_ground_deg_p5 → degree.
+        base, _, suffix = name.rpartition("_p")
+        units = "day" if name == "days_with_window" else units_of(base if base and suffix[:1].isdigit() else name)
+        if units is not None and name not in ("profiles", "years"):
+            attrs["units"] = units
         data[name] = xr.Variable(("site", "month", "hour_utc"), grid, attrs)
     metadata = dict(plan.provenance(inputs, [("sites", str(len(names))), ("units", str(units))]))
     attrs = {"title": f"{plan.scenario_name}: launch and operability climatology", **metadata, "columns": ",".join(columns)}

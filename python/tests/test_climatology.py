@@ -120,7 +120,8 @@ def test_a_csv_series_and_its_dataset_equal_the_cli(t1, tmp_path):
 def test_the_dataset_writes_to_zarr_and_converts_to_pandas_and_parquet(t1, tmp_path):
     ds = st.climatology(t1, MONTH)
     assert ds["safe_launch_fraction"].attrs["units"] == "1"
-    assert ds["theta_ground_deg_p5"].attrs["units"] == "degree"
+    assert ds["theta_ground_deg_p5"].attrs["units"] == "degree" and ds["ksf_p50"].attrs["units"] == "1"
+    assert (ds["days_with_window"].attrs["units"], ds["longest_window_h"].attrs["units"]) == ("day", "h")
     july = ds.sel(month=7)
     assert int(july["profiles"].sum()) == 124 and int(ds.sel(month=6)["profiles"].sum()) == 0
     assert np.isnan(float(ds["hold_fraction"].isel(site=0).sel(month=6, hour_utc=0)))

@@ -151,21 +151,13 @@ pub fn part_table(
     profile_table(&[result], metadata)
 }
 
-/// Writes `result` (the unit `unit`'s rows) as its part file in `dir`, atomically.
-pub fn write_part(
-    dir: &Path,
-    result: &UnitResult,
-    year: i32,
-    plan_fingerprint: &str,
-    scenario: &str,
-    settings: &ClimatologySettings,
-    inputs: &str,
-) -> Result<PathBuf, ClimatologyError> {
-    let path = part_path(dir, &result.site, year);
-    let table = part_table(result, year, plan_fingerprint, scenario, settings, inputs);
+/// Writes `table` (the part of `site`'s `year`, [`part_table`]) as its part file in `dir`,
+/// atomically.
+pub fn write_part(dir: &Path, site: &Site, year: i32, table: &Table) -> Result<PathBuf, ClimatologyError> {
+    let path = part_path(dir, site, year);
     let shown = path.display().to_string();
     write_atomically(&path, |file| {
-        write_table(std::io::BufWriter::new(file), &table, &shown).map_err(|e| e.to_string())
+        write_table(std::io::BufWriter::new(file), table, &shown).map_err(|e| e.to_string())
     })?;
     Ok(path)
 }

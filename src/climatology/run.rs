@@ -5,7 +5,7 @@
 //! progress.
 
 use super::evaluate::evaluate_unit;
-use super::parts::{part_path, part_status, write_part, PartStatus};
+use super::parts::{part_path, part_status, part_table, write_part, PartStatus};
 use super::plan::{ClimatologyError, ClimatologyPlan};
 use super::source::WindSource;
 use super::units::{all_units, shard_units, Shard, Unit};
@@ -105,8 +105,8 @@ pub fn run_units(
             }
             let profiles = year.len();
             let result = evaluate_unit(plan, &sites[site], year)?;
-            let path =
-                write_part(parts_dir, &result, unit.year, &fingerprint, &plan.scenario_name, &plan.settings, inputs)?;
+            let table = part_table(&result, unit.year, &fingerprint, &plan.scenario_name, &plan.settings, inputs);
+            let path = write_part(parts_dir, &result.site, unit.year, &table)?;
             summary.computed += 1;
             summary.profiles += profiles;
             progress(&UnitReport { unit: *unit, path, profiles, computed: true });
