@@ -380,7 +380,8 @@ def _dataset(plan, site_list, rows, inputs, units):
     metadata = dict(plan.provenance(inputs, [("sites", str(len(names))), ("units", str(units))]))
     attrs = {"title": f"{plan.scenario_name}: launch and operability climatology", **metadata, "columns": ",".join(columns)}
     coords = {
-        "site": ("site", np.array(names, dtype=str)),
+        # Variable-length strings: Zarr v3 specifies them (fixed-length UTF-32 it does not).
+        "site": ("site", np.array(names, dtype=object)),
         "month": ("month", np.arange(1, 13, dtype=np.int32)),
         "hour_utc": ("hour_utc", np.arange(24, dtype=np.int32), {"units": "h", "long_name": "hour of day, UTC"}),
         "latitude_deg": ("site", np.array([s[1] for s in site_list]), {"units": "degree_north"}),
