@@ -26,7 +26,7 @@ pub fn raise(py: Python<'_>, class: &str, text: String) -> PyErr {
 }
 
 /// The exception class a plan error belongs to.
-fn class_of(error: &PlanError) -> &'static str {
+pub fn class_of(error: &PlanError) -> &'static str {
     match error.kind() {
         PlanErrorKind::Scenario => "ScenarioError",
         PlanErrorKind::Option => "OptionError",
