@@ -373,9 +373,9 @@ def _dataset(plan, site_list, rows, inputs, units):
         attrs = {"long_name": _LONG_NAMES.get(name, name.replace("_", " "))}
         # A percentile column has its quantity's units: ksf_p5 → ksf, theta_ground_deg_p5 → degree.
         base, _, suffix = name.rpartition("_p")
-        units = "day" if name == "days_with_window" else units_of(base if base and suffix[:1].isdigit() else name)
-        if units is not None and name not in ("profiles", "years"):
-            attrs["units"] = units
+        unit_text = "day" if name == "days_with_window" else units_of(base if base and suffix[:1].isdigit() else name)
+        if unit_text is not None and name not in ("profiles", "years"):
+            attrs["units"] = unit_text
         data[name] = xr.Variable(("site", "month", "hour_utc"), grid, attrs)
     metadata = dict(plan.provenance(inputs, [("sites", str(len(names))), ("units", str(units))]))
     attrs = {"title": f"{plan.scenario_name}: launch and operability climatology", **metadata, "columns": ",".join(columns)}
