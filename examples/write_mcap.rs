@@ -6,8 +6,6 @@
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use stratotether::log::replay::McapInfo;
-use stratotether::log::replay_files::ReplayFiles;
 use stratotether::observe::Observers;
 use stratotether::plan::replay::{ReplayOverrides, ReplayPlan};
 use stratotether::scenario::load::Scenario;
@@ -18,17 +16,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut overrides = ReplayOverrides::default();
     overrides.flight.range.to = Some("2019-07-08T00:00:00Z".parse()?);
     let plan = ReplayPlan::new(&scenario, overrides)?;
-    let flight = plan.flight();
-    let info = McapInfo {
-        provenance: flight.provenance(),
-        system: flight.mission.system,
-        ground_altitude_m: flight.mission.ground_altitude_m,
-        design_safety_factor: flight.design_safety_factor,
-        events: plan.events(),
-    };
     let folder = std::env::temp_dir();
     let (mcap, csv) = (folder.join("stratotether-example.mcap"), folder.join("stratotether-example.csv"));
-    let mut files = ReplayFiles::create(info, plan.profile_every(), Some(&mcap), Some(&csv))?;
+    let mut files = plan.files(Some(&mcap), Some(&csv))?;
     let done = {
         let mut observers = Observers::new();
         files.observe(&mut observers);

@@ -13,8 +13,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
 use stratotether::log::json::viewer_schema;
-use stratotether::log::replay::McapInfo;
-use stratotether::log::replay_files::ReplayFiles;
 use stratotether::log::state::MissionState;
 use stratotether::mission::replay::{Replay, ReplayInstant};
 use stratotether::observe::{Observer, ObserverError, Observers};
@@ -167,16 +165,7 @@ pub fn replay<'py>(
     }
     let plan = py.detach(|| ReplayPlan::new(&scenario.inner, overrides)).map_err(to_py(py))?;
     let mut files = if mcap.is_some() || csv.is_some() {
-        let f = plan.flight();
-        let info = McapInfo {
-            provenance: f.provenance(),
-            system: f.mission.system,
-            ground_altitude_m: f.mission.ground_altitude_m,
-            design_safety_factor: f.design_safety_factor,
-            events: plan.events(),
-        };
-        let files = ReplayFiles::create(info, plan.profile_every(), mcap.as_deref(), csv.as_deref());
-        Some(files.map_err(output_error(py))?)
+        Some(plan.files(mcap.as_deref(), csv.as_deref()).map_err(output_error(py))?)
     } else {
         None
     };

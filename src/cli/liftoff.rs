@@ -8,7 +8,7 @@ use chrono::{DateTime, Utc};
 use std::io::BufWriter;
 use std::path::Path;
 use stratotether::log::motion::MotionLog;
-use stratotether::plan::screen::{LiftoffRow, ScreenDone};
+use stratotether::plan::screen::{LiftoffRow, ScreenDone, ScreenedInstant};
 use stratotether::weather::time::utc_text;
 
 /// Simulated time between the time history's rows, s.
@@ -34,11 +34,11 @@ pub(super) fn show(done: &ScreenDone, time: DateTime<Utc>, mcap: Option<&Path>, 
     outln!();
     outln!("dynamic lift-off from {} (every {} min of simulated time):", utc_text(time), ROW_INTERVAL_S / 60.0);
     outln!("{}", history_table(&rows).render());
-    let row = done.report().instants.into_iter().find(|i| i.time == utc_text(time));
-    if let (Some(peak), Some(i)) = (ascent.peak, row) {
+    let row = ScreenedInstant::new(done.launch_at(time)?, done.allowable_tension_n());
+    if let Some(peak) = ascent.peak {
         outln!(
             "peak {} kgf at t = {} s, top at {} m; climb {} s, top balloon {} m/s on average ({} m/s fastest)",
-            num(i.optimized_max_tension_kgf.or(i.dynamic_laminar_max_tension_kgf).unwrap_or(f64::NAN), 1),
+            num(row.optimized_max_tension_kgf.or(row.dynamic_laminar_max_tension_kgf).unwrap_or(f64::NAN), 1),
             num(peak.time_s, 0),
             num(peak.top_altitude_m, 0),
             ascent.climb_duration_s.map_or("—".into(), |s| num(s, 0)),

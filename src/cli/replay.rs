@@ -11,8 +11,6 @@ use anyhow::Result;
 use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
-use stratotether::log::replay::McapInfo;
-use stratotether::log::replay_files::ReplayFiles;
 use stratotether::log::state::MissionState;
 use stratotether::mission::replay::{Range, Replay, ReplayInstant};
 use stratotether::observe::{Observer, ObserverError, Observers};
@@ -54,7 +52,7 @@ pub fn run(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outc
     // From here a signal (SIGINT, SIGTERM, SIGHUP) stops after the current batch and the files
     // are still finished.
     let stop = stop_gracefully();
-    let mut files = ReplayFiles::create(mcap_info(&plan), plan.profile_every(), Some(output), args.csv.as_deref())?;
+    let mut files = plan.files(Some(output), args.csv.as_deref())?;
     let mut pause = PauseForTest::from_env();
     if let Some(p) = pause.as_ref().filter(|p| p.after == 0) {
         p.pause();
@@ -104,18 +102,6 @@ pub fn run(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outc
         Format::Table => print_summary(&report, &series_span(&done))?,
     }
     Ok(outcome)
-}
-
-/// What the replay's MCAP log records besides the instants.
-pub(super) fn mcap_info(plan: &ReplayPlan) -> McapInfo {
-    let flight = plan.flight();
-    McapInfo {
-        provenance: flight.provenance(),
-        system: flight.mission.system,
-        ground_altitude_m: flight.mission.ground_altitude_m,
-        design_safety_factor: flight.design_safety_factor,
-        events: plan.events(),
-    }
 }
 
 /// Failed instants the summary table names.

@@ -21,14 +21,18 @@
 
 use super::flight::{Flight, FlightOverrides, FlownWind};
 use super::PlanError;
+use crate::log::replay::McapInfo;
+use crate::log::replay_files::ReplayFiles;
 use crate::mission::ensemble::{replay_ensemble, EnsembleReplay, InstantSpread};
 use crate::mission::events::EventThresholds;
 use crate::mission::replay::{replay, replay_stream, Range, Replay, ReplaySettings, ReplaySummary};
 use crate::observe::Observer;
+use crate::output::OutputError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::weather::series::WindSeries;
 use crate::weather::time::{utc_rfc3339, utc_text};
 use serde::Serialize;
+use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// What a replay takes besides the scenario.
@@ -120,6 +124,21 @@ impl ReplayPlan {
     /// Every how many instants the profiles are logged.
     pub fn profile_every(&self) -> usize {
         self.profile_every
+    }
+
+    /// The replay's MCAP log at `mcap` and CSV rows at `csv` (either or both), opened as
+    /// temporaries with the flight's provenance, system and event thresholds, to be fed as the
+    /// run's observers and committed after it ([`ReplayFiles`]).
+    pub fn files(&self, mcap: Option<&Path>, csv: Option<&Path>) -> Result<ReplayFiles, OutputError> {
+        let flight = &self.flight;
+        let info = McapInfo {
+            provenance: flight.provenance(),
+            system: flight.mission.system,
+            ground_altitude_m: flight.mission.ground_altitude_m,
+            design_safety_factor: flight.design_safety_factor,
+            events: self.events,
+        };
+        ReplayFiles::create(info, self.profile_every, mcap, csv)
     }
 
     /// The settings the replay runs with.
