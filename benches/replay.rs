@@ -39,7 +39,7 @@ fn bench_replay(c: &mut Criterion) {
     let flight = scenario.flight.clone().unwrap();
     let mission = scenario.mission().unwrap();
     let info = McapInfo {
-        provenance: stratotether::log::sink::Provenance {
+        provenance: stratotether::output::Provenance {
             scenario_name: scenario.name.clone(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: String::new(),

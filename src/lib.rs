@@ -22,6 +22,7 @@ pub mod output;
 pub mod physics;
 pub mod plan;
 pub mod prelude;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod scenario;
 pub mod studies;

@@ -26,7 +26,7 @@ pub(super) fn show(done: &ScreenDone, time: DateTime<Utc>, mcap: Option<&Path>, 
             atomic.commit_buffered(log.finish().with_context(named)?)?;
             flown
         }
-        None => done.lift_off_history::<std::fs::File>(time, ROW_INTERVAL_S, None)?,
+        None => done.lift_off_history(time, ROW_INTERVAL_S, None)?,
     };
     if !print {
         return Ok(());

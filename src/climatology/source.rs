@@ -494,29 +494,9 @@ fn csv_stream(path: &Path) -> Result<impl Iterator<Item = Result<WindInstant, Cl
     Ok(reader.map(|r| r.map_err(|e| ClimatologyError::Input(e.to_string()))))
 }
 
-/// Latitudes and longitudes of a gridded file's grid, degrees (NetCDF coordinates, or the first
-/// GRIB message's grid).
+/// Latitudes and longitudes of a gridded file's grid, degrees.
 fn grid_axes(path: &Path) -> Result<(Vec<f64>, Vec<f64>), ClimatologyError> {
-    let shown = path.display().to_string();
-    if detect_format(path).map_err(|e| input_error(&shown, e))? == WindFormat::Grib {
-        let bytes = std::fs::read(path).map_err(|e| input_error(&shown, format!("cannot read: {e}")))?;
-        let fields =
-            crate::io::grib::decode_fields(&bytes, &shown).map_err(|e| ClimatologyError::Input(e.to_string()))?;
-        let grid = &fields.first().ok_or_else(|| input_error(&shown, "no GRIB messages"))?.grid;
-        return Ok((grid.latitudes_deg.clone(), grid.longitudes_deg.clone()));
-    }
-    let file = netcdf_reader::NcFile::open(path)
-        .map_err(|e| input_error(&shown, format!("not a readable NetCDF file: {e}")))?;
-    let axis = |names: [&str; 2]| -> Result<Vec<f64>, ClimatologyError> {
-        let name = names
-            .iter()
-            .find(|n| file.variable(n).is_ok())
-            .ok_or_else(|| input_error(&shown, format!("missing variable `{}` (the grid's coordinate)", names[0])))?;
-        let values =
-            file.read_variable_as_f64(name).map_err(|e| input_error(&shown, format!("cannot read `{name}`: {e}")))?;
-        Ok(values.iter().copied().collect())
-    };
-    Ok((axis(["latitude", "lat"])?, axis(["longitude", "lon"])?))
+    crate::io::wind_file::grid_axes(path).map_err(|e| ClimatologyError::Input(e.to_string()))
 }
 
 /// The grid points inside the box, named by their coordinates, latitude-major (north first as

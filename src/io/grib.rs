@@ -536,6 +536,18 @@ pub fn read_grib_path(path: &Path, site: &Era5Site, options: &Era5Options) -> Re
     read_grib_bytes(&bytes, &source_name, site, options)
 }
 
+/// The latitudes and longitudes of the GRIB file at `path`, degrees: its first message's grid.
+pub fn read_grib_grid_axes(path: &Path) -> Result<(Vec<f64>, Vec<f64>), GribError> {
+    let source_name = path.display().to_string();
+    let bytes = std::fs::read(path)
+        .map_err(|e| GribError::Open { source_name: source_name.clone(), message: e.to_string() })?;
+    let fields = decode_fields(&bytes, &source_name)?;
+    let first = fields
+        .first()
+        .ok_or_else(|| Era5Error::Invalid { source_name: source_name.clone(), message: "no GRIB messages".into() })?;
+    Ok((first.grid.latitudes_deg.clone(), first.grid.longitudes_deg.clone()))
+}
+
 /// Reads GRIB contents `bytes` at `site`; `source_name` names them in errors.
 pub fn read_grib_bytes(
     bytes: &[u8],

@@ -6,6 +6,7 @@
 pub mod envelope_csv;
 pub mod era5;
 pub mod era5_grid;
+#[cfg(feature = "era5")]
 pub mod grib;
 #[cfg(feature = "parquet")]
 pub mod parquet;

@@ -5,10 +5,11 @@
 //! This is the one entry point of every wind-series file the program reads: a scenario's series,
 //! an override of it, and the files inspected or converted.
 
-use super::era5::{
-    read_era5_bytes_with, read_era5_path_with, Era5Error, Era5Options, Era5Site, SiteRead, WindFileInfo,
-};
-use super::grib::{read_grib_bytes, read_grib_path, GribError};
+#[cfg(feature = "era5")]
+use super::era5::{read_era5_bytes_with, read_era5_grid_axes, read_era5_path_with};
+use super::era5::{Era5Error, Era5Options, Era5Site, SiteRead, WindFileInfo};
+#[cfg(feature = "era5")]
+use super::grib::{read_grib_bytes, read_grib_grid_axes, read_grib_path, GribError};
 use super::wind_csv::{read_wind_csv_path, survey_wind_csv, WindCsvError, WindCsvReader};
 use crate::mission::replay::InstantStream;
 use crate::observe::ObserverError;
@@ -27,8 +28,15 @@ pub enum WindFileError {
     #[error(transparent)]
     Era5(#[from] Era5Error),
     /// The GRIB reader's error.
+    #[cfg(feature = "era5")]
     #[error(transparent)]
     Grib(#[from] GribError),
+    /// A NetCDF or GRIB file, and a build without their readers.
+    #[error("{0}: a {1} file, and this build has no ERA5 reader (build with the Cargo feature `era5`)")]
+    NoReader(String, &'static str),
+    /// A file without a grid where one is needed (a region's grid points).
+    #[error("{0}: a {1} file has no grid: a region's grid points need a NetCDF or GRIB file")]
+    NotGridded(String, &'static str),
     /// A gridded file but no site to read it at.
     #[error("{0}: a {1} file is read at a site: give the site's latitude and longitude")]
     NoSite(String, &'static str),
@@ -140,10 +148,53 @@ pub fn read_wind_file(path: &Path, site: Option<&Era5Site>, options: &Era5Option
                 std::fs::read(path).map_err(|e| WindFileError::Io { path: source.clone(), message: e.to_string() })?;
             return Err(WindFileError::Zip { path: source.clone(), member: zip_data_member(&bytes) });
         }
-        WindFormat::NetCdf3 | WindFormat::NetCdf4 => read_era5_path_with(path, &gridded(site)?, options)?,
-        WindFormat::Grib => read_grib_path(path, &gridded(site)?, options)?,
+        WindFormat::NetCdf3 | WindFormat::NetCdf4 | WindFormat::Grib => {
+            read_gridded_path(path, format, &gridded(site)?, options)?
+        }
     };
     Ok(gridded_read(read, &source))
+}
+
+/// The NetCDF or GRIB file at `path` read at `site`.
+#[cfg(feature = "era5")]
+fn read_gridded_path(
+    path: &Path,
+    format: WindFormat,
+    site: &Era5Site,
+    options: &Era5Options,
+) -> Result<SiteRead, WindFileError> {
+    Ok(match format {
+        WindFormat::Grib => read_grib_path(path, site, options)?,
+        _ => read_era5_path_with(path, site, options)?,
+    })
+}
+
+/// Without the readers, a gridded file is refused by its format.
+#[cfg(not(feature = "era5"))]
+fn read_gridded_path(
+    path: &Path,
+    format: WindFormat,
+    _: &Era5Site,
+    _: &Era5Options,
+) -> Result<SiteRead, WindFileError> {
+    Err(WindFileError::NoReader(path.display().to_string(), format.name()))
+}
+
+/// The latitudes and longitudes of the gridded file at `path`, degrees (NetCDF coordinates, or
+/// the first GRIB message's grid), without reading its fields.
+pub fn grid_axes(path: &Path) -> Result<(Vec<f64>, Vec<f64>), WindFileError> {
+    let format = detect_format(path)?;
+    let source = path.display().to_string();
+    if !format.is_gridded() {
+        return Err(WindFileError::NotGridded(source, format.name()));
+    }
+    #[cfg(feature = "era5")]
+    return Ok(match format {
+        WindFormat::Grib => read_grib_grid_axes(path)?,
+        _ => read_era5_grid_axes(path)?,
+    });
+    #[cfg(not(feature = "era5"))]
+    Err(WindFileError::NoReader(source, format.name()))
 }
 
 /// A gridded file's reading with its comment lines.
@@ -168,17 +219,39 @@ pub fn read_wind_members(
     let source = path.display().to_string();
     let site = site.copied().ok_or(WindFileError::NoSite(source.clone(), format.name()))?;
     let bytes = std::fs::read(path).map_err(|e| WindFileError::Io { path: source.clone(), message: e.to_string() })?;
-    let read = |options: &Era5Options| -> Result<SiteRead, WindFileError> {
-        Ok(match format {
-            WindFormat::Grib => read_grib_bytes(&bytes, &source, &site, options)?,
-            _ => read_era5_bytes_with(&bytes, &source, &site, options)?,
-        })
-    };
+    let read = |options: &Era5Options| read_gridded_bytes(&bytes, &source, format, &site, options);
     let members = read(&Era5Options { member: None, first_member: true, ..*options })?.info.members;
     members
         .into_iter()
         .map(|member| Ok((member, gridded_read(read(&Era5Options { member: Some(member), ..*options })?, &source))))
         .collect()
+}
+
+/// NetCDF or GRIB contents `bytes` read at `site`; `source` names them in errors.
+#[cfg(feature = "era5")]
+fn read_gridded_bytes(
+    bytes: &[u8],
+    source: &str,
+    format: WindFormat,
+    site: &Era5Site,
+    options: &Era5Options,
+) -> Result<SiteRead, WindFileError> {
+    Ok(match format {
+        WindFormat::Grib => read_grib_bytes(bytes, source, site, options)?,
+        _ => read_era5_bytes_with(bytes, source, site, options)?,
+    })
+}
+
+/// Without the readers, gridded contents are refused by their format.
+#[cfg(not(feature = "era5"))]
+fn read_gridded_bytes(
+    _: &[u8],
+    source: &str,
+    format: WindFormat,
+    _: &Era5Site,
+    _: &Era5Options,
+) -> Result<SiteRead, WindFileError> {
+    Err(WindFileError::NoReader(source.to_string(), format.name()))
 }
 
 /// A wind file surveyed for a replay: what its checks need ([`SeriesSurvey`]), its
@@ -416,6 +489,32 @@ pub fn zip_data_member(bytes: &[u8]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A build without the ERA5 readers refuses a NetCDF or GRIB file by name and by the feature
+    /// that reads it, and reads CSV as before (CI runs this with `--no-default-features`).
+    #[cfg(not(feature = "era5"))]
+    #[test]
+    fn gridded_files_are_refused_without_the_readers() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let site = Era5Site { latitude_deg: 51.0, longitude_deg: 10.0, ground_altitude_m: 0.0 };
+        for (file, format) in
+            [("tests/data/era5/euroc-2022-10-new-cds.nc", "NetCDF"), ("tests/data/era5/euroc-ensemble.grib1", "GRIB")]
+        {
+            let path = root.join(file);
+            let error = read_wind_file(&path, Some(&site), &Era5Options::default()).unwrap_err().to_string();
+            assert_eq!(
+                error,
+                format!(
+                    "{}: a {format} file, and this build has no ERA5 reader (build with the Cargo feature `era5`)",
+                    path.display()
+                )
+            );
+            assert!(grid_axes(&path).unwrap_err().to_string().ends_with("the Cargo feature `era5`)"));
+        }
+        let (series, _) =
+            read_wind_series(&root.join("scenarios/wind/siziwangqi-2019-07-synthetic.csv"), None).unwrap();
+        assert_eq!(series.len(), 124);
+    }
 
     #[test]
     fn formats_by_magic() {

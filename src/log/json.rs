@@ -11,8 +11,6 @@
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use super::sink::McapLogError;
-
 /// The JSON Schema of `T` as the viewers read it: inlined (no `$ref`), and every optional value
 /// typed by what it is when present (`["number", "null"]` → `"number"`; it is not `required`),
 /// since absent values are left out of the messages ([`to_json`]).
@@ -70,13 +68,13 @@ fn strip_nulls(value: &mut serde_json::Value) {
 
 /// Serialises `value` as JSON for a JSON channel, leaving out every `null` member (the schema
 /// of [`viewer_schema`] does not allow `null`).
-pub fn to_json(value: &impl Serialize) -> Result<Vec<u8>, McapLogError> {
-    let encode = |e: serde_json::Error| McapLogError::Encode(e.to_string());
-    let mut value = serde_json::to_value(value).map_err(encode)?;
+pub fn to_json(value: &impl Serialize) -> Result<Vec<u8>, serde_json::Error> {
+    let mut value = serde_json::to_value(value)?;
     strip_nulls(&mut value);
-    serde_json::to_vec(&value).map_err(encode)
+    serde_json::to_vec(&value)
 }
 
+#[cfg(feature = "mcap")]
 /// The bytes `write` appends to a buffer of `capacity` (a [`JsonObject`] message; a good guess
 /// spares the copies of a growing buffer).
 pub(crate) fn json_of(capacity: usize, write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
@@ -85,6 +83,7 @@ pub(crate) fn json_of(capacity: usize, write: impl FnOnce(&mut Vec<u8>)) -> Vec<
     out
 }
 
+#[cfg(feature = "mcap")]
 /// Bytes a JSON array of `n` numbers takes, as a buffer's first guess: most of ours print 17 or
 /// 18 characters and a comma.
 pub(crate) fn json_numbers_capacity(n: usize) -> usize {
@@ -184,6 +183,7 @@ impl<'a> JsonObject<'a> {
         self.out.push(b']');
     }
 
+    #[cfg(feature = "mcap")]
     /// An array-of-strings member, each escaped as serde_json escapes it.
     pub(crate) fn strings<'s>(&mut self, name: &str, values: impl IntoIterator<Item = &'s str>) {
         self.key(name);

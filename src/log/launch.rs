@@ -18,11 +18,12 @@
 
 use super::draw::{frame, tether_scene, SITE_FRAME};
 use super::json::{json_of, to_json, JsonObject};
-use super::sink::{encode, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, Sequence, SinkBuilder, Tf};
+use super::sink::{encode, unix_ns, Channel, McapLogError, McapSink, Message, Sequence, SinkBuilder, Tf};
 use crate::launch::liftoff::Ascent;
 use crate::launch::observer::LaunchScreen;
 use crate::launch::screen::ScreenedLaunch;
 use crate::observe::{Observer, ObserverError};
+use crate::output::Provenance;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::equilibrium::TetherSystem;
 use crate::weather::series::WindSeries;

@@ -7,18 +7,26 @@
 //! [`sweep_csv`], [`ensemble_csv`]), and a replay's files written whole ([`replay_files`]). What
 //! each log holds for the real viewer, and why: docs/guide/foxglove.md.
 
+#[cfg(feature = "mcap")]
 pub mod draw;
+#[cfg(feature = "mcap")]
 pub mod ensemble;
 pub mod ensemble_csv;
+#[cfg(feature = "mcap")]
 pub mod events;
 pub mod json;
+#[cfg(feature = "mcap")]
 pub mod launch;
+#[cfg(feature = "mcap")]
 pub mod motion;
 pub mod profile_csv;
+#[cfg(feature = "mcap")]
 pub mod replay;
 pub mod replay_csv;
+#[cfg(feature = "mcap")]
 pub mod replay_files;
 pub mod simulate_csv;
+#[cfg(feature = "mcap")]
 pub mod sink;
 pub mod state;
 pub mod sweep_csv;

@@ -22,8 +22,10 @@ use super::json::to_json;
 use super::sink::{encode, Channel, McapLogError, McapSink, Message, Sequence, SinkBuilder, Tf};
 use super::state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
+use crate::dynamics::liftoff::LiftoffObserver;
 use crate::dynamics::run::Frame;
 use crate::mission::events::{Balloon as EventBalloon, BalloonReading, EventDetector, EventThresholds, Reading};
+use crate::observe::ObserverError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
@@ -32,9 +34,6 @@ use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
-
-/// Default frame rate of the motion log, Hz.
-pub const DEFAULT_RATE_HZ: f64 = 10.0;
 
 /// A balloon's gas at one instant of the motion.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
@@ -135,6 +134,17 @@ pub struct MotionLog<W: Write + Seek + Send + 'static> {
     frames: u64,
     detector: EventDetector,
     events: EventLog,
+}
+
+/// A dynamic lift-off logged as it flies, a frame every 1/rate s.
+impl<W: Write + Seek + Send + 'static> LiftoffObserver for MotionLog<W> {
+    fn interval_s(&self) -> f64 {
+        1.0 / self.info.rate_hz
+    }
+
+    fn frame(&mut self, frame: &Frame<'_>, wind: &dyn WindField) -> Result<(), ObserverError> {
+        Ok(self.write_frame(frame, wind)?)
+    }
 }
 
 fn balloon_message(balloon: &Balloon, altitude_m: f64, wind: &dyn WindField) -> MotionBalloonMessage {

@@ -17,13 +17,12 @@
 use super::draw::tether_scene;
 use super::events::{EventListMessage, EventLog};
 use super::json::{json_numbers_capacity, json_of};
-use super::sink::{
-    encode_into, unix_ns, Channel, McapLogError, McapSink, Message, Provenance, Sequence, SinkBuilder, Tf,
-};
+use super::sink::{encode_into, unix_ns, Channel, McapLogError, McapSink, Message, Sequence, SinkBuilder, Tf};
 use super::state::{MissionStateMessage, TetherProfileMessage, WindProfileMessage};
 use crate::mission::events::{EventDetector, EventThresholds, Reading};
 use crate::mission::replay::{InstantRecord, Replay, ReplayInstant, ReplaySummary};
 use crate::observe::{Observer, ObserverError};
+use crate::output::Provenance;
 use crate::physics::equilibrium::TetherSystem;
 use crate::physics::wind::WindProfile;
 use crate::weather::time::utc_rfc3339;

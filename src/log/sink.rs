@@ -47,34 +47,9 @@ pub enum McapLogError {
     },
 }
 
-/// Where a log's numbers come from: the metadata record of every flight command's MCAP file.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Provenance {
-    /// Scenario name.
-    pub scenario_name: String,
-    /// Scenario file.
-    pub scenario_path: String,
-    /// Scenario file contents.
-    pub scenario_toml: String,
-    /// Wind file.
-    pub wind_path: String,
-    /// SHA-256 of the wind file, hex.
-    pub wind_sha256: String,
-    /// Notices shown to users (synthetic or reconstructed data).
-    pub notices: Vec<String>,
-}
-
-impl Provenance {
-    /// The provenance as MCAP metadata ([`SinkBuilder::new`] adds the program).
-    pub fn metadata(&self) -> BTreeMap<String, String> {
-        BTreeMap::from([
-            ("scenario".into(), self.scenario_name.clone()),
-            ("scenario_path".into(), self.scenario_path.clone()),
-            ("scenario_toml".into(), self.scenario_toml.clone()),
-            ("wind_path".into(), self.wind_path.clone()),
-            ("wind_sha256".into(), self.wind_sha256.clone()),
-            ("notices".into(), self.notices.join("; ")),
-        ])
+impl From<serde_json::Error> for McapLogError {
+    fn from(e: serde_json::Error) -> Self {
+        Self::Encode(e.to_string())
     }
 }
 

@@ -4,9 +4,11 @@
 
 mod file;
 mod plan;
+mod provenance;
 
 pub use file::{remove_temporaries, write_file, AtomicFile};
 pub use plan::{resolve, OutputPlan};
+pub use provenance::Provenance;
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;

@@ -13,6 +13,7 @@ use crate::observe::ObserverError;
 use crate::physics::environment::EnvironmentError;
 use crate::physics::equilibrium::SolveError;
 use crate::physics::tether::UnknownCable;
+#[cfg(feature = "report")]
 use crate::report::figures::FigureError;
 use crate::scenario::load::ScenarioError;
 use crate::studies::compare::CompareError;
@@ -340,6 +341,7 @@ pub enum PlanError {
     #[error(transparent)]
     Report(#[from] ReportError),
     /// A figure cannot be drawn.
+    #[cfg(feature = "report")]
     #[error(transparent)]
     Figure(#[from] FigureError),
     /// A number of a run out of its range (`simulate`).
@@ -531,11 +533,12 @@ impl PlanError {
             | Self::Sweep(_)
             | Self::Compare(_)
             | Self::Report(_)
-            | Self::Figure(_)
             | Self::Run(_)
             | Self::Dynamics(_)
             | Self::Observer(_)
             | Self::Synth(_) => Run,
+            #[cfg(feature = "report")]
+            Self::Figure(_) => Run,
         }
     }
 }

@@ -13,9 +13,9 @@
 use super::PlanError;
 use crate::io::era5::Era5Options;
 use crate::io::wind_file::{read_wind_file, read_wind_members, survey_wind_file, SurveyedWind};
-use crate::log::sink::Provenance;
 use crate::mission::flight::Mission;
 use crate::numerics::text::grouped;
+use crate::output::Provenance;
 use crate::physics::environment::DensitySource;
 use crate::scenario::load::{Scenario, WindReading};
 use crate::weather::series::{SeriesSurvey, TimeRange, WindSeries};

@@ -12,11 +12,13 @@
 
 pub mod compare;
 pub mod design;
+#[cfg(feature = "report")]
 mod document;
 pub mod envelope;
 mod error;
 pub mod flight;
 pub mod replay;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod screen;
 pub mod simulate;

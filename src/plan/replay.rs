@@ -21,17 +21,19 @@
 
 use super::flight::{Flight, FlightOverrides, FlownWind};
 use super::PlanError;
-use crate::log::replay::McapInfo;
-use crate::log::replay_files::ReplayFiles;
+#[cfg(feature = "mcap")]
+use crate::log::{replay::McapInfo, replay_files::ReplayFiles};
 use crate::mission::ensemble::{replay_ensemble, EnsembleReplay, InstantSpread};
 use crate::mission::events::EventThresholds;
 use crate::mission::replay::{replay, replay_stream, Range, Replay, ReplaySettings, ReplaySummary};
 use crate::observe::Observer;
+#[cfg(feature = "mcap")]
 use crate::output::OutputError;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::weather::series::WindSeries;
 use crate::weather::time::{utc_rfc3339, utc_text};
 use serde::Serialize;
+#[cfg(feature = "mcap")]
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -128,7 +130,8 @@ impl ReplayPlan {
 
     /// The replay's MCAP log at `mcap` and CSV rows at `csv` (either or both), opened as
     /// temporaries with the flight's provenance, system and event thresholds, to be fed as the
-    /// run's observers and committed after it ([`ReplayFiles`]).
+    /// run's observers and committed after it ([`ReplayFiles`]; feature `mcap`).
+    #[cfg(feature = "mcap")]
     pub fn files(&self, mcap: Option<&Path>, csv: Option<&Path>) -> Result<ReplayFiles, OutputError> {
         let flight = &self.flight;
         let info = McapInfo {

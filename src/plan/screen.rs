@@ -33,7 +33,8 @@ use crate::launch::observer::{screen_launches_observed, LaunchScreen};
 use crate::launch::screen::{
     launch_windows, lift_off_observed, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
 };
-use crate::log::motion::{MotionInfo, MotionLog};
+#[cfg(feature = "mcap")]
+use crate::log::motion::MotionInfo;
 use crate::observe::Observer;
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::scenario::load::Scenario;
@@ -41,7 +42,6 @@ use crate::weather::series::WindSeries;
 use crate::weather::time::utc_text;
 use chrono::{DateTime, Utc};
 use serde::Serialize;
-use std::io::{Seek, Write};
 
 /// The dynamic lift-off's options (`launch --dynamic`); each one unset keeps the scenario's
 /// `[launch]` key ([`crate::scenario::launch::LaunchConfig::dynamic_settings`]).
@@ -509,7 +509,9 @@ impl ScreenDone {
         self.launches.iter().find(|l| l.time == time).ok_or(PlanError::NoProfileAt { option: "--detail", time })
     }
 
-    /// What the motion log of the lift-off at `time` records besides the frames (one a second).
+    /// What the motion log of the lift-off at `time` records besides the frames (one a second;
+    /// feature `mcap`).
+    #[cfg(feature = "mcap")]
     pub fn motion_info(&self, time: DateTime<Utc>) -> MotionInfo {
         let flight = &self.flight;
         MotionInfo {
@@ -524,12 +526,12 @@ impl ScreenDone {
     }
 
     /// The lift-off at `time` flown again ([`ScreenDone::fly_again`]): its time history every
-    /// `every_s` of simulated time, and every frame to `log` if given.
-    pub fn lift_off_history<W: Write + Seek + Send + 'static>(
+    /// `every_s` of simulated time, and its frames to `log` if given (the motion log).
+    pub fn lift_off_history(
         &self,
         time: DateTime<Utc>,
         every_s: f64,
-        log: Option<&mut MotionLog<W>>,
+        log: Option<&mut dyn LiftoffObserver>,
     ) -> Result<(DynamicAscent, Vec<LiftoffRow>), PlanError> {
         let mut history = History { rows: Vec::new(), every_s, next_s: 0.0, log };
         let ascent = self.fly_again(time, &mut history)?;
@@ -618,21 +620,17 @@ pub struct LiftoffRow {
 }
 
 /// The lift-off's frames: a row every `every_s`, every frame to the log.
-struct History<'l, W: Write + Seek + Send + 'static> {
+struct History<'l> {
     rows: Vec<LiftoffRow>,
     every_s: f64,
     next_s: f64,
-    log: Option<&'l mut MotionLog<W>>,
+    log: Option<&'l mut dyn LiftoffObserver>,
 }
 
-impl<W: Write + Seek + Send + 'static> LiftoffObserver for History<'_, W> {
+impl LiftoffObserver for History<'_> {
     fn interval_s(&self) -> f64 {
-        // The motion log takes one frame a second; the rows alone need far fewer.
-        if self.log.is_some() {
-            1.0
-        } else {
-            self.every_s.min(10.0)
-        }
+        // The log takes its own rate; the rows alone need far fewer frames.
+        self.log.as_ref().map_or(self.every_s.min(10.0), |log| log.interval_s())
     }
 
     fn frame(
@@ -653,7 +651,7 @@ impl<W: Write + Seek + Send + 'static> LiftoffObserver for History<'_, W> {
             });
         }
         if let Some(log) = self.log.as_mut() {
-            log.write_frame(frame, wind)?;
+            log.frame(frame, wind)?;
         }
         Ok(())
     }

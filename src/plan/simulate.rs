@@ -37,6 +37,7 @@ use crate::dynamics::model::DynamicsError;
 use crate::dynamics::run::{elastic_static, frozen_profile, run_from_static, Frame, RunResult, RunSettings};
 use crate::dynamics::winch::Winch;
 use crate::io::wind_file::read_wind_file;
+#[cfg(feature = "mcap")]
 use crate::log::motion::{MotionInfo, MotionLog};
 use crate::log::simulate_csv::SimulateCsv;
 use crate::observe::{Observer, ObserverError, RunKind};
@@ -48,9 +49,15 @@ use crate::scenario::load::Scenario;
 use crate::weather::time::utc_text;
 use chrono::{DateTime, Utc};
 use serde::Serialize;
+#[cfg(feature = "mcap")]
 use std::collections::BTreeMap;
-use std::io::{Seek, Write};
+#[cfg(feature = "mcap")]
+use std::io::Seek;
+use std::io::Write;
 use std::path::PathBuf;
+
+/// The motion log's default frame rate, Hz: smooth when played in real time.
+pub const DEFAULT_MCAP_RATE_HZ: f64 = 10.0;
 
 /// A run of the dynamic model observed frame by frame.
 #[derive(Debug, Clone, Copy)]
@@ -93,6 +100,7 @@ impl<W: Write> Observer<Motion> for SimulateCsv<W> {
     }
 }
 
+#[cfg(feature = "mcap")]
 impl<W: Write + Seek + Send + 'static> Observer<Motion> for MotionLog<W> {
     fn record(&mut self, record: &MotionFrame<'_>) -> Result<(), ObserverError> {
         Ok(self.write_frame(&record.frame, record.wind)?)
@@ -182,7 +190,7 @@ impl Default for SimulateOverrides {
             winch_rate_m_s: Winch::default().max_rate_m_s,
             winch_acceleration_m_s2: Winch::default().max_acceleration_m_s2,
             every_s: 1.0,
-            mcap_rate_hz: crate::log::motion::DEFAULT_RATE_HZ,
+            mcap_rate_hz: DEFAULT_MCAP_RATE_HZ,
             mcap: false,
         }
     }
@@ -319,6 +327,7 @@ pub struct SimulatePlan {
     change_at_s: f64,
     change_over_s: f64,
     settings: RunSettings,
+    #[cfg_attr(not(feature = "mcap"), allow(dead_code))]
     mcap_rate_hz: f64,
 }
 
@@ -390,7 +399,8 @@ impl SimulatePlan {
 
     /// What the motion log records besides the frames: the scenario, its TOML and the start wind
     /// as metadata (a front adds its own, such as the command line), the system, the `[events]`
-    /// thresholds and the frame rate.
+    /// thresholds and the frame rate (feature `mcap`).
+    #[cfg(feature = "mcap")]
     pub fn motion_info(&self) -> MotionInfo {
         let scenario = &self.envelope.scenario;
         let wind = &self.start.label;

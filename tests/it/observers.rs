@@ -148,7 +148,7 @@ fn when_one_observer_fails_every_observer_is_finished_and_the_error_names_the_de
 
 fn mcap_info(mission: &Mission) -> McapInfo {
     McapInfo {
-        provenance: stratotether::log::sink::Provenance {
+        provenance: stratotether::output::Provenance {
             scenario_name: "T1".into(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: String::new(),

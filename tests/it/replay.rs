@@ -54,7 +54,7 @@ fn run_logging_profiles_every(
 ) -> (ReplaySummary, Vec<InstantRecord>, Vec<u8>) {
     let (_, design) = t1_mission();
     let info = McapInfo {
-        provenance: stratotether::log::sink::Provenance {
+        provenance: stratotether::output::Provenance {
             scenario_name: "T1".into(),
             scenario_path: "scenarios/t1.toml".into(),
             scenario_toml: "name = \"T1\"".into(),
