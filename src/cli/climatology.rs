@@ -13,6 +13,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use stratotether::climatology::aggregate::Aggregate;
+use stratotether::climatology::page::climatology_page;
 use stratotether::climatology::parts::{
     aggregate_table, merge_parts, profile_table, provenance, read_part, write_table_file, PartInfo,
 };
@@ -20,7 +21,6 @@ use stratotether::climatology::plan::{ClimatologyPlan, ClimatologySettings};
 use stratotether::climatology::run::{run_units, RunSummary};
 use stratotether::climatology::source::{read_sites, SiteSelection, WindSource};
 use stratotether::climatology::units::{Shard, Site};
-use stratotether::report::climatology::climatology_page;
 use stratotether::scenario::load::Scenario;
 
 #[derive(Serialize)]

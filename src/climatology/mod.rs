@@ -11,6 +11,8 @@
 
 pub mod aggregate;
 pub mod evaluate;
+#[cfg(feature = "report")]
+pub mod page;
 #[cfg(feature = "parquet")]
 pub mod parts;
 pub mod plan;

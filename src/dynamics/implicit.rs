@@ -84,16 +84,6 @@ impl BlockTridiagonal {
         }
     }
 
-    /// Number of block rows.
-    pub fn len(&self) -> usize {
-        self.diagonal.len()
-    }
-
-    /// Whether it has no rows.
-    pub fn is_empty(&self) -> bool {
-        self.diagonal.is_empty()
-    }
-
     /// The diagonal blocks, to fill.
     pub fn diagonal_mut(&mut self) -> &mut [Matrix3<f64>] {
         &mut self.diagonal

@@ -23,7 +23,7 @@
 pub mod bodies;
 pub mod field;
 pub mod gust;
-pub mod implicit;
+pub(crate) mod implicit;
 pub mod integrator;
 pub mod liftoff;
 pub mod line;

@@ -68,7 +68,7 @@ const PARAMETERS: [(u16, &str); 4] = [(131, "u"), (132, "v"), (129, "z"), (130, 
 
 /// A regular latitude/longitude grid: the axes, and how the values run.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LatLonGrid {
+pub(crate) struct LatLonGrid {
     /// Latitudes of the rows, degrees north, in scanning order.
     pub latitudes_deg: Vec<f64>,
     /// Longitudes of the columns, degrees east, in scanning order.
@@ -89,7 +89,7 @@ impl LatLonGrid {
 
 /// One decoded GRIB field header, with its packed values.
 #[derive(Debug, Clone)]
-pub struct GribField<'a> {
+pub(crate) struct GribField<'a> {
     /// GRIB edition, 1 or 2.
     pub edition: u8,
     /// ECMWF parameter code (131 u, 132 v, 129 z, 130 t), or 0 for others.
@@ -244,7 +244,7 @@ fn describe(parameter: u16, level_hpa: Option<f64>) -> String {
 }
 
 /// Decodes the headers of every field of every message in `bytes` (GRIB editions 1 and 2).
-pub fn decode_fields<'a>(bytes: &'a [u8], source_name: &str) -> Result<Vec<GribField<'a>>, GribError> {
+pub(crate) fn decode_fields<'a>(bytes: &'a [u8], source_name: &str) -> Result<Vec<GribField<'a>>, GribError> {
     let mut fields = Vec::new();
     let mut c = Cursor { source_name, number: 0, offset: 0 };
     let mut at = 0;

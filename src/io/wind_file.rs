@@ -11,9 +11,7 @@ use super::era5::{Era5Error, Era5Options, Era5Site, SiteRead, WindFileInfo};
 #[cfg(feature = "era5")]
 use super::grib::{read_grib_bytes, read_grib_grid_axes, read_grib_path, GribError};
 use super::wind_csv::{read_wind_csv_path, survey_wind_csv, WindCsvError, WindCsvReader};
-use crate::mission::replay::InstantStream;
-use crate::observe::ObserverError;
-use crate::weather::series::{SeriesSurvey, WindInstant, WindSeries};
+use crate::weather::series::{InstantStream, SeriesSurvey, StreamError, WindInstant, WindSeries};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -411,7 +409,7 @@ struct Expected<I> {
 }
 
 impl<I: Iterator<Item = Result<WindInstant, WindCsvError>>> Iterator for Expected<I> {
-    type Item = Result<WindInstant, ObserverError>;
+    type Item = Result<WindInstant, StreamError>;
 
     fn next(&mut self) -> Option<Self::Item> {
         if self.seen >= self.expected {

@@ -8,12 +8,12 @@
 //! each log holds for the real viewer, and why: docs/guide/foxglove.md.
 
 #[cfg(feature = "mcap")]
-pub mod draw;
+pub(crate) mod draw;
 #[cfg(feature = "mcap")]
 pub mod ensemble;
 pub mod ensemble_csv;
 #[cfg(feature = "mcap")]
-pub mod events;
+pub(crate) mod events;
 pub mod json;
 #[cfg(feature = "mcap")]
 pub mod launch;
@@ -27,6 +27,9 @@ pub mod replay_csv;
 pub mod replay_files;
 pub mod simulate_csv;
 #[cfg(feature = "mcap")]
-pub mod sink;
+pub(crate) mod sink;
 pub mod state;
 pub mod sweep_csv;
+
+#[cfg(feature = "mcap")]
+pub use sink::McapLogError;

@@ -32,7 +32,7 @@ use crate::physics::equilibrium::{solve_equilibrium, Failure, Solution, SolveErr
 use crate::physics::gas::GasState;
 use crate::physics::solar::sun_position;
 use crate::physics::wind::WindProfile;
-use crate::weather::series::{WindInstant, WindSeries};
+use crate::weather::series::{InstantStream, WindInstant, WindSeries};
 use chrono::{DateTime, Utc};
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
@@ -283,10 +283,6 @@ fn finish(
     finished.map_err(|error| ReplayError::Observer { delivered, error })?;
     Ok(summary)
 }
-
-/// A wind source read as the replay goes: a file streamed in batches, so that a decade of hourly
-/// profiles is never held at once (a decade of hourly profiles replays in the memory of a month).
-pub type InstantStream<'a> = dyn Iterator<Item = Result<WindInstant, ObserverError>> + 'a;
 
 /// Where the driver takes its instants from.
 enum Source<'a> {

@@ -187,8 +187,10 @@ impl<const N: usize> Dense<'_, N> {
         std::array::from_fn(|i| step.y0[i] + step.h * sum[i])
     }
 
-    /// Component `i` of the dense output at fraction `theta` ∈ [0, 1] of the step.
-    pub fn component(&self, i: usize, theta: f64) -> f64 {
+    /// Component `i` of the dense output at fraction `theta` ∈ [0, 1] of the step (the tests
+    /// check the dense output by it).
+    #[cfg(test)]
+    pub(crate) fn component(&self, i: usize, theta: f64) -> f64 {
         let r = self.coefficients(i);
         self.step.y0[i] + dense_basis(theta).iter().zip(&r).map(|(p, r)| p * r).sum::<f64>()
     }
@@ -444,11 +446,6 @@ impl<const N: usize> Dop853<N> {
         Self { tolerances, next_step: initial_step, step, evaluations: 0 }
     }
 
-    /// The step size the controller will try next.
-    pub fn next_step(&self) -> f64 {
-        self.next_step
-    }
-
     /// Derivative evaluations made so far (all attempts and dense outputs).
     pub fn evaluations(&self) -> usize {
         self.evaluations
@@ -499,7 +496,15 @@ impl<const N: usize> Dop853<N> {
 
     /// One step of exactly `h` from (s, y) with derivative `dy`, without error control (for tests
     /// of the method's order).
-    pub fn exact_step<S: OdeSystem<N>>(&mut self, system: &S, s: f64, y: &[f64; N], dy: &[f64; N], h: f64) -> &Step<N> {
+    #[cfg(test)]
+    pub(crate) fn exact_step<S: OdeSystem<N>>(
+        &mut self,
+        system: &S,
+        s: f64,
+        y: &[f64; N],
+        dy: &[f64; N],
+        h: f64,
+    ) -> &Step<N> {
         self.attempt(system, s, y, dy, h);
         &self.step
     }

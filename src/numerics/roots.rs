@@ -6,7 +6,8 @@
 
 use thiserror::Error;
 
-/// Why no root was found.
+/// Why no root was found (each variant says what did not happen).
+#[allow(clippy::enum_variant_names)]
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum RootError {
     /// f(a) and f(b) have the same sign.

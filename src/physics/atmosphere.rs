@@ -277,7 +277,7 @@ impl LayerDensity {
     /// [`density_kg_m3`](Self::density_kg_m3); `FUSED`: with fused multiply-adds (only in code
     /// compiled for a CPU with FMA, [`mul_add`]).
     #[inline(always)]
-    pub fn density_with<const FUSED: bool>(&self, altitude_m: f64) -> f64 {
+    pub(crate) fn density_with<const FUSED: bool>(&self, altitude_m: f64) -> f64 {
         let t = altitude_m - self.center_m;
         let t2 = t * t;
         // One comparison, false for a NaN altitude too (`is_nan() ||` would be a second).

@@ -118,7 +118,7 @@ impl PieceLaw {
     /// [`wind_and_density`](Self::wind_and_density); `FUSED`: with fused multiply-adds (only in
     /// code compiled for a CPU with FMA, [`mul_add`]).
     #[inline(always)]
-    pub fn wind_and_density_with<const FUSED: bool>(&self, altitude_m: f64) -> (Vector3<f64>, f64) {
+    pub(crate) fn wind_and_density_with<const FUSED: bool>(&self, altitude_m: f64) -> (Vector3<f64>, f64) {
         let dh = altitude_m - self.wind_base_m;
         let wind = Vector3::new(
             mul_add::<FUSED>(dh, self.wind_slope_per_s[0], self.wind_base_m_s[0]),

@@ -9,6 +9,14 @@ use crate::physics::wind::WindProfile;
 use chrono::{DateTime, Utc};
 use thiserror::Error;
 
+/// A series read as it goes (a file streamed in batches by the replay, so that a decade of hourly
+/// profiles is never held at once): each instant, or the reader's error.
+pub type InstantStream<'a> = dyn Iterator<Item = Result<WindInstant, StreamError>> + 'a;
+
+/// A streamed series' reading error, boxed (the same type as a run's observer errors, which the
+/// replay passes on alike).
+pub type StreamError = Box<dyn std::error::Error + Send + Sync>;
+
 /// One profile at its valid time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindInstant {

@@ -1,5 +1,6 @@
 //! The integration tests: one binary, one module per theme.
 
+mod architecture;
 mod bounds;
 mod cli;
 mod climatology;

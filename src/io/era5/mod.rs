@@ -259,7 +259,7 @@ pub type Weights = Vec<(usize, f64)>;
 
 /// The site's four fields at every (valid time, level), before they become profiles.
 #[derive(Debug, Clone)]
-pub struct SiteColumns {
+pub(crate) struct SiteColumns {
     /// Valid times.
     pub times: Vec<DateTime<Utc>>,
     /// Pressure levels, hPa.
@@ -313,7 +313,7 @@ pub const ERA5_GRID_STEP_DEG: f64 = 0.25;
 
 /// The site's weights on the latitude and longitude axes, a description of the grid points used,
 /// and the notices a single or nearest point deserves.
-pub fn site_weights(
+pub(crate) fn site_weights(
     lats: &[f64],
     lons: &[f64],
     site: &Era5Site,
@@ -376,7 +376,7 @@ pub fn site_weights(
 /// Altitudes, m, of `levels_hpa` from pressure alone: hypsometric with `temperature_k` (dry air,
 /// anchored at the US-1976 altitude of the deepest level), else US-1976 at each level. NaN
 /// temperatures fall back to US-1976 for the whole column.
-pub fn altitudes_from_pressure_m(levels_hpa: &[f64], temperature_k: Option<&[f64]>) -> Vec<f64> {
+pub(crate) fn altitudes_from_pressure_m(levels_hpa: &[f64], temperature_k: Option<&[f64]>) -> Vec<f64> {
     let standard: Vec<f64> = levels_hpa.iter().map(|p| us1976_altitude_of_pressure_m(p * 100.0)).collect();
     let Some(t) = temperature_k.filter(|t| t.iter().all(|v| v.is_finite() && *v > 0.0)) else {
         return standard;
@@ -405,7 +405,7 @@ pub const ALTITUDE_FROM_PRESSURE_NOTICE_STANDARD: &str = "altitudes computed fro
 pub const NO_TEMPERATURE_NOTICE: &str = "the file has no temperature `t`: profiles carry no temperature or pressure, so density can only come from the standard atmosphere, not from the profiles";
 
 /// Turns the site's columns into a series: altitudes, levels above the ground, sorted.
-pub fn build_series(
+pub(crate) fn build_series(
     cols: &SiteColumns,
     site: &Era5Site,
     options: &Era5Options,
@@ -538,7 +538,7 @@ pub const TIME_YEARS: std::ops::RangeInclusive<i32> = 1900..=9999;
 
 /// The time, ms since 1970, of CF time value `value` in units of `step_ms` since `epoch_ms`;
 /// `None` when not finite, beyond chrono's range, or outside [`TIME_YEARS`].
-pub fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64> {
+pub(crate) fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64> {
     use chrono::Datelike;
     let ms = epoch_ms + (value * step_ms).round();
     // |ms| < 2^53 keeps the conversion exact; chrono's own range is narrower still.
@@ -551,7 +551,7 @@ pub fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64> {
 
 /// Parses CF time units `<unit> since <date>[ <time>]`: (milliseconds per unit, epoch). Also the
 /// Zarr reader's (`io::zarr`).
-pub fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
+pub(crate) fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
     let (unit, reference) = units.trim().split_once(" since ")?;
     let ms = span_unit_ms(unit)?;
     let reference = reference.trim().trim_end_matches(" UTC").trim_end_matches('Z').replace('T', " ");

@@ -1,12 +1,12 @@
 //! The climatology page: per site a month × hour-of-day heatmap of the safe-launch fraction, and
 //! a map of the sites coloured by the safe-launch fraction of their best month (plotters' SVG
 //! backend, like the report's figures), in one self-contained XHTML document
-//! ([`super::html::Report`]). Each cell's number is also in a table (`data-value`), so the page
+//! ([`crate::report::html::Report`]; feature `report`). Each cell's number is also in a table (`data-value`), so the page
 //! can be read back by scripts and tests.
 
-use super::figures::FigureError;
-use super::html::{Cell, Figure, Report, Section, Table};
-use crate::climatology::aggregate::{Aggregate, AggregateRow};
+use super::aggregate::{Aggregate, AggregateRow};
+use crate::report::figures::FigureError;
+use crate::report::html::{Cell, Figure, Report, Section, Table};
 use plotters::prelude::*;
 use std::collections::BTreeMap;
 
