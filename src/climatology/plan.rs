@@ -152,6 +152,31 @@ pub struct ClimatologyPlan {
 
 impl ClimatologyPlan {
     /// The plan of `scenario` under `settings`, validated.
+    ///
+    /// # Example
+    /// A month of the bundled synthetic series at the scenario's site, as one unit, aggregated
+    /// (what `stratotether climatology` does per site × year, and a Dask worker per task):
+    /// ```
+    /// use stratotether::climatology::aggregate::merge;
+    /// use stratotether::climatology::evaluate::evaluate_unit;
+    /// use stratotether::climatology::plan::{ClimatologyPlan, ClimatologySettings};
+    /// use stratotether::climatology::source::scenario_site;
+    /// use stratotether::io::wind_file::read_wind_series;
+    /// use stratotether::scenario::load::Scenario;
+    ///
+    /// let scenario = Scenario::load("scenarios/t1.toml".as_ref())?;
+    /// let settings = ClimatologySettings::default();
+    /// let plan = ClimatologyPlan::new(&scenario, settings.clone())?;
+    /// let site = scenario_site(&scenario).expect("the scenario names its site");
+    /// let (series, _) = read_wind_series("scenarios/wind/siziwangqi-2019-07-synthetic.csv".as_ref(), None)?;
+    /// let unit = evaluate_unit(&plan, &site, series.into_instants())?;
+    /// let aggregate = merge(vec![unit], &settings)?;
+    /// // July, four valid times a day: one row per hour of day, 31 profiles each.
+    /// assert_eq!(aggregate.rows.len(), 4);
+    /// assert!(aggregate.rows.iter().all(|r| r.month == 7 && r.profiles == 31));
+    /// assert!(aggregate.rows.iter().all(|r| (0.0..=1.0).contains(&r.safe_launch_fraction)));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(scenario: &Scenario, settings: ClimatologySettings) -> Result<Self, ClimatologyError> {
         let mission = scenario.mission()?;
         if !(settings.window_h.is_finite() && settings.window_h > 0.0) {
