@@ -8,9 +8,10 @@
 
 use std::path::Path;
 use stratotether::dynamics::field::ProfileWind;
-use stratotether::dynamics::field::WindField;
-use stratotether::dynamics::liftoff::{dynamic_lift_off_in, DynamicLiftoffSettings, Launch, LiftoffObserver};
-use stratotether::dynamics::run::Frame;
+use stratotether::dynamics::liftoff::{
+    dynamic_lift_off_in, DynamicLiftoffSettings, Launch, Liftoff, LiftoffFrame, LiftoffWatch,
+};
+use stratotether::observe::{Observer, ObserverError};
 use stratotether::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use stratotether::prelude::*;
 
@@ -19,17 +20,9 @@ struct Climb {
     next_s: f64,
 }
 
-impl LiftoffObserver for Climb {
-    fn interval_s(&self) -> f64 {
-        10.0
-    }
-
-    fn frame(
-        &mut self,
-        frame: &Frame<'_>,
-        _wind: &dyn WindField,
-    ) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
-        let s = &frame.snapshot;
+impl Observer<Liftoff> for Climb {
+    fn record(&mut self, record: &LiftoffFrame<'_>) -> Result<(), ObserverError> {
+        let s = &record.frame.snapshot;
         if s.time_s >= self.next_s {
             self.next_s += 600.0;
             println!(
@@ -58,7 +51,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let wind = ProfileWind::new(&environment);
     let launch =
         Launch::new(&mission.system, mission.ground_altitude_m, mission.target_altitude_m, &environment, &wind);
-    let ascent = dynamic_lift_off_in(&launch, &settings, Some(&mut Climb { next_s: 0.0 }))?;
+    // Frames every 10 s of simulated time; the observer prints one in sixty.
+    let ascent = dynamic_lift_off_in(&launch, &settings, Some(LiftoffWatch::new(&mut Climb { next_s: 0.0 }, 10.0)))?;
 
     let quasi_kgf = quasi.peak().map_or(f64::NAN, |p| p.max_tension_n / G);
     let peak = ascent.peak.ok_or("the start could not be held")?;

@@ -22,7 +22,7 @@ pub(super) fn show(done: &ScreenDone, time: DateTime<Utc>, mcap: Option<&Path>, 
             let (atomic, file) = AtomicFile::create(path)?;
             let named = || format!("--mcap {}", path.display());
             let mut log = MotionLog::new(BufWriter::new(file), done.motion_info(time)).with_context(named)?;
-            let flown = done.lift_off_history(time, ROW_INTERVAL_S, Some(&mut log))?;
+            let flown = done.lift_off_history(time, ROW_INTERVAL_S, Some(log.watch()))?;
             atomic.commit_buffered(log.finish().with_context(named)?)?;
             flown
         }

@@ -29,7 +29,7 @@
 //! [`super::integrator`]) follows the transverse wave on the longest segment and is re-chosen every
 //! second of simulated time; once the winch brakes at the target it is cut to a quarter
 //! ([`BRAKING_COURANT_FACTOR`]). Memory is O(N), no history is kept; an observer
-//! ([`LiftoffObserver`]) sees the motion frame by frame.
+//! ([`LiftoffWatch`], an observer of the [`Liftoff`] run kind) sees the motion frame by frame.
 //!
 //! Assumptions: a zero-pressure balloon above its fill altitude loses the lift of the helium it
 //! cannot hold (the balloon's load) but does not vent for good (the ascent is monotone, so this
@@ -46,6 +46,7 @@ use super::run::Frame;
 use super::schedule::{PayoutSchedule, ScheduleError, MAX_BANDS};
 use super::turbulence::{percentile, TurbulenceError, TurbulenceField, TurbulenceSettings, Turbulent};
 use super::winch::Winch;
+use crate::observe::{Observer, RunKind};
 use crate::physics::environment::Environment;
 use crate::physics::equilibrium::{solve_equilibrium, Failure, SolveError, SolveOutcome, SolverSettings, TetherSystem};
 use nalgebra::Vector3;
@@ -277,20 +278,42 @@ pub enum DynamicLiftoffError {
     Turbulence(#[from] TurbulenceError),
 }
 
-/// Receives the motion of a dynamic lift-off: the same [`Frame`] that [`super::run`] gives a
-/// `simulate` observer, every [`LiftoffObserver::interval_s`] of simulated time (the first
-/// step past each mark) and at the end. Nothing is built for frames when no observer is given.
-pub trait LiftoffObserver {
-    /// Simulated time between frames, s (> 0; default 1 s).
-    fn interval_s(&self) -> f64 {
-        1.0
+/// A dynamic lift-off as a kind of run ([`crate::observe`]): its observers see a start, the
+/// motion as [`LiftoffFrame`]s — the same [`Frame`] that [`super::run`] gives a `simulate`
+/// observer, with the wind flown through — every [`LiftoffWatch::interval_s`] of simulated time
+/// (the first step past each mark) and at the end, then the ascent (`None` when the lift-off
+/// failed). An observer's error stops the lift-off. Nothing is built for frames when no observer
+/// is given.
+#[derive(Debug, Clone, Copy)]
+pub struct Liftoff;
+
+/// One frame of a lift-off's motion.
+pub struct LiftoffFrame<'a> {
+    /// The state of every node and segment.
+    pub frame: &'a Frame<'a>,
+    /// The wind the lift-off flies through (the air for the balloons' gas state).
+    pub wind: &'a dyn WindField,
+}
+
+impl RunKind for Liftoff {
+    type Start<'a> = ();
+    type Record<'a> = LiftoffFrame<'a>;
+    type Summary<'a> = DynamicAscent;
+}
+
+/// An observer of a lift-off and how often it sees a frame.
+pub struct LiftoffWatch<'o> {
+    /// The observer.
+    pub observer: &'o mut dyn Observer<Liftoff>,
+    /// Simulated time between frames, s (> 0).
+    pub interval_s: f64,
+}
+
+impl<'o> LiftoffWatch<'o> {
+    /// `observer`, a frame every `interval_s` of simulated time.
+    pub fn new(observer: &'o mut dyn Observer<Liftoff>, interval_s: f64) -> Self {
+        Self { observer, interval_s }
     }
-    /// One frame, with the wind the lift-off flies through; an error stops the lift-off.
-    fn frame(
-        &mut self,
-        frame: &Frame<'_>,
-        wind: &dyn WindField,
-    ) -> Result<(), Box<dyn std::error::Error + Send + Sync>>;
 }
 
 impl DynamicLiftoffSettings {
@@ -462,16 +485,35 @@ pub fn dynamic_lift_off(
 pub fn dynamic_lift_off_in<W: WindField>(
     launch: &Launch<'_, W>,
     settings: &DynamicLiftoffSettings,
-    observer: Option<&mut dyn LiftoffObserver>,
+    mut observer: Option<LiftoffWatch<'_>>,
+) -> Result<DynamicAscent, DynamicLiftoffError> {
+    let flown = lift_off_watched(launch, settings, observer.as_mut());
+    if let Some(watch) = observer {
+        // The observer completes its work whether the lift-off flew, failed or was stopped by it.
+        let finished = watch.observer.finish(flown.as_ref().ok());
+        if flown.is_ok() {
+            finished.map_err(DynamicLiftoffError::Observer)?;
+        }
+    }
+    flown
+}
+
+/// [`dynamic_lift_off_in`] before the observer's finish.
+fn lift_off_watched<W: WindField>(
+    launch: &Launch<'_, W>,
+    settings: &DynamicLiftoffSettings,
+    observer: Option<&mut LiftoffWatch<'_>>,
 ) -> Result<DynamicAscent, DynamicLiftoffError> {
     let Launch { system, ground_m, target_m, start, wind } = *launch;
     settings.validate_all()?;
     check("target_altitude_m", target_m, "above the start", target_m > ground_m + settings.start_height_m)?;
     super::model::check_axial_stiffness(system.tether.axial_stiffness_n)?;
     settings.check_work(ground_m, target_m, system)?;
-    if let Some(o) = &observer {
-        let every = o.interval_s();
+    let mut observer = observer;
+    if let Some(watch) = observer.as_deref_mut() {
+        let every = watch.interval_s;
         check("observer interval_s", every, "> 0 s", every > 0.0)?;
+        watch.observer.start(&()).map_err(DynamicLiftoffError::Observer)?;
     }
     let system = *system;
     let alone = TetherSystem { middle: None, ..system };
@@ -627,7 +669,7 @@ impl<'a, W: WindField> Run<'a, W> {
         &self,
         mut system: DynamicSystem,
         state: DynamicState,
-        mut observer: Option<&mut dyn LiftoffObserver>,
+        mut observer: Option<&mut LiftoffWatch<'_>>,
     ) -> Result<DynamicAscent, DynamicLiftoffError> {
         let s = self.settings;
         let target_m = self.target_m;
@@ -648,7 +690,7 @@ impl<'a, W: WindField> Run<'a, W> {
         };
         rec.band_entered[self.band(self.start_m)] = Some((0.0, self.start_m));
         record(&sim, &mut rec.peak);
-        let every_s = observer.as_ref().map_or(f64::INFINITY, |o| o.interval_s());
+        let every_s = observer.as_ref().map_or(f64::INFINITY, |o| o.interval_s);
         let mut next_frame_s = 0.0;
         self.observe(&sim, &mut observer, &mut next_frame_s, every_s)?;
         let chunk_s = CHUNK_S.max(sim.time_step_s());
@@ -842,11 +884,11 @@ impl<'a, W: WindField> Run<'a, W> {
     fn observe(
         &self,
         sim: &Simulation<'_, W>,
-        observer: &mut Option<&mut dyn LiftoffObserver>,
+        observer: &mut Option<&mut LiftoffWatch<'_>>,
         next_s: &mut f64,
         every_s: f64,
     ) -> Result<(), DynamicLiftoffError> {
-        let Some(o) = observer.as_deref_mut() else { return Ok(()) };
+        let Some(watch) = observer.as_deref_mut() else { return Ok(()) };
         let t = sim.state().time_s;
         let half = 0.5 * sim.time_step_s();
         if t < *next_s - half && sim.tether_break().is_none() {
@@ -854,7 +896,7 @@ impl<'a, W: WindField> Run<'a, W> {
         }
         *next_s = ((t + half) / every_s).floor() * every_s + every_s;
         let frame = super::run::frame(sim);
-        o.frame(&frame, self.wind).map_err(DynamicLiftoffError::Observer)
+        watch.observer.record(&LiftoffFrame { frame: &frame, wind: self.wind }).map_err(DynamicLiftoffError::Observer)
     }
     /// The mesh for `length_m` paid out: the segments below the middle balloon (all, before it
     /// joins) doubled while longer than the limit, and the middle balloon on once its point is a

@@ -18,7 +18,7 @@ use crate::dynamics::field::{ProfileWind, WindField};
 use crate::dynamics::integrator::TetherBreak;
 use crate::dynamics::liftoff::{
     dynamic_lift_off_in, turbulent_lift_offs, DynamicAscent, DynamicFailure, DynamicLiftoffError,
-    DynamicLiftoffSettings, Launch, LiftoffObserver, TurbulentAscents,
+    DynamicLiftoffSettings, Launch, LiftoffWatch, TurbulentAscents,
 };
 use crate::dynamics::optimize::{optimize_payout, OptimizeError, OptimizedPayout};
 use crate::mission::flight::Mission;
@@ -464,7 +464,7 @@ pub fn lift_off_observed(
     instants: &[WindInstant],
     density: DensitySource,
     settings: &DynamicLiftoffSettings,
-    observer: &mut dyn LiftoffObserver,
+    observer: LiftoffWatch<'_>,
 ) -> Result<DynamicAscent, ScreenError> {
     let Some(first) = instants.first() else {
         return Err(no_instants());

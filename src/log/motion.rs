@@ -22,10 +22,10 @@ use super::json::to_json;
 use super::sink::{encode, Channel, McapLogError, McapSink, Message, Sequence, SinkBuilder, Tf};
 use super::state::TetherProfileMessage;
 use crate::dynamics::field::WindField;
-use crate::dynamics::liftoff::LiftoffObserver;
+use crate::dynamics::liftoff::{Liftoff, LiftoffFrame, LiftoffWatch};
 use crate::dynamics::run::Frame;
 use crate::mission::events::{Balloon as EventBalloon, BalloonReading, EventDetector, EventThresholds, Reading};
-use crate::observe::ObserverError;
+use crate::observe::{Observer, ObserverError};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::physics::balloon::{diameter_m, Balloon};
 use crate::physics::equilibrium::TetherSystem;
@@ -136,14 +136,10 @@ pub struct MotionLog<W: Write + Seek + Send + 'static> {
     events: EventLog,
 }
 
-/// A dynamic lift-off logged as it flies, a frame every 1/rate s.
-impl<W: Write + Seek + Send + 'static> LiftoffObserver for MotionLog<W> {
-    fn interval_s(&self) -> f64 {
-        1.0 / self.info.rate_hz
-    }
-
-    fn frame(&mut self, frame: &Frame<'_>, wind: &dyn WindField) -> Result<(), ObserverError> {
-        Ok(self.write_frame(frame, wind)?)
+/// A dynamic lift-off logged as it flies ([`MotionLog::watch`]: a frame every 1/rate s).
+impl<W: Write + Seek + Send + 'static> Observer<Liftoff> for MotionLog<W> {
+    fn record(&mut self, record: &LiftoffFrame<'_>) -> Result<(), ObserverError> {
+        Ok(self.write_frame(record.frame, record.wind)?)
     }
 }
 
@@ -198,6 +194,12 @@ impl<W: Write + Seek + Send + 'static> MotionLog<W> {
         let detector = EventDetector::new(info.events, info.design_safety_factor);
         let events = EventLog::new(log, list);
         Ok(Self { sink: file.start()?, channels, info, next_s: 0.0, frames: 0, detector, events })
+    }
+
+    /// The log as a lift-off's observer, shown a frame at its rate.
+    pub fn watch(&mut self) -> LiftoffWatch<'_> {
+        let interval_s = 1.0 / self.info.rate_hz;
+        LiftoffWatch::new(self, interval_s)
     }
 
     /// Writes `frame` if a frame is due (one every 1/rate s of simulation time); `wind` gives the

@@ -21,10 +21,8 @@
 
 use super::flight::{Flight, FlightOverrides};
 use super::PlanError;
-use crate::dynamics::field::WindField;
-use crate::dynamics::liftoff::{DynamicAscent, DynamicLiftoffSettings, LiftoffObserver};
+use crate::dynamics::liftoff::{DynamicAscent, DynamicLiftoffSettings, Liftoff, LiftoffFrame, LiftoffWatch};
 use crate::dynamics::optimize::PayoutOptimizer;
-use crate::dynamics::run::Frame;
 use crate::dynamics::schedule::{PayoutSchedule, ScheduleError};
 use crate::dynamics::turbulence::TurbulenceSettings;
 use crate::launch::ensemble::{launch_fractions, LaunchFraction};
@@ -35,7 +33,7 @@ use crate::launch::screen::{
 };
 #[cfg(feature = "mcap")]
 use crate::log::motion::MotionInfo;
-use crate::observe::Observer;
+use crate::observe::{Observer, ObserverError};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
 use crate::scenario::load::Scenario;
 use crate::weather::series::WindSeries;
@@ -531,21 +529,19 @@ impl ScreenDone {
         &self,
         time: DateTime<Utc>,
         every_s: f64,
-        log: Option<&mut dyn LiftoffObserver>,
+        log: Option<LiftoffWatch<'_>>,
     ) -> Result<(DynamicAscent, Vec<LiftoffRow>), PlanError> {
-        let mut history = History { rows: Vec::new(), every_s, next_s: 0.0, log };
-        let ascent = self.fly_again(time, &mut history)?;
+        // The log takes its own rate; the rows alone need far fewer frames.
+        let interval_s = log.as_ref().map_or(every_s.min(10.0), |log| log.interval_s);
+        let mut history = History { rows: Vec::new(), every_s, next_s: 0.0, log: log.map(|l| l.observer) };
+        let ascent = self.fly_again(time, LiftoffWatch::new(&mut history, interval_s))?;
         Ok((ascent, history.rows))
     }
 
     /// The dynamic lift-off of the instant at `time` flown again as the screen flew it (with its
     /// optimised schedule, if it was optimised; without turbulence), its frames to `observer`:
     /// the motion behind the row, for `--detail` and `--mcap`.
-    pub fn fly_again(
-        &self,
-        time: DateTime<Utc>,
-        observer: &mut dyn LiftoffObserver,
-    ) -> Result<DynamicAscent, PlanError> {
+    pub fn fly_again(&self, time: DateTime<Utc>, observer: LiftoffWatch<'_>) -> Result<DynamicAscent, PlanError> {
         let launch = self.launch_at(time)?;
         let settings =
             launch.optimized.map(|o| o.settings).or(self.setup.settings.dynamic).ok_or(PlanError::Invalid {
@@ -624,21 +620,16 @@ struct History<'l> {
     rows: Vec<LiftoffRow>,
     every_s: f64,
     next_s: f64,
-    log: Option<&'l mut dyn LiftoffObserver>,
+    log: Option<&'l mut dyn Observer<Liftoff>>,
 }
 
-impl LiftoffObserver for History<'_> {
-    fn interval_s(&self) -> f64 {
-        // The log takes its own rate; the rows alone need far fewer frames.
-        self.log.as_ref().map_or(self.every_s.min(10.0), |log| log.interval_s())
+impl Observer<Liftoff> for History<'_> {
+    fn start(&mut self, start: &()) -> Result<(), ObserverError> {
+        self.log.as_mut().map_or(Ok(()), |log| log.start(start))
     }
 
-    fn frame(
-        &mut self,
-        frame: &Frame<'_>,
-        wind: &dyn WindField,
-    ) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
-        let s = &frame.snapshot;
+    fn record(&mut self, record: &LiftoffFrame<'_>) -> Result<(), ObserverError> {
+        let s = &record.frame.snapshot;
         if s.time_s >= self.next_s {
             self.next_s += self.every_s;
             self.rows.push(LiftoffRow {
@@ -650,10 +641,11 @@ impl LiftoffObserver for History<'_> {
                 max_tension_kgf: s.max_tension_n / G,
             });
         }
-        if let Some(log) = self.log.as_mut() {
-            log.frame(frame, wind)?;
-        }
-        Ok(())
+        self.log.as_mut().map_or(Ok(()), |log| log.record(record))
+    }
+
+    fn finish(&mut self, ascent: Option<&DynamicAscent>) -> Result<(), ObserverError> {
+        self.log.as_mut().map_or(Ok(()), |log| log.finish(ascent))
     }
 }
 

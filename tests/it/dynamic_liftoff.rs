@@ -3,16 +3,16 @@
 //! break, the bounds on its settings, and its observed motion.
 
 use crate::common::{scenario, G};
-use stratotether::dynamics::field::{ProfileWind, SeriesWind, WindField};
+use stratotether::dynamics::field::{ProfileWind, SeriesWind};
 use stratotether::dynamics::integrator::{IntegrationSettings, Scheme};
 use stratotether::dynamics::liftoff::{
     dynamic_lift_off, dynamic_lift_off_in, DynamicAscent, DynamicFailure, DynamicLiftoffError, DynamicLiftoffSettings,
-    Launch, LiftoffObserver,
+    Launch, Liftoff, LiftoffFrame, LiftoffWatch,
 };
 use stratotether::dynamics::model::DynamicsError;
-use stratotether::dynamics::run::Frame;
 use stratotether::launch::screen::{screen_launches_with, LaunchClass, ScreenSettings, Thresholds};
 use stratotether::mission::flight::Mission;
+use stratotether::observe::{Observer, ObserverError};
 use stratotether::physics::environment::{DensitySource, Environment};
 use stratotether::physics::wind::WindProfile;
 use stratotether::weather::series::{WindInstant, WindSeries};
@@ -237,26 +237,33 @@ fn lift_off_settings_beyond_their_bounds_are_refused_before_any_work() {
 /// one a step) and changes nothing in the run; an observer's error stops it.
 #[test]
 fn an_observed_lift_off_gives_frames_and_the_same_result() {
+    #[derive(Default)]
     struct Record {
         times: Vec<f64>,
         nodes: Vec<usize>,
         fail_after: Option<usize>,
+        started: bool,
+        finished: Option<Option<f64>>,
     }
-    impl LiftoffObserver for Record {
-        fn interval_s(&self) -> f64 {
-            10.0
+    impl Observer<Liftoff> for Record {
+        fn start(&mut self, _: &()) -> Result<(), ObserverError> {
+            assert!(self.times.is_empty());
+            self.started = true;
+            Ok(())
         }
-        fn frame(
-            &mut self,
-            f: &Frame<'_>,
-            wind: &dyn WindField,
-        ) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
-            assert!(wind.air_density_kg_m3(f.snapshot.top_position_m.z) > 0.0);
+        fn record(&mut self, r: &LiftoffFrame<'_>) -> Result<(), ObserverError> {
+            let f = r.frame;
+            assert!(self.started && self.finished.is_none());
+            assert!(r.wind.air_density_kg_m3(f.snapshot.top_position_m.z) > 0.0);
             self.times.push(f.snapshot.time_s);
             self.nodes.push(f.state.positions_m.len());
             if self.fail_after.is_some_and(|n| self.times.len() >= n) {
                 return Err("disk full".into());
             }
+            Ok(())
+        }
+        fn finish(&mut self, ascent: Option<&DynamicAscent>) -> Result<(), ObserverError> {
+            self.finished = Some(ascent.map(|a| a.duration_s));
             Ok(())
         }
     }
@@ -266,11 +273,13 @@ fn an_observed_lift_off_gives_frames_and_the_same_result() {
     let wind = ProfileWind::new(&environment);
     let m = t1();
     let settings = DynamicLiftoffSettings::default();
-    let mut record = Record { times: Vec::new(), nodes: Vec::new(), fail_after: None };
+    let mut record = Record::default();
     let (g, t) = (m.ground_altitude_m, m.target_altitude_m);
     let launch = Launch::new(&m.system, g, t, &environment, &wind);
-    let observed = dynamic_lift_off_in(&launch, &settings, Some(&mut record)).unwrap();
+    let observed = dynamic_lift_off_in(&launch, &settings, Some(LiftoffWatch::new(&mut record, 10.0))).unwrap();
     assert_eq!(observed, fly(&m, &profile, &settings));
+    // Started before the first frame, finished with the ascent after the last.
+    assert_eq!(record.finished, Some(Some(observed.duration_s)));
     assert_eq!(record.times[0], 0.0);
     let last = *record.times.last().unwrap();
     assert!((last - observed.duration_s).abs() < 5.0, "{last} against {}", observed.duration_s);
@@ -278,10 +287,12 @@ fn an_observed_lift_off_gives_frames_and_the_same_result() {
     assert!(record.times.windows(2).all(|w| w[1] - w[0] > 5.0 && w[1] - w[0] < 15.0), "{:?}", record.times);
     assert!((observed.duration_s / 10.0 - record.times.len() as f64).abs() < 3.0);
     assert_eq!(*record.nodes.last().unwrap(), observed.segments + 1);
-    let mut failing = Record { times: Vec::new(), nodes: Vec::new(), fail_after: Some(3) };
-    let e = dynamic_lift_off_in(&launch, &settings, Some(&mut failing)).unwrap_err();
+    let mut failing = Record { fail_after: Some(3), ..Record::default() };
+    let e = dynamic_lift_off_in(&launch, &settings, Some(LiftoffWatch::new(&mut failing, 10.0))).unwrap_err();
     assert!(e.to_string().contains("disk full"), "{e}");
     assert_eq!(failing.times.len(), 3);
+    // A failed lift-off still finishes its observer, without an ascent.
+    assert_eq!(failing.finished, Some(None));
 }
 
 /// The explicit scheme is still there for cross-checks, and says so.
@@ -298,12 +309,9 @@ fn the_scheme_is_a_setting() {
 fn a_payout_schedule_is_followed_within_the_winch_limits() {
     use stratotether::dynamics::schedule::PayoutSchedule;
     struct Rates(Vec<(f64, f64, f64)>);
-    impl LiftoffObserver for Rates {
-        fn interval_s(&self) -> f64 {
-            1e-3
-        }
-        fn frame(&mut self, f: &Frame<'_>, _: &dyn WindField) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
-            let s = &f.snapshot;
+    impl Observer<Liftoff> for Rates {
+        fn record(&mut self, r: &LiftoffFrame<'_>) -> Result<(), ObserverError> {
+            let s = &r.frame.snapshot;
             self.0.push((s.time_s, s.top_position_m.z, s.winch_rate_m_s));
             Ok(())
         }
@@ -318,7 +326,7 @@ fn a_payout_schedule_is_followed_within_the_winch_limits() {
     let mut rates = Rates(Vec::new());
     let wind = ProfileWind::new(&environment);
     let launch = Launch::new(&m.system, m.ground_altitude_m, m.target_altitude_m, &environment, &wind);
-    let a = dynamic_lift_off_in(&launch, &settings, Some(&mut rates)).unwrap();
+    let a = dynamic_lift_off_in(&launch, &settings, Some(LiftoffWatch::new(&mut rates, 1e-3))).unwrap();
     assert!(a.failure.is_none(), "{a:?}");
     let acceleration = settings.winch.max_acceleration_m_s2;
     for w in rates.0.windows(2) {

@@ -4,15 +4,16 @@
 
 use crate::common::G;
 use crate::dynamic_liftoff::{month, t1, with_launch};
-use stratotether::dynamics::field::{SeriesWind, WindField};
+use stratotether::dynamics::field::SeriesWind;
 use stratotether::dynamics::integrator::IntegrationSettings;
 use stratotether::dynamics::liftoff::{
-    dynamic_lift_off, dynamic_lift_off_in, turbulent_lift_offs, DynamicLiftoffSettings, Launch, LiftoffObserver,
+    dynamic_lift_off, dynamic_lift_off_in, turbulent_lift_offs, DynamicLiftoffSettings, Launch, Liftoff, LiftoffFrame,
+    LiftoffWatch,
 };
 use stratotether::dynamics::optimize::{optimize_payout, PayoutOptimizer};
-use stratotether::dynamics::run::Frame;
 use stratotether::dynamics::turbulence::TurbulenceSettings;
 use stratotether::launch::liftoff::{lift_off, LiftoffSettings};
+use stratotether::observe::{Observer, ObserverError};
 use stratotether::physics::environment::Environment;
 use stratotether::weather::series::WindSeries;
 
@@ -23,12 +24,9 @@ fn index(month: &WindSeries, time: &str) -> usize {
 /// The top balloon every 5 s: time, altitude, climb, payout rate, relative wind, wind.
 struct Track(Vec<[f64; 6]>);
 
-impl LiftoffObserver for Track {
-    fn interval_s(&self) -> f64 {
-        5.0
-    }
-    fn frame(&mut self, f: &Frame<'_>, w: &dyn WindField) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
-        let s = &f.snapshot;
+impl Observer<Liftoff> for Track {
+    fn record(&mut self, r: &LiftoffFrame<'_>) -> Result<(), ObserverError> {
+        let (s, w) = (&r.frame.snapshot, r.wind);
         let (top, v) = (s.top_position_m, s.top_velocity_m_s);
         let wind = w.wind_m_s(top.z, s.time_s);
         self.0.push([s.time_s, top.z, v.z, s.winch_rate_m_s, (wind - v).norm(), wind.norm()]);
@@ -47,7 +45,9 @@ fn study_the_mechanism_of_3_july_12_00() {
         let quasi = lift_off(m, environment, &LiftoffSettings::default()).unwrap();
         let q = quasi.peak().unwrap().clone();
         let mut track = Track(Vec::new());
-        let a = dynamic_lift_off_in(launch, &DynamicLiftoffSettings::default(), Some(&mut track)).unwrap();
+        let a =
+            dynamic_lift_off_in(launch, &DynamicLiftoffSettings::default(), Some(LiftoffWatch::new(&mut track, 5.0)))
+                .unwrap();
         let p = a.peak.unwrap();
         println!(
         "quasi-static peak {:.1} kgf, top at {:.0} m, wind there {:.1} m/s; dynamic {:.1} kgf ({:.3} of it), top at {:.0} m, \
