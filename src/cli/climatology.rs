@@ -19,7 +19,7 @@ use stratotether::climatology::parts::{
 };
 use stratotether::climatology::plan::{ClimatologyPlan, ClimatologySettings};
 use stratotether::climatology::run::{run_units, RunSummary};
-use stratotether::climatology::source::{read_sites, SiteSelection, WindSource};
+use stratotether::climatology::source::{self, read_sites, SiteSelection, WindSource};
 use stratotether::climatology::units::{Shard, Site};
 use stratotether::scenario::load::Scenario;
 
@@ -63,15 +63,12 @@ fn settings(args: &ClimatologyRunArgs) -> ClimatologySettings {
 
 /// The scenario's site as the climatology's default site.
 fn scenario_site(scenario: &Scenario, path: &Path) -> Result<Site> {
-    let (Some(latitude_deg), Some(longitude_deg)) = (scenario.site.latitude_deg, scenario.site.longitude_deg) else {
-        bail!("{}: `site.latitude_deg` and `site.longitude_deg` are needed (or pass --sites FILE)", path.display());
-    };
-    Ok(Site {
-        name: scenario.site.name.clone().unwrap_or_else(|| Site::grid_name(latitude_deg, longitude_deg)),
-        latitude_deg,
-        longitude_deg,
-        ground_altitude_m: scenario.site.ground_altitude_m,
-    })
+    match source::scenario_site(scenario) {
+        Some(site) => Ok(site),
+        None => {
+            bail!("{}: `site.latitude_deg` and `site.longitude_deg` are needed (or pass --sites FILE)", path.display())
+        }
+    }
 }
 
 fn run_climatology(args: &ClimatologyRunArgs, global: &GlobalArgs) -> Result<Outcome> {

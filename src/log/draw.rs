@@ -163,12 +163,7 @@ fn thousands(value: f64) -> String {
     if value.round() < 0.0 {
         out.push('-');
     }
-    for (k, c) in digits.chars().enumerate() {
-        if k > 0 && (digits.len() - k).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
+    crate::numerics::text::push_grouped_digits(&digits, &mut out);
     out
 }
 

@@ -9,16 +9,22 @@ pub fn grouped(value: f64, decimals: usize) -> String {
     let text = format!("{:.*}", decimals, value.abs());
     let (int, frac) = text.split_once('.').map_or((text.as_str(), None), |(i, f)| (i, Some(f)));
     let mut digits = String::new();
-    for (i, c) in int.chars().enumerate() {
-        if i > 0 && (int.len() - i) % 3 == 0 {
-            digits.push(',');
-        }
-        digits.push(c);
-    }
+    push_grouped_digits(int, &mut digits);
     let sign = if value < 0.0 && text.chars().any(|c| c.is_ascii_digit() && c != '0') { "-" } else { "" };
     match frac {
         Some(f) => format!("{sign}{digits}.{f}"),
         None => format!("{sign}{digits}"),
+    }
+}
+
+/// Appends the decimal digits `digits` to `out` with a comma between each group of three
+/// (`30000` → `30,000`).
+pub(crate) fn push_grouped_digits(digits: &str, out: &mut String) {
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
     }
 }
 
