@@ -5,10 +5,10 @@
 //! failed), they leave the previous files as they were. Every front writes a replay's files
 //! through this: the command line and the Python package alike.
 
-use super::replay::{McapInfo, McapLog};
+use super::replay::{McapInfo, McapLog, ProfileLog};
 use super::replay_csv::ReplayCsv;
 use crate::mission::replay::Replay;
-use crate::observe::Observers;
+use crate::observe::{ObserverMode, Observers};
 use crate::output::{AtomicFile, OutputError};
 use std::fs::File;
 use std::io::BufWriter;
@@ -24,6 +24,8 @@ struct Pending<T> {
 /// The replay's MCAP log and CSV rows, open.
 pub struct ReplayFiles {
     mcap: Option<Pending<McapLog<BufWriter<File>>>>,
+    /// The log's profile channels when they are thinned, and every how many instants.
+    profiles: Option<(ProfileLog, usize)>,
     csv: Option<Pending<ReplayCsv<BufWriter<File>>>>,
 }
 
@@ -47,11 +49,15 @@ impl ReplayFiles {
         mcap: Option<&Path>,
         csv: Option<&Path>,
     ) -> Result<Self, OutputError> {
+        let mut profiles = None;
         let mcap = match mcap {
             Some(path) => {
                 let (atomic, file) = AtomicFile::create(path)?;
-                let log = McapLog::new(BufWriter::new(file), info).map_err(|e| content(path, e))?;
-                Some(Pending { atomic, path: path.into(), sink: log.with_profile_every(profile_every) })
+                let mut log = McapLog::new(BufWriter::new(file), info).map_err(|e| content(path, e))?;
+                if profile_every > 1 {
+                    profiles = Some((log.profile_log(), profile_every));
+                }
+                Some(Pending { atomic, path: path.into(), sink: log })
             }
             None => None,
         };
@@ -63,11 +69,15 @@ impl ReplayFiles {
             }
             None => None,
         };
-        Ok(Self { mcap, csv })
+        Ok(Self { mcap, profiles, csv })
     }
 
-    /// Adds the files' writers to the replay's `observers`.
+    /// Adds the files' writers to the replay's `observers`: the log's profile channels first,
+    /// shown every `profile_every`-th instant (and every one that cannot hold) by the driver.
     pub fn observe<'o>(&'o mut self, observers: &mut Observers<'o, Replay>) {
+        if let Some((profiles, n)) = self.profiles.as_mut() {
+            observers.push_with(profiles, ObserverMode::Every(*n));
+        }
         if let Some(mcap) = self.mcap.as_mut() {
             observers.push(&mut mcap.sink);
         }
@@ -79,7 +89,7 @@ impl ReplayFiles {
     /// Finishes both files (the replay's finish hook has flushed them) and renames them into
     /// place: the CSV first, so that a failure leaves the log as it was too.
     pub fn commit(self) -> Result<CommittedReplay, OutputError> {
-        let Self { mcap, csv } = self;
+        let Self { mcap, csv, .. } = self;
         let mcap_messages = mcap.as_ref().map(|m| m.sink.messages());
         let mcap = match mcap {
             Some(m) => Some((m.sink.finish().map_err(|e| content(&m.path, e))?, m.atomic)),

@@ -15,7 +15,7 @@ use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::log::replay::{McapInfo, McapLog};
 use stratotether::mission::flight::Mission;
 use stratotether::mission::replay::{replay, InstantRecord, Replay, ReplayInstant, ReplaySettings, ReplaySummary};
-use stratotether::observe::{Observer, ObserverError, Observers};
+use stratotether::observe::{Observer, ObserverError, ObserverMode, Observers};
 use stratotether::weather::series::{WindInstant, WindSeries};
 
 fn t1_mission() -> (Mission, Option<f64>) {
@@ -67,10 +67,15 @@ fn run_logging_profiles_every(
         design_safety_factor: design,
         events: stratotether::mission::events::EventThresholds { ksf_warning: design, ..Default::default() },
     };
-    let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap().with_profile_every(profile_every);
+    let mut log = McapLog::new(Cursor::new(Vec::new()), info).unwrap();
+    // Thinned, the profile channels are their own observer in the driver's every-N mode.
+    let mut profiles = (profile_every > 1).then(|| log.profile_log());
     let mut keep = Keep(Vec::new());
     let summary = {
         let mut observers = Observers::new();
+        if let Some(profiles) = profiles.as_mut() {
+            observers.push_with(profiles, ObserverMode::Every(profile_every));
+        }
         observers.push(&mut log).push(&mut keep);
         replay(mission, series, settings, &mut observers, &AtomicBool::new(false)).unwrap()
     };
