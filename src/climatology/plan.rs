@@ -84,7 +84,7 @@ pub enum ClimatologyError {
         expected: &'static str,
     },
     /// The launch screen failed on a profile (bad settings, profile density without thermo…).
-    #[error("site {site}, profile at {time}: {source}")]
+    #[error("site {site}, profile at {time}")]
     Screen {
         /// The site.
         site: String,
@@ -94,7 +94,7 @@ pub enum ClimatologyError {
         source: Box<ScreenError>,
     },
     /// The hold check failed on a profile.
-    #[error("site {site}, profile at {time}: hold check: {source}")]
+    #[error("site {site}, profile at {time}: hold check")]
     Hold {
         /// The site.
         site: String,
@@ -104,7 +104,7 @@ pub enum ClimatologyError {
         source: ReplayError,
     },
     /// Profiles that make no series (not increasing in time).
-    #[error("site {site}: {source}")]
+    #[error("site {site}")]
     Series {
         /// The site.
         site: String,

@@ -271,8 +271,8 @@ pub enum DynamicLiftoffError {
     #[error(transparent)]
     Schedule(#[from] ScheduleError),
     /// An observer of the motion failed (the lift-off stopped there).
-    #[error("an observer of the dynamic lift-off failed: {0}")]
-    Observer(Box<dyn std::error::Error + Send + Sync>),
+    #[error("an observer of the dynamic lift-off failed")]
+    Observer(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// The turbulence settings are out of range.
     #[error(transparent)]
     Turbulence(#[from] TurbulenceError),

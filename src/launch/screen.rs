@@ -321,7 +321,7 @@ pub enum ScreenError {
     #[error(transparent)]
     Optimize(#[from] OptimizeError),
     /// A sink of the screen failed ([`super::observer::LaunchObserver`]).
-    #[error("{0}")]
+    #[error(transparent)]
     Observer(crate::observe::ObserverError),
 }
 

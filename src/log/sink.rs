@@ -31,7 +31,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum McapLogError {
     /// The MCAP writer's error.
-    #[error("MCAP: {0}")]
+    #[error("MCAP")]
     Mcap(#[from] mcap::McapError),
     /// Encoding a message.
     #[error("encoding a message: {0}")]

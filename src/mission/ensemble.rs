@@ -39,7 +39,7 @@ pub enum EnsembleError {
         first_start: DateTime<Utc>,
     },
     /// A member's replay failed.
-    #[error("ensemble member {member}: {source}")]
+    #[error("ensemble member {member}")]
     Replay {
         /// The member.
         member: i64,

@@ -404,7 +404,7 @@ pub enum PlanError {
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
     /// An observer of a run failed (a sink that cannot write).
-    #[error("{0}")]
+    #[error(transparent)]
     Observer(ObserverError),
     /// A synthetic series of too few or too many profiles.
     #[error("--count {count}: a synthetic series has from 2 to {} profiles", grouped(*max as f64, 0))]

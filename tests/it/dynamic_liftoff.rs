@@ -289,7 +289,10 @@ fn an_observed_lift_off_gives_frames_and_the_same_result() {
     assert_eq!(*record.nodes.last().unwrap(), observed.segments + 1);
     let mut failing = Record { fail_after: Some(3), ..Record::default() };
     let e = dynamic_lift_off_in(&launch, &settings, Some(LiftoffWatch::new(&mut failing, 10.0))).unwrap_err();
-    assert!(e.to_string().contains("disk full"), "{e}");
+    // The observer's error is the lift-off error's source, printed once in the chain.
+    let chain: Vec<String> =
+        std::iter::successors(Some(&e as &dyn std::error::Error), |e| e.source()).map(|e| e.to_string()).collect();
+    assert_eq!(chain, ["an observer of the dynamic lift-off failed", "disk full"]);
     assert_eq!(failing.times.len(), 3);
     // A failed lift-off still finishes its observer, without an ascent.
     assert_eq!(failing.finished, Some(None));

@@ -322,6 +322,8 @@ fn every_writer_writes_to_dev_null_and_a_fifo_and_names_the_file_on_a_full_disk(
         assert_eq!(out.status.code(), Some(2), "{args:?} to /dev/full: {}", stderr(&out));
         let err = stderr(&out);
         assert!(err.contains("/dev/full") && err.contains("No space left on device"), "{args:?}: {err}");
+        // Each cause once: an error whose message repeats its source would print it twice.
+        assert_eq!(err.matches("No space left on device").count(), 1, "{args:?}: {err}");
 
         // A FIFO: written in place while a reader drains it; an MCAP log is refused up front.
         let reader = std::thread::spawn({
