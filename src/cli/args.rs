@@ -188,7 +188,19 @@ pub struct ClimatologyRunArgs {
     /// Longest tether segment of the dynamic lift-off, m.
     #[arg(long, default_value_t = 1000.0, value_name = "M", requires = "dynamic")]
     pub max_segment_m: f64,
-    /// Altitude step of the lift-off's coarse scan, m (as `launch`).
+    #[command(flatten)]
+    pub classes: LaunchClassArgs,
+    #[command(flatten)]
+    pub read: WindReadArgs,
+}
+
+/// How a lift-off is classed: the ascent's scan step and the tension thresholds (`launch` and
+/// `climatology` alike).
+#[derive(Debug, Args)]
+pub struct LaunchClassArgs {
+    /// Altitude step of the coarse scan of the ascent, m (at most 1000). The peak tension is then
+    /// located between the steps (on the wind and density seams, at the middle balloon's join,
+    /// and by golden section to 0.05 m of top altitude), so the classes do not depend on it.
     #[arg(long, default_value_t = 500.0, value_name = "M")]
     pub step_m: f64,
     /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
@@ -200,8 +212,6 @@ pub struct ClimatologyRunArgs {
     /// Marginal up to this factor on the allowable tension.
     #[arg(long, default_value_t = 1.2, value_name = "F")]
     pub marginal_factor: f64,
-    #[command(flatten)]
-    pub read: WindReadArgs,
 }
 
 /// `climatology merge`.
@@ -368,20 +378,8 @@ pub struct ReplayArgs {
 pub struct LaunchArgs {
     #[command(flatten)]
     pub flight: FlightArgs,
-    /// Altitude step of the coarse scan of the ascent, m (at most 1000). The peak tension is then
-    /// located between the steps (on the wind and density seams, at the middle balloon's join,
-    /// and by golden section to 0.05 m of top altitude), so the classes do not depend on it.
-    #[arg(long, default_value_t = 500.0, value_name = "M")]
-    pub step_m: f64,
-    /// K_SF_design of the allowable tension (default: the scenario's mission.design_safety_factor).
-    #[arg(long, value_name = "K")]
-    pub design_ksf: Option<f64>,
-    /// Safe up to this factor on the allowable tension.
-    #[arg(long, default_value_t = 1.0, value_name = "F")]
-    pub safe_factor: f64,
-    /// Marginal up to this factor on the allowable tension.
-    #[arg(long, default_value_t = 1.2, value_name = "F")]
-    pub marginal_factor: f64,
+    #[command(flatten)]
+    pub classes: LaunchClassArgs,
     /// Also write one CSV row per instant.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,

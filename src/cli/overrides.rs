@@ -30,10 +30,10 @@ pub(super) fn replay_overrides(args: &ReplayArgs) -> Result<ReplayOverrides> {
 pub(super) fn screen_overrides(args: &LaunchArgs) -> Result<ScreenOverrides> {
     Ok(ScreenOverrides {
         flight: flight_overrides(&args.flight)?,
-        step_m: args.step_m,
-        design_ksf: args.design_ksf,
-        safe_factor: args.safe_factor,
-        marginal_factor: args.marginal_factor,
+        step_m: args.classes.step_m,
+        design_ksf: args.classes.design_ksf,
+        safe_factor: args.classes.safe_factor,
+        marginal_factor: args.classes.marginal_factor,
         dynamic: args.dynamic.then(|| DynamicOverrides {
             payout_rate_m_s: args.payout_rate_m_s,
             max_segment_m: args.max_segment_m,
