@@ -32,7 +32,7 @@ use crate::numerics::text::grouped;
 use crate::physics::atmosphere::{us1976_altitude_of_pressure_m, DRY_AIR_GAS_CONSTANT_J_KG_K, STANDARD_GRAVITY_M_S2};
 use crate::physics::wind::WindProfile;
 use crate::weather::series::{WindInstant, WindSeries};
-use chrono::{DateTime, NaiveDate, NaiveDateTime, Utc};
+use chrono::{DateTime, Utc};
 use thiserror::Error;
 
 #[cfg(feature = "era5")]
@@ -508,6 +508,7 @@ fn check_altitudes_monotone(
     Ok(())
 }
 
+#[cfg(any(feature = "era5", feature = "zarr"))]
 /// Milliseconds per unit of a time span unit without epoch (cfgrib's `step`: `hours`).
 fn span_unit_ms(units: &str) -> Option<f64> {
     Some(match units.trim() {
@@ -536,6 +537,7 @@ fn normalise_longitude(longitude_deg: f64, grid: &[f64]) -> f64 {
 /// written from it) has four-digit years.
 pub const TIME_YEARS: std::ops::RangeInclusive<i32> = 1900..=9999;
 
+#[cfg(any(feature = "era5", feature = "zarr"))]
 /// The time, ms since 1970, of CF time value `value` in units of `step_ms` since `epoch_ms`;
 /// `None` when not finite, beyond chrono's range, or outside [`TIME_YEARS`].
 pub(crate) fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64> {
@@ -549,6 +551,7 @@ pub(crate) fn cf_time_ms(value: f64, step_ms: f64, epoch_ms: f64) -> Option<f64>
     TIME_YEARS.contains(&time.year()).then_some(ms)
 }
 
+#[cfg(any(feature = "era5", feature = "zarr"))]
 /// Parses CF time units `<unit> since <date>[ <time>]`: (milliseconds per unit, epoch). Also the
 /// Zarr reader's (`io::zarr`).
 pub(crate) fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
@@ -557,8 +560,10 @@ pub(crate) fn parse_time_units(units: &str) -> Option<(f64, DateTime<Utc>)> {
     let reference = reference.trim().trim_end_matches(" UTC").trim_end_matches('Z').replace('T', " ");
     let epoch = ["%Y-%m-%d %H:%M:%S%.f", "%Y-%m-%d %H:%M:%S", "%Y-%m-%d %H:%M"]
         .iter()
-        .find_map(|f| NaiveDateTime::parse_from_str(&reference, f).ok())
-        .or_else(|| NaiveDate::parse_from_str(&reference, "%Y-%m-%d").ok().and_then(|d| d.and_hms_opt(0, 0, 0)))?;
+        .find_map(|f| chrono::NaiveDateTime::parse_from_str(&reference, f).ok())
+        .or_else(|| {
+            chrono::NaiveDate::parse_from_str(&reference, "%Y-%m-%d").ok().and_then(|d| d.and_hms_opt(0, 0, 0))
+        })?;
     Some((ms, epoch.and_utc()))
 }
 
@@ -573,6 +578,7 @@ mod tests {
         assert!((h - 30_000.0).abs() < 1e-6);
     }
 
+    #[cfg(any(feature = "era5", feature = "zarr"))]
     #[test]
     fn time_units() {
         let (ms, epoch) = parse_time_units("hours since 1900-01-01 00:00:00.0").unwrap();
@@ -584,6 +590,7 @@ mod tests {
         assert!(parse_time_units("seconds").is_none());
     }
 
+    #[cfg(any(feature = "era5", feature = "zarr"))]
     #[test]
     fn time_values_outside_chrono_or_the_years_are_refused() {
         let hour_ms = 3.6e6;
