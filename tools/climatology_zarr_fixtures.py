@@ -80,14 +80,23 @@ def us1976_pressure_pa(h):
 
 
 def synthetic(binary, data):
+    out = data / "zarr" / "synthetic-v3.zarr"
+    shutil.rmtree(out, ignore_errors=True)
+    synthetic_store(binary, out, "2019-12-29T00:00Z", 1484, "6h", [42.0, 41.75], [111.75, 112.0], 124)
+
+
+def synthetic_store(binary, out, start, count, every, lats, lons, chunk):
+    """A SYNTHETIC store over the grid points `lats` x `lons`, `count` profiles every `every` from
+    `start` (`stratotether wind synth`, seed 100, 101, ... per point in row-major order), `chunk`
+    time steps a chunk, written to `out` (also the benchmark input of
+    python/benches/dask_workers.py)."""
     envelope = Path(__file__).resolve().parent.parent / "scenarios/wind/siziwangqi-2019-07-envelope.csv"
-    lats, lons = [42.0, 41.75], [111.75, 112.0]
     points = {}
     with tempfile.TemporaryDirectory() as tmp:
         for k, (la, lo) in enumerate([(la, lo) for la in lats for lo in lons]):
             csv = Path(tmp) / f"p{k}.csv"
-            subprocess.run([binary, "wind", "synth", str(envelope), "--start", "2019-12-29T00:00Z", "--count", "1484",
-                            "--every", "6h", "--seed", str(100 + k), "-o", str(csv)], check=True)
+            subprocess.run([str(binary), "wind", "synth", str(envelope), "--start", start, "--count", str(count),
+                            "--every", every, "--seed", str(100 + k), "-o", str(csv)], check=True, capture_output=True)
             points[(la, lo)] = pd.read_csv(csv, comment="#", parse_dates=["time"])
     first = next(iter(points.values()))
     altitudes = np.sort(first["altitude_m"].unique())
@@ -105,12 +114,10 @@ def synthetic(binary, data):
     ds = xr.Dataset(
         {"u_component_of_wind": (dims, u), "v_component_of_wind": (dims, v), "geopotential": (dims, z)},
         coords={"time": times, "level": ("level", levels, {"units": "millibars"}), "latitude": lats, "longitude": lons},
-        attrs={"title": "SYNTHETIC multi-year wind (stratotether wind synth, seeds 100-103), not ERA5 data",
+        attrs={"title": f"SYNTHETIC multi-year wind (stratotether wind synth, seeds 100-{99 + len(points)}), not ERA5 data",
                "synthetic": "SYNTHETIC: generated from the reconstructed Siziwangqi envelope; not measurements"},
     )
-    out = data / "zarr" / "synthetic-v3.zarr"
-    shutil.rmtree(out, ignore_errors=True)
-    ds.to_zarr(out, zarr_format=3, encoding=time_chunked(ds, 124), consolidated=False)
+    ds.to_zarr(out, zarr_format=3, encoding=time_chunked(ds, chunk), consolidated=False)
 
 
 if __name__ == "__main__":

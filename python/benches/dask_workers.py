@@ -1,26 +1,38 @@
 """Throughput of stratotether.climatology on a dask.distributed LocalCluster: 2 workers against 1
 worker (one thread each, worker processes) on the same input, in alternated rounds, with the load
-average before each round and the workers' CPU time (the machine may be shared: the cores the
-workers obtained are CPU time over wall time). Not run in CI: a measurement, printed.
+average before each round, the cores the workers obtained (their CPU time over the wall time), the
+CPU time of this process (the client and the LocalCluster's scheduler) and where the workers' time
+went (the task stream: evaluating, reading the store, moving data, idle). Not run in CI: a
+measurement, printed.
 
-Input: the SYNTHETIC store tests/data/zarr/synthetic-v3.zarr (2 × 2 grid points, 1,484 6-hourly
-profiles each, 2019-12-29 … 2021-01-08: 12 site × year units, 5,936 profiles), opened lazily by
-xarray, scenario T1.
+Input: a SYNTHETIC Zarr v3 store written into a temporary directory before the rounds (and deleted
+after) by the fixtures' helper (tools/climatology_zarr_fixtures.py: `stratotether wind synth`
+series, one seed per grid point, 124 time steps a chunk): 2 × 2 grid points, 6-hourly profiles over
+10 years from 2010 (4 sites, 40 site × year units, 58,440 profiles; `--quick`: 2 years, 11,688
+profiles), scenario T1, the quasi-static screen. A round waits (up to 4 × 30 s) for the load
+average to fall below 1.5, and says when it did not.
 
-Usage: cd REPO && VENV/bin/python python/benches/dask_workers.py [ROUNDS]
+Usage: cd REPO && VENV/bin/python python/benches/dask_workers.py [--quick] [ROUNDS]
+(the command line at $STRATOTETHER_BIN or target/release/stratotether writes the series)
 """
 
 import os
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import xarray as xr
-from distributed import Client, LocalCluster
+from distributed import Client, LocalCluster, get_task_stream
 
 import stratotether as st
 
-STORE = "tests/data/zarr/synthetic-v3.zarr"
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "tools"))
+from climatology_zarr_fixtures import synthetic_store  # noqa: E402
+
 REGION = "41.75:42,111.75:112"
+LOAD_BELOW, WAITS, WAIT_S = 1.5, 4, 30.0
 
 
 def cpu_s(client):
@@ -28,34 +40,76 @@ def cpu_s(client):
     return sum(client.run(time.process_time).values())
 
 
-def run(client, t1):
-    wind = xr.open_zarr(STORE, consolidated=False, chunks={"time": 124})
-    cpu = cpu_s(client)
+def settle():
+    """The load average once it is below LOAD_BELOW (or after WAITS waits), and whether it was."""
+    for _ in range(WAITS):
+        if os.getloadavg()[0] < LOAD_BELOW:
+            break
+        time.sleep(WAIT_S)
+    load = os.getloadavg()[0]
+    return load, load < LOAD_BELOW
+
+
+def where(stream, workers, wall):
+    """The task stream summed: evaluating (the climatology's tasks), reading the store (the array
+    tasks), moving data between workers, merging, and the workers' idle time over the wall."""
+    totals = {"evaluate": 0.0, "read": 0.0, "merge": 0.0, "transfer": 0.0}
+    tasks = 0
+    for record in stream:
+        key = record["key"] if isinstance(record["key"], str) else record["key"][0]
+        kind = "evaluate" if key.startswith("climatology-task") else "merge" if key.startswith("climatology-site") else "read"
+        tasks += kind == "evaluate"
+        for s in record["startstops"]:
+            totals["transfer" if s["action"] == "transfer" else kind] += s["stop"] - s["start"]
+    busy = sum(totals.values())
+    return (f"{tasks} tasks; evaluate {totals['evaluate']:.2f} s, read {totals['read']:.2f} s, "
+            f"merge {totals['merge']:.2f} s, transfer {totals['transfer']:.2f} s, "
+            f"idle {max(0.0, workers * wall - busy):.2f} worker-s")
+
+
+def run(client, t1, store, workers):
+    wind = xr.open_zarr(store, consolidated=False, chunks={"time": 124})
+    cpu, here = cpu_s(client), time.process_time()
     start = time.perf_counter()
-    ds = st.climatology(t1, wind, client=client, region=REGION)
-    return time.perf_counter() - start, cpu_s(client) - cpu, int(ds["profiles"].sum())
+    with get_task_stream(client) as stream:
+        ds = st.climatology(t1, wind, client=client, region=REGION)
+    seconds = time.perf_counter() - start
+    return seconds, cpu_s(client) - cpu, time.process_time() - here, int(ds["profiles"].sum()), where(stream.data, workers, seconds)
 
 
 def main():
-    rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-    t1 = st.Scenario.load("scenarios/t1.toml")
+    args = [a for a in sys.argv[1:] if a != "--quick"]
+    years = 2 if "--quick" in sys.argv[1:] else 10
+    rounds = int(args[0]) if args else 3
+    binary = os.environ.get("STRATOTETHER_BIN", str(REPO / "target/release/stratotether"))
+    t1 = st.Scenario.load(REPO / "scenarios/t1.toml")
     kw = dict(threads_per_worker=1, processes=True, dashboard_address=None)
-    with LocalCluster(n_workers=1, **kw) as c1, LocalCluster(n_workers=2, **kw) as c2, Client(c1) as one, Client(c2) as two:
-        for client in (one, two):
-            run(client, t1)  # warm-up: imports, plans
-        ratios = []
-        for k in range(rounds):
-            row = []
-            for name, client in (("1 worker", one), ("2 workers", two)):
-                load = os.getloadavg()[0]
-                seconds, cpu, profiles = run(client, t1)
-                row.append(seconds)
-                print(f"round {k + 1} {name}: {seconds:.2f} s, {profiles / seconds:.0f} profiles/s, workers' CPU {cpu:.2f} s "
-                      f"({cpu / seconds:.2f} cores obtained, {profiles / cpu:.0f} profiles per CPU-second; load average {load:.2f})")
-            ratios.append(row[0] / row[1])
-            print(f"round {k + 1}: 2 workers {ratios[-1]:.2f}x the throughput of 1")
-        ratios.sort()
-        print(f"median of {rounds} rounds: {ratios[len(ratios) // 2]:.2f}x; best {ratios[-1]:.2f}x; profiles {profiles}")
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Path(tmp) / "synthetic-bench.zarr"
+        count = int((xr.date_range("2010-01-01", f"{2010 + years}-01-01", freq="6h").size) - 1)
+        synthetic_store(binary, store, "2010-01-01T00:00Z", count, "6h", [42.0, 41.75], [111.75, 112.0], 124)
+        print(f"SYNTHETIC store {store}: 2 x 2 grid points, {count} 6-hourly profiles each ({years} years)")
+        with (LocalCluster(n_workers=1, **kw) as c1, LocalCluster(n_workers=2, **kw) as c2,
+              Client(c1) as one, Client(c2) as two):
+            for client in (one, two):  # warm-up: imports, plans
+                st.climatology(t1, xr.open_zarr(store, consolidated=False, chunks={"time": 124}).isel(time=slice(0, 248)),
+                               client=client, region=REGION)
+            ratios = []
+            for k in range(rounds):
+                row = []
+                for workers, client in ((1, one), (2, two)):
+                    load, settled = settle()
+                    seconds, cpu, here, profiles, spent = run(client, t1, store, workers)
+                    row.append(seconds)
+                    print(f"round {k + 1} {workers} worker(s): {seconds:.2f} s, {profiles / seconds:.0f} profiles/s, "
+                          f"workers' CPU {cpu:.2f} s ({cpu / seconds:.2f} cores obtained, {profiles / cpu:.0f} profiles "
+                          f"per CPU-second), client + scheduler CPU {here:.2f} s; load average {load:.2f}"
+                          f"{'' if settled else ' (did not fall below 1.5)'}\n    {spent}", flush=True)
+                ratios.append(row[0] / row[1])
+                print(f"round {k + 1}: 2 workers {ratios[-1]:.2f}x the throughput of 1", flush=True)
+            ratios.sort()
+            print(f"median of {rounds} rounds: {ratios[len(ratios) // 2]:.2f}x (range {ratios[0]:.2f}-{ratios[-1]:.2f}x); "
+                  f"profiles {profiles}")
 
 
 if __name__ == "__main__":

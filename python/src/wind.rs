@@ -227,6 +227,8 @@ pub fn wind_from_era5_grid(
     };
     let site = Era5Site { latitude_deg: latitude, longitude_deg: longitude, ground_altitude_m };
     let options = Era5Options { nearest, altitude_from_pressure, member: None, first_member: false };
-    let (series, notices) = read_era5_grid(&grid, &site, &options, &name).map_err(|e| wind_error(py, &e))?;
+    // Read with the GIL released: on a Dask worker its other threads (the transfers) go on meanwhile.
+    let read = py.detach(|| read_era5_grid(&grid, &site, &options, &name));
+    let (series, notices) = read.map_err(|e| wind_error(py, &e))?;
     Ok(Wind { series, name, comments: notices.into_iter().map(|n| format!("notice: {n}")).collect() })
 }

@@ -99,29 +99,37 @@ def _settings(given: dict) -> dict:
 # The tasks (module-level functions, so that Dask pickles them by reference).
 
 
-def _unit_from_grid(job, site, year, inputs, threads, name, times_ns, levels, lats, lons, u, v, t, z):
-    """One unit from ERA5 fields on the grid points around ``site`` (``None``: no profile in
-    ``year``)."""
+def _block_from_grid(job, sites, windows, year, inputs, threads, name, times_ns, levels, lats, lons, u, v, t, z):
+    """One task: the profiles of ``times_ns`` (one year's, or a block of them) at each of ``sites``
+    from ERA5 fields read once over the grid points of all their windows; each site is read at its
+    own ``windows`` (latitude, longitude slices into those points). A part per site, in order
+    (an empty part where there is no time)."""
     plan = job.plan()
-    wind = None
-    if len(times_ns):
-        nearest, from_pressure, _ = plan.reading
-        f64 = contiguous
-        wind = _core.wind_from_era5_grid(
-            name, contiguous(times_ns, np.int64), f64(levels), f64(lats), f64(lons),
-            f64(u), f64(v), f64(t), f64(z), float(site[1]), float(site[2]), float(site[3]),
-            nearest=nearest, altitude_from_pressure=from_pressure,
-        )
-    return plan.evaluate(site, wind, year, inputs, threads=threads)
+    nearest, from_pressure, _ = plan.reading
+    f64 = contiguous
+    # Dask arrays (a call in this process) read here, once for all the sites.
+    u, v, t, z = (None if a is None else np.asarray(a) for a in (u, v, t, z))
+    parts = []
+    for site, (lat_w, lon_w) in zip(sites, windows):
+        wind = None
+        if len(times_ns):
+            cut = [None if a is None else f64(a[:, :, lat_w, lon_w]) for a in (u, v, t, z)]
+            wind = _core.wind_from_era5_grid(
+                name, f64(times_ns, np.int64), f64(levels), f64(lats[lat_w]), f64(lons[lon_w]), *cut,
+                float(site[1]), float(site[2]), float(site[3]), nearest=nearest, altitude_from_pressure=from_pressure,
+            )
+        parts.append(plan.evaluate(site, wind, year, inputs, threads=threads))
+    return tuple(parts)
 
 
-def _unit_from_profiles(job, site, year, inputs, threads, name, times_ns, altitude, u, v, t, p):
-    """One unit from profiles over (time, level) in ``read_wind``'s layout."""
+def _block_from_profiles(job, site, year, inputs, threads, name, times_ns, altitude, u, v, t, p):
+    """One task: the profiles over (time, level) in ``read_wind``'s layout (a year's, or a block of
+    them); a 1-tuple of its part."""
     wind = None
     if len(times_ns):
         f64 = contiguous
         wind = _core.wind_from_profiles(name, f64(times_ns, np.int64), f64(altitude), f64(u), f64(v), f64(t), f64(p))
-    return job.plan().evaluate(site, wind, year, inputs, threads=threads)
+    return (job.plan().evaluate(site, wind, year, inputs, threads=threads),)
 
 
 class _SourceSpec:
@@ -141,8 +149,9 @@ class _SourceSpec:
 
 
 def _unit_from_source(job, spec, site_index, year, threads):
-    """One unit read by the engine's climatology source (the source opened once per process)."""
-    return job.plan().evaluate_source(spec.open(job), site_index, year, threads=threads)
+    """One task: a unit read by the engine's climatology source (the source opened once per
+    process); a 1-tuple of its part."""
+    return (job.plan().evaluate_source(spec.open(job), site_index, year, threads=threads),)
 
 
 def _merge_site(job, *parts):
@@ -221,8 +230,91 @@ def _window(axis, value, wraps):
     return slice(max(lo, 0), min(hi, len(axis)))
 
 
-def _grid_tasks(ds, plan, job, region, sites, threads, inputs):
-    """The units of ERA5 fields: (sites, [(site index, year, function, arguments)])."""
+# How many profiles a task evaluates by default: without a client, a site's year of hourly
+# profiles (each task runs on all cores); on a cluster, about an eighth of a worker's share of the
+# whole input (enough tasks per worker that the last one to finish leaves the others idle for
+# little), at least 128 (a task costs the scheduler about a millisecond; 128 quasi-static profiles
+# take about 0.2 s) and at most 8,192 (a task's part and its slice of the fields stay small).
+_IN_PROCESS_PROFILES = 8784
+_TASKS_PER_WORKER = 8
+_TASK_PROFILES_RANGE = (128, 8192)
+
+
+def _task_profiles(profiles_per_task, client, profiles):
+    """The profiles a task aims at (``profiles_per_task``, or the default above)."""
+    if profiles_per_task is not None:
+        if isinstance(profiles_per_task, bool) or not isinstance(profiles_per_task, (int, np.integer)) or profiles_per_task < 1:
+            raise OptionError(f"profiles_per_task={profiles_per_task!r}: a whole number of profiles, at least 1")
+        return int(profiles_per_task)
+    if client is None:
+        return _IN_PROCESS_PROFILES
+    workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
+    low, high = _TASK_PROFILES_RANGE
+    return int(min(high, max(low, -(-profiles // (_TASKS_PER_WORKER * workers)))))
+
+
+def _time_chunk(array):
+    """The length of ``array``'s chunks along its first (time) axis when they are regular (all but
+    the last equal), else 1: blocks of whole chunks read every chunk once."""
+    chunks = getattr(array, "chunks", None)
+    if not chunks or not chunks[0]:
+        return 1
+    first = chunks[0]
+    return int(first[0]) if all(c == first[0] for c in first[:-1]) else 1
+
+
+def _blocks(span, block):
+    """``span`` (a year's slice of the time axis) cut at the multiples of ``block`` (so that blocks of
+    whole chunks start on a chunk): the slices, one empty slice for an empty year."""
+    if span.stop <= span.start:
+        return [span]
+    cuts = [span.start, *range((span.start // block + 1) * block, span.stop, block), span.stop]
+    return [slice(a, b) for a, b in zip(cuts, cuts[1:])]
+
+
+def _groups(windows, most):
+    """The sites read together: consecutive sites (at most ``most``) as long as the grid points
+    around all of them are no more than their windows' points together (so one read of the
+    union never reads more than a read per site). Each group: (site indices, latitude slice,
+    longitude slice of the union, each site's windows into the union)."""
+    def box(members):
+        lat = slice(min(windows[k][0].start for k in members), max(windows[k][0].stop for k in members))
+        lon = slice(min(windows[k][1].start for k in members), max(windows[k][1].stop for k in members))
+        return lat, lon
+
+    def points(lat, lon):
+        return (lat.stop - lat.start) * (lon.stop - lon.start)
+
+    groups, current = [], []
+    for k in range(len(windows)):
+        trial = current + [k]
+        if current and (len(trial) > most or points(*box(trial)) > sum(points(*windows[j]) for j in trial)):
+            groups.append(current)
+            trial = [k]
+        current = trial
+    groups.append(current)
+    out = []
+    for members in groups:
+        lat, lon = box(members)
+        shifted = [(slice(windows[k][0].start - lat.start, windows[k][0].stop - lat.start),
+                    slice(windows[k][1].start - lon.start, windows[k][1].stop - lon.start)) for k in members]
+        out.append((members, lat, lon, shifted))
+    return out
+
+
+def _year_spans(years, first, last):
+    """Each year's slice of the (sorted) time axis, empty for a year without times."""
+    spans = {}
+    for year in range(first, last + 1):
+        index = np.nonzero(years == year)[0]
+        spans[year] = slice(int(index[0]), int(index[-1]) + 1) if len(index) else slice(0, 0)
+    return spans
+
+
+def _grid_tasks(ds, plan, job, region, sites, threads, inputs, task_profiles):
+    """The tasks over ERA5 fields: (sites, units, [(site indices, function, arguments)]). A task
+    is one year's block of times at a group of sites whose grid points are read together, about
+    ``task_profiles(all the profiles)`` profiles."""
     name = str(ds.attrs.get("source", inputs))
     _, _, member = plan.reading
     ds, names, dims = era5_fields(ds, name, member)
@@ -233,22 +325,28 @@ def _grid_tasks(ds, plan, job, region, sites, threads, inputs):
     years = _years_of(times)
     order = (dims["time"], dims["level"], dims["latitude"], dims["longitude"])
     fields = {short: None if var is None else ds[var].transpose(*order) for short, var in names.items()}
+    units = _core.climatology_units(len(site_list), int(years.min()), int(years.max()))
+    spans = _year_spans(years, int(years.min()), int(years.max()))
+    wrap = (lons > 180.0).any()
+    windows = [(_window(lats, s[1], False), _window(lons, s[2] % 360.0 if wrap else s[2], True)) for s in site_list]
+    chunk = _time_chunk(fields["u"].data)
+    target = task_profiles(len(times) * len(site_list))
     tasks = []
-    for site_index, year in _core.climatology_units(len(site_list), int(years.min()), int(years.max())):
-        site = site_list[site_index]
-        index = np.nonzero(years == year)[0]
-        span = slice(int(index[0]), int(index[-1]) + 1) if len(index) else slice(0, 0)
-        lat_w = _window(lats, site[1], False)
-        lon_w = _window(lons, site[2] % 360.0 if (lons > 180.0).any() else site[2], True)
-        cut = {dims["time"]: span, dims["latitude"]: lat_w, dims["longitude"]: lon_w}
-        arrays = [None if f is None else f.isel(cut).data for f in (fields["u"], fields["v"], fields["t"], fields["z"])]
-        args = (job, site, year, inputs, threads, name, times[span], levels, lats[lat_w], lons[lon_w], *arrays)
-        tasks.append((site_index, year, _unit_from_grid, args))
-    return site_list, tasks
+    for members, lat_w, lon_w, shifted in _groups(windows, max(1, target // chunk)):
+        block = max(1, target // (len(members) * chunk)) * chunk
+        group = [site_list[k] for k in members]
+        for year in sorted({y for s, y in units if s in members}):
+            for span in _blocks(spans[year], block):
+                cut = {dims["time"]: span, dims["latitude"]: lat_w, dims["longitude"]: lon_w}
+                arrays = [None if f is None else f.isel(cut).data for f in (fields["u"], fields["v"], fields["t"], fields["z"])]
+                args = (job, group, shifted, year, inputs, threads, name, times[span], levels, lats[lat_w], lons[lon_w], *arrays)
+                tasks.append((members, _block_from_grid, args))
+    return site_list, len(units), tasks
 
 
-def _profile_tasks(ds, plan, job, region, sites, threads, inputs):
-    """The units of a Dataset in ``read_wind``'s layout: one site."""
+def _profile_tasks(ds, plan, job, region, sites, threads, inputs, task_profiles):
+    """The tasks over a Dataset in ``read_wind``'s layout (one site): one year's block of about
+    ``task_profiles(all the profiles)`` profiles each."""
     name = str(ds.attrs.get("source", inputs))
     site_list = _sites(plan, region, sites, name=name)
     if len(site_list) != 1:
@@ -259,34 +357,40 @@ def _profile_tasks(ds, plan, job, region, sites, threads, inputs):
     grid = ds.transpose("time", level[0], ...)
     times = grid["time"].values.astype("datetime64[ns]").astype(np.int64)
     years = _years_of(times)
+    units = _core.climatology_units(1, int(years.min()), int(years.max()))
+    spans = _year_spans(years, int(years.min()), int(years.max()))
+    chunk = _time_chunk(grid["u_m_s"].data)
+    target = task_profiles(len(times))
+    block = max(1, target // chunk) * chunk
     tasks = []
-    for site_index, year in _core.climatology_units(1, int(years.min()), int(years.max())):
-        index = np.nonzero(years == year)[0]
-        span = slice(int(index[0]), int(index[-1]) + 1) if len(index) else slice(0, 0)
-        part = grid.isel(time=span)
-        arrays = [part[v].broadcast_like(part["u_m_s"]).data if v in part else None
-                  for v in ("altitude_m", "u_m_s", "v_m_s", "temperature_k", "pressure_pa")]
-        args = (job, site_list[0], year, inputs, threads, name, times[span], *arrays)
-        tasks.append((site_index, year, _unit_from_profiles, args))
-    return site_list, tasks
+    for _, year in units:
+        for span in _blocks(spans[year], block):
+            part = grid.isel(time=span)
+            arrays = [part[v].broadcast_like(part["u_m_s"]).data if v in part else None
+                      for v in ("altitude_m", "u_m_s", "v_m_s", "temperature_k", "pressure_pa")]
+            args = (job, site_list[0], year, inputs, threads, name, times[span], *arrays)
+            tasks.append(([0], _block_from_profiles, args))
+    return site_list, len(units), tasks
 
 
 def _source_tasks(paths, plan, job, region, sites, threads):
-    """The units of paths, read by the engine's source."""
+    """The tasks over paths, read by the engine's source: a unit each."""
     spec = _SourceSpec([os.fspath(p) for p in paths], None if region is None else _region_text(region),
                        _site_list(sites, plan.ground_altitude_m))
     source = spec.open(job)
     site_list = [tuple(s) for s in source.sites]
     first, last = source.years
-    tasks = [(s, y, _unit_from_source, (job, spec, s, y, threads)) for s, y in _core.climatology_units(len(site_list), first, last)]
-    return site_list, tasks
+    units = _core.climatology_units(len(site_list), first, last)
+    tasks = [([s], _unit_from_source, (job, spec, s, y, threads)) for s, y in units]
+    return site_list, len(units), tasks
 
 
 # ----------------------------------------------------------------------------------------------
 # The job.
 
 
-def climatology(scenario, wind, client=None, *, region=None, sites=None, threads=None, **settings) -> xr.Dataset:
+def climatology(scenario, wind, client=None, *, region=None, sites=None, threads=None, profiles_per_task=None,
+                **settings) -> xr.Dataset:
     """The launch and operability climatology (``stratotether climatology``) as an
     ``xarray.Dataset`` over site × month × hour_utc, with the columns of the command line's
     Parquet aggregate as variables (``profiles``, ``safe_launch_fraction``, …, ``ksf_p5``, …,
@@ -304,11 +408,16 @@ def climatology(scenario, wind, client=None, *, region=None, sites=None, threads
     ``max_segment_m``, ``nearest``, ``altitude_from_pressure``, ``member`` — the command line's
     flags and defaults.
 
-    ``client``: a ``dask.distributed.Client``: each unit (site × year) is a task on its workers,
-    on ``threads`` threads each (default 1: the workers' threads are the parallelism); ``None``:
-    the units run in this process, each on ``threads`` threads (default: all cores), Ctrl-C
-    raising KeyboardInterrupt after the current batch of profiles. The result does not depend on
-    the client, the number of workers or the chunking.
+    ``client``: a ``dask.distributed.Client``: the work is tasks on its workers, on ``threads``
+    threads each (default 1: the workers' threads are the parallelism), and a merge task per site;
+    ``None``: the tasks run in this process, each on ``threads`` threads (default: all cores),
+    Ctrl-C raising KeyboardInterrupt after the current batch of profiles. From a Dataset, a task
+    is a block of one year's times (whole chunks of the time axis) at a group of neighbouring
+    sites whose grid points are read once for all of them, about ``profiles_per_task`` profiles
+    (default: on a cluster about an eighth of a worker's share of the input, 128 … 8,192; in
+    this process 8,784, a year of hourly profiles); from paths, a task is a unit (site × year).
+    The result does not depend on the client, the number of workers, the chunking or
+    ``profiles_per_task``.
     """
     if not isinstance(scenario, Scenario):
         scenario = Scenario.load(scenario)
@@ -318,35 +427,40 @@ def climatology(scenario, wind, client=None, *, region=None, sites=None, threads
         threads = 1
     if isinstance(wind, xr.DataArray):
         wind = wind.to_dataset()
+    _task_profiles(profiles_per_task, None, 0)  # checked whatever the input
     if isinstance(wind, xr.Dataset):
         inputs = str(wind.encoding.get("source", wind.attrs.get("source", "xarray.Dataset")))
         make = _profile_tasks if "u_m_s" in wind else _grid_tasks
-        site_list, tasks = make(wind, plan, job, region, sites, threads, inputs)
+        site_list, units, tasks = make(wind, plan, job, region, sites, threads, inputs,
+                                       lambda profiles: _task_profiles(profiles_per_task, client, profiles))
     elif isinstance(wind, (str, os.PathLike)) or (isinstance(wind, (list, tuple)) and wind):
         paths = [wind] if isinstance(wind, (str, os.PathLike)) else list(wind)
         inputs = " ".join(os.fspath(p) for p in paths)
-        site_list, tasks = _source_tasks(paths, plan, job, region, sites, threads)
+        site_list, units, tasks = _source_tasks(paths, plan, job, region, sites, threads)
     else:
         raise TypeError(f"wind= takes an xarray.Dataset, a path or a list of paths, not {type(wind).__name__}")
     if client is None:
         parts = {}
-        for site_index, _, function, args in tasks:
-            parts.setdefault(site_index, []).append(function(*args))
+        for members, function, args in tasks:
+            for site_index, part in zip(members, function(*args)):
+                parts.setdefault(site_index, []).append(part)
         rows = [_merge_site(job, *parts[s]) for s in sorted(parts)]
     else:
         rows = _on_cluster(client, job, tasks)
-    return _dataset(plan, site_list, rows, inputs, len(tasks))
+    return _dataset(plan, site_list, rows, inputs, units)
 
 
 def _on_cluster(client, job, tasks):
-    """The units as tasks of ``client``'s cluster, a merge task per site; the sites' rows."""
+    """The tasks on ``client``'s cluster, a merge task per site over its parts (each part moves
+    once, from its task's worker to its site's merge); the sites' rows."""
     import dask
 
     run = uuid.uuid4().hex[:12]
     by_site = {}
-    for site_index, year, function, args in tasks:
-        unit = dask.delayed(function)(*args, dask_key_name=f"climatology-unit-{run}-{site_index}-{year}")
-        by_site.setdefault(site_index, []).append(unit)
+    for k, (members, function, args) in enumerate(tasks):
+        parts = dask.delayed(function, nout=len(members))(*args, dask_key_name=f"climatology-task-{run}-{k}")
+        for site_index, part in zip(members, parts):
+            by_site.setdefault(site_index, []).append(part)
     merges = [dask.delayed(_merge_site)(job, *by_site[s], dask_key_name=f"climatology-site-{run}-{s}") for s in sorted(by_site)]
     return client.gather(client.compute(merges))
 

@@ -99,6 +99,28 @@ def test_the_result_does_not_depend_on_the_chunking_or_the_cluster(t1, cluster_c
     assert set(a["years"].values.ravel()) >= {1, 2}
 
 
+def test_the_result_does_not_depend_on_the_profiles_per_task(t1, cluster_client):
+    from stratotether import _climatology
+
+    wind = xr.open_zarr(SYNTHETIC, consolidated=False, chunks={"time": 124})
+    region = "41.75:42,111.75:112"
+    whole = st.climatology(t1, wind, region=region, profiles_per_task=10**9)  # a task a year, all 4 sites
+    assert int(whole["profiles"].sum()) == 4 * 1484
+    # The four grid points are read together (one group); 50 profiles a task: one chunk (124
+    # times) at one site a task, cut at the years' ends.
+    _, units, tasks = _climatology._grid_tasks(wind, _core.ClimatologyPlan(t1._core), None, region, None, 1, "x", lambda n: 50)
+    assert units == 12 and len(tasks) == 4 * (12 + 2)
+    _, _, tasks = _climatology._grid_tasks(wind, _core.ClimatologyPlan(t1._core), None, region, None, 1, "x", lambda n: 10**9)
+    assert len(tasks) == 3 and all(members == [0, 1, 2, 3] for members, _, _ in tasks)
+    for n in (50, 3000):
+        small = st.climatology(t1, wind, client=cluster_client, region=region, profiles_per_task=n)
+        xr.testing.assert_identical(small, whole)
+    xr.testing.assert_identical(st.climatology(t1, wind, region=region, profiles_per_task=300, threads=1), whole)
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(st.OptionError, match="profiles_per_task"):
+            st.climatology(t1, wind, region=region, profiles_per_task=bad)
+
+
 def test_the_synthetic_store_from_its_path_equals_the_cli(t1, tmp_path):
     sites = tmp_path / "sites.csv"
     sites.write_text("name,latitude_deg,longitude_deg,ground_altitude_m\np1-synthetic,42.0,112.0,1439\n")
