@@ -1,9 +1,10 @@
 """Throughput of stratotether.climatology on a dask.distributed LocalCluster: 2 workers against 1
 worker (one thread each, worker processes) on the same input, in alternated rounds, with the load
 average before each round, the cores the workers obtained (their CPU time over the wall time), the
-CPU time of this process (the client and the LocalCluster's scheduler) and where the workers' time
-went (the task stream: evaluating, reading the store, moving data, idle). Not run in CI: a
-measurement, printed.
+CPU time of this process (the client and the LocalCluster's scheduler), the cores the machine's
+other processes took meanwhile, and where the workers' time went (the task stream: evaluating,
+reading the store, moving data, idle). One cluster at a time, started and warmed up before its
+run. Not run in CI: a measurement, printed.
 
 Input: a SYNTHETIC Zarr v3 store written into a temporary directory before the rounds (and deleted
 after) by the fixtures' helper (tools/climatology_zarr_fixtures.py: `stratotether wind synth`
@@ -22,6 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import psutil
 import xarray as xr
 from distributed import Client, LocalCluster, get_task_stream
 
@@ -67,14 +69,23 @@ def where(stream, workers, wall):
             f"idle {max(0.0, workers * wall - busy):.2f} worker-s")
 
 
+def machine_busy_s():
+    """CPU seconds the whole machine has been busy (every process, every core)."""
+    t = psutil.cpu_times()
+    return sum(t) - t.idle - getattr(t, "iowait", 0.0)
+
+
 def run(client, t1, store, workers):
     wind = xr.open_zarr(store, consolidated=False, chunks={"time": 124})
-    cpu, here = cpu_s(client), time.process_time()
+    cpu, here, busy = cpu_s(client), time.process_time(), machine_busy_s()
     start = time.perf_counter()
     with get_task_stream(client) as stream:
         ds = st.climatology(t1, wind, client=client, region=REGION)
     seconds = time.perf_counter() - start
-    return seconds, cpu_s(client) - cpu, time.process_time() - here, int(ds["profiles"].sum()), where(stream.data, workers, seconds)
+    cpu, here, busy = cpu_s(client) - cpu, time.process_time() - here, machine_busy_s() - busy
+    # What the other processes of the machine (other engineers' builds) used meanwhile.
+    others = max(0.0, busy - cpu - here)
+    return seconds, cpu, here, others, int(ds["profiles"].sum()), where(stream.data, workers, seconds)
 
 
 def main():
@@ -89,27 +100,27 @@ def main():
         count = int((xr.date_range("2010-01-01", f"{2010 + years}-01-01", freq="6h").size) - 1)
         synthetic_store(binary, store, "2010-01-01T00:00Z", count, "6h", [42.0, 41.75], [111.75, 112.0], 124)
         print(f"SYNTHETIC store {store}: 2 x 2 grid points, {count} 6-hourly profiles each ({years} years)")
-        with (LocalCluster(n_workers=1, **kw) as c1, LocalCluster(n_workers=2, **kw) as c2,
-              Client(c1) as one, Client(c2) as two):
-            for client in (one, two):  # warm-up: imports, plans
-                st.climatology(t1, xr.open_zarr(store, consolidated=False, chunks={"time": 124}).isel(time=slice(0, 248)),
-                               client=client, region=REGION)
-            ratios = []
-            for k in range(rounds):
-                row = []
-                for workers, client in ((1, one), (2, two)):
+        ratios = []
+        for k in range(rounds):
+            row = []
+            for workers in (1, 2):
+                # One cluster at a time: an idle cluster's heartbeats would take CPU from the other.
+                with LocalCluster(n_workers=workers, **kw) as cluster, Client(cluster) as client:
+                    warm = xr.open_zarr(store, consolidated=False, chunks={"time": 124}).isel(time=slice(0, 248))
+                    st.climatology(t1, warm, client=client, region=REGION)  # warm-up: imports, plans
                     load, settled = settle()
-                    seconds, cpu, here, profiles, spent = run(client, t1, store, workers)
-                    row.append(seconds)
-                    print(f"round {k + 1} {workers} worker(s): {seconds:.2f} s, {profiles / seconds:.0f} profiles/s, "
-                          f"workers' CPU {cpu:.2f} s ({cpu / seconds:.2f} cores obtained, {profiles / cpu:.0f} profiles "
-                          f"per CPU-second), client + scheduler CPU {here:.2f} s; load average {load:.2f}"
-                          f"{'' if settled else ' (did not fall below 1.5)'}\n    {spent}", flush=True)
-                ratios.append(row[0] / row[1])
-                print(f"round {k + 1}: 2 workers {ratios[-1]:.2f}x the throughput of 1", flush=True)
-            ratios.sort()
-            print(f"median of {rounds} rounds: {ratios[len(ratios) // 2]:.2f}x (range {ratios[0]:.2f}-{ratios[-1]:.2f}x); "
-                  f"profiles {profiles}")
+                    seconds, cpu, here, others, profiles, spent = run(client, t1, store, workers)
+                row.append(seconds)
+                print(f"round {k + 1} {workers} worker(s): {seconds:.2f} s, {profiles / seconds:.0f} profiles/s, "
+                      f"workers' CPU {cpu:.2f} s ({cpu / seconds:.2f} cores obtained, {profiles / cpu:.0f} profiles "
+                      f"per CPU-second), client + scheduler CPU {here:.2f} s, other processes {others / seconds:.2f} cores; "
+                      f"load average {load:.2f} before"
+                      f"{'' if settled else ' (did not fall below 1.5)'}\n    {spent}", flush=True)
+            ratios.append(row[0] / row[1])
+            print(f"round {k + 1}: 2 workers {ratios[-1]:.2f}x the throughput of 1", flush=True)
+        ratios.sort()
+        print(f"median of {rounds} rounds: {ratios[len(ratios) // 2]:.2f}x (range {ratios[0]:.2f}-{ratios[-1]:.2f}x); "
+              f"profiles {profiles}")
 
 
 if __name__ == "__main__":
