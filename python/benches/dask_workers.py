@@ -4,7 +4,9 @@ average before each round, the cores the workers obtained (their CPU time over t
 CPU time of this process (the client and the LocalCluster's scheduler), the cores the machine's
 other processes took meanwhile, and where the workers' time went (the task stream: evaluating,
 reading the store, moving data, idle). One cluster at a time, started and warmed up before its
-run. Not run in CI: a measurement, printed.
+run. Each round also measures the machine's ceiling for two single-threaded workers without Dask:
+one process over the 4 sites alone against two processes at once over 2 sites each (the same
+engine calls, no scheduler, no client). Not run in CI: a measurement, printed.
 
 Input: a SYNTHETIC Zarr v3 store written into a temporary directory before the rounds (and deleted
 after) by the fixtures' helper (tools/climatology_zarr_fixtures.py: `stratotether wind synth`
@@ -18,6 +20,7 @@ Usage: cd REPO && VENV/bin/python python/benches/dask_workers.py [--quick] [ROUN
 """
 
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -88,7 +91,37 @@ def run(client, t1, store, workers):
     return seconds, cpu, here, others, int(ds["profiles"].sum()), where(stream.data, workers, seconds)
 
 
+SITES = [("42.000N_111.750E", 42.0, 111.75), ("42.000N_112.000E", 42.0, 112.0),
+         ("41.750N_111.750E", 41.75, 111.75), ("41.750N_112.000E", 41.75, 112.0)]
+
+
+def child(store, start_at, first, last):
+    """One single-threaded process without Dask: sites first … last-1 of the store, started at the
+    epoch time ``start_at``; prints its wall and CPU seconds."""
+    t1 = st.Scenario.load(REPO / "scenarios/t1.toml")
+    wind = xr.open_zarr(store, consolidated=False, chunks={"time": 124})
+    time.sleep(max(0.0, start_at - time.time()))
+    cpu, start = time.process_time(), time.perf_counter()
+    st.climatology(t1, wind, sites=SITES[first:last], threads=1)
+    print(time.perf_counter() - start, time.process_time() - cpu)
+
+
+def without_dask(store):
+    """The ceiling of two single-threaded workers on this machine, without Dask: one process over
+    the 4 sites alone, against two processes at once over 2 sites each (wall, CPU seconds)."""
+    def processes(ranges):
+        start_at = time.time() + 3.0  # every child imported and opened before the clock starts
+        children = [subprocess.Popen([sys.executable, __file__, "--child", str(store), str(start_at), str(a), str(b)],
+                                     stdout=subprocess.PIPE, text=True) for a, b in ranges]
+        times = [tuple(map(float, c.communicate()[0].split()[-2:])) for c in children]
+        return max(t[0] for t in times), sum(t[1] for t in times)
+    return processes([(0, 4)]), processes([(0, 2), (2, 4)])
+
+
 def main():
+    if sys.argv[1:2] == ["--child"]:
+        store, start_at, first, last = sys.argv[2:6]
+        return child(store, float(start_at), int(first), int(last))
     args = [a for a in sys.argv[1:] if a != "--quick"]
     years = 2 if "--quick" in sys.argv[1:] else 10
     rounds = int(args[0]) if args else 3
@@ -100,7 +133,7 @@ def main():
         count = int((xr.date_range("2010-01-01", f"{2010 + years}-01-01", freq="6h").size) - 1)
         synthetic_store(binary, store, "2010-01-01T00:00Z", count, "6h", [42.0, 41.75], [111.75, 112.0], 124)
         print(f"SYNTHETIC store {store}: 2 x 2 grid points, {count} 6-hourly profiles each ({years} years)")
-        ratios = []
+        ratios, ceilings = [], []
         for k in range(rounds):
             row = []
             for workers in (1, 2):
@@ -118,9 +151,15 @@ def main():
                       f"{'' if settled else ' (did not fall below 1.5)'}\n    {spent}", flush=True)
             ratios.append(row[0] / row[1])
             print(f"round {k + 1}: 2 workers {ratios[-1]:.2f}x the throughput of 1", flush=True)
+            load, _ = settle()
+            (one_s, one_cpu), (two_s, two_cpu) = without_dask(store)
+            ceilings.append(one_s / two_s)
+            print(f"round {k + 1} without Dask: 1 process {one_s:.2f} s ({one_cpu:.2f} s CPU), 2 processes at once "
+                  f"{two_s:.2f} s ({two_cpu:.2f} s CPU): {ceilings[-1]:.2f}x; load average {load:.2f} before", flush=True)
         ratios.sort()
+        ceilings.sort()
         print(f"median of {rounds} rounds: {ratios[len(ratios) // 2]:.2f}x (range {ratios[0]:.2f}-{ratios[-1]:.2f}x); "
-              f"profiles {profiles}")
+              f"without Dask {ceilings[len(ceilings) // 2]:.2f}x ({ceilings[0]:.2f}-{ceilings[-1]:.2f}x); profiles {profiles}")
 
 
 if __name__ == "__main__":

@@ -14,9 +14,13 @@ module only decides where each unit's profiles come from and where it runs:
 - paths, as ``--wind`` takes them (one Zarr store, ERA5 NetCDF/GRIB files, CSV series): opened by
   the engine's climatology source, once on the caller and once per worker process.
 
-With a client, every unit is a task (its profiles' arrays are its dependencies, read on the
-workers), every site's merge a task over its units' parts, and only the sites' aggregate rows come
-back. Without, the units run here one after another, each on all cores (or ``threads``).
+The units are cut into tasks of about ``profiles_per_task`` profiles: from a Dataset, a block of one
+year's whole time chunks at a group of neighbouring sites whose grid points are read once for all
+of them (the merge sorts a site's rows by time, so any cut gives the same aggregate); from paths, a
+unit. With a client, every task reads its own block on a worker (the reads are not tasks of their
+own, so a task goes to whichever worker is free), every site's merge is a task over its parts, and
+only the sites' aggregate rows come back. Without, the tasks run here one after another, each on
+all cores (or ``threads``).
 """
 
 from __future__ import annotations
@@ -99,7 +103,32 @@ def _settings(given: dict) -> dict:
 # The tasks (module-level functions, so that Dask pickles them by reference).
 
 
-def _block_from_grid(job, sites, windows, year, inputs, threads, name, times_ns, levels, lats, lons, u, v, t, z):
+class _Arrays:
+    """A task's field arrays, read by the task itself: dask arrays computed there (on the worker,
+    with the synchronous scheduler), numpy arrays as they are. Hidden from ``dask.delayed`` (which
+    would make every chunk's read a task of its own): a task with no dependencies goes to whichever
+    worker is free, is not pinned to the worker that happened to read its chunks, and nothing is
+    moved between workers but its part."""
+
+    __slots__ = ("arrays",)
+
+    def __init__(self, arrays):
+        self.arrays = list(arrays)
+
+    def __reduce__(self):
+        return (_Arrays, (self.arrays,))
+
+    def load(self):
+        import dask
+
+        out = list(self.arrays)
+        lazy = [k for k, a in enumerate(out) if dask.is_dask_collection(a)]
+        for k, value in zip(lazy, dask.compute(*(out[k] for k in lazy), scheduler="synchronous")):
+            out[k] = value
+        return [None if a is None else np.asarray(a) for a in out]
+
+
+def _block_from_grid(job, sites, windows, year, inputs, threads, name, times_ns, levels, lats, lons, fields):
     """One task: the profiles of ``times_ns`` (one year's, or a block of them) at each of ``sites``
     from ERA5 fields read once over the grid points of all their windows; each site is read at its
     own ``windows`` (latitude, longitude slices into those points). A part per site, in order
@@ -107,8 +136,7 @@ def _block_from_grid(job, sites, windows, year, inputs, threads, name, times_ns,
     plan = job.plan()
     nearest, from_pressure, _ = plan.reading
     f64 = contiguous
-    # Dask arrays (a call in this process) read here, once for all the sites.
-    u, v, t, z = (None if a is None else np.asarray(a) for a in (u, v, t, z))
+    u, v, t, z = fields.load()  # once for all the sites
     parts = []
     for site, (lat_w, lon_w) in zip(sites, windows):
         wind = None
@@ -122,11 +150,12 @@ def _block_from_grid(job, sites, windows, year, inputs, threads, name, times_ns,
     return tuple(parts)
 
 
-def _block_from_profiles(job, site, year, inputs, threads, name, times_ns, altitude, u, v, t, p):
+def _block_from_profiles(job, site, year, inputs, threads, name, times_ns, fields):
     """One task: the profiles over (time, level) in ``read_wind``'s layout (a year's, or a block of
     them); a 1-tuple of its part."""
     wind = None
     if len(times_ns):
+        altitude, u, v, t, p = fields.load()
         f64 = contiguous
         wind = _core.wind_from_profiles(name, f64(times_ns, np.int64), f64(altitude), f64(u), f64(v), f64(t), f64(p))
     return (job.plan().evaluate(site, wind, year, inputs, threads=threads),)
@@ -338,8 +367,8 @@ def _grid_tasks(ds, plan, job, region, sites, threads, inputs, task_profiles):
         for year in sorted({y for s, y in units if s in members}):
             for span in _blocks(spans[year], block):
                 cut = {dims["time"]: span, dims["latitude"]: lat_w, dims["longitude"]: lon_w}
-                arrays = [None if f is None else f.isel(cut).data for f in (fields["u"], fields["v"], fields["t"], fields["z"])]
-                args = (job, group, shifted, year, inputs, threads, name, times[span], levels, lats[lat_w], lons[lon_w], *arrays)
+                arrays = _Arrays(None if f is None else f.isel(cut).data for f in (fields["u"], fields["v"], fields["t"], fields["z"]))
+                args = (job, group, shifted, year, inputs, threads, name, times[span], levels, lats[lat_w], lons[lon_w], arrays)
                 tasks.append((members, _block_from_grid, args))
     return site_list, len(units), tasks
 
@@ -366,9 +395,9 @@ def _profile_tasks(ds, plan, job, region, sites, threads, inputs, task_profiles)
     for _, year in units:
         for span in _blocks(spans[year], block):
             part = grid.isel(time=span)
-            arrays = [part[v].broadcast_like(part["u_m_s"]).data if v in part else None
-                      for v in ("altitude_m", "u_m_s", "v_m_s", "temperature_k", "pressure_pa")]
-            args = (job, site_list[0], year, inputs, threads, name, times[span], *arrays)
+            arrays = _Arrays(part[v].broadcast_like(part["u_m_s"]).data if v in part else None
+                             for v in ("altitude_m", "u_m_s", "v_m_s", "temperature_k", "pressure_pa"))
+            args = (job, site_list[0], year, inputs, threads, name, times[span], arrays)
             tasks.append(([0], _block_from_profiles, args))
     return site_list, len(units), tasks
 
