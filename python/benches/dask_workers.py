@@ -11,7 +11,7 @@ engine calls, no scheduler, no client). Not run in CI: a measurement, printed.
 Input: a SYNTHETIC Zarr v3 store written into a temporary directory before the rounds (and deleted
 after) by the fixtures' helper (tools/climatology_zarr_fixtures.py: `stratotether wind synth`
 series, one seed per grid point, 124 time steps a chunk): 2 × 2 grid points, 6-hourly profiles over
-10 years from 2010 (4 sites, 40 site × year units, 58,440 profiles; `--quick`: 2 years, 11,688
+10 years from 2010 (4 sites, 40 site × year units, 58,432 profiles; `--quick`: 2 years, 11,680
 profiles), scenario T1, the quasi-static screen. A round waits (up to 4 × 30 s) for the load
 average to fall below 1.5, and says when it did not.
 
@@ -38,6 +38,7 @@ from climatology_zarr_fixtures import synthetic_store  # noqa: E402
 
 REGION = "41.75:42,111.75:112"
 LOAD_BELOW, WAITS, WAIT_S = 1.5, 4, 30.0
+QUIET_CORES = 0.2  # a round whose two runs had the machine to themselves
 
 
 def cpu_s(client):
@@ -62,7 +63,7 @@ def where(stream, workers, wall):
     tasks = 0
     for record in stream:
         key = record["key"] if isinstance(record["key"], str) else record["key"][0]
-        kind = "evaluate" if key.startswith("climatology-task") else "merge" if key.startswith("climatology-site") else "read"
+        kind = "evaluate" if key.startswith(("climatology-task", "climatology-unit")) else "merge" if key.startswith("climatology-site") else "read"
         tasks += kind == "evaluate"
         for s in record["startstops"]:
             totals["transfer" if s["action"] == "transfer" else kind] += s["stop"] - s["start"]
@@ -133,9 +134,9 @@ def main():
         count = int((xr.date_range("2010-01-01", f"{2010 + years}-01-01", freq="6h").size) - 1)
         synthetic_store(binary, store, "2010-01-01T00:00Z", count, "6h", [42.0, 41.75], [111.75, 112.0], 124)
         print(f"SYNTHETIC store {store}: 2 x 2 grid points, {count} 6-hourly profiles each ({years} years)")
-        ratios, ceilings = [], []
+        ratios, ceilings, quiet = [], [], []
         for k in range(rounds):
-            row = []
+            row, busy = [], []
             for workers in (1, 2):
                 # One cluster at a time: an idle cluster's heartbeats would take CPU from the other.
                 with LocalCluster(n_workers=workers, **kw) as cluster, Client(cluster) as client:
@@ -144,12 +145,15 @@ def main():
                     load, settled = settle()
                     seconds, cpu, here, others, profiles, spent = run(client, t1, store, workers)
                 row.append(seconds)
+                busy.append(others / seconds)
                 print(f"round {k + 1} {workers} worker(s): {seconds:.2f} s, {profiles / seconds:.0f} profiles/s, "
                       f"workers' CPU {cpu:.2f} s ({cpu / seconds:.2f} cores obtained, {profiles / cpu:.0f} profiles "
                       f"per CPU-second), client + scheduler CPU {here:.2f} s, other processes {others / seconds:.2f} cores; "
                       f"load average {load:.2f} before"
                       f"{'' if settled else ' (did not fall below 1.5)'}\n    {spent}", flush=True)
             ratios.append(row[0] / row[1])
+            if max(busy) < QUIET_CORES:
+                quiet.append(ratios[-1])
             print(f"round {k + 1}: 2 workers {ratios[-1]:.2f}x the throughput of 1", flush=True)
             load, _ = settle()
             (one_s, one_cpu), (two_s, two_cpu) = without_dask(store)
@@ -160,6 +164,9 @@ def main():
         ceilings.sort()
         print(f"median of {rounds} rounds: {ratios[len(ratios) // 2]:.2f}x (range {ratios[0]:.2f}-{ratios[-1]:.2f}x); "
               f"without Dask {ceilings[len(ceilings) // 2]:.2f}x ({ceilings[0]:.2f}-{ceilings[-1]:.2f}x); profiles {profiles}")
+        quiet.sort()
+        print(f"rounds where other processes took < {QUIET_CORES} cores during both runs: {len(quiet)}"
+              + (f", median {quiet[len(quiet) // 2]:.2f}x ({quiet[0]:.2f}-{quiet[-1]:.2f}x)" if quiet else ""))
 
 
 if __name__ == "__main__":
