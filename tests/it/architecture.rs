@@ -1,7 +1,8 @@
 //! ARCHITECTURE.md's table of edges between the folders of `src/` is the code's: every `crate::`
 //! path outside comments and test modules, folder to folder, is one row of the table, and the
 //! table has no row the code lacks. The binary (`src/cli/`) uses the library as any crate does,
-//! and never its `physics`, `numerics` or `dynamics` items: it asks the plans.
+//! and never its `physics`, `numerics` or `dynamics` items: it asks the plans; its functions stay
+//! under 60 lines and its files import each other without a circle.
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -91,13 +92,18 @@ fn the_architecture_table_lists_exactly_the_code_s_edges() {
     );
     // The table is not empty by accident: the physics stands on the numerics.
     assert!(code.contains("physics → numerics"));
-    // No circle: peel off the folders that use no remaining folder until none is left.
-    let pairs: Vec<(&str, &str)> = code.iter().map(|e| e.split_once(" → ").unwrap()).collect();
+    assert_no_circle(&code, "folders");
+}
+
+/// Peels off the nodes that use no remaining node (edges `a → b`) until none is left; a
+/// remainder that cannot be peeled is a circle.
+fn assert_no_circle(edges: &BTreeSet<String>, what: &str) {
+    let pairs: Vec<(&str, &str)> = edges.iter().map(|e| e.split_once(" → ").unwrap()).collect();
     let mut left: BTreeSet<&str> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
     while !left.is_empty() {
         let leaves: Vec<&str> =
             left.iter().copied().filter(|f| !pairs.iter().any(|(a, b)| a == f && left.contains(b))).collect();
-        assert!(!leaves.is_empty(), "the folders {left:?} import each other in a circle");
+        assert!(!leaves.is_empty(), "the {what} {left:?} import each other in a circle");
         for f in &leaves {
             left.remove(f);
         }
@@ -119,4 +125,46 @@ fn the_command_line_asks_the_plans_not_the_physics() {
             }
         }
     }
+}
+
+/// The command line stays thin: no function in `src/cli/` is over 60 lines (from its `fn` line
+/// to its closing brace), and its files use each other without a circle.
+#[test]
+fn the_command_line_is_thin_and_its_files_import_no_circle() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut edges = BTreeSet::new();
+    let mut functions = 0;
+    for file in rust_files(&root.join("src/cli")) {
+        let from = file.file_stem().unwrap().to_string_lossy().to_string();
+        let lines = shipped_lines(&file);
+        for line in &lines {
+            for prefix in ["super::", "crate::cli::"] {
+                for to in paths_after(line, prefix) {
+                    if to != from && root.join("src/cli").join(format!("{to}.rs")).exists() {
+                        edges.insert(format!("{from} → {to}"));
+                    }
+                }
+            }
+        }
+        for (start, line) in lines.iter().enumerate() {
+            let code = line.trim_start();
+            let head = code.trim_start_matches("pub(crate) ").trim_start_matches("pub ").trim_start_matches("const ");
+            if !head.starts_with("fn ") || code.ends_with(';') {
+                continue;
+            }
+            let indent = &line[..line.len() - code.len()];
+            let end = lines[start..].iter().position(|l| *l == format!("{indent}}}")).expect("a closing brace");
+            functions += 1;
+            assert!(
+                end < 60,
+                "{}: `{}` is {} lines (over 60): move its work into a plan or split it",
+                file.display(),
+                head.split('(').next().unwrap(),
+                end + 1
+            );
+        }
+    }
+    assert!(functions > 50, "the scan found only {functions} functions in src/cli");
+    assert!(edges.contains("launch → common"), "the scan found the files' edges: {edges:?}");
+    assert_no_circle(&edges, "files of src/cli");
 }

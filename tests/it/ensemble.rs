@@ -174,3 +174,56 @@ fn launch_members_all_safe_fraction_equals_separate_member_launches() {
         assert!(split || !mode.is_empty(), "the members should disagree at some profile: {profiles:?}");
     }
 }
+
+#[test]
+fn launch_members_all_honours_the_scenario_s_launch_wind_limits() {
+    // The ensemble screen runs the single-member screen's settings, `[launch]` wind limits
+    // included: a surface-wind limit between the members' surface winds makes exactly the
+    // member-profiles above it dangerous, in `--members all` as in `--member N`.
+    let root = env!("CARGO_MANIFEST_DIR");
+    // Factors at which every profile is safe by its tension: only the limit makes one dangerous.
+    let launch = |scenario: &str, extra: &[&str]| {
+        let base =
+            ["--format", "json", "launch", scenario, "--wind", WIND, "--safe-factor", "3", "--marginal-factor", "4"];
+        let run = stratotether(&[&base[..], extra].concat());
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        json(&run)
+    };
+    let instants = |v: &Value| v["instants"].as_array().unwrap().clone();
+    let plain: Vec<Vec<Value>> =
+        (0..3).map(|m| instants(&launch("scenarios/euroc.toml", &["--member", &m.to_string()]))).collect();
+    let winds: Vec<f64> = plain.iter().flatten().map(|i| i["surface_wind_m_s"].as_f64().unwrap()).collect();
+    let limit = min_median_max(winds.clone())[1];
+    let above = winds.iter().filter(|&&w| w > limit).count();
+    assert!(above > 0 && above < winds.len(), "the limit {limit} m/s splits the surface winds {winds:?}");
+    let dir = scratch("ensemble-launch-limits");
+    let scenario = dir.join("limited.toml");
+    let text = std::fs::read_to_string(format!("{root}/scenarios/euroc.toml")).unwrap();
+    let text = text.replace("\"wind/", &format!("\"{root}/scenarios/wind/")).replace("\"../", &format!("\"{root}/"));
+    std::fs::write(&scenario, format!("{text}\n[launch]\nmax_surface_wind_m_s = {limit}\n")).unwrap();
+    let scenario = scenario.to_str().unwrap();
+    let limited: Vec<Vec<Value>> = (0..3).map(|m| instants(&launch(scenario, &["--member", &m.to_string()]))).collect();
+    for (member, (with, without)) in limited.iter().zip(&plain).enumerate() {
+        for (i, j) in with.iter().zip(without) {
+            let wind = j["surface_wind_m_s"].as_f64().unwrap();
+            assert_eq!(j["class"], "safe", "member {member} without the limit: {j}");
+            let (class, reason) = if wind > limit { ("dangerous", "surface_wind") } else { ("safe", "tension") };
+            assert_eq!(
+                (&i["class"], &i["class_reason"]),
+                (&class.into(), &reason.into()),
+                "member {member} at {wind} m/s against {limit}: {i}"
+            );
+        }
+    }
+    let (all_plain, all_limited) =
+        (launch("scenarios/euroc.toml", &["--members", "all"]), launch(scenario, &["--members", "all"]));
+    let dangerous =
+        |v: &Value| v["profiles"].as_array().unwrap().iter().map(|p| p["dangerous"].as_u64().unwrap()).sum::<u64>();
+    assert_eq!((dangerous(&all_plain), dangerous(&all_limited)), (0, above as u64), "{all_limited}");
+    for (k, p) in all_limited["profiles"].as_array().unwrap().iter().enumerate() {
+        for class in ["safe", "marginal", "dangerous"] {
+            let count = limited.iter().filter(|m| m[k]["class"] == class).count() as u64;
+            assert_eq!(p[class].as_u64().unwrap(), count, "profile {k}, {class}: {p}");
+        }
+    }
+}
