@@ -160,7 +160,7 @@ pub fn replay<'py>(
             return Err(raise(py, "OptionError", "mcap=, csv=: one replay's files; an ensemble has none".into()));
         }
         let plan = py.detach(|| EnsembleReplayPlan::new(&scenario.inner, overrides)).map_err(to_py(py))?;
-        let done = detached(py, threads, || plan.run(&stop))?.map_err(to_py(py))?;
+        let done = detached(py, threads, || plan.run(&mut (), &stop))?.map_err(to_py(py))?;
         return Ok((json(py, &done.report())?, None));
     }
     let plan = py.detach(|| ReplayPlan::new(&scenario.inner, overrides)).map_err(to_py(py))?;

@@ -5,18 +5,14 @@
 use super::args::{Format, GlobalArgs, LaunchArgs, ReplayArgs};
 use super::common::write_file;
 use super::output::{errln, num, outln, print_json, Table};
-use super::outputs::{stop_gracefully, AtomicFile};
+use super::outputs::stop_gracefully;
 use super::overrides::{replay_overrides, screen_overrides};
 use super::Outcome;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::Serialize;
-use std::collections::BTreeMap;
-use std::io::BufWriter;
 use std::path::Path;
-use stratotether::log::ensemble::EnsembleLog;
 use stratotether::log::ensemble_csv::write_ensemble_csv;
 use stratotether::mission::ensemble::Spread;
-use stratotether::plan::flight::Flight;
 use stratotether::plan::replay::{EnsembleReplayPlan, EnsembleReport};
 use stratotether::plan::screen::{EnsembleScreenPlan, EnsembleScreenReport};
 use stratotether::scenario::load::Scenario;
@@ -31,13 +27,6 @@ struct ReportJson {
     mcap_messages: u64,
 }
 
-/// The ensemble log's provenance: the replay log's metadata and the members.
-fn mcap_metadata(flight: &Flight<()>, members: &[i64]) -> BTreeMap<String, String> {
-    let mut metadata = flight.provenance().metadata();
-    metadata.insert("members".into(), members.iter().map(i64::to_string).collect::<Vec<_>>().join(","));
-    metadata
-}
-
 /// `replay --members all`, its outputs (the MCAP log `output`, `--csv`) already checked by `replay`.
 pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> Result<Outcome> {
     let scenario = Scenario::load(&args.flight.scenario)?;
@@ -45,8 +34,9 @@ pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> 
     // A signal while the members are read ends the command at once; from the replay on, it stops
     // after the current batch and the files are still written.
     let plan = EnsembleReplayPlan::new(&scenario, overrides)?;
+    let mut log = plan.log(output)?;
     let stop = stop_gracefully();
-    let done = plan.run(stop)?;
+    let done = plan.run(&mut log, stop)?;
     if done.ensemble.interrupted && done.ensemble.summaries.iter().all(|s| s.delivered == 0) {
         errln!("interrupted before the first instant: no output was changed");
         return Ok(Outcome::Interrupted);
@@ -54,17 +44,7 @@ pub fn replay_members(args: &ReplayArgs, output: &Path, global: &GlobalArgs) -> 
     if let Some(path) = &args.csv {
         write_file(path, |w| write_ensemble_csv(w, &done.ensemble.spread))?;
     }
-    let (mcap_file, file) = AtomicFile::create(output)?;
-    let metadata = mcap_metadata(&done.flight, &done.ensemble.members);
-    let cannot = || format!("{}: cannot write the MCAP file", output.display());
-    let mut log = EnsembleLog::new(BufWriter::new(file), metadata).with_context(cannot)?;
-    let ensemble = &done.ensemble;
-    for (k, spread) in ensemble.spread.iter().enumerate() {
-        let members = ensemble.members.iter().zip(&ensemble.values).map(|(m, v)| (*m, v[k]));
-        log.write_instant(spread, members).with_context(cannot)?;
-    }
-    let mcap_messages = log.messages();
-    mcap_file.commit_buffered(log.finish().with_context(cannot)?)?;
+    let mcap_messages = log.commit()?;
     let report = ReportJson {
         report: done.report(),
         csv: args.csv.as_ref().map(|p| p.display().to_string()),

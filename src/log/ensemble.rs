@@ -10,18 +10,23 @@
 //! that does not exist (no member held; a single-balloon system's middle altitude; a member that
 //! could not hold) is left out of the message, as in the replay log ([`super::replay`]).
 //!
-//! The log is fed instant by instant ([`EnsembleLog::write_instant`]: the spread and each member's
-//! values at one valid time), so that it can follow an ensemble run as it goes.
+//! The log is an [`Observer`] of the ensemble replay ([`Ensemble`]), fed instant by instant
+//! ([`EnsembleLog::write_instant`]: the spread and each member's values at one valid time);
+//! [`EnsembleFile`] writes it to a temporary beside its target, committed whole after the run.
 
 use super::json::to_json;
 use super::sink::{unix_ns, Channel, McapLogError, McapSink, Message, SinkBuilder};
-use crate::mission::ensemble::{InstantSpread, MemberInstant, Spread};
+use crate::mission::ensemble::{Ensemble, EnsembleInstant, EnsembleReplay, InstantSpread, MemberInstant, Spread};
+use crate::observe::{Observer, ObserverError};
+use crate::output::{AtomicFile, OutputError};
 use crate::weather::time::utc_rfc3339;
 use chrono::{DateTime, Utc};
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::io::{Seek, Write};
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
 
 /// Minimum, median and maximum over the members that held.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
@@ -95,7 +100,7 @@ impl EnsembleMemberMessage {
 }
 
 /// The ensemble MCAP log: each valid time's spread and member values mapped to their messages,
-/// written by an [`McapSink`].
+/// written by an `McapSink`.
 pub struct EnsembleLog<W: Write + Seek + Send + 'static> {
     sink: McapSink<W>,
     spread: Channel,
@@ -149,6 +154,55 @@ impl<W: Write + Seek + Send + 'static> EnsembleLog<W> {
     /// Writes the summary, indexes and footer and hands back the writer.
     pub fn finish(self) -> Result<W, McapLogError> {
         self.sink.finish()
+    }
+}
+
+impl<W: Write + Seek + Send + 'static> Observer<Ensemble> for EnsembleLog<W> {
+    fn record(&mut self, instant: &EnsembleInstant<'_>) -> Result<(), ObserverError> {
+        Ok(self.write_instant(instant.spread, instant.members.iter().copied())?)
+    }
+
+    /// Lets the writer thread write every instant handed over, then the summary, indexes and
+    /// footer, whether the replay completed, was stopped or failed; [`EnsembleLog::finish`]
+    /// after this only hands back the writer.
+    fn finish(&mut self, _summary: Option<&EnsembleReplay>) -> Result<(), ObserverError> {
+        Ok(self.sink.close()?)
+    }
+}
+
+/// The ensemble log at a path, open: a temporary beside the target ([`crate::output`]), fed as
+/// the ensemble replay's observer and committed whole after it. Dropped uncommitted (the run
+/// failed, or was stopped before its first instant), it leaves the previous file as it was.
+pub struct EnsembleFile {
+    atomic: AtomicFile,
+    path: PathBuf,
+    log: EnsembleLog<BufWriter<File>>,
+}
+
+impl EnsembleFile {
+    /// Opens the log at `path` with the provenance `metadata`.
+    pub fn create(path: &Path, metadata: BTreeMap<String, String>) -> Result<Self, OutputError> {
+        let (atomic, file) = AtomicFile::create(path)?;
+        let log = EnsembleLog::new(BufWriter::new(file), metadata).map_err(|e| OutputError::content(path, &e))?;
+        Ok(Self { atomic, path: path.into(), log })
+    }
+
+    /// Finishes the file and renames it into place; the messages it holds.
+    pub fn commit(self) -> Result<u64, OutputError> {
+        let messages = self.log.messages();
+        let writer = self.log.finish().map_err(|e| OutputError::content(&self.path, &e))?;
+        self.atomic.commit_buffered(writer)?;
+        Ok(messages)
+    }
+}
+
+impl Observer<Ensemble> for EnsembleFile {
+    fn record(&mut self, instant: &EnsembleInstant<'_>) -> Result<(), ObserverError> {
+        Observer::record(&mut self.log, instant).map_err(|e| OutputError::content(&self.path, &*e).into())
+    }
+
+    fn finish(&mut self, summary: Option<&EnsembleReplay>) -> Result<(), ObserverError> {
+        Observer::finish(&mut self.log, summary).map_err(|e| OutputError::content(&self.path, &*e).into())
     }
 }
 

@@ -8,10 +8,14 @@
 //! balloon's altitude (m); a member that cannot hold at an instant is counted out, not averaged in.
 //! The median of an even count is the mean of the two middle values. Assumption: the members
 //! share their valid times (ERA5 ensembles do); a member with other times is an error.
+//!
+//! The ensemble replay is a kind of run ([`Ensemble`]): its observers (the ensemble MCAP log) start
+//! with the members, see each valid time's spread and member values in time order once every
+//! member's replay is done (the spread needs them all), and finish with the whole replay.
 
 use crate::mission::flight::Mission;
 use crate::mission::replay::{replay, Replay, ReplayError, ReplayInstant, ReplaySettings, ReplaySummary};
-use crate::observe::{Observer, ObserverError};
+use crate::observe::{Observer, ObserverError, RunKind};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2;
 use crate::weather::series::WindSeries;
 use chrono::{DateTime, Utc};
@@ -46,6 +50,36 @@ pub enum EnsembleError {
         /// The replay's error.
         source: ReplayError,
     },
+    /// An observer failed (disk full, closed pipe…); the instants before it were delivered.
+    #[error("after {delivered} instants of the spread")]
+    Observer {
+        /// Instants delivered before the failure.
+        delivered: usize,
+        /// The observer's error.
+        #[source]
+        error: ObserverError,
+    },
+}
+
+/// The ensemble replay as a kind of run ([`crate::observe`]): observers start with the members,
+/// see one [`EnsembleInstant`] per valid time every member reached, in time order, after the
+/// members' replays, and finish with the [`EnsembleReplay`].
+#[derive(Debug, Clone, Copy)]
+pub struct Ensemble;
+
+/// One valid time of an ensemble replay as observers see it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnsembleInstant<'a> {
+    /// The spread over the members that held there.
+    pub spread: &'a InstantSpread,
+    /// Each member, in the order given, with its values there (None: it could not hold).
+    pub members: Vec<(i64, Option<MemberInstant>)>,
+}
+
+impl RunKind for Ensemble {
+    type Start<'a> = [i64];
+    type Record<'a> = EnsembleInstant<'a>;
+    type Summary<'a> = EnsembleReplay;
 }
 
 /// Minimum, median and maximum of a quantity over the members that held.
@@ -135,13 +169,31 @@ impl Observer<Replay> for Values {
     }
 }
 
-/// Replays `mission` over each member's series and computes the per-instant spread.
+/// Replays `mission` over each member's series, computes the per-instant spread and delivers it
+/// to `observer` (whose `finish` runs whether the replay succeeded or failed).
 pub fn replay_ensemble(
     mission: &Mission,
     members: &[(i64, WindSeries)],
     settings: &ReplaySettings,
+    observer: &mut dyn Observer<Ensemble>,
     stop: &AtomicBool,
 ) -> Result<EnsembleReplay, EnsembleError> {
+    let result = deliver(mission, members, settings, observer, stop);
+    let finished = observer.finish(result.as_ref().ok());
+    let ensemble = result?;
+    finished.map_err(|error| EnsembleError::Observer { delivered: ensemble.spread.len(), error })?;
+    Ok(ensemble)
+}
+
+fn deliver(
+    mission: &Mission,
+    members: &[(i64, WindSeries)],
+    settings: &ReplaySettings,
+    observer: &mut dyn Observer<Ensemble>,
+    stop: &AtomicBool,
+) -> Result<EnsembleReplay, EnsembleError> {
+    let ids: Vec<i64> = members.iter().map(|(m, _)| *m).collect();
+    observer.start(&ids).map_err(|error| EnsembleError::Observer { delivered: 0, error })?;
     let (_, first) = members.first().ok_or(EnsembleError::NoMembers)?;
     let times: Vec<DateTime<Utc>> = first.instants().iter().map(|i| i.time).collect();
     let mut out = EnsembleReplay {
@@ -186,6 +238,12 @@ pub fn replay_ensemble(
             }
         })
         .collect();
+    for (k, spread) in out.spread.iter().enumerate() {
+        let members = out.members.iter().zip(&out.values).map(|(m, v)| (*m, v[k])).collect();
+        observer
+            .record(&EnsembleInstant { spread, members })
+            .map_err(|error| EnsembleError::Observer { delivered: k, error })?;
+    }
     Ok(out)
 }
 

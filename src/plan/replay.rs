@@ -22,8 +22,8 @@
 use super::flight::{Flight, FlightOverrides, FlownWind};
 use super::PlanError;
 #[cfg(feature = "mcap")]
-use crate::log::{replay::McapInfo, replay_files::ReplayFiles};
-use crate::mission::ensemble::{replay_ensemble, EnsembleReplay, InstantSpread};
+use crate::log::{ensemble::EnsembleFile, replay::McapInfo, replay_files::ReplayFiles};
+use crate::mission::ensemble::{replay_ensemble, Ensemble, EnsembleReplay, InstantSpread};
 use crate::mission::events::EventThresholds;
 use crate::mission::replay::{replay, replay_stream, Range, Replay, ReplaySettings, ReplaySummary};
 use crate::observe::Observer;
@@ -355,10 +355,19 @@ impl EnsembleReplayPlan {
         self.members.iter().map(|(m, _)| *m).collect()
     }
 
-    /// Replays every member; `stop` ends the run early (the spread covers the instants every
-    /// member reached).
-    pub fn run(self, stop: &AtomicBool) -> Result<EnsembleDone, PlanError> {
-        let ensemble = replay_ensemble(&self.flight.mission, &self.members, &self.settings, stop)?;
+    /// The ensemble's MCAP log at `mcap`, opened as a temporary with the flight's provenance and
+    /// the members, to be fed as the run's observer and committed after it (feature `mcap`).
+    #[cfg(feature = "mcap")]
+    pub fn log(&self, mcap: &Path) -> Result<EnsembleFile, OutputError> {
+        let mut metadata = self.flight.provenance().metadata();
+        metadata.insert("members".into(), self.members().iter().map(i64::to_string).collect::<Vec<_>>().join(","));
+        EnsembleFile::create(mcap, metadata)
+    }
+
+    /// Replays every member, then delivers each instant's spread to `observer` in time order;
+    /// `stop` ends the run early (the spread covers the instants every member reached).
+    pub fn run(self, observer: &mut dyn Observer<Ensemble>, stop: &AtomicBool) -> Result<EnsembleDone, PlanError> {
+        let ensemble = replay_ensemble(&self.flight.mission, &self.members, &self.settings, observer, stop)?;
         Ok(EnsembleDone { flight: self.flight, ensemble })
     }
 }

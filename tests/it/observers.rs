@@ -1,4 +1,4 @@
-//! The replay observers' start / record / finish hooks: the order of the calls, a
+//! The observers' start / record / finish hooks (replay, launch screen, ensemble): the order of the calls, a
 //! finish after a stop and after an observer failure, and sinks that complete their files
 //! themselves (the MCAP file readable and the CSV complete without closing them by hand).
 
@@ -11,9 +11,11 @@ use std::sync::{Arc, Mutex};
 use stratotether::io::wind_csv::read_wind_csv_path;
 use stratotether::log::replay::{McapInfo, McapLog};
 use stratotether::log::replay_csv::ReplayCsv;
+use stratotether::mission::ensemble::{replay_ensemble, Ensemble, EnsembleInstant, EnsembleReplay};
 use stratotether::mission::replay::ReplayError;
 use stratotether::observe::{Observer, ObserverError, Observers};
 use stratotether::prelude::*;
+use stratotether::weather::series::WindInstant;
 
 fn first_day() -> WindSeries {
     let (month, _) = read_wind_csv_path(
@@ -311,4 +313,60 @@ fn a_full_disk_under_the_mcap_writer_thread_ends_the_replay_with_its_error() {
     assert_eq!(journal.calls.last().map(String::as_str), Some("finish failed"), "{:?}", journal.calls);
     assert!(log.finish().is_err(), "a failed log has no file to hand back");
     assert!(file.bytes().len() <= 200_000);
+}
+
+/// Writes down every ensemble hook call; fails on the instant `fail_at` if set.
+#[derive(Default)]
+struct EnsembleJournal {
+    calls: Vec<String>,
+    fail_at: Option<usize>,
+}
+
+impl Observer<Ensemble> for EnsembleJournal {
+    fn start(&mut self, members: &[i64]) -> Result<(), ObserverError> {
+        self.calls.push(format!("start {members:?}"));
+        Ok(())
+    }
+
+    fn record(&mut self, instant: &EnsembleInstant<'_>) -> Result<(), ObserverError> {
+        if self.fail_at == Some(self.calls.len() - 1) {
+            return Err("disk full".into());
+        }
+        let held = instant.members.iter().filter(|(_, v)| v.is_some()).count();
+        assert_eq!(held, instant.spread.held, "the members' values are the spread's");
+        self.calls.push(format!("record {} held {held}", instant.spread.time.format("%H")));
+        Ok(())
+    }
+
+    fn finish(&mut self, summary: Option<&EnsembleReplay>) -> Result<(), ObserverError> {
+        self.calls.push(summary.map_or("finish failed".into(), |e| format!("finish {}", e.spread.len())));
+        Ok(())
+    }
+}
+
+#[test]
+fn ensemble_hooks_run_after_the_members_in_time_order_and_finish_after_a_failure() {
+    // Two members: the first day, and the same day 40 % windier (members share valid times).
+    let calm = first_day();
+    let windy = WindSeries::new(
+        calm.instants().iter().map(|i| WindInstant { time: i.time, profile: i.profile.scaled(1.4) }).collect(),
+    )
+    .unwrap();
+    let members = [(0, calm), (5, windy)];
+    let run = |observer: &mut EnsembleJournal| {
+        replay_ensemble(&mission(), &members, &ReplaySettings::default(), observer, &AtomicBool::new(false))
+    };
+    let mut journal = EnsembleJournal::default();
+    let ensemble = run(&mut journal).unwrap();
+    let held: Vec<usize> = ensemble.spread.iter().map(|s| s.held).collect();
+    let expected: Vec<String> = std::iter::once("start [0, 5]".to_string())
+        .chain(["00", "06", "12", "18"].iter().zip(&held).map(|(h, n)| format!("record {h} held {n}")))
+        .chain(["finish 4".to_string()])
+        .collect();
+    assert_eq!(journal.calls, expected);
+    let mut failing = EnsembleJournal { fail_at: Some(2), ..EnsembleJournal::default() };
+    let error = run(&mut failing).unwrap_err();
+    assert_eq!(error.to_string(), "after 2 instants of the spread");
+    assert_eq!(std::error::Error::source(&error).unwrap().to_string(), "disk full");
+    assert_eq!(failing.calls, [&expected[..3], &["finish failed".to_string()]].concat());
 }
