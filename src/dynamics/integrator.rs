@@ -1,7 +1,7 @@
 //! The time integration: a linearly implicit step (the default) or semi-implicit Euler at the
 //! axial Courant step, and the run with its peaks and the tether's first break.
 //!
-//! **Implicit** ([`Scheme::Implicit`], [`super::implicit`]): the two-stage Rosenbrock method ROS2
+//! **Implicit** ([`Scheme::Implicit`], `super::implicit`): the two-stage Rosenbrock method ROS2
 //! with the tension's stiffness and damping, the drag's and the balloons' velocity derivatives in
 //! its block-tridiagonal Jacobian. Second order and L-stable, so the axial wave (c = √(EA/λ) =
 //! 7,870 m/s on the 12 mm cable) no longer bounds the step: the default step is set by the

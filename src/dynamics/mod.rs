@@ -10,12 +10,12 @@
 //! acceleration limits. The equations are in `docs/model.md`; the lift-off, the time schemes and
 //! their measured accuracy and speed in `docs/guide/dynamics.md`.
 //!
-//! Files: [`line`] (segments, tension, drag), [`bodies`] (balloons as point bodies with added mass),
+//! Files: [`line`](mod@line) (segments, tension, drag), [`bodies`] (balloons as point bodies with added mass),
 //! [`winch`] (the payout controller, exact in continuous time), [`schedule`] (payout rate by
 //! top-balloon altitude), [`field`] (wind in time: steady, a change between profiles, a series
 //! interpolated in time), [`gust`] (the 1-cosine gust), [`turbulence`] (seeded MIL-F-8785C
 //! gusts), [`model`] (the assembled system and its state, from a static solution; the bounds of
-//! every run), [`implicit`] (the ROS2 step's block-tridiagonal algebra), [`integrator`] (the
+//! every run), `implicit` (the ROS2 step's block-tridiagonal algebra), [`integrator`] (the
 //! time step, implicit or explicit, and the run), [`run`] (a run from a static solution,
 //! observed, with its extremes: what `simulate` makes), [`liftoff`] (one lift-off in time, and
 //! through turbulence), [`optimize`] (the payout schedule that minimises a lift-off's peak).

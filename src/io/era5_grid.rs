@@ -1,6 +1,6 @@
 //! ERA5 pressure levels handed over as arrays — an `xarray.Dataset` a user opened from a CDS
-//! file, a Zarr store's chunk — read at a site by the same weights ([`site_weights`]) and the same
-//! profile building ([`build_series`]) as the NetCDF and GRIB readers, so that the series equals
+//! file, a Zarr store's chunk — read at a site by the same weights (`site_weights`) and the same
+//! profile building (`build_series`) as the NetCDF and GRIB readers, so that the series equals
 //! the one the file's reader gives.
 
 use super::era5::{build_series, site_weights, Era5Error, Era5Options, Era5Site, SiteColumns};

@@ -1,6 +1,6 @@
 //! GRIB editions 1 and 2, as the CDS delivers ERA5 pressure levels (its default format; ERA5
 //! comes as GRIB edition 1), decoded in pure Rust and read at one site into the same site columns
-//! as the NetCDF reader ([`crate::io::era5::SiteColumns`]), so that the same data give the same
+//! as the NetCDF reader (`crate::io::era5::SiteColumns`), so that the same data give the same
 //! series.
 //!
 //! What is decoded: regular latitude/longitude grids (GRIB1 data representation 0, GRIB2 grid

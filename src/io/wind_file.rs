@@ -354,7 +354,7 @@ impl SurveyedWind {
     }
 }
 
-/// Profiles a [`Prefetch`] reads ahead of the replay: one default batch (about 50 kB hourly).
+/// Profiles a `Prefetch` reads ahead of the replay: one default batch (about 50 kB hourly).
 pub const PREFETCH_PROFILES: usize = 64;
 
 /// An iterator run on its own thread, at most [`PREFETCH_PROFILES`] items ahead: the CSV's second

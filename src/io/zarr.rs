@@ -5,8 +5,8 @@
 //! (`u`, `v`, `t`, `z`; `valid_time`, `pressure_level`). Dimensions are found by name (the v3
 //! `dimension_names`, the v2 `_ARRAY_DIMENSIONS` attribute) in any order; packed integers are
 //! unpacked by `scale_factor` / `add_offset`, `_FillValue` and `missing_value` become missing.
-//! The site core is the NetCDF reader's ([`super::era5::site_weights`],
-//! [`super::era5::build_series`]): the same bilinear weights, altitudes from geopotential and
+//! The site core is the NetCDF reader's (`super::era5::site_weights`,
+//! `super::era5::build_series`): the same bilinear weights, altitudes from geopotential and
 //! levels above the ground, so a store written from a NetCDF file reads as that file does.
 
 use super::era5::{build_series, cf_time_ms, parse_time_units, site_weights, Era5Options, Era5Site, SiteColumns};

@@ -259,7 +259,7 @@ pub fn lift_off(
 }
 
 /// The spacing at which a coarse step that breaks the tether is scanned for the first crossing of
-/// F_break, m (see [`locate_break`]).
+/// F_break, m (see `locate_break`).
 pub const BREAK_SCAN_M: f64 = 10.0;
 
 /// Where the tether breaks between the held top altitude `below_m` (`None`: the first coarse step

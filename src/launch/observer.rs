@@ -1,10 +1,10 @@
-//! The launch screen with sinks: observers with start / record / finish hooks, as the replay's
-//! ([`crate::mission::replay::ReplayObserver`]), so that an MCAP log, a CSV file or a progress bar
+//! The launch screen with sinks: [`crate::observe::Observer`]s with start / record / finish hooks,
+//! as the replay's, so that an MCAP log, a CSV file or a progress bar
 //! receives each screened instant in time order and finishes itself.
 //!
 //! The profiles are screened in parallel batches ([`super::screen::screen_instant`] per profile,
 //! rayon) and delivered in the series' order after each batch. An observer that draws the ascents
-//! asks for every step's tether solution ([`LaunchObserver::wants_solutions`]); they are then kept
+//! asks for every step's tether solution ([`Observer::wants_detail`]); they are then kept
 //! for the batch being delivered only, so memory stays bounded by the batch, not the series.
 
 use super::liftoff::LiftoffSettings;
@@ -17,7 +17,7 @@ use crate::weather::series::WindSeries;
 /// The launch screen as a kind of run ([`crate::observe`]): observers start with the series,
 /// see every [`ScreenedLaunch`] in time order, and finish with all of them. An observer that
 /// draws the ascents asks for every step's tether solution with
-/// [`Observer::wants_detail`](crate::observe::Observer::wants_detail).
+/// [`Observer::wants_detail`].
 #[derive(Debug, Clone, Copy)]
 pub struct LaunchScreen;
 

@@ -320,7 +320,7 @@ pub enum ScreenError {
     /// The payout optimiser's settings, or one of its lift-offs.
     #[error(transparent)]
     Optimize(#[from] OptimizeError),
-    /// A sink of the screen failed ([`super::observer::LaunchObserver`]).
+    /// An observer of the screen failed ([`super::observer::LaunchScreen`]).
     #[error(transparent)]
     Observer(crate::observe::ObserverError),
 }

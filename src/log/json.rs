@@ -4,7 +4,7 @@
 //! to have one `type` (no unions, no `null`, no `$ref`), so a value that does not exist is left out
 //! of the message instead of being written as `null`, and the schema derived from the Rust type
 //! ([`viewer_schema`]) types an optional value by what it is when present. The messages of the
-//! replay's hot path are written straight into their buffers ([`JsonObject`]), byte for byte what
+//! replay's hot path are written straight into their buffers (`JsonObject`), byte for byte what
 //! [`to_json`] gives through serde (building a `serde_json::Value` tree per message and stripping
 //! its nulls was a quarter of the replay's CPU).
 

@@ -12,8 +12,8 @@
 //! screen), `/launch/scene` (`foxglove.SceneUpdate`, the tether and the balloons as they rise),
 //! `/launch/state` (JSON: the step's top altitude, tether length and tension against the
 //! allowable) and `/launch/progress` (JSON: the ascent's tension up to this step, the steps
-//! ahead "NaN", for the X-Y plot to mark where the ascent is). The log is a [`LaunchObserver`] of
-//! the screen, which finishes the file itself; each ascent's messages go to the [`McapSink`] in
+//! ahead "NaN", for the X-Y plot to mark where the ascent is). The log is an
+//! [`Observer`] of the screen, which finishes the file itself; each ascent's messages go to the `McapSink` in
 //! one batch.
 
 use super::draw::{frame, tether_scene, SITE_FRAME};
@@ -101,7 +101,7 @@ pub struct LaunchProgressMessage {
 /// The frame a 3D panel follows during the ascent.
 pub const ASCENT_VIEW_FRAME: &str = "ascent_view";
 
-/// The launch MCAP log: each ascent mapped to its messages, written by an [`McapSink`].
+/// The launch MCAP log: each ascent mapped to its messages, written by an `McapSink`.
 pub struct LaunchLog<W: Write + Seek + Send + 'static> {
     sink: McapSink<W>,
     scene: Channel,

@@ -1,7 +1,7 @@
-//! The logs a run writes: one MCAP sink ([`sink`]: the file, its channels, sequence numbers,
+//! The logs a run writes: one MCAP sink (`sink`: the file, its channels, sequence numbers,
 //! metadata, `/tf` and a writer thread), one mapper per kind of run that turns its records into
 //! messages ([`replay`], [`launch`], [`motion`], [`ensemble`]), the drawing helpers of the 3D
-//! scenes ([`draw`]), the events as the viewer shows them ([`events`]: the operator's events are
+//! scenes (`draw`), the events as the viewer shows them (`events`: the operator's events are
 //! decided in [`crate::mission::events`]), the viewer-safe JSON ([`json`]) and the flat view of a
 //! replay instant ([`state`]), the CSV tables ([`replay_csv`], [`profile_csv`], [`simulate_csv`],
 //! [`sweep_csv`], [`ensemble_csv`]), and a replay's files written whole ([`replay_files`]). What

@@ -125,7 +125,7 @@ struct Channels {
     tf: Tf,
 }
 
-/// The motion MCAP log: each frame due mapped to its messages, written by an [`McapSink`].
+/// The motion MCAP log: each frame due mapped to its messages, written by an `McapSink`.
 pub struct MotionLog<W: Write + Seek + Send + 'static> {
     sink: McapSink<W>,
     channels: Channels,

@@ -3,16 +3,16 @@
 //! Channels (log time = publish time = the profile's valid time in Unix ns, sequence = instant
 //! index): `/mission/state` (JSON, every scalar and the event thresholds, for the Plot panel),
 //! `/tether/scene` (`foxglove.SceneUpdate`: the tether as a line strip coloured by tension on the
-//! scale of [`super::draw::tension_color`], both balloons as spheres of their real size with a
+//! scale of `super::draw::tension_color`, both balloons as spheres of their real size with a
 //! label giving altitude and tension, the winch), `/tf` (`foxglove.FrameTransforms`: world →
 //! site), `/tether/profile` and `/wind/profile` (JSON arrays), `/events` (`foxglove.Log`: the
-//! [`Event`]s of [`crate::mission::events`], each the start or the end of a condition — a failure
+//! [`Event`](crate::mission::events::Event)s of [`crate::mission::events`], each the start or the end of a condition — a failure
 //! or a broken tether as an error, K_SF, θ(h_gnd), winch speed and burst risk against the
 //! scenario's `[events]` thresholds as warnings, their ends and venting as information — as
 //! "`2019-07-18T00:00:00Z`: what happened"). The metadata record carries the provenance.
 //!
 //! The instants of a replay window are encoded in parallel (rayon) on the replay's thread and
-//! handed in order to the [`McapSink`], whose thread writes them while the next window is solved.
+//! handed in order to the `McapSink`, whose thread writes them while the next window is solved.
 
 use super::draw::tether_scene;
 use super::events::{EventListMessage, EventLog};
@@ -55,7 +55,7 @@ struct Channels {
 }
 
 /// The MCAP observer of a replay: each instant mapped to its messages, written by an
-/// [`McapSink`]. The file is complete once the replay's finish hook (or [`McapLog::finish`]) has
+/// `McapSink`. The file is complete once the replay's finish hook (or [`McapLog::finish`]) has
 /// closed the sink, after a completed, stopped or failed run alike; dropping the log closes it too.
 ///
 /// Alone it logs every channel at every instant. [`McapLog::profile_log`] splits off the heavy

@@ -24,9 +24,9 @@
 //! standard atmosphere). Without geopotential `z` the reader refuses, unless asked to take
 //! altitudes from the pressure levels: hypsometric integration of `t` (dry air, anchored at the
 //! US-1976 altitude of the deepest level) or, without `t`, the US-1976 altitude of each level.
-//! The site core here ([`SiteColumns`], [`site_weights`], [`build_series`]) is shared with the
+//! The site core here (`SiteColumns`, `site_weights`, `build_series`) is shared with the
 //! GRIB reader (`io/grib.rs`), the Zarr reader and in-memory grids (`era5_grid`), and compiled
-//! always; the NetCDF reader itself ([`netcdf`]) and the GRIB decoder are the feature `era5`.
+//! always; the NetCDF reader itself (`netcdf`) and the GRIB decoder are the feature `era5`.
 
 use crate::numerics::text::grouped;
 use crate::physics::atmosphere::{us1976_altitude_of_pressure_m, DRY_AIR_GAS_CONSTANT_J_KG_K, STANDARD_GRAVITY_M_S2};
