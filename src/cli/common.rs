@@ -4,9 +4,9 @@
 use super::args::{FlightArgs, ScenarioArgs};
 use super::outputs::OutputPlan;
 use anyhow::{Context, Result};
-use stratotether::plan::flight::{Flight, FlightOverrides, WindInput};
+use stratotether::plan::flight::{FlightOverrides, WindInput};
 use stratotether::scenario::load::Scenario;
-use stratotether::weather::series::{TimeRange, WindSeries};
+use stratotether::weather::series::TimeRange;
 
 pub use stratotether::output::write_file;
 pub use stratotether::weather::time::{parse_span, parse_utc};
@@ -46,6 +46,3 @@ pub fn flight_overrides(args: &FlightArgs) -> Result<FlightOverrides> {
         read: args.read.overrides(),
     })
 }
-
-/// A scenario's flight system with the wind series it flies.
-pub type FlightSeries = Flight<WindSeries>;

@@ -1,22 +1,16 @@
 //! `stratotether launch`: lift-off screening of launch windows over a wind series.
 
 use super::args::{Format, GlobalArgs, LaunchArgs};
-use super::common::{parse_utc, FlightSeries};
+use super::common::parse_utc;
 use super::output::outln;
 use super::output::{key_values, num, print_json, Table};
-use super::outputs::AtomicFile;
 use super::overrides::screen_overrides;
 use super::progress::{bar, ProgressObserver};
 use super::Outcome;
-use anyhow::{anyhow, bail, Context, Result};
-use std::fs::File;
-use std::io::BufWriter;
-use std::path::Path;
+use anyhow::{bail, Context, Result};
 use stratotether::launch::liftoff::AscentStep;
-use stratotether::launch::observer::LaunchScreen;
 use stratotether::launch::screen::ScreenedLaunch;
-use stratotether::log::launch::LaunchLog;
-use stratotether::observe::{Observer, ObserverError, Observers};
+use stratotether::observe::Observers;
 use stratotether::plan::screen::{CriteriaSummary, DynamicSummary, ScreenPlan, ScreenSummary, ScreenedInstant};
 use stratotether::scenario::load::Scenario;
 use stratotether::weather::time::utc_text;
@@ -34,27 +28,15 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
     let mut progress = ProgressObserver(bar(flight.wind.len() as u64, what, global.quiet));
     // With --dynamic the log is the detailed lift-off's motion, written after the screen.
     let ascents_log = args.mcap.as_deref().filter(|_| !args.dynamic);
-    let mut mcap = ascents_log.map(|path| mcap_sink(path, flight, setup.design_ksf)).transpose()?;
-    let mut csv =
-        args.csv.as_deref().map(|path| CsvSink::create(path, setup.thresholds.allowable_tension_n)).transpose()?;
+    let mut files = plan.files(ascents_log, args.csv.as_deref())?;
     let done = {
         let mut observers = Observers::new();
         observers.push(&mut progress);
-        if let Some((_, log)) = mcap.as_mut() {
-            observers.push(log);
-        }
-        if let Some(csv) = csv.as_mut() {
-            observers.push(csv);
-        }
+        files.observe(&mut observers);
         plan.run(&mut observers)?
     };
     // The sinks finished themselves (the screen's finish hooks); the files are committed whole.
-    if let (Some((atomic, log)), Some(path)) = (mcap, ascents_log) {
-        atomic.commit_buffered(log.finish().with_context(|| format!("{}: cannot finish", path.display()))?)?;
-    }
-    if let (Some(csv), Some(path)) = (csv, &args.csv) {
-        csv.commit(path.display().to_string())?;
-    }
+    files.commit()?;
     let detail = detail_time.map(|t| done.launch_at(t)).transpose()?;
     let report = done.report();
     let table = global.format == Format::Table;
@@ -71,51 +53,6 @@ pub fn run(args: &LaunchArgs, global: &GlobalArgs) -> Result<Outcome> {
         super::liftoff::show(&done, time, args.mcap.as_deref(), table)?;
     }
     Ok(Outcome::Done)
-}
-
-/// The launch MCAP log, to be committed once the screen has finished it.
-fn mcap_sink(path: &Path, f: &FlightSeries, design_ksf: f64) -> Result<(AtomicFile, LaunchLog<BufWriter<File>>)> {
-    let (atomic, file) = AtomicFile::create(path)?;
-    let log =
-        LaunchLog::new(BufWriter::new(file), f.provenance(), f.mission.system, f.mission.ground_altitude_m, design_ksf)
-            .with_context(|| format!("{}", path.display()))?;
-    Ok((atomic, log))
-}
-
-/// One CSV row per screened instant, written as the screen delivers them.
-struct CsvSink {
-    /// The file as the user named it, for its errors.
-    shown: String,
-    atomic: AtomicFile,
-    writer: csv::Writer<BufWriter<File>>,
-    allowable_n: f64,
-}
-
-impl CsvSink {
-    fn create(path: &Path, allowable_n: f64) -> Result<Self> {
-        let (atomic, file) = AtomicFile::create(path)?;
-        let shown = path.display().to_string();
-        Ok(Self { shown, atomic, writer: csv::Writer::from_writer(BufWriter::new(file)), allowable_n })
-    }
-
-    fn commit(self, shown: String) -> Result<()> {
-        let writer = self.writer.into_inner().map_err(|e| anyhow!("{shown}: cannot write: {}", e.error()))?;
-        Ok(self.atomic.commit_buffered(writer)?)
-    }
-}
-
-impl Observer<LaunchScreen> for CsvSink {
-    fn record(&mut self, launch: &ScreenedLaunch) -> Result<(), ObserverError> {
-        let shown = &self.shown;
-        self.writer
-            .serialize(ScreenedInstant::new(launch, self.allowable_n))
-            .map_err(|e| format!("{shown}: cannot write: {e}").into())
-    }
-
-    fn finish(&mut self, _launches: Option<&[ScreenedLaunch]>) -> Result<(), ObserverError> {
-        let shown = &self.shown;
-        self.writer.flush().map_err(|e| format!("{shown}: cannot write: {e}").into())
-    }
 }
 
 fn print_table(s: &ScreenSummary, instants: &[ScreenedInstant]) -> Result<()> {

@@ -4,7 +4,7 @@
 //! scenes (`draw`), the events as the viewer shows them (`events`: the operator's events are
 //! decided in [`crate::mission::events`]), the viewer-safe JSON ([`json`]) and the flat view of a
 //! replay instant ([`state`]), the CSV tables ([`replay_csv`], [`profile_csv`], [`simulate_csv`],
-//! [`sweep_csv`], [`ensemble_csv`]), and a replay's files written whole ([`replay_files`]). What
+//! [`sweep_csv`], [`ensemble_csv`]), and a replay's and a launch screen's files written whole ([`replay_files`], [`launch_files`]). What
 //! each log holds for the real viewer, and why: docs/guide/foxglove.md.
 
 #[cfg(feature = "mcap")]
@@ -17,6 +17,8 @@ pub(crate) mod events;
 pub mod json;
 #[cfg(feature = "mcap")]
 pub mod launch;
+#[cfg(feature = "mcap")]
+pub mod launch_files;
 #[cfg(feature = "mcap")]
 pub mod motion;
 pub mod profile_csv;

@@ -32,6 +32,8 @@ use crate::launch::screen::{
     launch_windows, lift_off_observed, LaunchWindow, ScreenSettings, ScreenedLaunch, Thresholds,
 };
 #[cfg(feature = "mcap")]
+use crate::log::launch_files::{LaunchFiles, LaunchLogInfo};
+#[cfg(feature = "mcap")]
 use crate::log::motion::MotionInfo;
 use crate::observe::{Observer, ObserverError};
 use crate::physics::atmosphere::STANDARD_GRAVITY_M_S2 as G;
@@ -273,6 +275,26 @@ impl ScreenPlan {
     /// The settings and thresholds.
     pub fn setup(&self) -> &ScreenSetup {
         &self.setup
+    }
+
+    /// The screen's ascents' MCAP log at `mcap` and its rows ([`ScreenedInstant`], as in the
+    /// report) as CSV at `csv` (either or both), opened as temporaries with the flight's
+    /// provenance, to be fed as the run's observers and committed after it (feature `mcap`).
+    #[cfg(feature = "mcap")]
+    pub fn files(
+        &self,
+        mcap: Option<&std::path::Path>,
+        csv: Option<&std::path::Path>,
+    ) -> Result<LaunchFiles<impl Fn(&ScreenedLaunch) -> ScreenedInstant>, crate::output::OutputError> {
+        let (flight, setup) = (&self.flight, &self.setup);
+        let info = LaunchLogInfo {
+            provenance: flight.provenance(),
+            system: flight.mission.system,
+            ground_altitude_m: flight.mission.ground_altitude_m,
+            design_safety_factor: setup.design_ksf,
+        };
+        let allowable_n = setup.thresholds.allowable_tension_n;
+        LaunchFiles::create(info, mcap, csv, move |launch: &ScreenedLaunch| ScreenedInstant::new(launch, allowable_n))
     }
 
     /// Screens every profile, each to `observer` in time order.
