@@ -36,6 +36,18 @@ def run_cli(*args, check=True):
     return done.returncode, out, done.stderr
 
 
+@pytest.fixture
+def sigint_raises():
+    """Ctrl-C raises KeyboardInterrupt during the test, as in an interactive session, whatever the
+    test runner inherited: a shell's background job (`cmd &`, as CI runners may start it) has
+    SIGINT ignored, and Python then installs no handler of its own."""
+    import signal
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 @pytest.fixture(scope="session")
 def t1():
     return st.Scenario.load("scenarios/t1.toml")

@@ -189,20 +189,15 @@ def test_bad_settings_and_inputs_raise_the_clis_errors(t1):
         st.climatology(t1, REAL, sites=[("a", 39.5, -8.5), ("a", 39.25, -8.5)])
 
 
-def test_ctrl_c_stops_an_in_process_climatology_between_batches(t1):
+def test_ctrl_c_stops_an_in_process_climatology_between_batches(t1, sigint_raises):
     import signal
     import threading
     import time
 
     sites = [("p0-synthetic", 42.0, 111.75, 1439.0)]
-    # The shorter of two runs (1,484 profiles each): the first also pays the one-time costs, and
-    # a machine busy with other work during one of them does not stretch the interrupt's aim.
-    times = []
-    for _ in range(2):
-        start = time.perf_counter()
-        st.climatology(t1, SYNTHETIC, sites=sites, threads=1)
-        times.append(time.perf_counter() - start)
-    full = min(times)
+    start = time.perf_counter()
+    st.climatology(t1, SYNTHETIC, sites=sites, threads=1)  # 1,484 profiles
+    full = time.perf_counter() - start
     timer = threading.Timer(0.15 * full, lambda: signal.pthread_kill(threading.main_thread().ident, signal.SIGINT))
     start = time.perf_counter()
     timer.start()

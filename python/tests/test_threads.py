@@ -92,20 +92,10 @@ def test_python_keeps_running_while_a_replay_runs(t1, long_series):
     assert busy > 0.3 * idle, f"{busy:.0f} wake-ups/s during the replay, {idle:.0f} idle"
 
 
-def _shortest_of_two(run):
-    """The shorter wall time of two runs of `run` (the first also pays the one-time costs: the
-    file's first read, the first Dataset), so that a machine busy with other work during one of
-    them does not stretch the time the interrupt is aimed at."""
-    times = []
-    for _ in range(2):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
-def test_ctrl_c_stops_a_replay_between_batches(t1, long_series):
-    full = _shortest_of_two(lambda: t1.replay(wind=long_series))
+def test_ctrl_c_stops_a_replay_between_batches(t1, long_series, sigint_raises):
+    full_start = time.perf_counter()
+    t1.replay(wind=long_series)
+    full = time.perf_counter() - full_start
     timer = threading.Timer(0.1 * full, lambda: signal.pthread_kill(threading.main_thread().ident, signal.SIGINT))
     start = time.perf_counter()
     timer.start()
