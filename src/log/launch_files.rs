@@ -6,6 +6,7 @@
 //! this, as it writes a replay's through [`super::replay_files`].
 
 use super::launch::LaunchLog;
+use super::replay_files::Pending;
 use crate::launch::observer::LaunchScreen;
 use crate::launch::screen::ScreenedLaunch;
 use crate::observe::{Observer, ObserverError, Observers};
@@ -14,7 +15,7 @@ use crate::physics::equilibrium::TetherSystem;
 use serde::Serialize;
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One CSV row per screened profile, in time order: `row` maps a screened lift-off to a
 /// serialisable row (its fields are the columns). As an observer of the screen it flushes itself
@@ -66,13 +67,6 @@ pub struct LaunchLogInfo {
     pub ground_altitude_m: f64,
     /// K_SF_design of the allowable tension.
     pub design_safety_factor: f64,
-}
-
-/// One file being written: its temporary, its name as given and its writer.
-struct Pending<T> {
-    atomic: AtomicFile,
-    path: PathBuf,
-    sink: T,
 }
 
 /// The screen's MCAP log and CSV rows, open.

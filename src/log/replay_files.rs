@@ -14,11 +14,12 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-/// One file being written: its temporary, its name as given and its writer.
-struct Pending<T> {
-    atomic: AtomicFile,
-    path: PathBuf,
-    sink: T,
+/// One file being written: its temporary, its name as given and its writer (a launch screen's
+/// files too, [`super::launch_files`]).
+pub(super) struct Pending<T> {
+    pub(super) atomic: AtomicFile,
+    pub(super) path: PathBuf,
+    pub(super) sink: T,
 }
 
 /// The replay's MCAP log and CSV rows, open.
