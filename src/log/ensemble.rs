@@ -15,10 +15,11 @@
 //! [`EnsembleFile`] writes it to a temporary beside its target, committed whole after the run.
 
 use super::json::to_json;
+use super::pending::PendingFile;
 use super::sink::{unix_ns, Channel, McapLogError, McapSink, Message, SinkBuilder};
 use crate::mission::ensemble::{Ensemble, EnsembleInstant, EnsembleReplay, InstantSpread, MemberInstant, Spread};
 use crate::observe::{Observer, ObserverError};
-use crate::output::{AtomicFile, OutputError};
+use crate::output::OutputError;
 use crate::weather::time::utc_rfc3339;
 use chrono::{DateTime, Utc};
 use schemars::JsonSchema;
@@ -26,7 +27,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Minimum, median and maximum over the members that held.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
@@ -173,36 +174,32 @@ impl<W: Write + Seek + Send + 'static> Observer<Ensemble> for EnsembleLog<W> {
 /// The ensemble log at a path, open: a temporary beside the target ([`crate::output`]), fed as
 /// the ensemble replay's observer and committed whole after it. Dropped uncommitted (the run
 /// failed, or was stopped before its first instant), it leaves the previous file as it was.
-pub struct EnsembleFile {
-    atomic: AtomicFile,
-    path: PathBuf,
-    log: EnsembleLog<BufWriter<File>>,
-}
+pub struct EnsembleFile(PendingFile<EnsembleLog<BufWriter<File>>>);
 
 impl EnsembleFile {
     /// Opens the log at `path` with the provenance `metadata`.
     pub fn create(path: &Path, metadata: BTreeMap<String, String>) -> Result<Self, OutputError> {
-        let (atomic, file) = AtomicFile::create(path)?;
-        let log = EnsembleLog::new(BufWriter::new(file), metadata).map_err(|e| OutputError::content(path, &e))?;
-        Ok(Self { atomic, path: path.into(), log })
+        Ok(Self(PendingFile::open_log(path, |w| EnsembleLog::new(w, metadata))?))
     }
 
     /// Finishes the file and renames it into place; the messages it holds.
     pub fn commit(self) -> Result<u64, OutputError> {
-        let messages = self.log.messages();
-        let writer = self.log.finish().map_err(|e| OutputError::content(&self.path, &e))?;
-        self.atomic.commit_buffered(writer)?;
+        let messages = self.0.sink.messages();
+        let (writer, atomic) = self.0.finish_log(EnsembleLog::finish)?;
+        atomic.commit_buffered(writer)?;
         Ok(messages)
     }
 }
 
 impl Observer<Ensemble> for EnsembleFile {
     fn record(&mut self, instant: &EnsembleInstant<'_>) -> Result<(), ObserverError> {
-        Observer::record(&mut self.log, instant).map_err(|e| OutputError::content(&self.path, &*e).into())
+        let file = &mut self.0;
+        Observer::record(&mut file.sink, instant).map_err(|e| OutputError::content(&file.path, &*e).into())
     }
 
     fn finish(&mut self, summary: Option<&EnsembleReplay>) -> Result<(), ObserverError> {
-        Observer::finish(&mut self.log, summary).map_err(|e| OutputError::content(&self.path, &*e).into())
+        let file = &mut self.0;
+        Observer::finish(&mut file.sink, summary).map_err(|e| OutputError::content(&file.path, &*e).into())
     }
 }
 

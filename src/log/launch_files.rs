@@ -6,11 +6,11 @@
 //! this, as it writes a replay's through [`super::replay_files`].
 
 use super::launch::LaunchLog;
-use super::replay_files::Pending;
+use super::pending::{commit_log_and_csv, PendingFile};
 use crate::launch::observer::LaunchScreen;
 use crate::launch::screen::ScreenedLaunch;
 use crate::observe::{Observer, ObserverError, Observers};
-use crate::output::{AtomicFile, OutputError, Provenance};
+use crate::output::{OutputError, Provenance};
 use crate::physics::equilibrium::TetherSystem;
 use serde::Serialize;
 use std::fs::File;
@@ -71,8 +71,8 @@ pub struct LaunchLogInfo {
 
 /// The screen's MCAP log and CSV rows, open.
 pub struct LaunchFiles<F> {
-    mcap: Option<Pending<LaunchLog<BufWriter<File>>>>,
-    csv: Option<Pending<LaunchCsv<BufWriter<File>, F>>>,
+    mcap: Option<PendingFile<LaunchLog<BufWriter<File>>>>,
+    csv: Option<PendingFile<LaunchCsv<BufWriter<File>, F>>>,
 }
 
 impl<F, R> LaunchFiles<F>
@@ -83,25 +83,12 @@ where
     /// Opens the ascents' log at `mcap` and the CSV rows (`row` of each lift-off) at `csv`, as
     /// temporaries.
     pub fn create(info: LaunchLogInfo, mcap: Option<&Path>, csv: Option<&Path>, row: F) -> Result<Self, OutputError> {
-        let mcap = match mcap {
-            Some(path) => {
-                let (atomic, file) = AtomicFile::create(path)?;
-                let LaunchLogInfo { provenance, system, ground_altitude_m, design_safety_factor } = info;
-                let log =
-                    LaunchLog::new(BufWriter::new(file), provenance, system, ground_altitude_m, design_safety_factor)
-                        .map_err(|e| OutputError::content(path, &e))?;
-                Some(Pending { atomic, path: path.into(), sink: log })
-            }
-            None => None,
-        };
-        let csv = match csv {
-            Some(path) => {
-                let (atomic, file) = AtomicFile::create(path)?;
-                let sink = LaunchCsv::new(BufWriter::new(file), &path.display().to_string(), row);
-                Some(Pending { atomic, path: path.into(), sink })
-            }
-            None => None,
-        };
+        let LaunchLogInfo { provenance, system, ground_altitude_m, design_safety_factor } = info;
+        let log = |w| LaunchLog::new(w, provenance, system, ground_altitude_m, design_safety_factor);
+        let mcap = mcap.map(|path| PendingFile::open_log(path, log)).transpose()?;
+        let csv = csv
+            .map(|path| PendingFile::open(path, |w| LaunchCsv::new(w, &path.display().to_string(), row)))
+            .transpose()?;
         Ok(Self { mcap, csv })
     }
 
@@ -119,21 +106,6 @@ where
     /// place: the CSV first, so that a failure leaves the log as it was too.
     pub fn commit(self) -> Result<(), OutputError> {
         let Self { mcap, csv } = self;
-        let mcap = match mcap {
-            Some(m) => Some((m.sink.finish().map_err(|e| OutputError::content(&m.path, &e))?, m.atomic)),
-            None => None,
-        };
-        if let Some(csv) = csv {
-            let writer = csv.sink.into_inner().map_err(|e| OutputError::Io {
-                path: csv.path.clone(),
-                action: "cannot write",
-                error: e,
-            })?;
-            csv.atomic.commit_buffered(writer)?;
-        }
-        if let Some((writer, atomic)) = mcap {
-            atomic.commit_buffered(writer)?;
-        }
-        Ok(())
+        commit_log_and_csv(mcap, LaunchLog::finish, csv, LaunchCsv::into_inner)
     }
 }

@@ -21,6 +21,8 @@ pub mod launch;
 pub mod launch_files;
 #[cfg(feature = "mcap")]
 pub mod motion;
+#[cfg(feature = "mcap")]
+mod pending;
 pub mod profile_csv;
 #[cfg(feature = "mcap")]
 pub mod replay;

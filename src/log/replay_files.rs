@@ -5,29 +5,22 @@
 //! failed), they leave the previous files as they were. Every front writes a replay's files
 //! through this: the command line and the Python package alike.
 
+use super::pending::{commit_log_and_csv, PendingFile};
 use super::replay::{McapInfo, McapLog, ProfileLog};
 use super::replay_csv::ReplayCsv;
 use crate::mission::replay::Replay;
 use crate::observe::{ObserverMode, Observers};
-use crate::output::{AtomicFile, OutputError};
+use crate::output::OutputError;
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::{Path, PathBuf};
-
-/// One file being written: its temporary, its name as given and its writer (a launch screen's
-/// files too, [`super::launch_files`]).
-pub(super) struct Pending<T> {
-    pub(super) atomic: AtomicFile,
-    pub(super) path: PathBuf,
-    pub(super) sink: T,
-}
+use std::path::Path;
 
 /// The replay's MCAP log and CSV rows, open.
 pub struct ReplayFiles {
-    mcap: Option<Pending<McapLog<BufWriter<File>>>>,
+    mcap: Option<PendingFile<McapLog<BufWriter<File>>>>,
     /// The log's profile channels when they are thinned, and every how many instants.
     profiles: Option<(ProfileLog, usize)>,
-    csv: Option<Pending<ReplayCsv<BufWriter<File>>>>,
+    csv: Option<PendingFile<ReplayCsv<BufWriter<File>>>>,
 }
 
 /// What was committed.
@@ -35,10 +28,6 @@ pub struct ReplayFiles {
 pub struct CommittedReplay {
     /// Messages in the MCAP log (`None` without one).
     pub mcap_messages: Option<u64>,
-}
-
-fn content(path: &Path, error: impl std::error::Error + 'static) -> OutputError {
-    OutputError::content(path, &error)
 }
 
 impl ReplayFiles {
@@ -50,26 +39,14 @@ impl ReplayFiles {
         mcap: Option<&Path>,
         csv: Option<&Path>,
     ) -> Result<Self, OutputError> {
-        let mut profiles = None;
-        let mcap = match mcap {
-            Some(path) => {
-                let (atomic, file) = AtomicFile::create(path)?;
-                let mut log = McapLog::new(BufWriter::new(file), info).map_err(|e| content(path, e))?;
-                if profile_every > 1 {
-                    profiles = Some((log.profile_log(), profile_every));
-                }
-                Some(Pending { atomic, path: path.into(), sink: log })
-            }
-            None => None,
+        let mut mcap = mcap.map(|path| PendingFile::open_log(path, |w| McapLog::new(w, info))).transpose()?;
+        let profiles = match mcap.as_mut() {
+            Some(log) if profile_every > 1 => Some((log.sink.profile_log(), profile_every)),
+            _ => None,
         };
-        let csv = match csv {
-            Some(path) => {
-                let (atomic, file) = AtomicFile::create(path)?;
-                let sink = ReplayCsv::named(BufWriter::new(file), &path.display().to_string());
-                Some(Pending { atomic, path: path.into(), sink })
-            }
-            None => None,
-        };
+        let csv = csv
+            .map(|path| PendingFile::open(path, |w| ReplayCsv::named(w, &path.display().to_string())))
+            .transpose()?;
         Ok(Self { mcap, profiles, csv })
     }
 
@@ -92,21 +69,7 @@ impl ReplayFiles {
     pub fn commit(self) -> Result<CommittedReplay, OutputError> {
         let Self { mcap, csv, .. } = self;
         let mcap_messages = mcap.as_ref().map(|m| m.sink.messages());
-        let mcap = match mcap {
-            Some(m) => Some((m.sink.finish().map_err(|e| content(&m.path, e))?, m.atomic)),
-            None => None,
-        };
-        if let Some(csv) = csv {
-            let csv_writer = csv.sink.into_inner().map_err(|e| OutputError::Io {
-                path: csv.path.clone(),
-                action: "cannot write",
-                error: e,
-            })?;
-            csv.atomic.commit_buffered(csv_writer)?;
-        }
-        if let Some((writer, atomic)) = mcap {
-            atomic.commit_buffered(writer)?;
-        }
+        commit_log_and_csv(mcap, McapLog::finish, csv, ReplayCsv::into_inner)?;
         Ok(CommittedReplay { mcap_messages })
     }
 }
